@@ -1,0 +1,45 @@
+# Glove2UAV operator console: top-level build.
+cmake_minimum_required(VERSION 3.25)
+project(glove2uav VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(G2U_BUILD_TESTS "Build the tests" ON)
+option(G2U_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings for our own targets only (dependencies come in as SYSTEM includes).
+add_library(g2u_warnings INTERFACE)
+target_compile_options(g2u_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       -Wconversion -Wno-sign-conversion)
+
+# Dependencies: all from Debian packages (scripts/setup installs them).
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(simdjson REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(websocketpp CONFIG REQUIRED)  # no version: its version file demands an exact match
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# Standalone Asio has no CMake config: an interface target with its define.
+add_library(g2u_asio INTERFACE)
+target_compile_definitions(g2u_asio INTERFACE ASIO_STANDALONE)
+target_link_libraries(g2u_asio INTERFACE Threads::Threads)
+
+set(G2U_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "The steering folder with the BROAD trials (tests skip where it is absent)")
+
+add_subdirectory(firmware/core)
+add_subdirectory(server)
+
+if(G2U_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

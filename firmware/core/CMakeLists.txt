@@ -1,0 +1,12 @@
+# Glove firmware core: portable C++17, no Arduino or ESP-IDF header; built and tested on the host.
+file(GLOB G2U_FW_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(G2U_FW_CORE_SOURCES)
+  add_library(g2u_fw_core STATIC ${G2U_FW_CORE_SOURCES})
+  target_compile_features(g2u_fw_core PUBLIC cxx_std_17)
+  set_target_properties(g2u_fw_core PROPERTIES CXX_STANDARD 17)
+  target_include_directories(g2u_fw_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(g2u_fw_core PRIVATE g2u_warnings)
+else()
+  add_library(g2u_fw_core INTERFACE)
+  target_include_directories(g2u_fw_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+endif()

@@ -1,0 +1,19 @@
+// The g2u subcommands: each is `int run_NAME(const std::vector<std::string>& args)` (args after
+// the subcommand name) returning the process exit code. Registered in main.cpp's table.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace g2u::app {
+
+using Args = std::vector<std::string>;
+
+/// Exit codes shared by all subcommands.
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailure = 1;  ///< the command ran and failed (bad data, check failed)
+inline constexpr int kExitUsage = 2;    ///< bad command line
+
+int run_version(const Args& args);
+
+}  // namespace g2u::app

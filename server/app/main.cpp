@@ -1,0 +1,59 @@
+// g2u: the Glove2UAV console executable; dispatches to subcommands.
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+
+namespace {
+
+struct Command {
+  const char* name;
+  const char* summary;
+  int (*run)(const g2u::app::Args&);
+};
+
+const Command kCommands[] = {
+    {"version", "print the version", g2u::app::run_version},
+};
+
+void print_usage(std::FILE* out) {
+  std::fprintf(out,
+               "g2u %s: Glove2UAV operator console\n\n"
+               "usage: g2u COMMAND [OPTIONS]   (g2u COMMAND --help for a command's options)\n\n"
+               "commands:\n",
+               G2U_VERSION);
+  for (const Command& c : kCommands) std::fprintf(out, "  %-12s %s\n", c.name, c.summary);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_usage(stderr);
+    return g2u::app::kExitUsage;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_usage(stdout);
+    return g2u::app::kExitOk;
+  }
+  if (name == "--version") {
+    std::printf("g2u %s\n", G2U_VERSION);
+    return g2u::app::kExitOk;
+  }
+  for (const Command& c : kCommands) {
+    if (name != c.name) continue;
+    try {
+      return c.run(g2u::app::Args(argv + 2, argv + argc));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "g2u %s: error: %s\n", c.name, e.what());
+      return g2u::app::kExitFailure;
+    }
+  }
+  std::fprintf(stderr, "g2u: unknown command '%s'\n\n", name.c_str());
+  print_usage(stderr);
+  return g2u::app::kExitUsage;
+}

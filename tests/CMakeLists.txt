@@ -1,0 +1,42 @@
+# Tests: one GoogleTest executable per folder (tests mirror the source tree), plus the
+# cross-checks against independent implementations (node) and the system tests (real processes).
+include(GoogleTest)
+
+# g2u_add_gtest_dir(NAME DIR LIBS...): every DIR/*_test.cpp into one executable NAME.
+function(g2u_add_gtest_dir name dir)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${name} ${sources})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main g2u_warnings)
+  target_compile_definitions(${name} PRIVATE
+    G2U_SOURCE_DIR="${CMAKE_SOURCE_DIR}" G2U_BROAD_DIR="${G2U_SHARED_DIR}/broad"
+    G2U_BINARY="$<TARGET_FILE:g2u>")
+  add_dependencies(${name} g2u)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+g2u_add_gtest_dir(g2u_pipeline_tests pipeline g2u_pipeline)
+g2u_add_gtest_dir(g2u_accuracy_tests accuracy g2u_pipeline)
+g2u_add_gtest_dir(g2u_firmware_tests firmware g2u_pipeline g2u_fw_core)
+
+# Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
+foreach(sub crosscheck system)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
+
+if(G2U_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*_bench.cpp)
+  if(bench_sources)
+    add_executable(g2u_bench ${bench_sources})
+    target_include_directories(g2u_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(g2u_bench PRIVATE g2u_pipeline benchmark::benchmark_main g2u_warnings)
+    target_compile_definitions(g2u_bench PRIVATE G2U_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                               G2U_BROAD_DIR="${G2U_SHARED_DIR}/broad")
+  endif()
+endif()
