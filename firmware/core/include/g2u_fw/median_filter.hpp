@@ -10,7 +10,10 @@ namespace g2u::fw {
 /// Median of the last 2n+1 inputs: the paper's centred window of half-width n, evaluated causally,
 /// so the output lags the input by n samples. While fewer than 2n+1 samples have arrived the output
 /// is the median of those seen so far (the mean of the two middle ones for an even count).
-/// A single spike narrower than n+1 samples never reaches the output.
+/// Once the window is full (count() == window()), a burst of up to n outlier samples never reaches
+/// the output; during warm-up it can (the very first sample is passed through as it is).
+/// Inputs must be finite: a NaN breaks the ordering of the window (the console rejects non-finite
+/// samples before they get here).
 ///
 /// kMaxHalfWidth bounds the window at compile time (storage is a fixed array).
 template <int kMaxHalfWidth = 7>
@@ -85,7 +88,8 @@ class ImuMedianFilter {
   }
 
  private:
-  std::array<MedianFilter<kMaxHalfWidth>, 9> channels_{};
+  // Default-initialised, not `{}`: copy-list-initialisation would need a non-explicit constructor.
+  std::array<MedianFilter<kMaxHalfWidth>, 9> channels_;
 };
 
 }  // namespace g2u::fw
