@@ -9,6 +9,8 @@ add_library(g2u_pipeline STATIC ${G2U_PIPELINE_SOURCES})
 target_include_directories(g2u_pipeline PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(g2u_pipeline PUBLIC g2u_fw_core PRIVATE Eigen3::Eigen simdjson::simdjson g2u_warnings)
 
+add_subdirectory(api)
+
 # The application: subcommands and main.
 file(GLOB G2U_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 list(FILTER G2U_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")

@@ -1,0 +1,226 @@
+// HTTP server on cpp-httplib: access rules (token, same origin, loopback Host), limits, routing.
+#include "api/http_server.hpp"
+
+#include <atomic>
+#include <regex>
+#include <stdexcept>
+#include <thread>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+namespace g2u::api {
+
+std::optional<std::string> HttpRequest::query_value(const std::string& key) const {
+  auto it = query.find(key);
+  if (it == query.end()) return std::nullopt;
+  return it->second;
+}
+
+HttpResponse json_error(int status, std::string_view code, std::string_view message,
+                        std::string_view field) {
+  nlohmann::json err = {{"code", code}, {"message", message}};
+  if (!field.empty()) err["field"] = field;
+  HttpResponse r;
+  r.status = status;
+  r.body = nlohmann::json{{"error", err}}.dump();
+  return r;
+}
+
+namespace {
+
+struct Route {
+  std::string method;
+  std::regex pattern;
+  std::string pattern_text;
+  HttpServer::Handler handler;
+};
+
+std::string_view host_part(std::string_view host_header) {
+  if (!host_header.empty() && host_header.front() == '[') {
+    const auto end = host_header.find(']');
+    return end == std::string_view::npos ? host_header : host_header.substr(0, end + 1);
+  }
+  const auto colon = host_header.rfind(':');
+  return colon == std::string_view::npos ? host_header : host_header.substr(0, colon);
+}
+
+bool is_loopback_address(const std::string& host) {
+  return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
+}
+
+void write(httplib::Response& res, const HttpResponse& r) {
+  res.status = r.status;
+  for (const auto& [k, v] : r.headers) res.set_header(k, v);
+  res.set_content(r.body, r.content_type);
+}
+
+}  // namespace
+
+bool HttpServer::loopback_host(std::string_view host_header) {
+  const std::string_view h = host_part(host_header);
+  return h == "localhost" || h == "[::1]" || h.substr(0, 4) == "127.";
+}
+
+bool HttpServer::same_origin(std::string_view origin, std::string_view host_header, std::uint16_t port,
+                             bool token_required) {
+  if (host_header.empty()) return false;
+  if (origin != "http://" + std::string(host_header)) return false;
+  // Without a token only loopback names count: an attacker's DNS name rebound to 127.0.0.1 must
+  // not pass as our origin.
+  if (!token_required && !loopback_host(host_header)) return false;
+  const std::string_view h = host_header.substr(host_part(host_header).size());
+  return h == ":" + std::to_string(port) || (h.empty() && port == 80);
+}
+
+struct HttpServer::Impl {
+  Options options;
+  httplib::Server server;
+  std::vector<Route> routes;
+  FileLookup files;
+  std::thread thread;
+  std::uint16_t port = 0;
+  std::atomic<std::uint64_t> requests{0};
+  std::atomic<std::uint64_t> rejected{0};
+
+  bool token_required() const { return !options.token.empty(); }
+
+  bool token_ok(const httplib::Request& req) const {
+    if (!token_required()) return true;
+    if (req.get_header_value("Authorization") == "Bearer " + options.token) return true;
+    return req.has_param("token") && req.get_param_value("token") == options.token;
+  }
+
+  // Access rules shared by every request; returns an error response when refused.
+  std::optional<HttpResponse> check_access(const httplib::Request& req) const {
+    const std::string host = req.get_header_value("Host");
+    const bool api = req.path.rfind("/api/", 0) == 0;
+    if (!token_required() && !host.empty() && !loopback_host(host)) {
+      return json_error(403, "bad_host", "this console serves loopback names only (Host: " + host + ")");
+    }
+    if (api && !token_ok(req)) {
+      return json_error(401, "unauthorized", "a token is required: Authorization: Bearer TOKEN or ?token=TOKEN");
+    }
+    const bool changes_state = req.method == "POST" || req.method == "PUT" || req.method == "DELETE";
+    if (changes_state && req.has_header("Origin") &&
+        !same_origin(req.get_header_value("Origin"), host, port, token_required())) {
+      return json_error(403, "bad_origin", "a state-changing request must come from the console's own origin");
+    }
+    return std::nullopt;
+  }
+
+  void dispatch(const httplib::Request& req, httplib::Response& res) {
+    ++requests;
+    if (auto refused = check_access(req)) {
+      ++rejected;
+      write(res, *refused);
+      return;
+    }
+    bool path_matched = false;
+    for (const Route& r : routes) {
+      std::smatch m;
+      if (!std::regex_match(req.path, m, r.pattern)) continue;
+      path_matched = true;
+      if (r.method != req.method) continue;
+      HttpRequest hr;
+      hr.method = req.method;
+      hr.path = req.path;
+      for (std::size_t i = 1; i < m.size(); ++i) hr.params.push_back(m[i].str());
+      for (const auto& [k, v] : req.params) hr.query.emplace(k, v);
+      hr.body = req.body;
+      write(res, r.handler(hr));
+      return;
+    }
+    if (path_matched) {
+      ++rejected;
+      write(res, json_error(405, "method_not_allowed", req.method + " is not allowed on " + req.path));
+      return;
+    }
+    if (req.method == "GET" && req.path.rfind("/api/", 0) != 0 && files) {
+      if (auto f = files(req.path)) {
+        res.status = 200;
+        res.set_header("Cache-Control", "no-cache");
+        res.set_content(f->data, f->content_type);
+        return;
+      }
+    }
+    ++rejected;
+    write(res, json_error(404, "not_found", "no route for " + req.method + " " + req.path));
+  }
+};
+
+HttpServer::HttpServer(Options options) : impl_(std::make_unique<Impl>()) {
+  impl_->options = std::move(options);
+  httplib::Server& s = impl_->server;
+  s.set_payload_max_length(impl_->options.max_body_bytes);
+  const int threads = impl_->options.worker_threads;
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  s.set_keep_alive_max_count(1000);
+  s.set_read_timeout(5, 0);
+  s.set_write_timeout(5, 0);
+  auto handler = [this](const httplib::Request& req, httplib::Response& res) { impl_->dispatch(req, res); };
+  // One catch-all per method: our own router gives 405 vs 404 and the error shape.
+  for (const char* m : {"GET", "POST", "PUT", "DELETE", "PATCH"}) {
+    const std::string method = m;
+    if (method == "GET") s.Get(".*", handler);
+    else if (method == "POST") s.Post(".*", handler);
+    else if (method == "PUT") s.Put(".*", handler);
+    else if (method == "DELETE") s.Delete(".*", handler);
+    else s.Patch(".*", handler);
+  }
+  s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return;
+    if (res.status == 413) {
+      write(res, json_error(413, "body_too_large", "request body exceeds the limit"));
+    } else if (res.status >= 400) {
+      write(res, json_error(res.status, "bad_request", "cannot serve " + req.method + " " + req.path));
+    }
+  });
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    std::string what = "internal error";
+    try {
+      if (ep) std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      what = e.what();
+    } catch (...) {
+    }
+    write(res, json_error(500, "internal", what));
+  });
+}
+
+HttpServer::~HttpServer() { stop(); }
+
+void HttpServer::route(const std::string& method, const std::string& pattern, Handler handler) {
+  impl_->routes.push_back({method, std::regex(pattern), pattern, std::move(handler)});
+}
+
+void HttpServer::set_files(FileLookup lookup) { impl_->files = std::move(lookup); }
+
+void HttpServer::start() {
+  const Options& o = impl_->options;
+  if (o.port == 0) {
+    const int p = impl_->server.bind_to_any_port(o.host);
+    if (p <= 0) throw std::runtime_error("HTTP: cannot listen on " + o.host + ":0");
+    impl_->port = static_cast<std::uint16_t>(p);
+  } else {
+    if (!impl_->server.bind_to_port(o.host, o.port)) {
+      throw std::runtime_error("HTTP: cannot listen on " + o.host + ":" + std::to_string(o.port) +
+                               " (in use, or not an address of this machine)");
+    }
+    impl_->port = o.port;
+  }
+  impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+}
+
+void HttpServer::stop() {
+  if (!impl_) return;
+  impl_->server.stop();
+  if (impl_->thread.joinable()) impl_->thread.join();
+}
+
+std::uint16_t HttpServer::port() const { return impl_->port; }
+bool HttpServer::bound_to_loopback() const { return is_loopback_address(impl_->options.host); }
+std::uint64_t HttpServer::requests() const { return impl_->requests; }
+std::uint64_t HttpServer::rejected() const { return impl_->rejected; }
+
+}  // namespace g2u::api
