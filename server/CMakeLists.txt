@@ -21,3 +21,6 @@ target_link_libraries(g2u_app PUBLIC g2u_pipeline PRIVATE nlohmann_json::nlohman
 
 add_executable(g2u app/main.cpp)
 target_link_libraries(g2u PRIVATE g2u_app g2u_warnings)
+
+# MAVLink v2 codec and ground-station protocol (standard library only).
+add_subdirectory(uav/mavlink)
