@@ -1,0 +1,42 @@
+import { describe, expect, it } from 'vitest';
+import { DASH, fmt, fmt_deg, fmt_duration, fmt_signed, label_from_name, unit_from_name } from './format';
+
+describe('format', () => {
+  it.each([
+    [1.234, 1, '', '1.2'],
+    [1.25, 2, 'm/s', '1.25 m/s'],
+    [-0.04, 1, '', '0.0'],
+    [NaN, 1, 'm', DASH],
+    [null, 1, '', DASH],
+    [undefined, 0, '', DASH],
+    [Infinity, 1, '', DASH],
+  ])('fmt(%s, %i, %s) = %s', (v, d, u, out) => {
+    expect(fmt(v, d, u)).toBe(out);
+  });
+  it('signs', () => {
+    expect(fmt_signed(2.5)).toBe('+2.5');
+    expect(fmt_signed(-2.5)).toBe('-2.5');
+    expect(fmt_signed(0.01)).toBe('0.0');
+    expect(fmt_deg(12.34)).toBe('+12.3 °');
+  });
+  it.each([
+    [0, '0:00'],
+    [59.6, '1:00'],
+    [125, '2:05'],
+    [3725, '1:02:05'],
+    [-1, DASH],
+  ])('duration %s = %s', (s, out) => {
+    expect(fmt_duration(s)).toBe(out);
+  });
+  it.each([
+    ['speed_thresholds_m_s', 'm/s', 'speed thresholds'],
+    ['max_yaw_rate_deg_s', '°/s', 'max yaw rate'],
+    ['deadzone_deg', '°', 'deadzone'],
+    ['stale_ms', 'ms', 'stale'],
+    ['gain', '', 'gain'],
+    ['altitude_step_m', 'm', 'altitude step'],
+  ])('%s: unit %s, label %s', (name, unit, label) => {
+    expect(unit_from_name(name)).toBe(unit);
+    expect(label_from_name(name)).toBe(label);
+  });
+});

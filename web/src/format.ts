@@ -1,0 +1,79 @@
+// Unit formatting for the dashboard: fixed decimals, units, and a dash for missing values.
+
+export const DASH = '–';
+
+function finite(v: unknown): v is number {
+  return typeof v === 'number' && Number.isFinite(v);
+}
+
+/** `v` with `digits` decimals and a unit, or a dash when missing/NaN. "-0.0" prints as "0.0". */
+export function fmt(v: unknown, digits = 1, unit = ''): string {
+  if (!finite(v)) return DASH;
+  let s = v.toFixed(digits);
+  if (/^-0(\.0+)?$/.test(s)) s = s.slice(1);
+  return unit ? `${s} ${unit}` : s;
+}
+
+/** Signed value: "+1.2" / "-1.2" / "0.0". */
+export function fmt_signed(v: unknown, digits = 1, unit = ''): string {
+  if (!finite(v)) return DASH;
+  const s = fmt(v, digits);
+  const out = s !== (0).toFixed(digits) && v > 0 ? `+${s}` : s;
+  return unit ? `${out} ${unit}` : out;
+}
+
+export function fmt_deg(v: unknown, digits = 1): string {
+  return fmt_signed(v, digits, '°');
+}
+
+/** Duration in s as "m:ss" or "h:mm:ss". */
+export function fmt_duration(s: unknown): string {
+  if (!finite(s) || s < 0) return DASH;
+  const total = Math.round(s);
+  const h = Math.floor(total / 3600);
+  const m = Math.floor((total % 3600) / 60);
+  const sec = total % 60;
+  const ss = String(sec).padStart(2, '0');
+  return h > 0 ? `${h}:${String(m).padStart(2, '0')}:${ss}` : `${m}:${ss}`;
+}
+
+/** Unix ms as local "YYYY-MM-DD HH:MM:SS". */
+export function fmt_datetime(ms: unknown): string {
+  if (!finite(ms)) return DASH;
+  const d = new Date(ms);
+  const p = (n: number) => String(n).padStart(2, '0');
+  return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
+}
+
+export function fmt_pct(v: unknown, digits = 0): string {
+  return fmt(v, digits, '%');
+}
+
+/** The unit a field's name ends in (STYLE: units in names), for form labels. */
+export function unit_from_name(name: string): string {
+  const table: [RegExp, string][] = [
+    [/_m_s2$/, 'm/s²'],
+    [/_m_s$/, 'm/s'],
+    [/_deg_s$/, '°/s'],
+    [/_deg$/, '°'],
+    [/_rad_s$/, 'rad/s'],
+    [/_rad$/, 'rad'],
+    [/_ms$/, 'ms'],
+    [/_us$/, 'µs'],
+    [/_s$/, 's'],
+    [/_hz$/, 'Hz'],
+    [/_m$/, 'm'],
+    [/_v$/, 'V'],
+    [/_pct$/, '%'],
+    [/_g$/, 'g'],
+    [/_uT$/i, 'µT'],
+  ];
+  for (const [re, u] of table) if (re.test(name)) return u;
+  return '';
+}
+
+/** "speed_thresholds_m_s" -> "speed thresholds" (unit dropped: it is shown apart). */
+export function label_from_name(name: string): string {
+  const unit_suffix = /_(m_s2|m_s|deg_s|rad_s|deg|rad|ms|us|s|hz|m|v|pct|g|uT)$/i;
+  return name.replace(unit_suffix, '').replace(/_/g, ' ');
+}

@@ -1,0 +1,172 @@
+// Shapes of the console's JSON API as the dashboard reads them (docs/api.md). Every field the
+// page uses is optional-tolerant at the edges: render code checks before use.
+
+export type Vec3 = [number, number, number];
+export type QuatArr = [number, number, number, number]; // w, x, y, z (scalar first)
+
+export interface FingerSnapshot {
+  present: boolean;
+  flex_deg: number;
+  closure: number;
+}
+
+export interface Alarm {
+  code: string;
+  message: string;
+  since_ms?: number;
+}
+
+export interface StateSnapshot {
+  type: 'state';
+  t_ms: number;
+  session_id?: number | null;
+  glove: {
+    id: string;
+    connected: boolean;
+    stale: boolean;
+    last_frame_age_ms: number;
+    rate_hz: number;
+    loss_pct: number;
+    battery_v: number | null;
+    frames: number;
+    rejected: Record<string, number>;
+    other_gloves?: string[];
+  };
+  hand: {
+    reference_set: boolean;
+    q: QuatArr;
+    q_rel: QuatArr;
+    roll_deg: number;
+    pitch_deg: number;
+    yaw_deg: number;
+    tilt_forward_deg: number;
+    tilt_right_deg: number;
+    yaw_left_deg: number;
+    rate_deg_s: Vec3;
+    quasi_static: boolean;
+    finger_lock: boolean;
+    fingers: Record<string, FingerSnapshot>;
+  };
+  gesture: {
+    gripper: string;
+    last?: { kind: string; t_ms: number } | null;
+    recognising?: string | null;
+  };
+  command: {
+    forward_m_s: number;
+    right_m_s: number;
+    down_m_s: number;
+    yaw_rate_deg_s: number;
+    altitude_target_m: number;
+    motion_enabled: boolean;
+  };
+  uav: {
+    link: string;
+    link_ok: boolean;
+    armed: boolean;
+    mode: string;
+    landed: string;
+    altitude_m: number;
+    ground_speed_m_s: number;
+    pos_ned_m: Vec3;
+    vel_ned_m_s: Vec3;
+    roll_deg: number;
+    pitch_deg: number;
+    yaw_deg: number;
+    battery_v: number | null;
+    battery_pct: number | null;
+    gripper_closed: boolean;
+  };
+  haptic: {
+    level: number;
+    intensity: number;
+    pattern: string;
+    speed_thresholds_m_s: number[];
+  };
+  alarms: Alarm[];
+  health?: Record<string, unknown>;
+}
+
+export interface EventMessage {
+  type: 'event';
+  kind: string;
+  t_ms: number;
+  [key: string]: unknown;
+}
+
+export type ServerMessage = StateSnapshot | EventMessage;
+
+export type StepStatus = 'pending' | 'running' | 'done' | 'refused';
+
+export interface CalibrationStep {
+  id: string;
+  title: string;
+  instruction: string;
+  pose?: string;
+  duration_s: number;
+  status: StepStatus;
+  progress?: number;
+  quality?: number | null;
+  quality_label?: string;
+  reason?: string | null;
+}
+
+export interface CalibrationInfo {
+  steps: CalibrationStep[];
+  profile?: { name?: string; saved_ms?: number | null; dirty?: boolean; [k: string]: unknown };
+  complete?: boolean;
+}
+
+export interface SessionSummary {
+  id: number;
+  started_ms: number;
+  ended_ms: number | null;
+  duration_s: number;
+  glove_id: string;
+  uav_link: string;
+  distance_m: number;
+  max_speed_m_s: number;
+  haptic_warnings: number;
+  gestures: number;
+  frames_lost: number;
+  interrupted: boolean;
+  live?: boolean;
+  notes: string;
+}
+
+export interface Obstacle {
+  kind: 'box' | 'cylinder';
+  center_ned_m: Vec3;
+  size_m?: Vec3;
+  radius_m?: number;
+  height_m?: number;
+  name?: string;
+}
+
+export interface World {
+  name?: string;
+  bounds_ned_m?: { min: Vec3; max: Vec3 };
+  obstacles: Obstacle[];
+}
+
+export interface SessionEvent {
+  t_s: number;
+  kind: string;
+  [key: string]: unknown;
+}
+
+export interface SessionDetail extends SessionSummary {
+  series_names?: string[];
+  events?: SessionEvent[];
+  world?: World | null;
+}
+
+export interface SeriesResponse {
+  t_s: number[];
+  series: Record<string, (number | null)[]>;
+  downsampled?: boolean;
+}
+
+export interface ApiErrorBody {
+  error: { code: string; message: string; field?: string };
+}
