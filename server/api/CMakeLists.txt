@@ -9,3 +9,8 @@ target_link_libraries(g2u_ws PUBLIC g2u_asio PRIVATE websocketpp::websocketpp g2
 add_library(g2u_http STATIC http_server.cpp)
 target_include_directories(g2u_http PUBLIC ${CMAKE_SOURCE_DIR}/server)
 target_link_libraries(g2u_http PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json g2u_warnings)
+
+# JSON mapping of the live state (plain data in, JSON out).
+add_library(g2u_api_json STATIC snapshot_json.cpp)
+target_include_directories(g2u_api_json PUBLIC ${CMAKE_SOURCE_DIR}/server ${CMAKE_SOURCE_DIR}/include)
+target_link_libraries(g2u_api_json PUBLIC nlohmann_json::nlohmann_json PRIVATE g2u_warnings)

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "app/cli.hpp"
 #include "app/commands.hpp"
 
 namespace {
@@ -48,6 +49,9 @@ int main(int argc, char** argv) {
     if (name != c.name) continue;
     try {
       return c.run(g2u::app::Args(argv + 2, argv + argc));
+    } catch (const g2u::app::UsageError& e) {
+      std::fprintf(stderr, "g2u %s: %s (see g2u %s --help)\n", c.name, e.what(), c.name);
+      return g2u::app::kExitUsage;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "g2u %s: error: %s\n", c.name, e.what());
       return g2u::app::kExitFailure;

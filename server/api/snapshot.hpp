@@ -1,0 +1,80 @@
+// The console's live state as plain data: the engine fills it on its loop, snapshot_json renders
+// it for GET /api/state and the WebSocket "state" message (docs/api.md).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "g2u/types.hpp"
+
+namespace g2u::api {
+
+struct Percentiles {
+  double p50 = 0.0;
+  double p99 = 0.0;
+  std::uint64_t samples = 0;
+};
+
+struct Alarm {
+  std::string code;     ///< glove_stale, glove_lost, uav_link_lost, recorder_overflow, ...
+  std::string message;
+  std::int64_t since_ms = 0;
+};
+
+struct Snapshot {
+  std::int64_t t_ms = 0;
+  std::optional<std::int64_t> session_id;
+
+  // Glove.
+  std::string glove_id;
+  bool glove_connected = false;
+  bool glove_stale = true;
+  std::int64_t last_frame_age_ms = -1;
+  double glove_rate_hz = 0.0;
+  double glove_loss_pct = 0.0;
+  double glove_battery_v = 0.0;
+  bool glove_battery_known = false;
+  std::uint64_t frames = 0;
+  std::vector<std::pair<std::string, std::uint64_t>> rejected;  ///< reason -> count (non-zero)
+  std::vector<std::string> other_gloves;
+
+  // Hand and gestures.
+  HandPose hand;
+  std::array<bool, kFingerCount> finger_in_layout{};  ///< finger reported by this glove at all
+  bool gripper_closed = false;
+  std::optional<std::pair<GestureKind, std::int64_t>> last_gesture;  ///< kind, t_ms
+
+  FlightCommand command;
+
+  // UAV.
+  std::string uav_link;
+  Telemetry telemetry;
+
+  // Haptics.
+  HapticCue haptic;
+  std::vector<double> speed_thresholds_m_s;
+
+  std::vector<Alarm> alarms;
+
+  // Health.
+  Percentiles pipeline_latency_us;
+  Percentiles glove_to_setpoint_us;
+  double setpoint_rate_hz = 0.0;
+  std::size_t ws_clients = 0;
+  std::uint64_t uav_messages_in = 0;
+  std::uint64_t uav_messages_out = 0;
+  std::uint64_t uav_errors_in = 0;
+  std::uint64_t uav_reconnects = 0;
+  std::string uav_detail;
+  std::uint64_t ws_messages_skipped = 0;
+  std::uint64_t http_requests = 0;
+};
+
+const char* to_string(GestureKind kind);
+const char* to_string(LandedState s);
+
+}  // namespace g2u::api

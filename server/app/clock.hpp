@@ -1,0 +1,17 @@
+// The console's one clock, read at the edges (sockets, timers) and passed into the pipeline as now.
+#pragma once
+
+#include <chrono>
+
+#include "g2u/types.hpp"
+
+namespace g2u::app {
+
+/// Monotonic console time in microseconds (steady_clock; arbitrary epoch).
+inline TimeUs monotonic_now_us() {
+  return std::chrono::duration_cast<std::chrono::microseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace g2u::app

@@ -1,0 +1,68 @@
+// The console's view of a UAV: a velocity-setpoint sink, an action API and a telemetry source.
+//
+// Implementations: uav/sim_link (the built-in simulator, default) and uav/mavlink_link (MAVLink v2
+// to PX4/ArduPilot). All calls happen on the console's event loop thread; nothing blocks.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "g2u/types.hpp"
+
+namespace g2u::uav {
+
+enum class Action : std::uint8_t { arm, disarm, takeoff, land, hold, gripper_close, gripper_open };
+
+inline const char* to_string(Action a) {
+  switch (a) {
+    case Action::arm: return "arm";
+    case Action::disarm: return "disarm";
+    case Action::takeoff: return "takeoff";
+    case Action::land: return "land";
+    case Action::hold: return "hold";
+    case Action::gripper_close: return "gripper_close";
+    case Action::gripper_open: return "gripper_open";
+  }
+  return "unknown";
+}
+
+/// Outcome of an action, reported once (possibly later, after acks and retries).
+struct ActionResult {
+  bool ok = false;
+  std::string code;     ///< "accepted", "denied", "timeout", "not_connected", ...
+  std::string message;  ///< for the operator
+};
+
+/// Link health for /api/state.
+struct LinkHealth {
+  bool connected = false;
+  std::uint64_t messages_in = 0;
+  std::uint64_t messages_out = 0;
+  std::uint64_t errors_in = 0;      ///< bad CRC, undecodable input
+  std::uint64_t reconnects = 0;
+  double setpoint_rate_hz = 0.0;    ///< measured over the last second
+  std::string detail;               ///< e.g. "PX4 sys 1 comp 1", "sim"
+};
+
+class UavLink {
+ public:
+  using TelemetryHandler = std::function<void(const Telemetry&)>;
+  using ActionDone = std::function<void(const ActionResult&)>;
+
+  virtual ~UavLink() = default;
+  /// "sim" or "mavlink".
+  virtual std::string kind() const = 0;
+  /// Opens sockets and timers. Throws std::runtime_error with a clear message on failure.
+  virtual void start(TelemetryHandler on_telemetry) = 0;
+  virtual void stop() = 0;
+  /// The current setpoint. The link streams the latest one at its own rate (>= 20 Hz) and sends
+  /// at once when it changes. The engine calls this on every pipeline output and on its tick.
+  virtual void set_setpoint(const FlightCommand& cmd, TimeUs now_us) = 0;
+  /// Requests an action; `done` is called exactly once on the loop. param: takeoff altitude (m).
+  virtual void request(Action action, double param, ActionDone done) = 0;
+  virtual Telemetry telemetry() const = 0;
+  virtual LinkHealth health() const = 0;
+};
+
+}  // namespace g2u::uav
