@@ -21,6 +21,8 @@ endfunction()
 g2u_add_gtest_dir(g2u_pipeline_tests pipeline g2u_pipeline)
 g2u_add_gtest_dir(g2u_accuracy_tests accuracy g2u_pipeline)
 g2u_add_gtest_dir(g2u_firmware_tests firmware g2u_pipeline g2u_fw_core)
+g2u_add_gtest_dir(g2u_sim_tests sim g2u_uavsim)
+g2u_add_gtest_dir(g2u_uav_tests uav g2u_mavlink)
 
 # Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
 foreach(sub crosscheck system)
