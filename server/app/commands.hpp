@@ -15,5 +15,6 @@ inline constexpr int kExitFailure = 1;  ///< the command ran and failed (bad dat
 inline constexpr int kExitUsage = 2;    ///< bad command line
 
 int run_version(const Args& args);
+int run_estimate(const Args& args);  ///< g2u estimate: wrist estimator over an IMU CSV
 
 }  // namespace g2u::app

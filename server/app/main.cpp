@@ -18,6 +18,7 @@ struct Command {
 
 const Command kCommands[] = {
     {"version", "print the version", g2u::app::run_version},
+    {"estimate", "run the wrist orientation estimator over an IMU CSV", g2u::app::run_estimate},
 };
 
 void print_usage(std::FILE* out) {
