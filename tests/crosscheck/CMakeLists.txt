@@ -12,3 +12,7 @@ function(g2u_add_node_test name script)
 endfunction()
 
 # Tests are added below, one line each.
+# MAVLink codec vs node-mavlink: frames both ways (tests/crosscheck/mavlink_vectors.cpp).
+add_executable(g2u_mavlink_vectors mavlink_vectors.cpp)
+target_link_libraries(g2u_mavlink_vectors PRIVATE g2u_mavlink nlohmann_json::nlohmann_json g2u_warnings)
+g2u_add_node_test(mavlink_crosscheck mavlink_crosscheck.mjs $<TARGET_FILE:g2u_mavlink_vectors>)
