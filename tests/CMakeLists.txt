@@ -38,6 +38,7 @@ if(G2U_BUILD_BENCH)
     add_executable(g2u_bench ${bench_sources})
     target_include_directories(g2u_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_libraries(g2u_bench PRIVATE g2u_pipeline benchmark::benchmark_main g2u_warnings)
+    target_link_libraries(g2u_bench PRIVATE g2u_mavlink)
     target_compile_definitions(g2u_bench PRIVATE G2U_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                G2U_BROAD_DIR="${G2U_SHARED_DIR}/broad")
   endif()
