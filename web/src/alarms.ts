@@ -1,0 +1,20 @@
+// The lines of the alarm banner: console alarms, a lost WebSocket, stale data.
+import type { StateSnapshot } from './types';
+import type { LinkStatus } from './ws_client';
+
+export function alarm_lines(
+  state: StateSnapshot | null,
+  link: LinkStatus,
+  stale: boolean,
+  age_ms: number,
+  retry_ms: number,
+): string[] {
+  const out: string[] = [];
+  if (link !== 'open') out.push(`NO CONNECTION TO THE CONSOLE — retrying (${(retry_ms / 1000).toFixed(1)} s)`);
+  else if (stale) out.push(Number.isFinite(age_ms) ? `DATA STALE — no state for ${(age_ms / 1000).toFixed(1)} s` : 'DATA STALE — no state received yet');
+  for (const a of state?.alarms ?? []) {
+    const code = String(a.code ?? 'alarm').toUpperCase().replace(/_/g, ' ');
+    out.push(a.message ? `${code}: ${a.message}` : code);
+  }
+  return out;
+}

@@ -1,0 +1,30 @@
+// Calibration wizard state: steps from GET /api/calibration merged with WS calibration events.
+import type { CalibrationInfo, CalibrationStep, EventMessage, StepStatus } from './types';
+
+const STATUSES: StepStatus[] = ['pending', 'running', 'done', 'refused'];
+
+/** Applies a `calibration` event to the matching step (returns a new list; unknown steps ignored). */
+export function apply_calibration_event(steps: CalibrationStep[], ev: EventMessage): CalibrationStep[] {
+  if (ev.kind !== 'calibration') return steps;
+  return steps.map((s) => {
+    if (s.id !== ev.step) return s;
+    const out: CalibrationStep = { ...s };
+    if (typeof ev.status === 'string' && STATUSES.includes(ev.status as StepStatus)) out.status = ev.status as StepStatus;
+    if (typeof ev.progress === 'number' && Number.isFinite(ev.progress)) out.progress = Math.max(0, Math.min(1, ev.progress));
+    if (out.status === 'done') out.progress = 1;
+    if (ev.quality !== undefined) out.quality = typeof ev.quality === 'number' ? ev.quality : null;
+    if (ev.reason !== undefined) out.reason = ev.reason === null ? null : String(ev.reason);
+    if (out.status === 'running') out.reason = null;
+    return out;
+  });
+}
+
+/** Index of the first step that is not done (or the last one when all are). */
+export function current_step_index(steps: CalibrationStep[]): number {
+  const i = steps.findIndex((s) => s.status !== 'done');
+  return i < 0 ? Math.max(0, steps.length - 1) : i;
+}
+
+export function all_done(info: CalibrationInfo): boolean {
+  return info.steps.length > 0 && info.steps.every((s) => s.status === 'done');
+}

@@ -1,0 +1,295 @@
+// Live view: 3D hand, angles, fingers, gestures, command, UAV, speed gauge and haptic alert,
+// glove health, controls, and 20 s plots. Renders once per animation frame from the newest state.
+import { api, ApiError } from '../api';
+import { confirm_dialog, el, set_text, toast, toggle_class, typing_or_modal } from '../dom';
+import { fmt, fmt_deg, fmt_signed } from '../format';
+import { ned_to_body_velocity } from '../kinematics';
+import type { Page } from '../page';
+import { RingSeries } from '../ring_buffer';
+import type { StateStore } from '../state_store';
+import type { EventMessage, StateSnapshot } from '../types';
+import { CommandArrow } from '../widgets/command_arrow';
+import { SpeedGauge } from '../widgets/gauge';
+import { Hand3D } from '../widgets/hand3d';
+import { TimePlot } from '../widgets/plot';
+
+const FINGER_NAMES = ['thumb', 'index', 'middle', 'ring', 'little'];
+const PLOT_WINDOW_S = 20;
+const PLOT_CAPACITY = 20 * 60 + 120; // 20 s at up to 60 Hz, bounded whatever the stream rate
+const PLOT_INTERVAL_MS = 100;
+
+export class LivePage implements Page {
+  private root!: HTMLElement;
+  private hand: Hand3D | null = null;
+  private gauge = new SpeedGauge();
+  private arrow = new CommandArrow();
+  private angle_plot: TimePlot | null = null;
+  private rate_plot: TimePlot | null = null;
+  private buf = new RingSeries(PLOT_CAPACITY, 9);
+  private last_plot_ms = 0;
+  private last_t_ms = -1;
+  private v = new Map<string, HTMLElement>();
+  private key_handler = (ev: KeyboardEvent) => this.on_key(ev);
+  private last_gesture = '–';
+
+  constructor(private store: StateStore) {}
+
+  mount(root: HTMLElement): void {
+    this.root = root;
+    root.append(this.layout());
+    this.hand = new Hand3D(this.q('.hand3d'));
+    this.angle_plot = new TimePlot(this.q('.plot-angles'), [
+      { label: 'tilt fwd °', color: '#0b4f9c', scale: 'left' },
+      { label: 'tilt right °', color: '#2e7d32', scale: 'left' },
+      { label: 'yaw left °', color: '#6a1b9a', scale: 'left' },
+      { label: 'UAV fwd m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
+      { label: 'UAV right m/s', color: '#ef6c00', scale: 'right', dash: [8, 4] },
+    ], { title: 'Hand angles vs UAV velocity (last 20 s)', left_unit: '°', right_unit: 'm/s', height: 190 });
+    this.rate_plot = new TimePlot(this.q('.plot-rates'), [
+      { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
+      { label: 'ωy °/s', color: '#2e7d32', scale: 'left' },
+      { label: 'ωz °/s', color: '#6a1b9a', scale: 'left' },
+      { label: 'ground speed m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
+    ], { title: 'Hand angular rate vs UAV speed (last 20 s)', left_unit: '°/s', right_unit: 'm/s', height: 190 });
+    window.addEventListener('keydown', this.key_handler);
+    const s = this.store.state();
+    if (s) this.render(s);
+  }
+
+  unmount(): void {
+    window.removeEventListener('keydown', this.key_handler);
+    this.hand?.dispose();
+    this.angle_plot?.destroy();
+    this.rate_plot?.destroy();
+  }
+
+  private q(sel: string): HTMLElement {
+    return this.root.querySelector(sel) as HTMLElement;
+  }
+
+  /** A value cell registered by test id. */
+  private val(id: string, cls = 'num'): HTMLElement {
+    const e = el('span', { class: cls, 'data-testid': id }, '–');
+    this.v.set(id, e);
+    return e;
+  }
+
+  private row(label: string, id: string): HTMLElement {
+    return el('tr', {}, el('td', {}, label), el('td', {}, this.val(id)));
+  }
+
+  private layout(): HTMLElement {
+    const angle = (label: string, id: string) => el('div', {}, el('div', { class: 'label' }, label), this.val(id, 'big'));
+    const fingers = el('div', { class: 'flexbars' });
+    for (const name of FINGER_NAMES) {
+      fingers.append(
+        el('div', { class: 'flexbar', 'data-finger': name },
+          el('span', {}, name),
+          el('div', { class: 'track' }, el('div', { class: 'fill' })),
+          this.val(`flex-${name}`)),
+      );
+    }
+    const left = el('section', { class: 'panel' },
+      el('h3', {}, 'Hand (relative to the reference pose)'),
+      el('div', { class: 'hand3d', 'data-testid': 'hand3d' }),
+      el('div', { class: 'angles' },
+        angle('tilt forward', 'tilt-forward'), angle('tilt right', 'tilt-right'), angle('yaw left', 'yaw-left')),
+      el('div', { class: 'muted', style: 'text-align:center;font-size:13px' }, 'absolute roll / pitch / yaw (ENU): ', this.val('abs-angles')),
+      fingers);
+
+    const gauge_panel = el('section', { class: 'panel gauge-panel wide', 'data-testid': 'gauge-panel' },
+      el('div', { class: 'haptic-alert', 'data-testid': 'haptic-alert', hidden: true }),
+      el('h3', {}, 'Speed vs haptic thresholds'), this.gauge.root);
+    const command = el('section', { class: 'panel' }, el('h3', {}, 'Command (body frame)'),
+      el('div', { style: 'display:flex;gap:8px;align-items:center' }, this.arrow.root,
+        el('table', { class: 'kv' },
+          this.row('forward', 'cmd-forward'), this.row('right', 'cmd-right'), this.row('down', 'cmd-down'),
+          this.row('yaw rate', 'cmd-yaw'), this.row('alt target', 'cmd-alt'), this.row('motion', 'cmd-motion'))));
+    const gesture = el('section', { class: 'panel' }, el('h3', {}, 'Gestures'),
+      el('table', { class: 'kv' }, this.row('gripper', 'gripper'), this.row('last gesture', 'last-gesture'),
+        this.row('recognising', 'recognising'), this.row('Finger Lock', 'finger-lock'), this.row('reference pose', 'reference-set'),
+        this.row('hand still', 'quasi-static')));
+    const mid = el('div', { class: 'mid' }, gauge_panel, command, gesture);
+
+    const alt = el('input', { type: 'number', min: 0.5, max: 20, step: 0.5, value: 1.5, 'data-testid': 'takeoff-alt', 'aria-label': 'takeoff altitude (m)' }) as HTMLInputElement;
+    const b = (label: string, id: string, cls: string, fn: () => void) => el('button', { class: cls, 'data-testid': id, onclick: fn }, label);
+    const controls = el('section', { class: 'panel' }, el('h3', {}, 'Controls'),
+      el('div', { class: 'controls' },
+        b('Arm', 'btn-arm', 'danger', () => this.arm()),
+        b('Disarm', 'btn-disarm', '', () => this.disarm()),
+        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), alt, el('span', {}, 'm'),
+        b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land')),
+        b('Hold (space)', 'btn-hold', '', () => this.post('/api/uav/hold', 'Hold')),
+        b('Reset pose (R)', 'btn-reset-pose', '', () => this.post('/api/pose/reset', 'Reset pose'))));
+    const uav = el('section', { class: 'panel' }, el('h3', {}, 'UAV'),
+      el('table', { class: 'kv' }, this.row('link', 'uav-link'), this.row('armed', 'uav-armed'), this.row('mode', 'uav-mode'),
+        this.row('state', 'uav-landed'), this.row('altitude', 'uav-alt'), this.row('ground speed', 'uav-speed'),
+        this.row('battery', 'uav-battery'), this.row('gripper', 'uav-gripper')));
+    const glove = el('section', { class: 'panel' }, el('h3', {}, 'Glove'),
+      el('table', { class: 'kv' }, this.row('glove', 'glove-id'), this.row('rate', 'glove-rate'), this.row('loss', 'glove-loss'),
+        this.row('last frame', 'glove-age'), this.row('battery', 'glove-battery'), this.row('rejected frames', 'glove-rejected')));
+    const right = el('div', { style: 'display:grid;gap:10px;align-content:start' }, controls, uav, glove);
+
+    return el('div', {},
+      el('div', { class: 'stale-note', 'data-testid': 'stale-note', hidden: true }, 'Data stale: the values below are not live.'),
+      el('div', { class: 'live', 'data-testid': 'live' }, left, mid, right),
+      el('div', { class: 'plots' }, el('div', { class: 'panel plot-angles' }), el('div', { class: 'panel plot-rates' })));
+  }
+
+  on_frame(state: StateSnapshot | null, now_ms: number, stale: boolean): void {
+    const note = this.q('[data-testid=stale-note]');
+    if (note && note.hidden === stale) note.hidden = !stale;
+    if (state) {
+      this.push_plot(state);
+      this.render(state);
+    }
+    if (now_ms - this.last_plot_ms >= PLOT_INTERVAL_MS && this.buf.length > 0) {
+      this.last_plot_ms = now_ms;
+      const t_end = this.buf.last_t();
+      const w = this.buf.window(PLOT_WINDOW_S, t_end);
+      const range: [number, number] = [t_end - PLOT_WINDOW_S, t_end];
+      this.angle_plot?.set_data([w[0], w[1], w[2], w[3], w[4], w[5]], range);
+      this.rate_plot?.set_data([w[0], w[6], w[7], w[8], w[9]], range);
+    }
+  }
+
+  on_events(events: EventMessage[]): void {
+    for (const e of events) {
+      if (e.kind === 'gesture') this.last_gesture = String(e.gesture ?? '?');
+      if (e.kind === 'uav' && e.result && e.result !== 'accepted') toast(`UAV ${e.action}: ${e.result}${e.message ? ` — ${e.message}` : ''}`, true);
+    }
+  }
+
+  private push_plot(s: StateSnapshot): void {
+    if (s.t_ms === this.last_t_ms) return;
+    this.last_t_ms = s.t_ms;
+    const body = ned_to_body_velocity(s.uav?.vel_ned_m_s, s.uav?.yaw_deg);
+    const r = s.hand?.rate_deg_s ?? [NaN, NaN, NaN];
+    this.buf.push(s.t_ms / 1000, [s.hand?.tilt_forward_deg, s.hand?.tilt_right_deg, s.hand?.yaw_left_deg, body.forward_m_s, body.right_m_s, r[0], r[1], r[2], s.uav?.ground_speed_m_s]);
+  }
+
+  private set(id: string, text: string, cls?: string): void {
+    const e = this.v.get(id);
+    if (!e) return;
+    set_text(e, text);
+    if (cls !== undefined) {
+      const want = `num ${cls}`.trim();
+      if (e.className !== want && !e.classList.contains('big')) e.className = want;
+    }
+  }
+
+  private render(s: StateSnapshot): void {
+    const h = s.hand;
+    if (h) {
+      this.hand?.update(h.q_rel, h.fingers);
+      this.set('tilt-forward', fmt_deg(h.tilt_forward_deg));
+      this.set('tilt-right', fmt_deg(h.tilt_right_deg));
+      this.set('yaw-left', fmt_deg(h.yaw_left_deg));
+      this.set('abs-angles', `${fmt(h.roll_deg)}° / ${fmt(h.pitch_deg)}° / ${fmt(h.yaw_deg)}°`);
+      for (const name of FINGER_NAMES) {
+        const f = h.fingers?.[name];
+        const bar = this.root.querySelector(`[data-finger=${name}]`);
+        toggle_class(bar, 'absent', !f?.present);
+        const fill = bar?.querySelector('.fill') as HTMLElement | null;
+        const pct = f?.present ? Math.round(Math.max(0, Math.min(1, f.closure ?? 0)) * 100) : 0;
+        if (fill && fill.style.width !== `${pct}%`) fill.style.width = `${pct}%`;
+        this.set(`flex-${name}`, f?.present ? `${fmt(f.flex_deg, 0)}°` : 'absent');
+      }
+      this.set('finger-lock', h.finger_lock ? 'ENGAGED' : 'off', h.finger_lock ? 'warn' : '');
+      this.set('reference-set', h.reference_set ? 'set' : 'NOT SET', h.reference_set ? 'ok' : 'bad');
+      this.set('quasi-static', h.quasi_static ? 'yes' : 'moving');
+    }
+    const g = s.gesture;
+    if (g) {
+      this.set('gripper', String(g.gripper ?? '–'));
+      const last = g.last?.kind ?? this.last_gesture;
+      const t = g.last?.t_ms !== undefined && Number.isFinite(g.last.t_ms) ? ` (${fmt((s.t_ms - g.last.t_ms) / 1000, 1)} s ago)` : '';
+      this.set('last-gesture', `${last}${t}`);
+      this.set('recognising', g.recognising ? String(g.recognising) : '–');
+    }
+    const c = s.command;
+    if (c) {
+      this.arrow.update(c.forward_m_s, c.right_m_s, c.yaw_rate_deg_s);
+      this.set('cmd-forward', fmt_signed(c.forward_m_s, 2, 'm/s'));
+      this.set('cmd-right', fmt_signed(c.right_m_s, 2, 'm/s'));
+      this.set('cmd-down', fmt_signed(c.down_m_s, 2, 'm/s'));
+      this.set('cmd-yaw', fmt_signed(c.yaw_rate_deg_s, 1, '°/s'));
+      this.set('cmd-alt', fmt(c.altitude_target_m, 1, 'm'));
+      this.set('cmd-motion', c.motion_enabled ? 'enabled' : 'hover (zero)');
+    }
+    const u = s.uav;
+    if (u) {
+      this.set('uav-link', `${u.link} ${u.link_ok ? 'OK' : 'LOST'}`, u.link_ok ? 'ok' : 'bad');
+      this.set('uav-armed', u.armed ? 'ARMED' : 'disarmed', u.armed ? 'bad' : '');
+      this.set('uav-mode', String(u.mode ?? '–'));
+      this.set('uav-landed', String(u.landed ?? '–'));
+      this.set('uav-alt', fmt(u.altitude_m, 2, 'm'));
+      this.set('uav-speed', fmt(u.ground_speed_m_s, 2, 'm/s'));
+      this.set('uav-battery', `${fmt(u.battery_v, 2, 'V')}  ${fmt(u.battery_pct, 0, '%')}`);
+      this.set('uav-gripper', u.gripper_closed ? 'closed' : 'open');
+    }
+    const hp = s.haptic;
+    if (hp) {
+      this.gauge.update(u?.ground_speed_m_s ?? NaN, hp.speed_thresholds_m_s, hp.level ?? 0);
+      const vib = (hp.level ?? 0) > 0;
+      toggle_class(this.q('[data-testid=gauge-panel]'), 'vibrating', vib);
+      const alert = this.q('[data-testid=haptic-alert]');
+      if (alert.hidden === vib) alert.hidden = !vib;
+      if (vib) set_text(alert, `GLOVE VIBRATING — level ${hp.level} (${hp.pattern}, ${fmt((hp.intensity ?? 0) * 100, 0)} %)`);
+      const top = (hp.speed_thresholds_m_s ?? []).slice(-1)[0];
+      if (top) this.arrow.set_scale(top);
+    }
+    const gl = s.glove;
+    if (gl) {
+      this.set('glove-id', `${gl.id ?? '–'} ${gl.connected ? '' : '(not connected)'}`.trim(), gl.connected && !gl.stale ? 'ok' : 'bad');
+      this.set('glove-rate', fmt(gl.rate_hz, 1, 'Hz'));
+      this.set('glove-loss', fmt(gl.loss_pct, 1, '%'), (gl.loss_pct ?? 0) > 5 ? 'bad' : '');
+      this.set('glove-age', fmt(gl.last_frame_age_ms, 0, 'ms'), gl.stale ? 'bad' : '');
+      this.set('glove-battery', fmt(gl.battery_v, 2, 'V'));
+      const rej = Object.entries(gl.rejected ?? {}).filter(([, n]) => n > 0);
+      const total = rej.reduce((a, [, n]) => a + n, 0);
+      this.set('glove-rejected', total ? `${total} (${rej.map(([k, n]) => `${k} ${n}`).join(', ')})` : '0');
+    }
+  }
+
+  private on_key(ev: KeyboardEvent): void {
+    if (ev.ctrlKey || ev.altKey || ev.metaKey || typing_or_modal(ev.target)) return;
+    if (ev.code === 'Space' || ev.key === ' ') {
+      ev.preventDefault();
+      void this.post('/api/uav/hold', 'Hold');
+    } else if (ev.key === 'r' || ev.key === 'R') {
+      ev.preventDefault();
+      void this.post('/api/pose/reset', 'Reset pose');
+    }
+  }
+
+  private async post(path: string, what: string, body?: unknown): Promise<void> {
+    try {
+      await api('POST', path, body ?? {});
+      toast(`${what}: sent`);
+    } catch (e) {
+      toast(`${what} failed: ${e instanceof ApiError ? e.message : String(e)}`, true);
+    }
+  }
+
+  private async arm(): Promise<void> {
+    if (await confirm_dialog('Arm the UAV?', 'The motors will start. Keep clear of the propellers.', 'Arm')) await this.post('/api/uav/arm', 'Arm');
+  }
+
+  private async disarm(): Promise<void> {
+    const airborne = this.store.state()?.uav?.landed === 'in_air';
+    const body = airborne ? 'The UAV reports it is IN THE AIR: disarming stops the motors and it will fall.' : 'The motors will stop.';
+    if (await confirm_dialog('Disarm the UAV?', body, 'Disarm')) await this.post('/api/uav/disarm', 'Disarm');
+  }
+
+  private async takeoff(alt_text: string): Promise<void> {
+    const alt_m = Number(alt_text);
+    if (!Number.isFinite(alt_m) || alt_m <= 0) {
+      toast('Takeoff: enter an altitude in metres', true);
+      return;
+    }
+    if (await confirm_dialog('Take off?', `The UAV will climb to ${alt_m} m.`, `Take off to ${alt_m} m`)) {
+      await this.post('/api/uav/takeoff', 'Takeoff', { alt_m });
+    }
+  }
+}

@@ -1,0 +1,165 @@
+// Session review: synchronised plots on one time axis (glove angular rate and hand angles against
+// UAV velocity, gesture/haptic events marked), top-down and 3D trajectory replay with a time
+// slider and play/pause, CSV export, notes and delete.
+import { api, ApiError, with_token } from '../api';
+import { confirm_dialog, el, toast } from '../dom';
+import { fmt, fmt_datetime, fmt_duration } from '../format';
+import type { Page } from '../page';
+import { align_series, event_marks, index_at } from '../series';
+import type { SeriesResponse, SessionDetail } from '../types';
+import { TimePlot } from '../widgets/plot';
+import { TopDownView, Trajectory3D, type Track } from '../widgets/trajectory';
+
+export const PLOT_SERIES = [
+  'hand.rate_x_deg_s', 'hand.rate_y_deg_s', 'hand.rate_z_deg_s',
+  'hand.tilt_forward_deg', 'hand.tilt_right_deg', 'hand.yaw_left_deg',
+  'uav.vel_forward_m_s', 'uav.vel_right_m_s', 'uav.ground_speed_m_s',
+  'command.forward_m_s', 'command.right_m_s', 'haptic.level',
+];
+export const TRACK_SERIES = ['uav.pos_n_m', 'uav.pos_e_m', 'uav.pos_d_m'];
+
+export class ReviewPage implements Page {
+  private root!: HTMLElement;
+  private id = 0;
+  private plots: TimePlot[] = [];
+  private top: TopDownView | null = null;
+  private view3d: Trajectory3D | null = null;
+  private track: Track = { t_s: [], n: [], e: [], d: [] };
+  private t_s = 0;
+  private duration_s = 0;
+  private playing = false;
+  private last_frame_ms = 0;
+  private speed = 1;
+  private alive = true;
+
+  mount(root: HTMLElement, params: string[]): void {
+    this.root = root;
+    this.id = Number(params[0]);
+    root.append(el('p', {}, `Loading session ${this.id}…`));
+    void this.load();
+  }
+
+  unmount(): void {
+    this.alive = false;
+    this.plots.forEach((p) => p.destroy());
+    this.view3d?.dispose();
+  }
+
+  private async load(): Promise<void> {
+    let s: SessionDetail;
+    let plot: SeriesResponse;
+    let trk: SeriesResponse;
+    try {
+      s = await api<SessionDetail>('GET', `/api/sessions/${this.id}`);
+      const q = (names: string[], n: number) => `/api/sessions/${this.id}/series?names=${encodeURIComponent(names.join(','))}&max_points=${n}`;
+      [plot, trk] = await Promise.all([api<SeriesResponse>('GET', q(PLOT_SERIES, 1600)), api<SeriesResponse>('GET', q(TRACK_SERIES, 2000))]);
+    } catch (e) {
+      if (this.alive) this.root.replaceChildren(el('h2', {}, `Session ${this.id}`), el('p', { class: 'form-error' }, `Cannot load it: ${(e as Error).message}`), el('a', { href: '#/sessions' }, 'back to the list'));
+      return;
+    }
+    if (!this.alive) return;
+    const cols = align_series(trk, TRACK_SERIES);
+    this.track = { t_s: cols[0] as number[], n: cols[1].map((v) => v ?? NaN), e: cols[2].map((v) => v ?? NaN), d: cols[3].map((v) => v ?? NaN) };
+    this.duration_s = Math.max(s.duration_s ?? 0, this.track.t_s[this.track.t_s.length - 1] ?? 0);
+    this.build(s, align_series(plot, PLOT_SERIES));
+  }
+
+  private build(s: SessionDetail, d: (number | null)[][]): void {
+    const notes = el('textarea', { rows: 3, style: 'width:100%', 'data-testid': 'notes' }) as HTMLTextAreaElement;
+    notes.value = s.notes ?? '';
+    const slider = el('input', { type: 'range', min: 0, max: this.duration_s, step: 0.05, value: 0, 'data-testid': 'replay-slider' }) as HTMLInputElement;
+    slider.addEventListener('input', () => this.seek(Number(slider.value)));
+    const play = el('button', { 'data-testid': 'replay-play', onclick: () => this.toggle_play() }, 'Play') as HTMLButtonElement;
+    const speed = el('select', { 'data-testid': 'replay-speed' }, ...[1, 2, 4, 8].map((v) => el('option', { value: v }, `${v}×`))) as HTMLSelectElement;
+    speed.addEventListener('change', () => (this.speed = Number(speed.value)));
+    const summary = el('table', { class: 'kv' },
+      ...([['started', fmt_datetime(s.started_ms)], ['duration', fmt_duration(s.duration_s)], ['glove', s.glove_id], ['UAV link', s.uav_link],
+        ['distance', fmt(s.distance_m, 1, 'm')], ['max speed', fmt(s.max_speed_m_s, 2, 'm/s')], ['haptic warnings', String(s.haptic_warnings ?? 0)],
+        ['gestures', String(s.gestures ?? 0)], ['frames lost', String(s.frames_lost ?? 0)], ['interrupted', s.interrupted ? 'yes' : 'no']] as [string, string][])
+        .map(([k, v]) => el('tr', {}, el('td', {}, k), el('td', {}, v ?? '–'))));
+    const plots_host = el('div', { style: 'display:grid;gap:8px' });
+    const view3d_host = el('div', { class: 'traj3d', 'data-testid': 'traj3d' });
+    this.root.replaceChildren(
+      el('div', { style: 'display:flex;gap:12px;align-items:center' },
+        el('a', { href: '#/sessions' }, '← sessions'), el('h2', { 'data-testid': 'review-title' }, `Session ${s.id}${s.live ? ' (recording)' : ''}`),
+        el('a', { href: with_token(`/api/sessions/${s.id}/export.csv`), download: `session-${s.id}.csv`, 'data-testid': 'export-csv' }, 'Export CSV'),
+        el('button', { class: 'danger', 'data-testid': 'delete-session', onclick: () => this.remove() }, 'Delete…')),
+      el('div', { class: 'replay-bar' }, play, speed, slider, el('span', { class: 'num', 'data-testid': 'replay-time' }, '0.0 s')),
+      el('div', { class: 'review' }, plots_host,
+        el('div', { style: 'display:grid;gap:8px;align-content:start' },
+          el('section', { class: 'panel' }, el('h3', {}, 'Top-down (north up)'), el('div', { class: 'topdown-host' })),
+          el('section', { class: 'panel' }, el('h3', {}, '3D replay (drag to orbit)'), view3d_host),
+          el('section', { class: 'panel' }, el('h3', {}, 'Summary'), summary),
+          el('section', { class: 'panel' }, el('h3', {}, 'Notes'), notes,
+            el('button', { 'data-testid': 'save-notes', onclick: () => this.save_notes(notes.value) }, 'Save notes')))));
+    const marks = event_marks(s.events);
+    const mk = (title: string, left: string, idx: number[], labels: string[], colors: string[], scales: ('left' | 'right')[]) => {
+      const host = el('div', { class: 'panel', 'data-testid': 'review-plot' });
+      plots_host.append(host);
+      const p = new TimePlot(host, labels.map((label, k) => ({ label, color: colors[k], scale: scales[k], dash: scales[k] === 'right' ? [8, 4] : undefined })),
+        { title, left_unit: left, right_unit: 'm/s', height: 210, sync_key: `session-${s.id}` });
+      p.marks = marks;
+      p.set_data([d[0], ...idx.map((k) => d[k + 1])]);
+      this.plots.push(p);
+    };
+    const blue = '#0b4f9c', green = '#2e7d32', purple = '#6a1b9a', red = '#c62828', orange = '#ef6c00';
+    mk('Glove angular rate vs UAV velocity', '°/s', [0, 1, 2, 6, 7], ['ωx °/s', 'ωy °/s', 'ωz °/s', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
+    mk('Hand angles vs UAV velocity', '°', [3, 4, 5, 6, 7], ['tilt fwd °', 'tilt right °', 'yaw left °', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
+    mk('Command, speed and haptic level', 'level', [11, 9, 10, 8], ['haptic level', 'cmd fwd m/s', 'cmd right m/s', 'ground speed m/s'], [red, blue, green, '#111'], ['left', 'right', 'right', 'right']);
+    this.top = new TopDownView(this.track, s.world);
+    this.root.querySelector('.topdown-host')?.append(this.top.canvas);
+    this.view3d = new Trajectory3D(view3d_host, this.track, s.world);
+    this.seek(0);
+    requestAnimationFrame((t) => this.tick(t));
+  }
+
+  private seek(t_s: number): void {
+    this.t_s = Math.max(0, Math.min(this.duration_s, t_s));
+    const i = index_at(this.track.t_s, this.t_s);
+    this.top?.draw(i);
+    this.view3d?.set_index(i);
+    for (const p of this.plots) { p.cursor_t = this.t_s; p.redraw(); }
+    const slider = this.root.querySelector('[data-testid=replay-slider]') as HTMLInputElement | null;
+    if (slider && Number(slider.value) !== this.t_s) slider.value = String(this.t_s);
+    const label = this.root.querySelector('[data-testid=replay-time]');
+    if (label) label.textContent = `${this.t_s.toFixed(1)} s / ${this.duration_s.toFixed(1)} s`;
+  }
+
+  private toggle_play(): void {
+    this.playing = !this.playing;
+    if (this.playing && this.t_s >= this.duration_s) this.seek(0);
+    const b = this.root.querySelector('[data-testid=replay-play]');
+    if (b) b.textContent = this.playing ? 'Pause' : 'Play';
+  }
+
+  private tick(now: number): void {
+    if (!this.alive) return;
+    const dt = this.last_frame_ms ? (now - this.last_frame_ms) / 1000 : 0;
+    this.last_frame_ms = now;
+    if (this.playing) {
+      this.seek(this.t_s + dt * this.speed);
+      if (this.t_s >= this.duration_s) this.toggle_play();
+    }
+    requestAnimationFrame((t) => this.tick(t));
+  }
+
+  private async save_notes(notes: string): Promise<void> {
+    try {
+      await api('PUT', `/api/sessions/${this.id}`, { notes });
+      toast('Notes saved');
+    } catch (e) {
+      toast(`Cannot save the notes: ${e instanceof ApiError ? e.message : String(e)}`, true);
+    }
+  }
+
+  private async remove(): Promise<void> {
+    if (!(await confirm_dialog(`Delete session ${this.id}?`, 'Its recording is removed from the database for good.', 'Delete'))) return;
+    try {
+      await api('DELETE', `/api/sessions/${this.id}`);
+      toast(`Session ${this.id} deleted`);
+      location.hash = '#/sessions';
+    } catch (e) {
+      toast(`Cannot delete: ${e instanceof ApiError ? e.message : String(e)}`, true);
+    }
+  }
+}

@@ -1,0 +1,109 @@
+// Settings: GET/PUT /api/config as a form of thresholds, gains, deadzones and limits; the API's
+// validation message is shown beside the field it names.
+import { api, ApiError } from '../api';
+import { field_for_error, field_text, flatten_config, parse_field, set_path, type ConfigField } from '../config_form';
+import { el, toast } from '../dom';
+import { label_from_name, unit_from_name } from '../format';
+import type { Page } from '../page';
+
+export class SettingsPage implements Page {
+  private root!: HTMLElement;
+  private config: unknown = null;
+  private fields: ConfigField[] = [];
+  private inputs = new Map<string, HTMLInputElement>();
+
+  mount(root: HTMLElement): void {
+    this.root = root;
+    root.append(el('h2', {}, 'Settings'), el('div', { class: 'settings-host' }, 'Loading the configuration…'));
+    void this.load();
+  }
+
+  unmount(): void {}
+
+  private async load(): Promise<void> {
+    try {
+      this.config = await api('GET', '/api/config');
+      this.render();
+    } catch (e) {
+      this.host().replaceChildren(el('p', { class: 'form-error' }, `Cannot load the configuration: ${(e as Error).message}`));
+    }
+  }
+
+  private host(): HTMLElement {
+    return this.root.querySelector('.settings-host') as HTMLElement;
+  }
+
+  private render(): void {
+    this.fields = flatten_config(this.config);
+    this.inputs.clear();
+    const sections = new Map<string, HTMLElement>();
+    const form = el('form', { 'data-testid': 'settings-form' });
+    form.addEventListener('submit', (ev) => { ev.preventDefault(); void this.save(); });
+    form.append(el('div', { class: 'form-error', 'data-testid': 'form-error' }));
+    for (const f of this.fields) {
+      const sec = f.section || 'general';
+      if (!sections.has(sec)) {
+        const s = el('fieldset', { class: 'panel settings-section' }, el('legend', { style: 'font-weight:800' }, sec));
+        sections.set(sec, s);
+        form.append(s);
+      }
+      const input = el('input', { name: f.path, 'data-field': f.path, type: f.kind === 'boolean' ? 'checkbox' : 'text', style: f.kind === 'boolean' ? '' : 'width:230px' }) as HTMLInputElement;
+      if (f.kind === 'boolean') input.checked = Boolean(f.value);
+      else input.value = field_text(f);
+      this.inputs.set(f.path, input);
+      const unit = unit_from_name(f.name);
+      sections.get(sec)!.append(el('div', { class: 'field' },
+        el('label', { for: f.path }, label_from_name(f.name), unit ? el('span', { class: 'muted' }, ` (${unit})`) : null),
+        input, el('span', { class: 'err', 'data-error-for': f.path })));
+    }
+    form.append(el('div', { class: 'controls' }, el('button', { class: 'primary', type: 'submit', 'data-testid': 'settings-save' }, 'Save'),
+      el('button', { type: 'button', onclick: () => void this.load() }, 'Reload')));
+    this.host().replaceChildren(form);
+  }
+
+  private clear_errors(): void {
+    this.root.querySelectorAll('[data-error-for]').forEach((e) => (e.textContent = ''));
+    this.inputs.forEach((i) => i.classList.remove('invalid'));
+    const top = this.root.querySelector('[data-testid=form-error]');
+    if (top) top.textContent = '';
+  }
+
+  private show_error(path: string | null, message: string): void {
+    if (path && this.inputs.has(path)) {
+      this.inputs.get(path)!.classList.add('invalid');
+      const span = this.root.querySelector(`[data-error-for="${CSS.escape(path)}"]`);
+      if (span) span.textContent = message;
+      this.inputs.get(path)!.focus();
+    } else {
+      const top = this.root.querySelector('[data-testid=form-error]');
+      if (top) top.textContent = message;
+    }
+  }
+
+  private async save(): Promise<void> {
+    this.clear_errors();
+    let next = this.config;
+    for (const f of this.fields) {
+      const input = this.inputs.get(f.path)!;
+      const r = parse_field(f.kind, f.kind === 'boolean' ? input.checked : input.value);
+      if (!r.ok) {
+        this.show_error(f.path, r.message ?? 'invalid');
+        return;
+      }
+      next = set_path(next, f.path, r.value);
+    }
+    try {
+      const saved = await api('PUT', '/api/config', next);
+      this.config = saved && typeof saved === 'object' && !('ok' in (saved as object)) ? saved : next;
+      this.render();
+      toast('Settings saved');
+    } catch (e) {
+      if (e instanceof ApiError) {
+        const path = field_for_error(e.field, this.fields.map((f) => f.path));
+        this.show_error(path, e.field && !path ? `${e.field}: ${e.message}` : e.message);
+      } else {
+        this.show_error(null, String(e));
+      }
+    }
+  }
+}
