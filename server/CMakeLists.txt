@@ -24,3 +24,6 @@ target_link_libraries(g2u PRIVATE g2u_app g2u_warnings)
 
 # MAVLink v2 codec and ground-station protocol (standard library only).
 add_subdirectory(uav/mavlink)
+
+# The simulated multicopter and its world.
+add_subdirectory(uav/sim)
