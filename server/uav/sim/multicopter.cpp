@@ -245,6 +245,18 @@ void Multicopter::let_go(EventKind why) {
 
 // ---- telemetry ---------------------------------------------------------------------------------
 
+Multicopter::Attitude Multicopter::attitude() const {
+  // The body z axis points against the specific thrust; no thrust (on the ground, falling): level.
+  const Vec3 t = s_.thrust_ned_m_s2;
+  if (t.z >= 0.0) return {};
+  const double c = std::cos(s_.yaw_rad), s = std::sin(s_.yaw_rad);
+  const double t_fwd = c * t.x + s * t.y, t_right = -s * t.x + c * t.y, up = -t.z;
+  Attitude a;
+  a.pitch_rad = std::atan2(-t_fwd, up);                          // forward push: nose down
+  a.roll_rad = std::atan2(t_right * std::cos(a.pitch_rad), up);  // right push: right side down
+  return a;
+}
+
 Telemetry Multicopter::telemetry() const {
   Telemetry t;
   t.now_us = time_us();
@@ -259,8 +271,9 @@ Telemetry Multicopter::telemetry() const {
   t.mode = "SIM";
   t.pos_ned_m = s_.pos_ned_m;
   t.vel_ned_m_s = s_.vel_ned_m_s;
-  t.roll_rad = s_.roll_rad;
-  t.pitch_rad = s_.pitch_rad;
+  const Attitude att = attitude();
+  t.roll_rad = att.roll_rad;
+  t.pitch_rad = att.pitch_rad;
   t.yaw_rad = s_.yaw_rad;
   t.battery_v = battery_.voltage_v();
   t.battery_pct = battery_.remaining_pct();

@@ -128,8 +128,8 @@ struct MulticopterState {
   Vec3 pos_ned_m, vel_ned_m_s, accel_ned_m_s2;  ///< accel: of the last substep
   double yaw_rad = 0.0;          ///< heading, rad, (-pi, pi], 0 = north, + clockwise
   double yaw_rate_deg_s = 0.0;   ///< actual yaw rate
-  double roll_rad = 0.0, pitch_rad = 0.0;  ///< derived from the thrust direction
-  double thrust_g = 0.0;         ///< specific thrust of the last substep, in g (1 = hover)
+  Vec3 thrust_ned_m_s2;          ///< specific thrust of the last substep, NED m/s^2 (hover: 0,0,-g);
+                                 ///< roll and pitch are derived from it (body z points against it)
   VelocitySetpoint setpoint;     ///< last accepted setpoint (clamped to the limits)
   Vec3 hold_pos_ned_m;           ///< target of hold / takeoff / landing (xy) guidance
   double takeoff_alt_m = 0.0;
@@ -186,6 +186,11 @@ class Multicopter {
   const MulticopterParams& params() const { return p_; }
   const World& world() const { return world_; }
   TimeUs time_us() const { return s_.time_ns / 1000; }
+  struct Attitude {
+    double roll_rad = 0.0, pitch_rad = 0.0;
+  };
+  /// Roll and pitch from the thrust direction (what an attitude controller would hold).
+  Attitude attitude() const;
   /// Current of the last substep, A.
   double current_a() const { return s_.battery.current_a; }
 
@@ -196,7 +201,7 @@ class Multicopter {
   void step_falling(Vec3 wind_ned);
   bool wants_descent() const;
   Vec3 guidance_velocity_ned(double* yaw_rate_sp_deg_s) const;
-  void update_attitude(Vec3 accel_ned, Vec3 wind_ned);
+  void update_thrust(Vec3 accel_ned, Vec3 wind_ned);
   void resolve_ground();
   void resolve_obstacles();
   void resolve_fence();

@@ -7,7 +7,7 @@ namespace g2u::sim {
 namespace {
 
 Vec3 limit_horizontal(Vec3 v, double max) {
-  const double n = std::hypot(v.x, v.y);
+  const double n = std::sqrt(v.x * v.x + v.y * v.y);  // not hypot: 10x slower, no overflow here
   if (n > max && n > 0.0) {
     v.x *= max / n;
     v.y *= max / n;
@@ -66,9 +66,8 @@ void Multicopter::substep() {
 void Multicopter::step_on_ground() {
   s_.vel_ned_m_s = {};
   s_.accel_ned_m_s2 = {};
-  s_.roll_rad = s_.pitch_rad = 0.0;
+  s_.thrust_ned_m_s2 = {};
   s_.yaw_rate_deg_s = 0.0;
-  s_.thrust_g = 0.0;
   s_.wind_estimate_ned_m_s = {};
   if (!s_.armed) return;
   if (s_.setpoint.down_m_s < -p_.liftoff_climb_m_s) {
@@ -129,7 +128,7 @@ void Multicopter::step_flying(Vec3 wind) {
   s_.vel_ned_m_s = limit_horizontal(s_.vel_ned_m_s, p_.max_horizontal_speed_m_s);
   s_.pos_ned_m = s_.pos_ned_m + s_.vel_ned_m_s * h_;
   s_.accel_ned_m_s2 = a;
-  update_attitude(a, wind);
+  update_thrust(a, wind);
 
   const double r_sp = clamp(yaw_rate_sp, -p_.max_yaw_rate_deg_s, p_.max_yaw_rate_deg_s);
   const double r_acc = clamp((r_sp - s_.yaw_rate_deg_s) / p_.yaw_rate_tau_s, -p_.max_yaw_accel_deg_s2,
@@ -152,23 +151,15 @@ void Multicopter::step_falling(Vec3 wind) {
   s_.vel_ned_m_s = s_.vel_ned_m_s + a * h_;
   s_.pos_ned_m = s_.pos_ned_m + s_.vel_ned_m_s * h_;
   s_.accel_ned_m_s2 = a;
-  s_.roll_rad = s_.pitch_rad = 0.0;
-  s_.thrust_g = 0.0;
+  s_.thrust_ned_m_s2 = {};
   s_.yaw_rate_deg_s *= 1.0 - h_ / p_.yaw_rate_tau_s;
   s_.yaw_rad = wrap_pi(s_.yaw_rad + s_.yaw_rate_deg_s * kDegToRad * h_);
 }
 
-void Multicopter::update_attitude(Vec3 a, Vec3 wind) {
-  // Specific thrust = acceleration - drag - gravity (NED); the body z axis points against it.
-  const Vec3 drag{p_.drag_1_s * (wind.x - s_.vel_ned_m_s.x), p_.drag_1_s * (wind.y - s_.vel_ned_m_s.y),
-                  0.0};
-  const double tn = a.x - drag.x, te = a.y - drag.y;
-  const double up = kGravity_m_s2 - a.z;
-  const double c = std::cos(s_.yaw_rad), s = std::sin(s_.yaw_rad);
-  const double t_fwd = c * tn + s * te, t_right = -s * tn + c * te;
-  s_.pitch_rad = std::atan2(-t_fwd, up);
-  s_.roll_rad = std::atan2(t_right * std::cos(s_.pitch_rad), up);
-  s_.thrust_g = std::sqrt(tn * tn + te * te + up * up) / kGravity_m_s2;
+void Multicopter::update_thrust(Vec3 a, Vec3 wind) {
+  // Specific thrust = acceleration - drag - gravity (NED).
+  s_.thrust_ned_m_s2 = {a.x - p_.drag_1_s * (wind.x - s_.vel_ned_m_s.x),
+                        a.y - p_.drag_1_s * (wind.y - s_.vel_ned_m_s.y), a.z - kGravity_m_s2};
 }
 
 bool Multicopter::wants_descent() const {
@@ -215,7 +206,7 @@ void Multicopter::touch_down() {
   s_.setpoint = {};
   s_.vel_ned_m_s = {};
   s_.accel_ned_m_s2 = {};
-  s_.roll_rad = s_.pitch_rad = 0.0;
+  s_.thrust_ned_m_s2 = {};
   s_.yaw_rate_deg_s = 0.0;
   s_.ground_contact_s = 0.0;
   s_.armed_on_ground_s = 0.0;
@@ -295,7 +286,7 @@ void Multicopter::update_battery() {
   } else if (s_.armed) {
     const double payload = s_.held_object >= 0 ? world_.objects[s_.held_object].mass_kg : 0.0;
     const double m = (p_.mass_kg + payload) / p_.mass_kg;
-    const double load = m * s_.thrust_g;  // momentum theory: power ~ thrust^1.5
+    const double load = m * norm(s_.thrust_ned_m_s2) / kGravity_m_s2;  // power ~ thrust^1.5
     const double climb = s_.vel_ned_m_s.z < 0.0 ? -s_.vel_ned_m_s.z : 0.0;
     current_a = p_.hover_current_a * load * std::sqrt(load) + p_.climb_current_a_per_m_s * climb;
   }

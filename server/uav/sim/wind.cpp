@@ -38,8 +38,12 @@ Vec3 Wind::step(double dt_s) {
   SplitMix64 rng(s_.rng_state);
   // Exact OU discretisation: g' = a g + sigma sqrt(1 - a^2) n, n ~ unit variance (sum of three
   // uniforms on [-1, 1): variance 3 * 1/3 = 1, close enough to Gaussian for gusts).
-  const double a = std::exp(-dt_s / p_.gust_tau_s);
-  const double k = p_.gust_m_s * std::sqrt(1.0 - a * a);
+  if (dt_s != cached_dt_s_) {
+    cached_dt_s_ = dt_s;
+    cached_a_ = std::exp(-dt_s / p_.gust_tau_s);
+    cached_k_ = p_.gust_m_s * std::sqrt(1.0 - cached_a_ * cached_a_);
+  }
+  const double a = cached_a_, k = cached_k_;
   auto draw = [&rng] { return rng.next_symmetric() + rng.next_symmetric() + rng.next_symmetric(); };
   s_.gust_ned_m_s.x = a * s_.gust_ned_m_s.x + k * draw();
   s_.gust_ned_m_s.y = a * s_.gust_ned_m_s.y + k * draw();

@@ -54,6 +54,8 @@ class Wind {
   WindParams p_;
   WindState s_;
   Vec3 mean_ned_m_s_;
+  double cached_dt_s_ = -1.0;  // the OU coefficients for the last dt (the model uses one dt)
+  double cached_a_ = 0.0, cached_k_ = 0.0;
 };
 
 }  // namespace g2u::sim

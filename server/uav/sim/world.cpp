@@ -30,7 +30,7 @@ std::optional<Contact> sphere_contact(const CylinderObstacle& cyl, Vec3 c, doubl
   // Closest point of the solid cylinder to c, in NED (top at z = -top_alt_m).
   const double top_z = -cyl.top_alt_m, bottom_z = -cyl.bottom_alt_m;
   const double dn = c.x - cyl.north_m, de = c.y - cyl.east_m;
-  const double radial = std::hypot(dn, de);
+  const double radial = std::sqrt(dn * dn + de * de);
   const double s = radial > cyl.radius_m ? cyl.radius_m / radial : 1.0;
   const Vec3 q{cyl.north_m + dn * s, cyl.east_m + de * s, clamp(c.z, top_z, bottom_z)};
   const Vec3 d = c - q;
