@@ -16,6 +16,8 @@ struct InputLimits {
   double acc_saturation_g = 15.9;
   /// |gyr component| at or above this: the gyro is saturated (a +-2000 deg/s part). Default 1990 deg/s.
   double gyr_saturation_deg_s = 1990.0;
+  /// A field norm above this is no magnetometer reading (parts measure up to ~4900 uT). Default 5000 uT.
+  double mag_max_uT = 5000.0;
 };
 
 /// What the screening rejected, cumulative since construction or reset.
@@ -24,7 +26,7 @@ struct EstimatorCounters {
   std::uint64_t nonfinite = 0;      ///< skipped: NaN or inf in gyro, acc or dt
   std::uint64_t bad_dt = 0;         ///< skipped: dt <= 0 or dt > max_dt_s
   std::uint64_t saturated = 0;      ///< integrated without accelerometer correction (saturation)
-  std::uint64_t mag_nonfinite = 0;  ///< mag flagged present but not finite: sample used as 6-axis
+  std::uint64_t mag_nonfinite = 0;  ///< mag flagged present but not finite or beyond mag_max_uT: 6-axis
   std::uint64_t numeric_resets = 0; ///< the state went non-finite (never expected) and was reset
 };
 
@@ -58,7 +60,9 @@ inline ScreenedSample screen_sample(const ImuSample& s, double dt_s, const Input
   out.acc_trusted = !(acc_sat || gyr_sat);
   if (!out.acc_trusted) ++c.saturated;
   if (s.has_mag) {
-    out.mag_usable = is_finite(s.mag_uT);
+    const Vec3& m = s.mag_uT;
+    out.mag_usable = is_finite(m) && std::fabs(m.x) <= lim.mag_max_uT && std::fabs(m.y) <= lim.mag_max_uT &&
+                     std::fabs(m.z) <= lim.mag_max_uT;
     if (!out.mag_usable) ++c.mag_nonfinite;
   }
   ++c.updates;

@@ -127,7 +127,13 @@ Quat Madgwick::orientation() const { return kNwuToEnu * state_.q_nwu; }
 
 void Madgwick::set_state(const MadgwickState& s) {
   state_ = s;
-  state_.q_nwu = is_finite(s.q_nwu) ? normalized(s.q_nwu) : Quat{};
+  // Keep a restored unit quaternion bit-exact (replay); repair only a broken one.
+  const double n = norm(s.q_nwu);
+  if (!is_finite(s.q_nwu) || !(n > 0.0)) {
+    state_.q_nwu = Quat{};
+  } else if (std::fabs(n - 1.0) > 1e-9) {
+    state_.q_nwu = normalized(s.q_nwu);
+  }
 }
 
 bool Madgwick::set_beta(double beta) {

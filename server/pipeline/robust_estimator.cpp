@@ -118,6 +118,17 @@ std::array<double, N> RobustEstimator::low_pass(const std::array<double, N>& x,
   return y;
 }
 
+// The channel counts in use (and the 1-channel one the tests use).
+template std::array<double, 1> RobustEstimator::low_pass<1>(const std::array<double, 1>&,
+                                                            const LowPassCoefficients&, double,
+                                                            LowPassState<1>&);
+template std::array<double, 3> RobustEstimator::low_pass<3>(const std::array<double, 3>&,
+                                                            const LowPassCoefficients&, double,
+                                                            LowPassState<3>&);
+template std::array<double, 12> RobustEstimator::low_pass<12>(const std::array<double, 12>&,
+                                                              const LowPassCoefficients&, double,
+                                                              LowPassState<12>&);
+
 RobustEstimatorCoefficients RobustEstimator::make_coefficients(const RobustEstimatorParams& p,
                                                                double dt_s) {
   RobustEstimatorCoefficients c;
@@ -296,7 +307,7 @@ void RobustEstimator::update_mag(Vec3 mag_uT, double gyr_norm_rad_s, double dt_s
   RobustEstimatorState& s = state_;
   const Vec3 m_e = rotate(s.q_acc * s.q_gyr, mag_uT);
   const double n = norm(m_e);
-  if (!(n > 1e-6)) return;
+  if (!(n > 1e-6) || !std::isfinite(n)) return;
   const double dip = std::asin(clamp(m_e.z / n, -1.0, 1.0));
   if (!s.mag_seen) {
     s.mag_seen = true;
@@ -334,8 +345,13 @@ Quat RobustEstimator::update(const ImuSample& smp, double dt_s) {
   const Vec3 w_raw = smp.gyr_deg_s * kDegToRad;
   const Vec3 w = w_raw - s.bias_rad_s;
   s.q_gyr = normalized(s.q_gyr * from_rotation_vector(w * dt_s));
-  update_rest(w_raw, smp.acc_g, dt_s);
-  if (sc.acc_trusted) update_acc(smp.acc_g, dt_s);
+  if (sc.acc_trusted) {
+    update_rest(w_raw, smp.acc_g, dt_s);
+    update_acc(smp.acc_g, dt_s);
+  } else {  // a saturated sensor is never at rest, and its readings must not enter the filters
+    s.rest_time_s = 0.0;
+    s.rest = false;
+  }
   const double clip = params_.bias_clip_deg_s * kDegToRad;
   s.bias_rad_s = {clamp(s.bias_rad_s.x, -clip, clip), clamp(s.bias_rad_s.y, -clip, clip),
                   clamp(s.bias_rad_s.z, -clip, clip)};
