@@ -21,8 +21,10 @@ class MedianFilter {
  public:
   static constexpr int kMaxWindow = 2 * kMaxHalfWidth + 1;
 
+  /// Half-width 1. Not explicit, so arrays of filters can be value-initialised with `{}`.
+  MedianFilter() : MedianFilter(1) {}
   /// half_width n >= 0 (0 passes samples through); values beyond kMaxHalfWidth are clamped.
-  explicit MedianFilter(int half_width = 1) { set_half_width(half_width); }
+  explicit MedianFilter(int half_width) { set_half_width(half_width); }
 
   void set_half_width(int half_width) {
     half_width_ = half_width < 0 ? 0 : (half_width > kMaxHalfWidth ? kMaxHalfWidth : half_width);
@@ -70,7 +72,8 @@ class MedianFilter {
 template <int kMaxHalfWidth = 7>
 class ImuMedianFilter {
  public:
-  explicit ImuMedianFilter(int half_width = 1) { set_half_width(half_width); }
+  ImuMedianFilter() : ImuMedianFilter(1) {}  ///< half-width 1; not explicit (arrays with `{}`)
+  explicit ImuMedianFilter(int half_width) { set_half_width(half_width); }
   void set_half_width(int half_width) {
     for (auto& f : channels_) f.set_half_width(half_width);
   }
@@ -88,8 +91,7 @@ class ImuMedianFilter {
   }
 
  private:
-  // Default-initialised, not `{}`: copy-list-initialisation would need a non-explicit constructor.
-  std::array<MedianFilter<kMaxHalfWidth>, 9> channels_;
+  std::array<MedianFilter<kMaxHalfWidth>, 9> channels_{};
 };
 
 }  // namespace g2u::fw
