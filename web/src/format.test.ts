@@ -17,7 +17,8 @@ describe('format', () => {
     expect(fmt_signed(2.5)).toBe('+2.5');
     expect(fmt_signed(-2.5)).toBe('-2.5');
     expect(fmt_signed(0.01)).toBe('0.0');
-    expect(fmt_deg(12.34)).toBe('+12.3 °');
+    expect(fmt_deg(12.34)).toBe('+12.3°');
+    expect(fmt_deg(NaN)).toBe(DASH);
   });
   it.each([
     [0, '0:00'],

@@ -22,8 +22,10 @@ export function fmt_signed(v: unknown, digits = 1, unit = ''): string {
   return unit ? `${out} ${unit}` : out;
 }
 
+/** Signed degrees, the sign glued to the number: "+12.3°". */
 export function fmt_deg(v: unknown, digits = 1): string {
-  return fmt_signed(v, digits, '°');
+  const s = fmt_signed(v, digits);
+  return s === DASH ? s : `${s}°`;
 }
 
 /** Duration in s as "m:ss" or "h:mm:ss". */

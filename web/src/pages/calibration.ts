@@ -132,7 +132,7 @@ export class CalibrationPage implements Page {
   private async start(id: string): Promise<void> {
     try {
       await api('POST', `/api/calibration/${encodeURIComponent(id)}/start`, {});
-      this.user_selected = false;
+      this.user_selected = true; // stay on this step to show its result; Next moves on
       if (this.info) this.info = { ...this.info, steps: this.info.steps.map((s) => (s.id === id ? { ...s, status: 'running', progress: 0, reason: null } : s)) };
       this.render();
     } catch (e) {

@@ -77,7 +77,7 @@ export class ReviewPage implements Page {
         ['distance', fmt(s.distance_m, 1, 'm')], ['max speed', fmt(s.max_speed_m_s, 2, 'm/s')], ['haptic warnings', String(s.haptic_warnings ?? 0)],
         ['gestures', String(s.gestures ?? 0)], ['frames lost', String(s.frames_lost ?? 0)], ['interrupted', s.interrupted ? 'yes' : 'no']] as [string, string][])
         .map(([k, v]) => el('tr', {}, el('td', {}, k), el('td', {}, v ?? '–'))));
-    const plots_host = el('div', { style: 'display:grid;gap:8px' });
+    const plots_host = el('div', { style: 'display:grid;gap:8px;align-content:start' });
     const view3d_host = el('div', { class: 'traj3d', 'data-testid': 'traj3d' });
     this.root.replaceChildren(
       el('div', { style: 'display:flex;gap:12px;align-items:center' },

@@ -31,7 +31,7 @@ export class CommandArrow {
   private yaw = svg('path', { d: '', fill: 'none', stroke: '#6a1b9a', 'stroke-width': 6 });
 
   constructor(private full_scale_m_s = 3, private full_yaw_deg_s = 60) {
-    this.root = svg('svg', { viewBox: '-95 -95 190 190', width: 190, height: 190, role: 'img', 'aria-label': 'commanded velocity' });
+    this.root = svg('svg', { viewBox: '-95 -95 190 190', width: 160, height: 160, role: 'img', 'aria-label': 'commanded velocity' });
     this.root.append(
       svg('circle', { cx: 0, cy: 0, r: R, fill: '#fafafa', stroke: '#555', 'stroke-width': 2 }),
       svg('circle', { cx: 0, cy: 0, r: R / 2, fill: 'none', stroke: '#bbb', 'stroke-width': 1 }),

@@ -28,7 +28,7 @@ export class TimePlot {
   constructor(private container: HTMLElement, defs: SeriesDef[], o: PlotOptions) {
     const opts: uPlot.Options = {
       title: o.title,
-      width: Math.max(300, container.clientWidth || 600),
+      width: plot_width(container),
       height: o.height ?? 200,
       scales: { x: { time: false }, left: { auto: true }, right: { auto: true } },
       cursor: o.sync_key ? { sync: { key: o.sync_key } } : {},
@@ -47,7 +47,7 @@ export class TimePlot {
     const empty: uPlot.AlignedData = [[], ...defs.map(() => [])] as unknown as uPlot.AlignedData;
     this.plot = new uPlot(opts, empty, container);
     this.ro = new ResizeObserver(() => {
-      const w = Math.max(300, this.container.clientWidth);
+      const w = plot_width(this.container);
       if (Math.abs(w - this.plot.width) > 4) this.plot.setSize({ width: w, height: this.plot.height });
     });
     this.ro.observe(container);
@@ -97,4 +97,11 @@ export class TimePlot {
     this.ro.disconnect();
     this.plot.destroy();
   }
+}
+
+/** Inner width of the container (content box), so the plot never pushes its container wider. */
+function plot_width(container: HTMLElement): number {
+  const cs = getComputedStyle(container);
+  const pad = parseFloat(cs.paddingLeft || '0') + parseFloat(cs.paddingRight || '0');
+  return Math.max(280, Math.floor((container.clientWidth || 600) - pad));
 }
