@@ -19,11 +19,13 @@ function(g2u_add_gtest_dir name dir)
 endfunction()
 
 g2u_add_gtest_dir(g2u_pipeline_tests pipeline g2u_pipeline)
-g2u_add_gtest_dir(g2u_accuracy_tests accuracy g2u_pipeline)
+g2u_add_gtest_dir(g2u_accuracy_tests accuracy g2u_pipeline g2u_app)
 g2u_add_gtest_dir(g2u_firmware_tests firmware g2u_pipeline g2u_fw_core)
 g2u_add_gtest_dir(g2u_sim_tests sim g2u_uavsim)
 g2u_add_gtest_dir(g2u_uav_tests uav g2u_mavlink)
+g2u_add_gtest_dir(g2u_storage_tests storage g2u_storage)
 g2u_add_gtest_dir(g2u_glove_tests glove g2u_glove g2u_pipeline)
+g2u_add_gtest_dir(g2u_app_tests app g2u_app)
 
 # Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
 foreach(sub crosscheck system)
@@ -38,7 +40,7 @@ if(G2U_BUILD_BENCH)
   if(bench_sources)
     add_executable(g2u_bench ${bench_sources})
     target_include_directories(g2u_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_link_libraries(g2u_bench PRIVATE g2u_pipeline benchmark::benchmark_main g2u_warnings)
+    target_link_libraries(g2u_bench PRIVATE g2u_pipeline g2u_storage benchmark::benchmark_main g2u_warnings)
     target_link_libraries(g2u_bench PRIVATE g2u_mavlink)
     target_link_libraries(g2u_bench PRIVATE g2u_uavsim)
     target_compile_definitions(g2u_bench PRIVATE G2U_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

@@ -23,6 +23,9 @@ struct MadgwickParams {
   /// Start from the first trusted sample's tilt (and heading, with mag) instead of identity.
   /// Default false (the report's and npm ahrs' behaviour: start at identity and converge).
   bool init_from_first_sample = false;
+  /// Reproduce the original C code's (and npm ahrs') MARG slip, which uses half the reference
+  /// field (b/2) and so weights the magnetometer half as much. For comparisons only. Default false.
+  bool legacy_half_field = false;
   /// Screening limits for bad input.
   InputLimits limits;
 };
@@ -46,7 +49,8 @@ class Madgwick {
   /// Raw report maths, NWU. gyr in rad/s; acc and mag in any unit (normalised inside; a zero
   /// vector disables that correction). Inputs must be finite and dt_s > 0 (not checked here).
   static Quat step_imu(Quat q, Vec3 gyr_rad_s, Vec3 acc, double beta, double dt_s);
-  static Quat step_marg(Quat q, Vec3 gyr_rad_s, Vec3 acc, Vec3 mag, double beta, double dt_s);
+  static Quat step_marg(Quat q, Vec3 gyr_rad_s, Vec3 acc, Vec3 mag, double beta, double dt_s,
+                        bool legacy_half_field = false);
   /// Orientation (NWU) that explains acc (and mag, when non-zero) exactly; heading 0 without mag.
   static Quat from_acc_mag(Vec3 acc, Vec3 mag);
 

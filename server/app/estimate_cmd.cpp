@@ -6,6 +6,7 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/estimate_series.hpp"
 #include "app/imu_csv.hpp"
 #include "g2u/wrist_estimator.hpp"
 
@@ -144,22 +145,12 @@ int run_estimate(const Args& args) {
     std::fprintf(stderr, "g2u estimate: %s\n", csv.error.c_str());
     return kExitFailure;
   }
-  WristEstimator est(o.params);
-  const double nominal_dt_s = 1.0 / o.rate_hz;
+  EstimatorCounters c;
+  const std::vector<Quat> qs = estimate_series(csv.rows, o.rate_hz, o.params, &c);
   Writer out;
   out.text("t_s,qw,qx,qy,qz\n");
-  for (std::size_t i = 0; i < csv.rows.size(); ++i) {
-    const ImuCsvRow& r = csv.rows[i];
-    double dt_s = nominal_dt_s;
-    if (i > 0) {
-      const double d = r.t_s - csv.rows[i - 1].t_s;
-      // Jitter in the written time stamps is ignored; a gap or a jump is passed on (and screened).
-      if (!(std::fabs(d - nominal_dt_s) <= 0.5 * nominal_dt_s)) dt_s = std::isfinite(d) ? d : nominal_dt_s;
-    }
-    out.row(r.t_s, est.update(r.sample, dt_s));
-  }
+  for (std::size_t i = 0; i < csv.rows.size(); ++i) out.row(csv.rows[i].t_s, qs[i]);
   out.flush();
-  const EstimatorCounters& c = est.counters();
   if (c.nonfinite + c.bad_dt + c.saturated + c.mag_nonfinite + c.numeric_resets > 0) {
     std::fprintf(stderr,
                  "g2u estimate: %zu rows; skipped %llu non-finite, %llu bad time step; %llu saturated "

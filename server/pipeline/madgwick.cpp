@@ -77,7 +77,8 @@ Quat Madgwick::step_imu(Quat q, Vec3 w, Vec3 acc, double beta, double dt_s) {
   return integrate(q, qdot, grad, beta, dt_s);
 }
 
-Quat Madgwick::step_marg(Quat q, Vec3 w, Vec3 acc, Vec3 mag, double beta, double dt_s) {
+Quat Madgwick::step_marg(Quat q, Vec3 w, Vec3 acc, Vec3 mag, double beta, double dt_s,
+                         bool legacy_half_field) {
   const double an = norm(acc);
   const double mn = norm(mag);
   if (!(mn > 0.0)) return step_imu(q, w, acc, beta, dt_s);
@@ -87,7 +88,9 @@ Quat Madgwick::step_marg(Quat q, Vec3 w, Vec3 acc, Vec3 mag, double beta, double
     const Vec3 m = mag / mn;
     const Vec3 h = rotate(q, m);  // measured field in the earth frame
     add_gravity_gradient(q, acc / an, grad);
-    add_field_gradient(q, m, std::sqrt(h.x * h.x + h.y * h.y), h.z, grad);
+    // The report's b = (|h_xy|, 0, h_z). The original code named |h_xy| "2bx" and so used b / 2.
+    const double k = legacy_half_field ? 0.5 : 1.0;
+    add_field_gradient(q, m, k * std::sqrt(h.x * h.x + h.y * h.y), k * h.z, grad);
   }
   return integrate(q, qdot, grad, beta, dt_s);
 }
@@ -118,7 +121,7 @@ Quat Madgwick::update(const ImuSample& s, double dt_s) {
   }
   state_.initialised = true;
   const Vec3 acc = sc.acc_trusted ? s.acc_g : Vec3{};  // zero acc: gyro only for this sample
-  state_.q_nwu = mag ? step_marg(state_.q_nwu, w, acc, s.mag_uT, params_.beta, dt_s)
+  state_.q_nwu = mag ? step_marg(state_.q_nwu, w, acc, s.mag_uT, params_.beta, dt_s, params_.legacy_half_field)
                      : step_imu(state_.q_nwu, w, acc, params_.beta, dt_s);
   return orientation();
 }
