@@ -27,3 +27,10 @@ add_subdirectory(uav/mavlink)
 
 # The simulated multicopter and its world.
 add_subdirectory(uav/sim)
+
+# The virtual glove (synthetic IMUs, scenarios, the asio host board) for glove-sim and serve --sim-glove.
+add_subdirectory(glove)
+target_link_libraries(g2u_app PRIVATE g2u_glove)
+
+# Session recording to SQLite and the review queries.
+add_subdirectory(storage)
