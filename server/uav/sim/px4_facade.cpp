@@ -1,0 +1,355 @@
+// PX4-like autopilot facade: command handling with MAV_RESULT codes, offboard stream rules, failsafes.
+#include "uav/sim/px4_facade.hpp"
+
+#include <cmath>
+
+namespace g2u::sim {
+namespace {
+
+constexpr double kUsToS = 1e-6;
+constexpr TimeUs kMaxChunkUs = 500'000;  // below the vehicle's max_dt_s: no clamping
+
+bool airborne(Phase p) { return p != Phase::on_ground; }
+
+/// The vehicle refused for a reason of state (retry later) or of value (never).
+MavResult to_mav(Result r) {
+  switch (r) {
+    case Result::accepted: return MavResult::accepted;
+    case Result::denied_bad_value: return MavResult::denied;
+    default: return MavResult::temporarily_rejected;
+  }
+}
+
+TimeUs seconds_to_us(double s) { return static_cast<TimeUs>(std::llround(s * 1e6)); }
+
+}  // namespace
+
+const char* to_string(MavResult r) {
+  switch (r) {
+    case MavResult::accepted: return "accepted";
+    case MavResult::temporarily_rejected: return "temporarily_rejected";
+    case MavResult::denied: return "denied";
+    case MavResult::unsupported: return "unsupported";
+    case MavResult::failed: return "failed";
+    case MavResult::in_progress: return "in_progress";
+  }
+  return "unknown";
+}
+
+const char* to_string(SetpointResult r) {
+  switch (r) {
+    case SetpointResult::accepted: return "accepted";
+    case SetpointResult::rejected_frame: return "rejected_frame";
+    case SetpointResult::rejected_mask: return "rejected_mask";
+    case SetpointResult::rejected_value: return "rejected_value";
+  }
+  return "unknown";
+}
+
+const char* to_string(FlightMode m) {
+  switch (m) {
+    case FlightMode::auto_loiter: return "AUTO.LOITER";
+    case FlightMode::auto_takeoff: return "AUTO.TAKEOFF";
+    case FlightMode::auto_land: return "AUTO.LAND";
+    case FlightMode::offboard: return "OFFBOARD";
+  }
+  return "unknown";
+}
+
+std::uint32_t custom_mode_of(FlightMode m) {
+  switch (m) {
+    case FlightMode::auto_loiter: return px4_custom_mode(kPx4MainAuto, kPx4AutoLoiter);
+    case FlightMode::auto_takeoff: return px4_custom_mode(kPx4MainAuto, kPx4AutoTakeoff);
+    case FlightMode::auto_land: return px4_custom_mode(kPx4MainAuto, kPx4AutoLand);
+    case FlightMode::offboard: return px4_custom_mode(kPx4MainOffboard);
+  }
+  return 0;
+}
+
+Px4Facade::Px4Facade(const Px4FacadeParams& p, Multicopter vehicle)
+    : p_(p), vehicle_(std::move(vehicle)) {}
+
+void Px4Facade::notice(std::uint8_t severity, std::string text) {
+  if (text.size() > 50) text.resize(50);
+  if (notices_.size() >= 64) notices_.erase(notices_.begin());
+  notices_.push_back({now_us_, severity, std::move(text)});
+}
+
+std::vector<Px4Notice> Px4Facade::take_notices() {
+  std::vector<Px4Notice> out;
+  out.swap(notices_);
+  return out;
+}
+
+// ---- time and failsafes ------------------------------------------------------------------------
+
+void Px4Facade::advance(TimeUs now_us) {
+  if (!started_) {
+    started_ = true;
+    now_us_ = now_us;
+    return;
+  }
+  if (now_us < now_us_) {
+    ++counters_.late_inputs;  // keep our time: the vehicle never runs backwards
+    return;
+  }
+  for (TimeUs left = now_us - now_us_; left > 0;) {
+    const TimeUs chunk = left < kMaxChunkUs ? left : kMaxChunkUs;
+    vehicle_.step(static_cast<double>(chunk) * kUsToS);
+    left -= chunk;
+  }
+  now_us_ = now_us;
+  follow_vehicle_phase();
+
+  if (mode_ == FlightMode::offboard &&
+      (!have_setpoint_ || now_us_ - last_setpoint_us_ > seconds_to_us(p_.offboard_loss_s))) {
+    ++counters_.offboard_losses;
+    notice(4, "Offboard lost: failsafe");
+    apply_failsafe(p_.offboard_loss_action == FailsafeAction::land ? FailsafeAction::land
+                                                                   : FailsafeAction::hold);
+  }
+  if (heard_gcs_ && !gcs_lost_ && now_us_ - last_heartbeat_us_ > seconds_to_us(p_.gcs_loss_s)) {
+    gcs_lost_ = true;
+    ++counters_.gcs_losses;
+    notice(4, "GCS connection lost: failsafe");
+    if (p_.gcs_loss_action != FailsafeAction::none) apply_failsafe(p_.gcs_loss_action);
+  }
+}
+
+void Px4Facade::follow_vehicle_phase() {
+  const Phase ph = vehicle_.state().phase;
+  if (mode_ == FlightMode::auto_takeoff && ph == Phase::in_air) mode_ = FlightMode::auto_loiter;
+  // The vehicle started landing on its own (critical battery): PX4 would show LAND.
+  if (ph == Phase::landing) mode_ = FlightMode::auto_land;
+}
+
+void Px4Facade::apply_failsafe(FailsafeAction a) {
+  const bool flying = vehicle_.state().armed && airborne(vehicle_.state().phase);
+  if (a == FailsafeAction::land && flying) {
+    vehicle_.land();
+    mode_ = FlightMode::auto_land;
+    return;
+  }
+  if (flying) vehicle_.hold();
+  if (mode_ == FlightMode::offboard || flying) mode_ = FlightMode::auto_loiter;
+}
+
+bool Px4Facade::gcs_ok() const {
+  return heard_gcs_ && now_us_ - last_heartbeat_us_ <= seconds_to_us(p_.gcs_loss_s);
+}
+
+bool Px4Facade::stream_ok() const {
+  return have_setpoint_ && now_us_ - last_setpoint_us_ <= seconds_to_us(p_.offboard_max_gap_s) &&
+         now_us_ - stream_start_us_ >= seconds_to_us(p_.offboard_warmup_s);
+}
+
+void Px4Facade::update(TimeUs now_us) { advance(now_us); }
+
+// ---- inputs ------------------------------------------------------------------------------------
+
+void Px4Facade::on_heartbeat(TimeUs now_us) {
+  advance(now_us);
+  ++counters_.heartbeats;
+  if (gcs_lost_) notice(6, "GCS connection regained");
+  gcs_lost_ = false;
+  heard_gcs_ = true;
+  last_heartbeat_us_ = now_us_;
+}
+
+SetpointResult Px4Facade::on_setpoint(const VelocityTarget& sp, TimeUs now_us) {
+  advance(now_us);
+  ++counters_.setpoints;
+  SetpointResult r = SetpointResult::accepted;
+  constexpr std::uint16_t kPos = 1 | 2 | 4, kVel = 8 | 16 | 32, kAcc = 64 | 128 | 256;
+  if (sp.coordinate_frame != 1 && sp.coordinate_frame != 8) {
+    r = SetpointResult::rejected_frame;
+  } else if ((sp.type_mask & kVel) != 0 || (sp.type_mask & kPos) != kPos ||
+             (sp.type_mask & kAcc) != kAcc) {
+    r = SetpointResult::rejected_mask;
+  } else if (!std::isfinite(sp.vx) || !std::isfinite(sp.vy) || !std::isfinite(sp.vz) ||
+             !std::isfinite(sp.yaw_rate)) {
+    r = SetpointResult::rejected_value;
+  }
+  if (r != SetpointResult::accepted) {
+    ++counters_.setpoints_rejected;
+    return r;
+  }
+  VelocitySetpoint v{sp.vx, sp.vy, sp.vz, 0.0};
+  if (sp.coordinate_frame == 1) {  // LOCAL_NED -> body (heading only)
+    const double yaw = vehicle_.state().yaw_rad, c = std::cos(yaw), s = std::sin(yaw);
+    v.forward_m_s = c * sp.vx + s * sp.vy;
+    v.right_m_s = -s * sp.vx + c * sp.vy;
+  }
+  if ((sp.type_mask & 2048) == 0) v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate) * kRadToDeg;
+  if (!have_setpoint_ || now_us_ - last_setpoint_us_ > seconds_to_us(p_.offboard_max_gap_s)) {
+    stream_start_us_ = now_us_;  // a new stream begins
+  }
+  have_setpoint_ = true;
+  last_setpoint_us_ = now_us_;
+  setpoint_ = v;
+  if (mode_ == FlightMode::offboard) vehicle_.set_velocity(setpoint_);
+  return r;
+}
+
+CommandAck Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
+  advance(now_us);
+  ++counters_.commands;
+  MavResult r = MavResult::unsupported;
+  switch (c.command) {
+    case kCmdComponentArmDisarm: r = handle_arm(c); break;
+    case kCmdNavTakeoff: r = handle_takeoff(c); break;
+    case kCmdNavLand: r = handle_land(); break;
+    case kCmdDoSetMode: r = handle_set_mode(c); break;
+    case kCmdDoGripper: r = handle_gripper(c); break;
+    case kCmdSetMessageInterval: {
+      const float id = c.param[0], us = c.param[1];
+      if (!std::isfinite(id) || !std::isfinite(us) || id < 0 || us < -1) {
+        r = MavResult::denied;
+        break;
+      }
+      const auto msg = static_cast<std::uint32_t>(id);
+      const auto interval = static_cast<std::int32_t>(us);
+      bool found = false;
+      for (auto& e : intervals_) {
+        if (e.first == msg) {
+          e.second = interval;
+          found = true;
+        }
+      }
+      if (!found) intervals_.emplace_back(msg, interval);
+      r = MavResult::accepted;
+      break;
+    }
+    default: break;
+  }
+  return {c.command, r};
+}
+
+MavResult Px4Facade::handle_arm(const CommandLong& c) {
+  const float action = c.param[0];
+  const bool force = c.param[1] == kArmForceMagic;
+  if (action == 0.0f) {
+    const Result r = vehicle_.disarm(force);
+    if (r != Result::accepted) notice(4, "Disarming denied: not landed");
+    return to_mav(r);
+  }
+  if (action != 1.0f) return MavResult::denied;
+  if (vehicle_.state().armed) return MavResult::accepted;
+  if (!force && p_.require_gcs_for_arming && !gcs_ok()) {
+    notice(4, "Arming denied: no GCS connection");
+    return MavResult::temporarily_rejected;
+  }
+  if (!force && mode_ == FlightMode::offboard && !stream_ok()) {
+    notice(4, "Arming denied: offboard signal lost");
+    return MavResult::temporarily_rejected;
+  }
+  const Result r = vehicle_.arm();
+  if (r == Result::denied_battery_low) notice(4, "Arming denied: battery critical");
+  if (r == Result::denied_in_air) notice(4, "Arming denied: not landed");
+  if (r == Result::accepted && mode_ == FlightMode::offboard) vehicle_.set_velocity(setpoint_);
+  return r == Result::accepted ? MavResult::accepted : MavResult::temporarily_rejected;
+}
+
+MavResult Px4Facade::handle_takeoff(const CommandLong& c) {
+  const double alt = std::isnan(c.param[6]) ? p_.default_takeoff_alt_m : c.param[6];
+  const Result r = vehicle_.takeoff(alt);
+  if (r == Result::accepted) mode_ = FlightMode::auto_takeoff;
+  return to_mav(r);
+}
+
+MavResult Px4Facade::handle_land() {
+  const Result r = vehicle_.land();
+  if (r == Result::accepted) mode_ = FlightMode::auto_land;
+  return to_mav(r);
+}
+
+MavResult Px4Facade::enter_offboard() {
+  if (!stream_ok()) {
+    notice(4, "Offboard not available: no setpoints");
+    return MavResult::temporarily_rejected;
+  }
+  const Phase ph = vehicle_.state().phase;
+  if (vehicle_.state().armed && (ph == Phase::taking_off || ph == Phase::landing)) vehicle_.hold();
+  mode_ = FlightMode::offboard;
+  vehicle_.set_velocity(setpoint_);
+  return MavResult::accepted;
+}
+
+MavResult Px4Facade::handle_set_mode(const CommandLong& c) {
+  if (!std::isfinite(c.param[0]) || !std::isfinite(c.param[1]) || !std::isfinite(c.param[2])) {
+    return MavResult::denied;
+  }
+  if ((static_cast<int>(c.param[0]) & kModeFlagCustomModeEnabled) == 0) return MavResult::denied;
+  const int main = static_cast<int>(c.param[1]), sub = static_cast<int>(c.param[2]);
+  const MulticopterState& s = vehicle_.state();
+  const bool flying = s.armed && airborne(s.phase);
+  if (main == kPx4MainOffboard) return enter_offboard();
+  if (main == kPx4MainAuto && sub == kPx4AutoLoiter) {
+    if (flying) vehicle_.hold();
+    mode_ = FlightMode::auto_loiter;
+    return MavResult::accepted;
+  }
+  if (main == kPx4MainAuto && sub == kPx4AutoLand) {
+    if (flying) vehicle_.land();
+    mode_ = FlightMode::auto_land;
+    return MavResult::accepted;
+  }
+  if (main == kPx4MainAuto && sub == kPx4AutoTakeoff) {
+    const Result r = vehicle_.takeoff(p_.default_takeoff_alt_m);
+    if (r == Result::accepted) mode_ = FlightMode::auto_takeoff;
+    return to_mav(r);
+  }
+  if (main == kPx4MainAuto) return MavResult::unsupported;  // missions, RTL...: not simulated
+  if (main >= kPx4MainManual && main <= kPx4MainRattitude) {
+    notice(4, "Mode denied: no manual control");  // RC modes without RC
+    return MavResult::temporarily_rejected;
+  }
+  return MavResult::denied;
+}
+
+MavResult Px4Facade::handle_gripper(const CommandLong& c) {
+  const float id = c.param[0], action = c.param[1];
+  if (!(id >= 1.0f && id <= static_cast<float>(p_.gripper_count)) || std::floor(id) != id) {
+    return MavResult::denied;
+  }
+  if (action != 0.0f && action != 1.0f) return MavResult::denied;
+  return to_mav(vehicle_.gripper(action == 1.0f ? GripperAction::close : GripperAction::open));
+}
+
+// ---- outputs -----------------------------------------------------------------------------------
+
+Px4Status Px4Facade::status() const {
+  Px4Status st;
+  const MulticopterState& s = vehicle_.state();
+  st.armed = s.armed;
+  st.base_mode = static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (s.armed ? kModeFlagSafetyArmed : 0));
+  st.mode = mode_;
+  st.custom_mode = custom_mode_of(mode_);
+  st.system_status = s.armed ? 4 : 3;
+  switch (s.phase) {
+    case Phase::on_ground: st.landed_state = 1; break;
+    case Phase::in_air: st.landed_state = 2; break;
+    case Phase::taking_off: st.landed_state = 3; break;
+    case Phase::landing: st.landed_state = 4; break;
+  }
+  st.gcs_link_ok = gcs_ok();
+  st.offboard_stream_ok = stream_ok();
+  st.now_us = now_us_;
+  return st;
+}
+
+Telemetry Px4Facade::telemetry() const {
+  Telemetry t = vehicle_.telemetry();
+  t.now_us = now_us_;
+  t.mode = to_string(mode_);
+  return t;
+}
+
+std::int32_t Px4Facade::message_interval_us(std::uint32_t msg_id) const {
+  for (const auto& e : intervals_) {
+    if (e.first == msg_id) return e.second;
+  }
+  return 0;
+}
+
+}  // namespace g2u::sim
