@@ -69,6 +69,8 @@ TEST(WorldLoader, ErrorsNameTheFieldAndTheFault) {
        "duplicate name \"a\""},
       {"{\n  \"name\": \"x\",\n  \"bounds\": {\n    \"north_m\": [0, 1],, \n  }\n}", "w:4:23: invalid JSON"},
       {"[1, 2]", "w: expected an object, got array"},
+      {R"({"obstacles":[{"type":"cylinder","name":"post","north_m":0.2,"east_m":0,"radius_m":0.5,"alt_m":[0,2]}]})",
+       "start: lies inside obstacle \"post\""},
   };
   for (const ErrorCase& c : cases) {
     const WorldLoad r = parse_world(c.json, "w");

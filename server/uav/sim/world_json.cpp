@@ -203,6 +203,23 @@ void check_unique_names(const World& w) {
   for (const auto& o : w.objects) check(o.name, "objects (" + o.name + ")");
 }
 
+/// The drone starts on the ground: its start point must not lie inside an obstacle's footprint.
+void check_start_is_free(const World& w) {
+  const Vec3 p = w.start.pos_ned_m;
+  for (const BoxObstacle& b : w.boxes) {
+    if (b.max_ned_m.z >= 0.0 && p.x >= b.min_ned_m.x && p.x <= b.max_ned_m.x &&
+        p.y >= b.min_ned_m.y && p.y <= b.max_ned_m.y) {
+      fail("start", "lies inside obstacle \"" + b.name + "\"");
+    }
+  }
+  for (const CylinderObstacle& c : w.cylinders) {
+    const double dn = p.x - c.north_m, de = p.y - c.east_m;
+    if (c.bottom_alt_m <= 0.0 && dn * dn + de * de <= c.radius_m * c.radius_m) {
+      fail("start", "lies inside obstacle \"" + c.name + "\"");
+    }
+  }
+}
+
 World read_world(const json& j) {
   const Obj root(j, "", {"version", "name", "bounds", "start", "wind", "obstacles", "gates", "objects"});
   if (root.has("version") && !(root.at("version").is_number_integer() && root.at("version").get<int>() == 1)) {
@@ -217,6 +234,7 @@ World read_world(const json& j) {
   read_array(root, "gates", w, read_gate);
   read_array(root, "objects", w, read_object);
   check_unique_names(w);
+  check_start_is_free(w);
   return w;
 }
 
