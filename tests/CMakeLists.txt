@@ -42,6 +42,7 @@ if(G2U_BUILD_BENCH)
     target_link_libraries(g2u_bench PRIVATE g2u_pipeline benchmark::benchmark_main g2u_warnings)
     target_link_libraries(g2u_bench PRIVATE g2u_mavlink)
     target_link_libraries(g2u_bench PRIVATE g2u_uavsim)
+    target_link_libraries(g2u_bench PRIVATE g2u_app)  # estimator bench reads BROAD via app/imu_csv
     target_compile_definitions(g2u_bench PRIVATE G2U_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                G2U_BROAD_DIR="${G2U_SHARED_DIR}/broad")
   endif()
