@@ -453,5 +453,16 @@ TEST(Multicopter, ClimbSetpointOnTheGroundLiftsOff) {
   EXPECT_EQ(m.telemetry().landed, LandedState::on_ground);
 }
 
+TEST(Multicopter, InvalidParamsFallBackToDefaults) {
+  MulticopterParams p;
+  p.max_accel_m_s2 = -1.0;
+  p.velocity_tau_s = std::nan("");
+  p.max_horizontal_speed_m_s = 0.0;
+  const Multicopter m(p, open_world());
+  EXPECT_EQ(m.params().max_accel_m_s2, 4.0);
+  EXPECT_EQ(m.params().velocity_tau_s, 0.4);
+  EXPECT_EQ(m.params().max_horizontal_speed_m_s, 12.0);
+}
+
 }  // namespace
 }  // namespace g2u::sim

@@ -278,5 +278,33 @@ TEST(WorldInFlight, HardImpactDropsThePayload) {
   EXPECT_NEAR(m.state().objects[0].pos_ned_m.z, -0.2, 1e-12);  // fell to the ground
 }
 
+TEST(WorldInFlight, WarehouseGateRunAndPickup) {
+  const WorldLoad load = load_world_file(std::string(G2U_SOURCE_DIR) + "/data/worlds/warehouse.json");
+  ASSERT_TRUE(load.world) << load.error;
+  Multicopter m({}, *load.world);
+  fly_to_hover(m, 1.3);
+  m.set_velocity({3, 0, 0, 0});  // straight up the aisle, through gate_1
+  run(m, 4.5);
+  m.hold();
+  run(m, 4.0);
+  auto ev = m.take_events();
+  const auto passes = of_kind(ev, EventKind::gate_passed);
+  ASSERT_EQ(passes.size(), 1u);
+  EXPECT_EQ(passes[0].name, "gate_1");
+  EXPECT_EQ(passes[0].direction, 1);
+  EXPECT_TRUE(of_kind(ev, EventKind::collision).empty());
+  // Back to parcel_red (north 3, east 2, grasp point at 0.2 m): hover 0.15 m above it and grab.
+  MulticopterState s = m.state();
+  s.pos_ned_m = {3.0, 2.0, -0.35 - 0.15};
+  s.vel_ned_m_s = {};
+  m.set_state(s);
+  m.hold();
+  run(m, 3.0);
+  ASSERT_EQ(m.gripper(GripperAction::close), Result::accepted);
+  ev = m.take_events();
+  ASSERT_EQ(of_kind(ev, EventKind::object_grasped).size(), 1u);
+  EXPECT_EQ(of_kind(ev, EventKind::object_grasped)[0].name, "parcel_red");
+}
+
 }  // namespace
 }  // namespace g2u::sim

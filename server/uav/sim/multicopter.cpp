@@ -78,11 +78,20 @@ Multicopter::Multicopter(const MulticopterParams& p, World world)
   p_.substep_s = clamp(positive_or(p_.substep_s, 0.002), 1e-4, 0.02);
   substep_ns_ = std::llround(p_.substep_s * kNsPerS);
   h_ = static_cast<double>(substep_ns_) / kNsPerS;
-  p_.max_dt_s = positive_or(p_.max_dt_s, 1.0);
-  p_.velocity_tau_s = positive_or(p_.velocity_tau_s, 0.4);
-  p_.yaw_rate_tau_s = positive_or(p_.yaw_rate_tau_s, 0.15);
-  p_.wind_estimate_tau_s = positive_or(p_.wind_estimate_tau_s, 1.5);
-  p_.mass_kg = positive_or(p_.mass_kg, 1.5);
+  // Anything that must be positive falls back to its default when it is not (or is NaN).
+  const MulticopterParams d;
+  for (auto field : {&MulticopterParams::max_dt_s, &MulticopterParams::velocity_tau_s,
+                     &MulticopterParams::max_accel_m_s2, &MulticopterParams::max_vertical_accel_m_s2,
+                     &MulticopterParams::max_horizontal_speed_m_s, &MulticopterParams::max_climb_rate_m_s,
+                     &MulticopterParams::max_descent_rate_m_s, &MulticopterParams::max_yaw_rate_deg_s,
+                     &MulticopterParams::yaw_rate_tau_s, &MulticopterParams::max_yaw_accel_deg_s2,
+                     &MulticopterParams::position_gain_1_s, &MulticopterParams::hold_max_speed_m_s,
+                     &MulticopterParams::takeoff_climb_rate_m_s, &MulticopterParams::takeoff_tolerance_m,
+                     &MulticopterParams::min_takeoff_alt_m, &MulticopterParams::max_takeoff_alt_m,
+                     &MulticopterParams::land_descent_rate_m_s, &MulticopterParams::radius_m,
+                     &MulticopterParams::wind_estimate_tau_s, &MulticopterParams::mass_kg}) {
+    p_.*field = positive_or(p_.*field, d.*field);
+  }
   reset();
 }
 
