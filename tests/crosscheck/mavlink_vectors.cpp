@@ -15,64 +15,106 @@ using namespace g2u::mavlink;
 using nlohmann::json;
 
 json fields(const Heartbeat& m) {
-  return {{"customMode", m.custom_mode}, {"type", m.type}, {"autopilot", m.autopilot},
-          {"baseMode", m.base_mode}, {"systemStatus", m.system_status},
-          {"mavlinkVersion", m.mavlink_version}};
+  return {{"customMode", m.custom_mode},     {"type", m.type},
+          {"autopilot", m.autopilot},        {"baseMode", m.base_mode},
+          {"systemStatus", m.system_status}, {"mavlinkVersion", m.mavlink_version}};
 }
 json fields(const SysStatus& m) {
   return {{"onboardControlSensorsPresent", m.sensors_present},
           {"onboardControlSensorsEnabled", m.sensors_enabled},
           {"onboardControlSensorsHealth", m.sensors_health},
-          {"load", m.load_permille}, {"voltageBattery", m.voltage_battery_mV},
-          {"currentBattery", m.current_battery_cA}, {"dropRateComm", m.drop_rate_comm_cpct},
-          {"errorsComm", m.errors_comm}, {"errorsCount1", m.errors_count1},
-          {"errorsCount2", m.errors_count2}, {"errorsCount3", m.errors_count3},
-          {"errorsCount4", m.errors_count4}, {"batteryRemaining", m.battery_remaining_pct},
+          {"load", m.load_permille},
+          {"voltageBattery", m.voltage_battery_mV},
+          {"currentBattery", m.current_battery_cA},
+          {"dropRateComm", m.drop_rate_comm_cpct},
+          {"errorsComm", m.errors_comm},
+          {"errorsCount1", m.errors_count1},
+          {"errorsCount2", m.errors_count2},
+          {"errorsCount3", m.errors_count3},
+          {"errorsCount4", m.errors_count4},
+          {"batteryRemaining", m.battery_remaining_pct},
           {"onboardControlSensorsPresentExtended", m.sensors_present_extended},
           {"onboardControlSensorsEnabledExtended", m.sensors_enabled_extended},
           {"onboardControlSensorsHealthExtended", m.sensors_health_extended}};
 }
 json fields(const Attitude& m) {
-  return {{"timeBootMs", m.time_boot_ms}, {"roll", m.roll_rad}, {"pitch", m.pitch_rad},
-          {"yaw", m.yaw_rad}, {"rollspeed", m.rollspeed_rad_s},
-          {"pitchspeed", m.pitchspeed_rad_s}, {"yawspeed", m.yawspeed_rad_s}};
+  return {{"timeBootMs", m.time_boot_ms},   {"roll", m.roll_rad},
+          {"pitch", m.pitch_rad},           {"yaw", m.yaw_rad},
+          {"rollspeed", m.rollspeed_rad_s}, {"pitchspeed", m.pitchspeed_rad_s},
+          {"yawspeed", m.yawspeed_rad_s}};
 }
 json fields(const LocalPositionNed& m) {
-  return {{"timeBootMs", m.time_boot_ms}, {"x", m.x_m}, {"y", m.y_m}, {"z", m.z_m},
-          {"vx", m.vx_m_s}, {"vy", m.vy_m_s}, {"vz", m.vz_m_s}};
+  return {{"timeBootMs", m.time_boot_ms},
+          {"x", m.x_m},
+          {"y", m.y_m},
+          {"z", m.z_m},
+          {"vx", m.vx_m_s},
+          {"vy", m.vy_m_s},
+          {"vz", m.vz_m_s}};
 }
 json fields(const GlobalPositionInt& m) {
-  return {{"timeBootMs", m.time_boot_ms}, {"lat", m.lat_degE7}, {"lon", m.lon_degE7},
-          {"alt", m.alt_mm}, {"relativeAlt", m.relative_alt_mm}, {"vx", m.vx_cm_s},
-          {"vy", m.vy_cm_s}, {"vz", m.vz_cm_s}, {"hdg", m.hdg_cdeg}};
+  return {{"timeBootMs", m.time_boot_ms},
+          {"lat", m.lat_degE7},
+          {"lon", m.lon_degE7},
+          {"alt", m.alt_mm},
+          {"relativeAlt", m.relative_alt_mm},
+          {"vx", m.vx_cm_s},
+          {"vy", m.vy_cm_s},
+          {"vz", m.vz_cm_s},
+          {"hdg", m.hdg_cdeg}};
 }
 json fields(const ManualControl& m) {
-  json j = {{"x", m.x}, {"y", m.y}, {"z", m.z}, {"r", m.r}, {"buttons", m.buttons},
-            {"target", m.target}, {"buttons2", m.buttons2},
-            {"enabledExtensions", m.enabled_extensions}, {"s", m.s}, {"t", m.t}};
+  json j = {{"x", m.x},
+            {"y", m.y},
+            {"z", m.z},
+            {"r", m.r},
+            {"buttons", m.buttons},
+            {"target", m.target},
+            {"buttons2", m.buttons2},
+            {"enabledExtensions", m.enabled_extensions},
+            {"s", m.s},
+            {"t", m.t}};
   for (std::size_t i = 0; i < m.aux.size(); ++i) j["aux" + std::to_string(i + 1)] = m.aux[i];
   return j;
 }
 json fields(const VfrHud& m) {
-  return {{"airspeed", m.airspeed_m_s}, {"groundspeed", m.groundspeed_m_s}, {"alt", m.alt_m},
-          {"climb", m.climb_m_s}, {"heading", m.heading_deg}, {"throttle", m.throttle_pct}};
+  return {{"airspeed", m.airspeed_m_s},
+          {"groundspeed", m.groundspeed_m_s},
+          {"alt", m.alt_m},
+          {"climb", m.climb_m_s},
+          {"heading", m.heading_deg},
+          {"throttle", m.throttle_pct}};
 }
 json fields(const CommandLong& m) {
-  json j = {{"command", m.command}, {"targetSystem", m.target_system},
-            {"targetComponent", m.target_component}, {"confirmation", m.confirmation}};
+  json j = {{"command", m.command},
+            {"targetSystem", m.target_system},
+            {"targetComponent", m.target_component},
+            {"confirmation", m.confirmation}};
   for (std::size_t i = 0; i < m.param.size(); ++i) j["_param" + std::to_string(i + 1)] = m.param[i];
   return j;
 }
 json fields(const CommandAck& m) {
-  return {{"command", m.command}, {"result", m.result}, {"progress", m.progress_pct},
-          {"resultParam2", m.result_param2}, {"targetSystem", m.target_system},
+  return {{"command", m.command},
+          {"result", m.result},
+          {"progress", m.progress_pct},
+          {"resultParam2", m.result_param2},
+          {"targetSystem", m.target_system},
           {"targetComponent", m.target_component}};
 }
 json target_fields(const PositionTargetFields& m) {
-  return {{"timeBootMs", m.time_boot_ms}, {"x", m.x_m}, {"y", m.y_m}, {"z", m.z_m},
-          {"vx", m.vx_m_s}, {"vy", m.vy_m_s}, {"vz", m.vz_m_s}, {"afx", m.afx_m_s2},
-          {"afy", m.afy_m_s2}, {"afz", m.afz_m_s2}, {"yaw", m.yaw_rad},
-          {"yawRate", m.yaw_rate_rad_s}, {"typeMask", m.type_mask},
+  return {{"timeBootMs", m.time_boot_ms},
+          {"x", m.x_m},
+          {"y", m.y_m},
+          {"z", m.z_m},
+          {"vx", m.vx_m_s},
+          {"vy", m.vy_m_s},
+          {"vz", m.vz_m_s},
+          {"afx", m.afx_m_s2},
+          {"afy", m.afy_m_s2},
+          {"afz", m.afz_m_s2},
+          {"yaw", m.yaw_rad},
+          {"yawRate", m.yaw_rate_rad_s},
+          {"typeMask", m.type_mask},
           {"coordinateFrame", m.coordinate_frame}};
 }
 json fields(const SetPositionTargetLocalNed& m) {
@@ -83,20 +125,27 @@ json fields(const SetPositionTargetLocalNed& m) {
 }
 json fields(const PositionTargetLocalNed& m) { return target_fields(m); }
 json fields(const BatteryStatus& m) {
-  return {{"currentConsumed", m.current_consumed_mAh}, {"energyConsumed", m.energy_consumed_hJ},
-          {"temperature", m.temperature_cdegC}, {"voltages", m.voltages_mV},
-          {"currentBattery", m.current_battery_cA}, {"id", m.id},
-          {"batteryFunction", m.battery_function}, {"type", m.type},
-          {"batteryRemaining", m.battery_remaining_pct}, {"timeRemaining", m.time_remaining_s},
-          {"chargeState", m.charge_state}, {"voltagesExt", m.voltages_ext_mV}, {"mode", m.mode},
+  return {{"currentConsumed", m.current_consumed_mAh},
+          {"energyConsumed", m.energy_consumed_hJ},
+          {"temperature", m.temperature_cdegC},
+          {"voltages", m.voltages_mV},
+          {"currentBattery", m.current_battery_cA},
+          {"id", m.id},
+          {"batteryFunction", m.battery_function},
+          {"type", m.type},
+          {"batteryRemaining", m.battery_remaining_pct},
+          {"timeRemaining", m.time_remaining_s},
+          {"chargeState", m.charge_state},
+          {"voltagesExt", m.voltages_ext_mV},
+          {"mode", m.mode},
           {"faultBitmask", m.fault_bitmask}};
 }
 json fields(const ExtendedSysState& m) {
   return {{"vtolState", m.vtol_state}, {"landedState", m.landed_state}};
 }
 json fields(const Statustext& m) {
-  return {{"severity", m.severity}, {"text", m.text_string()}, {"id", m.id},
-          {"chunkSeq", m.chunk_seq}};
+  return {
+      {"severity", m.severity}, {"text", m.text_string()}, {"id", m.id}, {"chunkSeq", m.chunk_seq}};
 }
 
 std::string to_hex(const std::vector<std::uint8_t>& v) {
@@ -111,7 +160,7 @@ std::string to_hex(const std::vector<std::uint8_t>& v) {
 
 template <class M>
 void emit(Encoder& e, const M& m) {
-  const json j = {{"name", M::kName}, {"msgid", M::kId}, {"seq", e.next_seq()},
+  const json j = {{"name", M::kName},   {"msgid", M::kId},      {"seq", e.next_seq()},
                   {"sysid", e.sysid()}, {"compid", e.compid()}, {"hex", to_hex(e.encode(m))},
                   {"fields", fields(m)}};
   std::cout << j.dump() << "\n";
@@ -186,14 +235,20 @@ void decode_stdin() {
     if (frames.size() != 1) {
       const auto& c = p.counters();
       out = {{"error", "expected one frame, got " + std::to_string(frames.size())},
-             {"bad_crc", c.bad_crc}, {"unknown_msgid", c.unknown_msgid},
+             {"bad_crc", c.bad_crc},
+             {"unknown_msgid", c.unknown_msgid},
              {"garbage_bytes", c.garbage_bytes}};
     } else {
       const Frame& f = frames[0];
-      out = {{"msgid", f.msgid}, {"seq", f.seq}, {"sysid", f.sysid}, {"compid", f.compid},
-             {"len", f.len}, {"crc", f.checksum}};
+      out = {{"msgid", f.msgid},   {"seq", f.seq}, {"sysid", f.sysid},
+             {"compid", f.compid}, {"len", f.len}, {"crc", f.checksum}};
       if (const auto m = decode(f)) {
-        std::visit([&](const auto& msg) { out["name"] = msg.kName; out["fields"] = fields(msg); }, *m);
+        std::visit(
+            [&](const auto& msg) {
+              out["name"] = msg.kName;
+              out["fields"] = fields(msg);
+            },
+            *m);
       } else {
         out["error"] = "not decodable";
       }

@@ -1,7 +1,7 @@
 // CommandQueue: retries with confirmation, ACK matching, IN_PROGRESS, timeout, ordering, refusal.
-#include <gtest/gtest.h>
-
 #include "uav/mavlink/command_queue.hpp"
+
+#include <gtest/gtest.h>
 
 namespace g2u::mavlink {
 namespace {
@@ -23,16 +23,17 @@ CommandAck ack(std::uint16_t id, std::uint8_t result) {
 
 struct Step {
   TimeUs t_us;
-  int ack_result;          ///< -1: none; else the ACK delivered before polling at t_us
-  int expect_sent_conf;    ///< -1: nothing sent; else the confirmation of the transmission
-  int expect_outcome;      ///< -1: not done; else static_cast<int>(CommandOutcome)
+  int ack_result;        ///< -1: none; else the ACK delivered before polling at t_us
+  int expect_sent_conf;  ///< -1: nothing sent; else the confirmation of the transmission
+  int expect_outcome;    ///< -1: not done; else static_cast<int>(CommandOutcome)
 };
 
 void run(const std::vector<Step>& steps) {
   CommandQueue q;  // defaults: 0.5 s retry, 4 attempts
   q.submit(cmd(kCmdComponentArmDisarm), 0);
   for (const Step& s : steps) {
-    if (s.ack_result >= 0) q.on_ack(ack(kCmdComponentArmDisarm, static_cast<std::uint8_t>(s.ack_result)), s.t_us);
+    if (s.ack_result >= 0)
+      q.on_ack(ack(kCmdComponentArmDisarm, static_cast<std::uint8_t>(s.ack_result)), s.t_us);
     std::vector<CommandLong> sent;
     std::vector<CommandResult> done;
     q.poll(s.t_us, sent, done);
@@ -67,13 +68,13 @@ TEST(CommandQueue, RetriesThenTimesOut) {
 }
 
 TEST(CommandQueue, AckAcceptedAfterOneRetry) {
-  run({{0, -1, 0, -1}, {500'000, -1, 1, -1}, {700'000, kResultAccepted, -1, kAccepted},
+  run({{0, -1, 0, -1},
+       {500'000, -1, 1, -1},
+       {700'000, kResultAccepted, -1, kAccepted},
        {1'500'000, -1, -1, -1}});
 }
 
-TEST(CommandQueue, DeniedIsFinal) {
-  run({{0, -1, 0, -1}, {100'000, kResultDenied, -1, kDenied}});
-}
+TEST(CommandQueue, DeniedIsFinal) { run({{0, -1, 0, -1}, {100'000, kResultDenied, -1, kDenied}}); }
 
 TEST(CommandQueue, InProgressWaitsWithoutResending) {
   run({{0, -1, 0, -1},
@@ -83,7 +84,9 @@ TEST(CommandQueue, InProgressWaitsWithoutResending) {
 }
 
 TEST(CommandQueue, InProgressTimesOut) {
-  run({{0, -1, 0, -1}, {200'000, kResultInProgress, -1, -1}, {10'199'999, -1, -1, -1},
+  run({{0, -1, 0, -1},
+       {200'000, kResultInProgress, -1, -1},
+       {10'199'999, -1, -1, -1},
        {10'200'000, -1, -1, kTimeout}});
 }
 

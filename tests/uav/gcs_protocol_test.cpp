@@ -1,11 +1,12 @@
 // GcsProtocol: table-driven scenarios with explicit time against a scripted vehicle.
+#include "uav/mavlink/gcs_protocol.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <functional>
 
 #include "uav/mavlink/flight_modes.hpp"
-#include "uav/mavlink/gcs_protocol.hpp"
 
 namespace g2u::mavlink {
 namespace {
@@ -20,19 +21,25 @@ struct Harness {
   GcsProtocol gcs;
   Encoder vehicle{1, 1};
   TimeUs t = 0;
-  struct Sent { TimeUs t_us; Message msg; };
+  struct Sent {
+    TimeUs t_us;
+    Message msg;
+  };
   std::vector<Sent> sent;
   std::vector<CommandResult> results;
   std::vector<std::pair<TimeUs, GcsEvent>> events;
 
   template <class M>
-  void vehicle_sends(const M& m) { gcs.on_datagram(vehicle.encode(m), t); }
+  void vehicle_sends(const M& m) {
+    gcs.on_datagram(vehicle.encode(m), t);
+  }
 
   void heartbeat(std::uint8_t autopilot, std::uint32_t custom_mode, bool armed = false) {
     Heartbeat hb;
     hb.type = kMavTypeQuadrotor;
     hb.autopilot = autopilot;
-    hb.base_mode = static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (armed ? kModeFlagSafetyArmed : 0));
+    hb.base_mode =
+        static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (armed ? kModeFlagSafetyArmed : 0));
     hb.custom_mode = custom_mode;
     hb.system_status = kStateStandby;
     vehicle_sends(hb);
@@ -90,7 +97,9 @@ struct Harness {
       poll();
     }
   }
-  void run_until(TimeUs end, TimeUs dt) { run_until(end, dt, [] {}); }
+  void run_until(TimeUs end, TimeUs dt) {
+    run_until(end, dt, [] {});
+  }
 };
 
 FlightCommand velocity(double fwd, double right, double down, double yaw_deg_s) {
@@ -129,7 +138,8 @@ TEST(GcsProtocol, SetpointsStreamAt20HzAndAtOnceOnChange) {
   h.run_until(1 * kS, 10 * kMs, [&] { h.gcs.set_velocity(a, h.t); });
   auto sps = h.sent_of<SetPositionTargetLocalNed>();
   ASSERT_EQ(sps.size(), 21u);  // t = 0, 50, ..., 1000 ms
-  for (std::size_t i = 0; i < sps.size(); ++i) EXPECT_EQ(sps[i].first, static_cast<TimeUs>(i) * 50 * kMs);
+  for (std::size_t i = 0; i < sps.size(); ++i)
+    EXPECT_EQ(sps[i].first, static_cast<TimeUs>(i) * 50 * kMs);
   const auto& sp = sps.back().second;
   EXPECT_EQ(sp.coordinate_frame, kFrameBodyNed);
   EXPECT_EQ(sp.type_mask, 1479);
@@ -180,7 +190,11 @@ TEST(GcsProtocol, StaleInputHoversThenStops) {
 }
 
 TEST(GcsProtocol, SetpointInputIsSanitised) {
-  struct Row { FlightCommand in; float vx, vy, vz, yaw_rad_s; std::uint64_t rejected; };
+  struct Row {
+    FlightCommand in;
+    float vx, vy, vz, yaw_rad_s;
+    std::uint64_t rejected;
+  };
   FlightCommand off = velocity(5, 5, 5, 5);
   off.motion_enabled = false;
   const Row rows[] = {
@@ -241,14 +255,38 @@ TEST(GcsProtocol, CommandParameters) {
     std::array<float, 7> params;  // NaN = expect NaN
   };
   const Row rows[] = {
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.disarm(t); }, kCmdComponentArmDisarm, {0, 0, 0, 0, 0, 0, 0}},
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.disarm(t, true); }, kCmdComponentArmDisarm, {0, 21196, 0, 0, 0, 0, 0}},
-      {kAutopilotArdupilot, [](GcsProtocol& g, TimeUs t) { g.takeoff(2.5, t); }, kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, 2.5f}},
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.takeoff(2.5, t); }, kCmdNavTakeoff, {0, 0, 0, NAN, NAN, NAN, 490.5f}},
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.land(t); }, kCmdNavLand, {0, 0, 0, 0, 0, 0, 0}},
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.set_gripper(true, t); }, kCmdDoGripper, {1, 1, 0, 0, 0, 0, 0}},
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.set_gripper(false, t); }, kCmdDoGripper, {1, 0, 0, 0, 0, 0, 0}},
-      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.set_message_interval(33, 200000, t); }, kCmdSetMessageInterval, {33, 200000, 0, 0, 0, 0, 0}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.disarm(t); },
+       kCmdComponentArmDisarm,
+       {0, 0, 0, 0, 0, 0, 0}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.disarm(t, true); },
+       kCmdComponentArmDisarm,
+       {0, 21196, 0, 0, 0, 0, 0}},
+      {kAutopilotArdupilot,
+       [](GcsProtocol& g, TimeUs t) { g.takeoff(2.5, t); },
+       kCmdNavTakeoff,
+       {0, 0, 0, 0, 0, 0, 2.5f}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.takeoff(2.5, t); },
+       kCmdNavTakeoff,
+       {0, 0, 0, NAN, NAN, NAN, 490.5f}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.land(t); },
+       kCmdNavLand,
+       {0, 0, 0, 0, 0, 0, 0}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.set_gripper(true, t); },
+       kCmdDoGripper,
+       {1, 1, 0, 0, 0, 0, 0}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.set_gripper(false, t); },
+       kCmdDoGripper,
+       {1, 0, 0, 0, 0, 0, 0}},
+      {kAutopilotPx4,
+       [](GcsProtocol& g, TimeUs t) { g.set_message_interval(33, 200000, t); },
+       kCmdSetMessageInterval,
+       {33, 200000, 0, 0, 0, 0, 0}},
   };
   for (const Row& r : rows) {
     GcsParams p;
@@ -342,7 +380,8 @@ TEST(GcsProtocol, ArduPilotGuidedResentUntilHeartbeatShowsIt) {
       h.ack(kCmdDoSetMode, kResultAccepted);  // acked, but reverted during start-up the first time
       ++acked;
     }
-    if (h.t % (500 * kMs) == 0) h.heartbeat(kAutopilotArdupilot, acked >= 2 ? kCopterGuided : kCopterLoiter);
+    if (h.t % (500 * kMs) == 0)
+      h.heartbeat(kAutopilotArdupilot, acked >= 2 ? kCopterGuided : kCopterLoiter);
   });
   const auto modes = h.commands(kCmdDoSetMode);
   ASSERT_EQ(modes.size(), 2u);
@@ -388,11 +427,12 @@ TEST(GcsProtocol, LinkLossAndReconnection) {
   h.run_until(1 * kS, 10 * kMs, [&] {
     // The vehicle acks every SET_MESSAGE_INTERVAL 10 ms after it was sent.
     const auto iv = h.commands(kCmdSetMessageInterval);
-    if (!iv.empty() && h.t == iv.back().first + 10 * kMs) h.ack(kCmdSetMessageInterval, kResultAccepted);
+    if (!iv.empty() && h.t == iv.back().first + 10 * kMs)
+      h.ack(kCmdSetMessageInterval, kResultAccepted);
     if (h.t % kS == 0) h.heartbeat(kAutopilotPx4, 0, true);
   });
   EXPECT_EQ(h.commands(kCmdSetMessageInterval).size(), 5u);
-  h.gcs.arm(h.t);  // never acked
+  h.gcs.arm(h.t);                            // never acked
   h.run_until(4 * kS + 10 * kMs, 10 * kMs);  // no heartbeat after 1 s
   ASSERT_EQ(h.event_count(GcsEvent::link_lost), 1);
   EXPECT_EQ(h.events.back().first, 4 * kS + 10 * kMs);  // first poll more than 3 s after
@@ -431,7 +471,8 @@ TEST(GcsProtocol, ArmTimesOutWhenNeverAcked) {
     EXPECT_EQ(arms[i].second.confirmation, i);
   }
   bool timed_out = false;
-  for (const auto& r : h.results) timed_out |= (r.command == kCmdComponentArmDisarm && r.outcome == CommandOutcome::timeout);
+  for (const auto& r : h.results)
+    timed_out |= (r.command == kCmdComponentArmDisarm && r.outcome == CommandOutcome::timeout);
   EXPECT_TRUE(timed_out);
 }
 

@@ -23,7 +23,8 @@ std::string hex(const std::vector<std::uint8_t>& v) {
 
 TEST(MavlinkCrc, CheckValueOfCrc16Mcrf4xx) {
   const std::string s = "123456789";
-  const auto crc = crc_calculate(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
+  const auto crc =
+      crc_calculate(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
   EXPECT_EQ(crc, 0x6F91);  // the catalogued check value of CRC-16/MCRF4XX
 }
 
@@ -50,9 +51,10 @@ TEST(MavlinkVectors, SetPositionTargetSeq1) {
   sp.vx_m_s = 1.5f;
   sp.vy_m_s = -0.5f;
   sp.yaw_rate_rad_s = 0.2f;
-  EXPECT_EQ(hex(e.encode(sp)),
-            "fd35000001ffbe540000e80300000000000000000000000000000000c03f000000bf00000000000000000000"
-            "00000000000000000000cdcc4c3ec705010108d7ec");
+  EXPECT_EQ(
+      hex(e.encode(sp)),
+      "fd35000001ffbe540000e80300000000000000000000000000000000c03f000000bf00000000000000000000"
+      "00000000000000000000cdcc4c3ec705010108d7ec");
 }
 
 TEST(MavlinkVectors, CommandLongArmSeq3Truncated) {
@@ -65,8 +67,9 @@ TEST(MavlinkVectors, CommandLongArmSeq3Truncated) {
   c.target_component = 1;
   const auto frame = e.encode(c);
   EXPECT_EQ(frame[1], 32);  // confirmation 0 truncated
-  EXPECT_EQ(hex(frame),
-            "fd20000003ffbe4c00000000803f00000000000000000000000000000000000000000000000090010101ac91");
+  EXPECT_EQ(
+      hex(frame),
+      "fd20000003ffbe4c00000000803f00000000000000000000000000000000000000000000000090010101ac91");
 }
 
 TEST(MavlinkEncoder, AllZeroPayloadKeepsFirstByte) {
@@ -96,10 +99,10 @@ TEST(MavlinkEncoder, SeqWrapsAndMsgidIs24BitLittleEndian) {
 TEST(MavlinkTable, KnownMessagesMatchReference) {
   // id, len v1, len v2, CRC_EXTRA as in REFERENCE.md's table.
   const std::tuple<std::uint32_t, int, int, int> rows[] = {
-      {0, 9, 9, 50},      {1, 31, 43, 124},   {30, 28, 28, 39},   {32, 28, 28, 185},
-      {33, 28, 28, 104},  {69, 11, 30, 243},  {74, 20, 20, 20},   {76, 33, 33, 152},
-      {77, 3, 10, 143},   {84, 53, 53, 143},  {85, 51, 51, 140},  {147, 36, 54, 154},
-      {245, 2, 2, 130},   {253, 51, 54, 83}};
+      {0, 9, 9, 50},     {1, 31, 43, 124},  {30, 28, 28, 39},  {32, 28, 28, 185},
+      {33, 28, 28, 104}, {69, 11, 30, 243}, {74, 20, 20, 20},  {76, 33, 33, 152},
+      {77, 3, 10, 143},  {84, 53, 53, 143}, {85, 51, 51, 140}, {147, 36, 54, 154},
+      {245, 2, 2, 130},  {253, 51, 54, 83}};
   EXPECT_EQ(known_messages().size(), std::size(rows));
   for (const auto& [id, v1, v2, extra] : rows) {
     const MessageInfo* m = find_message_info(id);
@@ -115,8 +118,12 @@ TEST(MavlinkTable, KnownMessagesMatchReference) {
 // ---- Round trip of every message type with non-trivial values ----
 
 Heartbeat sample(Heartbeat) {
-  return {.custom_mode = 0x00060000, .type = 2, .autopilot = 12, .base_mode = 129,
-          .system_status = 4, .mavlink_version = 3};
+  return {.custom_mode = 0x00060000,
+          .type = 2,
+          .autopilot = 12,
+          .base_mode = 129,
+          .system_status = 4,
+          .mavlink_version = 3};
 }
 SysStatus sample(SysStatus) {
   SysStatus m;
@@ -139,7 +146,9 @@ SysStatus sample(SysStatus) {
   return m;
 }
 Attitude sample(Attitude) { return {123456, 0.1f, -0.2f, 3.0f, -0.01f, 0.02f, -1.5f}; }
-LocalPositionNed sample(LocalPositionNed) { return {99, 1.25f, -3.5f, -10.0f, 0.5f, -0.25f, 0.125f}; }
+LocalPositionNed sample(LocalPositionNed) {
+  return {99, 1.25f, -3.5f, -10.0f, 0.5f, -0.25f, 0.125f};
+}
 GlobalPositionInt sample(GlobalPositionInt) {
   return {5000, 473977418, 85455939, 488123, 10456, -150, 220, -33, 27000};
 }

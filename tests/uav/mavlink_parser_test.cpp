@@ -15,7 +15,8 @@ using Bytes = std::vector<std::uint8_t>;
 std::uint16_t crc_bitwise(const std::uint8_t* p, std::size_t n, std::uint16_t crc = 0xFFFF) {
   for (std::size_t i = 0; i < n; ++i) {
     crc ^= p[i];
-    for (int b = 0; b < 8; ++b) crc = (crc & 1) ? static_cast<std::uint16_t>((crc >> 1) ^ 0x8408) : crc >> 1;
+    for (int b = 0; b < 8; ++b)
+      crc = (crc & 1) ? static_cast<std::uint16_t>((crc >> 1) ^ 0x8408) : crc >> 1;
   }
   return crc;
 }
@@ -24,8 +25,14 @@ std::uint16_t crc_bitwise(const std::uint8_t* p, std::size_t n, std::uint16_t cr
 bool crc_ok(const Frame& f) {
   const MessageInfo* info = find_message_info(f.msgid);
   if (info == nullptr) return false;
-  Bytes h = {static_cast<std::uint8_t>(f.len), f.incompat_flags, f.compat_flags, f.seq, f.sysid, f.compid,
-             static_cast<std::uint8_t>(f.msgid), static_cast<std::uint8_t>(f.msgid >> 8),
+  Bytes h = {static_cast<std::uint8_t>(f.len),
+             f.incompat_flags,
+             f.compat_flags,
+             f.seq,
+             f.sysid,
+             f.compid,
+             static_cast<std::uint8_t>(f.msgid),
+             static_cast<std::uint8_t>(f.msgid >> 8),
              static_cast<std::uint8_t>(f.msgid >> 16)};
   h.insert(h.end(), f.payload.begin(), f.payload.begin() + f.len);
   h.push_back(info->crc_extra);
@@ -42,8 +49,14 @@ Bytes telemetry_stream(int n, std::vector<std::size_t>* sizes = nullptr) {
     Bytes f;
     switch (i % 5) {
       case 0: f = e.encode(Heartbeat{0x00060000, 2, 12, 129, 4, 3}); break;
-      case 1: f = e.encode(Attitude{static_cast<std::uint32_t>(i), 0.1f * static_cast<float>(i), -0.2f, 3.0f, 0, 0, 0}); break;
-      case 2: f = e.encode(LocalPositionNed{static_cast<std::uint32_t>(i), 1, 2, -3.0f * static_cast<float>(i), 0.5f, 0, 0}); break;
+      case 1:
+        f = e.encode(Attitude{static_cast<std::uint32_t>(i), 0.1f * static_cast<float>(i), -0.2f,
+                              3.0f, 0, 0, 0});
+        break;
+      case 2:
+        f = e.encode(LocalPositionNed{static_cast<std::uint32_t>(i), 1, 2,
+                                      -3.0f * static_cast<float>(i), 0.5f, 0, 0});
+        break;
       case 3: f = e.encode(ExtendedSysState{0, kLandedInAir}); break;
       default: {
         CommandAck a;
@@ -104,7 +117,8 @@ TEST(MavlinkParser, GarbageBetweenFramesIsSkippedAndCounted) {
   std::size_t off = 0, garbage = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     const std::size_t g = rng() % 40;
-    for (std::size_t j = 0; j < g; ++j) s.push_back(j % 7 == 0 ? kMagicV2 : static_cast<std::uint8_t>(rng()));
+    for (std::size_t j = 0; j < g; ++j)
+      s.push_back(j % 7 == 0 ? kMagicV2 : static_cast<std::uint8_t>(rng()));
     garbage += g;
     s.insert(s.end(), good.begin() + off, good.begin() + off + sizes[i]);
     off += sizes[i];
@@ -261,7 +275,8 @@ TEST(MavlinkParser, LongerPayloadThanKnownAccepted) {
   payload[1] = 2;
   payload[11] = 0x55;
   std::array<std::uint8_t, kMaxFrameLen> buf{};
-  const std::size_t n = e.encode_payload_into(ExtendedSysState::kId, ExtendedSysState::kCrcExtra, payload, buf);
+  const std::size_t n =
+      e.encode_payload_into(ExtendedSysState::kId, ExtendedSysState::kCrcExtra, payload, buf);
   Parser p;
   const auto frames = p.feed(std::span(buf.data(), n));
   ASSERT_EQ(frames.size(), 1u);
@@ -348,7 +363,8 @@ TEST(MavlinkParser, RandomBytesWithEmbeddedFramesFindsThemAll) {
       off += n;
     }
   }
-  // The last frame may wait behind a bogus candidate claiming a long payload: flush with a datagram.
+  // The last frame may wait behind a bogus candidate claiming a long payload: flush with a
+  // datagram.
   for (const auto& f : p.feed_datagram({})) {
     if (f.msgid == LocalPositionNed::kId) ++yielded_ours;
   }

@@ -19,7 +19,8 @@ constexpr MessageInfo info_of() {
 template <class... M>
 constexpr std::array<MessageInfo, sizeof...(M)> table_of(std::variant<M...>*) {
   std::array<MessageInfo, sizeof...(M)> t{info_of<M>()...};
-  std::sort(t.begin(), t.end(), [](const MessageInfo& a, const MessageInfo& b) { return a.id < b.id; });
+  std::sort(t.begin(), t.end(),
+            [](const MessageInfo& a, const MessageInfo& b) { return a.id < b.id; });
   return t;
 }
 
@@ -27,7 +28,8 @@ constexpr auto kTable = table_of(static_cast<Message*>(nullptr));
 
 template <class M>
 std::optional<Message> decode_one(const Frame& f) {
-  return Message{M::decode(std::span<const std::uint8_t, M::kMaxLen>(f.payload.data(), M::kMaxLen))};
+  return Message{
+      M::decode(std::span<const std::uint8_t, M::kMaxLen>(f.payload.data(), M::kMaxLen))};
 }
 
 template <class... M>
@@ -39,7 +41,8 @@ std::optional<Message> decode_variant(const Frame& f, std::variant<M...>*) {
 
 std::uint16_t frame_crc(const std::uint8_t* frame, std::size_t len, std::uint8_t crc_extra) {
   // Bytes 1 .. 9 + len: the header after the magic, then the payload.
-  const std::uint16_t c = crc_accumulate(std::span<const std::uint8_t>(frame + 1, kHeaderLen - 1 + len), kCrcInit);
+  const std::uint16_t c =
+      crc_accumulate(std::span<const std::uint8_t>(frame + 1, kHeaderLen - 1 + len), kCrcInit);
   return crc_accumulate(crc_extra, c);
 }
 
@@ -48,8 +51,9 @@ std::uint16_t frame_crc(const std::uint8_t* frame, std::size_t len, std::uint8_t
 std::span<const MessageInfo> known_messages() { return kTable; }
 
 const MessageInfo* find_message_info(std::uint32_t msgid) {
-  const auto it = std::lower_bound(kTable.begin(), kTable.end(), msgid,
-                                   [](const MessageInfo& m, std::uint32_t id) { return m.id < id; });
+  const auto it =
+      std::lower_bound(kTable.begin(), kTable.end(), msgid,
+                       [](const MessageInfo& m, std::uint32_t id) { return m.id < id; });
   return (it != kTable.end() && it->id == msgid) ? &*it : nullptr;
 }
 
@@ -131,7 +135,8 @@ Parser::Step Parser::try_v2(Frame& out, std::size_t avail) {
     ++counters_.bad_incompat;
     return reject();
   }
-  const std::uint32_t msgid = static_cast<std::uint32_t>(h[7]) | (static_cast<std::uint32_t>(h[8]) << 8) |
+  const std::uint32_t msgid = static_cast<std::uint32_t>(h[7]) |
+                              (static_cast<std::uint32_t>(h[8]) << 8) |
                               (static_cast<std::uint32_t>(h[9]) << 16);
   const MessageInfo* info = find_message_info(msgid);
   if (info == nullptr) {
@@ -141,7 +146,8 @@ Parser::Step Parser::try_v2(Frame& out, std::size_t avail) {
   const bool is_signed = (incompat & kIncompatSigned) != 0;
   const std::size_t total = kHeaderLen + len + kChecksumLen + (is_signed ? kSignatureLen : 0);
   if (avail < total) return Step::need_more;
-  const std::uint16_t wire_crc = static_cast<std::uint16_t>(h[kHeaderLen + len] | (h[kHeaderLen + len + 1] << 8));
+  const std::uint16_t wire_crc =
+      static_cast<std::uint16_t>(h[kHeaderLen + len] | (h[kHeaderLen + len + 1] << 8));
   if (frame_crc(h, len, info->crc_extra) != wire_crc) {
     ++counters_.bad_crc;
     return reject();
@@ -157,7 +163,8 @@ Parser::Step Parser::try_v2(Frame& out, std::size_t avail) {
   std::fill(out.payload.begin() + len, out.payload.end(), std::uint8_t{0});
   out.checksum = wire_crc;
   out.signature.fill(0);
-  if (is_signed) std::memcpy(out.signature.data(), h + kHeaderLen + len + kChecksumLen, kSignatureLen);
+  if (is_signed)
+    std::memcpy(out.signature.data(), h + kHeaderLen + len + kChecksumLen, kSignatureLen);
   pos_ += total;
   ++counters_.frames_ok;
   counters_.frame_bytes += total;
@@ -175,9 +182,11 @@ Parser::Step Parser::try_v1(std::size_t avail) {
   if (info == nullptr) return reject();
   const std::size_t total = kV1Header + len + kChecksumLen;
   if (avail < total) return Step::need_more;
-  std::uint16_t crc = crc_accumulate(std::span<const std::uint8_t>(h + 1, kV1Header - 1 + len), kCrcInit);
+  std::uint16_t crc =
+      crc_accumulate(std::span<const std::uint8_t>(h + 1, kV1Header - 1 + len), kCrcInit);
   crc = crc_accumulate(info->crc_extra, crc);
-  const std::uint16_t wire_crc = static_cast<std::uint16_t>(h[kV1Header + len] | (h[kV1Header + len + 1] << 8));
+  const std::uint16_t wire_crc =
+      static_cast<std::uint16_t>(h[kV1Header + len] | (h[kV1Header + len + 1] << 8));
   if (crc != wire_crc) return reject();
   pos_ += total;
   ++counters_.v1_skipped;

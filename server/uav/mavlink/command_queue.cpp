@@ -122,7 +122,8 @@ TimeUs CommandQueue::next_deadline_us() const {
   if (queue_.empty()) return std::numeric_limits<TimeUs>::max();
   const Pending& p = queue_.front();
   if (p.attempts == 0) return std::numeric_limits<TimeUs>::min();
-  return p.last_sent_us + (p.in_progress ? params_.in_progress_timeout_us : params_.retry_period_us);
+  return p.last_sent_us +
+         (p.in_progress ? params_.in_progress_timeout_us : params_.retry_period_us);
 }
 
 void CommandQueue::reset() {

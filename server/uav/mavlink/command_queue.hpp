@@ -29,19 +29,19 @@ enum class CommandOutcome : std::uint8_t {
 const char* to_string(CommandOutcome o);
 
 struct CommandResult {
-  std::uint32_t ticket = 0;     ///< as returned by submit()
-  std::uint16_t command = 0;    ///< MAV_CMD
+  std::uint32_t ticket = 0;   ///< as returned by submit()
+  std::uint16_t command = 0;  ///< MAV_CMD
   CommandOutcome outcome = CommandOutcome::timeout;
   std::uint8_t mav_result = 255;  ///< the ACK's MAV_RESULT; 255 when none arrived
-  int attempts = 0;             ///< transmissions (confirmation 0..attempts-1)
-  TimeUs latency_us = 0;        ///< first transmission to completion; 0 when never sent
+  int attempts = 0;               ///< transmissions (confirmation 0..attempts-1)
+  TimeUs latency_us = 0;          ///< first transmission to completion; 0 when never sent
 };
 
 struct CommandQueueParams {
-  TimeUs retry_period_us = 500'000;  ///< re-send when no ACK within this; default 0.5 s
-  int max_attempts = 4;              ///< transmissions before `timeout`; default 4 (~2 s)
+  TimeUs retry_period_us = 500'000;            ///< re-send when no ACK within this; default 0.5 s
+  int max_attempts = 4;                        ///< transmissions before `timeout`; default 4 (~2 s)
   TimeUs in_progress_timeout_us = 10'000'000;  ///< wait for the final ACK after MAV_RESULT 5; 10 s
-  std::size_t max_queued = 8;        ///< pending commands (in flight + waiting); default 8
+  std::size_t max_queued = 8;  ///< pending commands (in flight + waiting); default 8
 };
 
 class CommandQueue {

@@ -15,8 +15,8 @@ std::string px4_name(std::uint32_t custom_mode) {
   static constexpr std::array<const char*, 9> kMain = {
       "", "MANUAL", "ALTCTL", "POSCTL", "AUTO", "ACRO", "OFFBOARD", "STABILIZED", "RATTITUDE"};
   static constexpr std::array<const char*, 11> kAuto = {
-      "", "READY", "TAKEOFF", "LOITER", "MISSION", "RTL", "LAND", "RTGS", "FOLLOW_TARGET",
-      "PRECLAND", "VTOL_TAKEOFF"};
+      "",     "READY", "TAKEOFF",       "LOITER",   "MISSION",     "RTL",
+      "LAND", "RTGS",  "FOLLOW_TARGET", "PRECLAND", "VTOL_TAKEOFF"};
   if (main_mode == 4 && sub_mode > 0 && sub_mode < kAuto.size()) {
     return std::string("AUTO.") + kAuto[sub_mode];
   }
@@ -26,10 +26,10 @@ std::string px4_name(std::uint32_t custom_mode) {
 
 std::string copter_name(std::uint32_t custom_mode) {
   static constexpr std::array<const char*, 28> kNames = {
-      "STABILIZE", "ACRO",  "ALT_HOLD",  "AUTO",     "GUIDED",     "LOITER",    "RTL",
-      "CIRCLE",    "",      "LAND",      "",         "DRIFT",      "",          "SPORT",
-      "FLIP",      "AUTOTUNE", "POSHOLD", "BRAKE",   "THROW",      "AVOID_ADSB", "GUIDED_NOGPS",
-      "SMART_RTL", "FLOWHOLD", "FOLLOW",  "ZIGZAG",  "SYSTEMID",   "AUTOROTATE", "AUTO_RTL"};
+      "STABILIZE", "ACRO",     "ALT_HOLD", "AUTO",   "GUIDED",   "LOITER",     "RTL",
+      "CIRCLE",    "",         "LAND",     "",       "DRIFT",    "",           "SPORT",
+      "FLIP",      "AUTOTUNE", "POSHOLD",  "BRAKE",  "THROW",    "AVOID_ADSB", "GUIDED_NOGPS",
+      "SMART_RTL", "FLOWHOLD", "FOLLOW",   "ZIGZAG", "SYSTEMID", "AUTOROTATE", "AUTO_RTL"};
   if (custom_mode < kNames.size() && kNames[custom_mode][0] != '\0') return kNames[custom_mode];
   return "CUSTOM(" + std::to_string(custom_mode) + ")";
 }

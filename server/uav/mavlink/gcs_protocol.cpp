@@ -24,9 +24,7 @@ LandedState landed_of(std::uint8_t s) {
   }
 }
 
-float clamp_to(double v, double limit) {
-  return static_cast<float>(std::clamp(v, -limit, limit));
-}
+float clamp_to(double v, double limit) { return static_cast<float>(std::clamp(v, -limit, limit)); }
 }  // namespace
 
 const char* to_string(GcsEvent e) {
@@ -180,7 +178,8 @@ void GcsProtocol::set_velocity(const FlightCommand& c, TimeUs now_us) {
     down = c.down_m_s;
     yaw_deg_s = c.yaw_rate_deg_s;
   }
-  if (!std::isfinite(fwd) || !std::isfinite(right) || !std::isfinite(down) || !std::isfinite(yaw_deg_s)) {
+  if (!std::isfinite(fwd) || !std::isfinite(right) || !std::isfinite(down) ||
+      !std::isfinite(yaw_deg_s)) {
     ++counters_.rejected_setpoints;
     fwd = right = down = yaw_deg_s = 0;
   }
@@ -242,8 +241,7 @@ std::uint32_t GcsProtocol::takeoff(double alt_m, TimeUs now_us) {
     return commands_.refuse(kCmdNavTakeoff, CommandOutcome::invalid);
   }
   if (autopilot_ == kAutopilotPx4) {
-    const float amsl_m =
-        home_known_ ? static_cast<float>(home_amsl_mm_ / 1000.0 + alt_m) : kNaN;
+    const float amsl_m = home_known_ ? static_cast<float>(home_amsl_mm_ / 1000.0 + alt_m) : kNaN;
     return submit(kCmdNavTakeoff, {0, 0, 0, kNaN, kNaN, kNaN, amsl_m}, now_us);
   }
   return submit(kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(alt_m)}, now_us);
@@ -262,7 +260,8 @@ std::uint32_t GcsProtocol::set_gripper(bool grab, TimeUs now_us) {
 std::uint32_t GcsProtocol::set_message_interval(std::uint32_t msgid, TimeUs interval_us,
                                                 TimeUs now_us) {
   return submit(kCmdSetMessageInterval,
-                {static_cast<float>(msgid), static_cast<float>(interval_us), 0, 0, 0, 0, 0}, now_us);
+                {static_cast<float>(msgid), static_cast<float>(interval_us), 0, 0, 0, 0, 0},
+                now_us);
 }
 
 std::uint32_t GcsProtocol::send_command(std::uint16_t command, const std::array<float, 7>& params,
@@ -395,17 +394,20 @@ void GcsProtocol::step_setpoint(TimeUs now_us, GcsOutput& out) {
 
 TimeUs GcsProtocol::next_deadline_us() const {
   if (!pending_events_.empty() || !started_) return kNow;
-  TimeUs t = std::min({next_heartbeat_us_, commands_.next_deadline_us(),
-                       interval_commands_.next_deadline_us()});
+  TimeUs t = std::min(
+      {next_heartbeat_us_, commands_.next_deadline_us(), interval_commands_.next_deadline_us()});
   if (link_ok_) t = std::min(t, last_heartbeat_us_ + params_.link_timeout_us + 1);
   if (streaming_ && vehicle_known()) {
     t = std::min(t, setpoint_changed_ ? kNow : last_setpoint_sent_us_ + params_.setpoint_period_us);
-    t = std::min(t, last_setpoint_input_us_ +
-                        (stale_reported_ ? params_.setpoint_abandon_us : params_.setpoint_stale_us) + 1);
+    t = std::min(
+        t, last_setpoint_input_us_ +
+               (stale_reported_ ? params_.setpoint_abandon_us : params_.setpoint_stale_us) + 1);
   }
-  if (mode_.state == ModeRequest::sending && mode_.ticket == 0) t = std::min(t, mode_.next_attempt_us);
+  if (mode_.state == ModeRequest::sending && mode_.ticket == 0)
+    t = std::min(t, mode_.next_attempt_us);
   if (mode_.state == ModeRequest::waiting_for_stream && streaming_since_us_ != 0) {
-    t = std::min(t, std::max(mode_.next_attempt_us, streaming_since_us_ + params_.offboard_lead_us));
+    t = std::min(t,
+                 std::max(mode_.next_attempt_us, streaming_since_us_ + params_.offboard_lead_us));
   }
   return t;
 }

@@ -36,33 +36,33 @@ struct MessageInterval {
 };
 
 struct GcsParams {
-  std::uint8_t sysid = 255;         ///< our system id (usual GCS id)
-  std::uint8_t compid = 190;        ///< MAV_COMP_ID_MISSIONPLANNER
-  std::uint8_t target_sysid = 0;    ///< vehicle system id; 0 = the first vehicle heard
-  TimeUs heartbeat_period_us = 1'000'000;   ///< 1 Hz
-  TimeUs setpoint_period_us = 50'000;       ///< 20 Hz (PX4 needs > 2 Hz, ArduCopter > 1/3 Hz)
-  TimeUs setpoint_stale_us = 500'000;       ///< input this old: stream zero velocity; 0.5 s
-  TimeUs setpoint_abandon_us = 3'000'000;   ///< input this old: stop streaming; 3 s
-  TimeUs link_timeout_us = 3'000'000;       ///< no vehicle HEARTBEAT this long = link lost; 3 s
-  TimeUs offboard_lead_us = 1'000'000;      ///< PX4: stream this long before OFFBOARD; 1 s
-  TimeUs mode_retry_us = 1'500'000;         ///< after a DO_SET_MODE ACK, wait this long for the
-                                            ///< HEARTBEAT to show the mode (> 1 HEARTBEAT period)
-  int mode_max_attempts = 5;                ///< DO_SET_MODE sends before giving up
-  double max_speed_m_s = 15.0;              ///< last-resort clamp per axis (the arbiter limits first)
-  double max_yaw_rate_deg_s = 180.0;        ///< last-resort clamp
+  std::uint8_t sysid = 255;                ///< our system id (usual GCS id)
+  std::uint8_t compid = 190;               ///< MAV_COMP_ID_MISSIONPLANNER
+  std::uint8_t target_sysid = 0;           ///< vehicle system id; 0 = the first vehicle heard
+  TimeUs heartbeat_period_us = 1'000'000;  ///< 1 Hz
+  TimeUs setpoint_period_us = 50'000;      ///< 20 Hz (PX4 needs > 2 Hz, ArduCopter > 1/3 Hz)
+  TimeUs setpoint_stale_us = 500'000;      ///< input this old: stream zero velocity; 0.5 s
+  TimeUs setpoint_abandon_us = 3'000'000;  ///< input this old: stop streaming; 3 s
+  TimeUs link_timeout_us = 3'000'000;      ///< no vehicle HEARTBEAT this long = link lost; 3 s
+  TimeUs offboard_lead_us = 1'000'000;     ///< PX4: stream this long before OFFBOARD; 1 s
+  TimeUs mode_retry_us = 1'500'000;        ///< after a DO_SET_MODE ACK, wait this long for the
+                                           ///< HEARTBEAT to show the mode (> 1 HEARTBEAT period)
+  int mode_max_attempts = 5;               ///< DO_SET_MODE sends before giving up
+  double max_speed_m_s = 15.0;        ///< last-resort clamp per axis (the arbiter limits first)
+  double max_yaw_rate_deg_s = 180.0;  ///< last-resort clamp
   std::vector<MessageInterval> intervals = {
       {30, 50'000}, {32, 50'000}, {245, 1'000'000}, {147, 1'000'000}, {1, 1'000'000}};
   CommandQueueParams commands;
 };
 
 enum class GcsEvent : std::uint8_t {
-  link_up,            ///< first HEARTBEAT of the vehicle, or its return after link loss
-  link_lost,          ///< no HEARTBEAT for link_timeout_us
-  mode_confirmed,     ///< HEARTBEAT shows the control mode (OFFBOARD / GUIDED)
-  mode_failed,        ///< mode_max_attempts sends without the HEARTBEAT showing it, or no support
-  setpoint_stale,     ///< setpoint input stale: now streaming zero velocity
-  setpoint_stopped,   ///< setpoint input abandoned: streaming stopped
-  clock_went_back,    ///< now_us decreased; the older time was kept
+  link_up,           ///< first HEARTBEAT of the vehicle, or its return after link loss
+  link_lost,         ///< no HEARTBEAT for link_timeout_us
+  mode_confirmed,    ///< HEARTBEAT shows the control mode (OFFBOARD / GUIDED)
+  mode_failed,       ///< mode_max_attempts sends without the HEARTBEAT showing it, or no support
+  setpoint_stale,    ///< setpoint input stale: now streaming zero velocity
+  setpoint_stopped,  ///< setpoint input abandoned: streaming stopped
+  clock_went_back,   ///< now_us decreased; the older time was kept
 };
 const char* to_string(GcsEvent e);
 
@@ -76,12 +76,12 @@ struct GcsOutput {
 enum class ModeRequest : std::uint8_t { idle, waiting_for_stream, sending, confirmed, failed };
 
 struct GcsCounters {
-  std::uint64_t frames_in = 0;          ///< frames handed to on_frame
-  std::uint64_t ignored_frames = 0;     ///< from other systems/components, or before a vehicle
+  std::uint64_t frames_in = 0;       ///< frames handed to on_frame
+  std::uint64_t ignored_frames = 0;  ///< from other systems/components, or before a vehicle
   std::uint64_t heartbeats_sent = 0;
   std::uint64_t setpoints_sent = 0;
-  std::uint64_t commands_sent = 0;      ///< COMMAND_LONG transmissions incl. retries
-  std::uint64_t rejected_setpoints = 0; ///< non-finite input replaced by zero
+  std::uint64_t commands_sent = 0;       ///< COMMAND_LONG transmissions incl. retries
+  std::uint64_t rejected_setpoints = 0;  ///< non-finite input replaced by zero
   std::uint64_t link_losses = 0;
 };
 
@@ -108,10 +108,12 @@ class GcsProtocol {
   /// AMSL + alt_m from GLOBAL_POSITION_INT when known, else NaN (PX4's default altitude).
   std::uint32_t takeoff(double alt_m, TimeUs now_us);
   std::uint32_t land(TimeUs now_us);
-  std::uint32_t set_gripper(bool grab, TimeUs now_us);  ///< DO_GRIPPER p1 = 1, p2 = 1 grab / 0 release
+  std::uint32_t set_gripper(bool grab,
+                            TimeUs now_us);  ///< DO_GRIPPER p1 = 1, p2 = 1 grab / 0 release
   std::uint32_t set_message_interval(std::uint32_t msgid, TimeUs interval_us, TimeUs now_us);
   /// Any other COMMAND_LONG (targets are filled in).
-  std::uint32_t send_command(std::uint16_t command, const std::array<float, 7>& params, TimeUs now_us);
+  std::uint32_t send_command(std::uint16_t command, const std::array<float, 7>& params,
+                             TimeUs now_us);
 
   /// Requests the autopilot's setpoint-following mode (PX4 OFFBOARD, ArduCopter GUIDED).
   void engage_control(TimeUs now_us);
@@ -130,7 +132,7 @@ class GcsProtocol {
   bool vehicle_known() const { return vehicle_sysid_ != 0; }
   std::uint8_t vehicle_sysid() const { return vehicle_sysid_; }
   std::uint8_t vehicle_compid() const { return vehicle_compid_; }
-  std::uint8_t autopilot() const { return autopilot_; }   ///< MAV_AUTOPILOT of the vehicle
+  std::uint8_t autopilot() const { return autopilot_; }  ///< MAV_AUTOPILOT of the vehicle
   std::uint32_t custom_mode() const { return custom_mode_; }
   ModeRequest mode_request() const { return mode_.state; }
   bool streaming() const { return streaming_; }
@@ -142,7 +144,7 @@ class GcsProtocol {
   struct ModeState {
     ModeRequest state = ModeRequest::idle;
     int attempts = 0;
-    std::uint32_t ticket = 0;     ///< the DO_SET_MODE in flight, 0 when none
+    std::uint32_t ticket = 0;  ///< the DO_SET_MODE in flight, 0 when none
     TimeUs next_attempt_us = 0;
   };
 
@@ -184,7 +186,7 @@ class GcsProtocol {
   std::int32_t home_amsl_mm_ = 0;
   bool home_known_ = false;
 
-  SetPositionTargetLocalNed setpoint_;   ///< the setpoint to stream (velocities only)
+  SetPositionTargetLocalNed setpoint_;  ///< the setpoint to stream (velocities only)
   bool have_setpoint_input_ = false;
   bool setpoint_changed_ = false;
   bool streaming_ = false;

@@ -1,10 +1,11 @@
 // The MAVLink v2 messages the console sends and reads: plain structs with units in field names.
 //
-// Each struct carries its wire facts (kId, kCrcExtra, kMinLen = v1/base length, kMaxLen = length with
-// the v2 extension fields) and two functions: encode() writes the full kMaxLen payload (the codec
-// truncates trailing zeros), decode() reads a zero-filled kMaxLen payload. Field offsets follow
-// ../shared/REFERENCE.md (sorted by type size, extensions last). Float fields stay `float` as on the
-// wire so a round trip is exact. Sentinels ("unknown") are the ones the MAVLink spec defines.
+// Each struct carries its wire facts (kId, kCrcExtra, kMinLen = v1/base length, kMaxLen = length
+// with the v2 extension fields) and two functions: encode() writes the full kMaxLen payload (the
+// codec truncates trailing zeros), decode() reads a zero-filled kMaxLen payload. Field offsets
+// follow
+// ../shared/REFERENCE.md (sorted by type size, extensions last). Float fields stay `float` as on
+// the wire so a round trip is exact. Sentinels ("unknown") are the ones the MAVLink spec defines.
 #pragma once
 
 #include <array>
@@ -21,7 +22,8 @@ namespace g2u::mavlink {
 /// MAV_TYPE values we use.
 inline constexpr std::uint8_t kMavTypeGeneric = 0, kMavTypeQuadrotor = 2, kMavTypeGcs = 6;
 /// MAV_AUTOPILOT values.
-inline constexpr std::uint8_t kAutopilotGeneric = 0, kAutopilotArdupilot = 3, kAutopilotInvalid = 8, kAutopilotPx4 = 12;
+inline constexpr std::uint8_t kAutopilotGeneric = 0, kAutopilotArdupilot = 3, kAutopilotInvalid = 8,
+                              kAutopilotPx4 = 12;
 /// MAV_STATE values.
 inline constexpr std::uint8_t kStateUninit = 0, kStateBoot = 1, kStateStandby = 3, kStateActive = 4;
 /// MAV_MODE_FLAG bits of HEARTBEAT.base_mode.
@@ -29,11 +31,16 @@ inline constexpr std::uint8_t kModeFlagCustomModeEnabled = 1, kModeFlagSafetyArm
 /// MAV_FRAME values for SET_POSITION_TARGET_LOCAL_NED.
 inline constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyNed = 8;
 /// MAV_CMD values (COMMAND_LONG.command).
-inline constexpr std::uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176, kCmdDoGripper = 211, kCmdComponentArmDisarm = 400, kCmdSetMessageInterval = 511;
+inline constexpr std::uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176,
+                               kCmdDoGripper = 211, kCmdComponentArmDisarm = 400,
+                               kCmdSetMessageInterval = 511;
 /// MAV_RESULT values (COMMAND_ACK.result).
-inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1, kResultDenied = 2, kResultUnsupported = 3, kResultFailed = 4, kResultInProgress = 5;
+inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1,
+                              kResultDenied = 2, kResultUnsupported = 3, kResultFailed = 4,
+                              kResultInProgress = 5;
 /// MAV_LANDED_STATE values (EXTENDED_SYS_STATE.landed_state).
-inline constexpr std::uint8_t kLandedUndefined = 0, kLandedOnGround = 1, kLandedInAir = 2, kLandedTakeoff = 3, kLandedLanding = 4;
+inline constexpr std::uint8_t kLandedUndefined = 0, kLandedOnGround = 1, kLandedInAir = 2,
+                              kLandedTakeoff = 3, kLandedLanding = 4;
 
 /// POSITION_TARGET_TYPEMASK bits: a set bit means "ignore this field".
 namespace type_mask {
@@ -46,18 +53,19 @@ static_assert(kVelocityYawRate == 1479);
 
 // ---- Messages ----
 
-/// HEARTBEAT (0): presence, vehicle type, autopilot, mode and arming state; sent by everyone at 1 Hz.
+/// HEARTBEAT (0): presence, vehicle type, autopilot, mode and arming state; sent by everyone at 1
+/// Hz.
 struct Heartbeat {
   static constexpr std::uint32_t kId = 0;
   static constexpr std::uint8_t kCrcExtra = 50;
   static constexpr std::size_t kMinLen = 9, kMaxLen = 9;
   static constexpr const char* kName = "HEARTBEAT";
 
-  std::uint32_t custom_mode = 0;   ///< autopilot-specific mode (PX4: main mode in bits 16..23)
-  std::uint8_t type = 0;           ///< MAV_TYPE (6 = GCS, 2 = quadrotor)
-  std::uint8_t autopilot = 0;      ///< MAV_AUTOPILOT (3 ArduPilot, 12 PX4, 8 invalid = not a vehicle)
-  std::uint8_t base_mode = 0;      ///< MAV_MODE_FLAG bits (128 = armed, 1 = custom mode enabled)
-  std::uint8_t system_status = 0;  ///< MAV_STATE (4 = active)
+  std::uint32_t custom_mode = 0;  ///< autopilot-specific mode (PX4: main mode in bits 16..23)
+  std::uint8_t type = 0;          ///< MAV_TYPE (6 = GCS, 2 = quadrotor)
+  std::uint8_t autopilot = 0;  ///< MAV_AUTOPILOT (3 ArduPilot, 12 PX4, 8 invalid = not a vehicle)
+  std::uint8_t base_mode = 0;  ///< MAV_MODE_FLAG bits (128 = armed, 1 = custom mode enabled)
+  std::uint8_t system_status = 0;    ///< MAV_STATE (4 = active)
   std::uint8_t mavlink_version = 3;  ///< protocol version field, always 3
 
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
@@ -74,14 +82,14 @@ struct SysStatus {
 
   std::uint32_t sensors_present = 0;  ///< MAV_SYS_STATUS_SENSOR bits
   std::uint32_t sensors_enabled = 0;
-  std::uint32_t sensors_health = 0;   ///< bit set = healthy
-  std::uint16_t load_permille = 0;    ///< main loop load, 0..1000 (0.1 %)
+  std::uint32_t sensors_health = 0;           ///< bit set = healthy
+  std::uint16_t load_permille = 0;            ///< main loop load, 0..1000 (0.1 %)
   std::uint16_t voltage_battery_mV = 0xFFFF;  ///< mV, UINT16_MAX = unknown
   std::int16_t current_battery_cA = -1;       ///< centi-amperes (10 mA), -1 = unknown
   std::uint16_t drop_rate_comm_cpct = 0;      ///< communication drop rate, 0.01 %
   std::uint16_t errors_comm = 0;
   std::uint16_t errors_count1 = 0, errors_count2 = 0, errors_count3 = 0, errors_count4 = 0;
-  std::int8_t battery_remaining_pct = -1;     ///< 0..100 %, -1 = unknown
+  std::int8_t battery_remaining_pct = -1;  ///< 0..100 %, -1 = unknown
   // v2 extensions:
   std::uint32_t sensors_present_extended = 0;
   std::uint32_t sensors_enabled_extended = 0;
@@ -139,15 +147,15 @@ struct GlobalPositionInt {
   static constexpr std::size_t kMinLen = 28, kMaxLen = 28;
   static constexpr const char* kName = "GLOBAL_POSITION_INT";
 
-  std::uint32_t time_boot_ms = 0;  ///< ms since autopilot boot
-  std::int32_t lat_degE7 = 0;      ///< latitude, degrees * 1e7, + north
-  std::int32_t lon_degE7 = 0;      ///< longitude, degrees * 1e7, + east
-  std::int32_t alt_mm = 0;         ///< altitude above MSL, mm, + up
+  std::uint32_t time_boot_ms = 0;    ///< ms since autopilot boot
+  std::int32_t lat_degE7 = 0;        ///< latitude, degrees * 1e7, + north
+  std::int32_t lon_degE7 = 0;        ///< longitude, degrees * 1e7, + east
+  std::int32_t alt_mm = 0;           ///< altitude above MSL, mm, + up
   std::int32_t relative_alt_mm = 0;  ///< altitude above home, mm, + up
-  std::int16_t vx_cm_s = 0;        ///< ground speed north, cm/s
-  std::int16_t vy_cm_s = 0;        ///< ground speed east, cm/s
-  std::int16_t vz_cm_s = 0;        ///< ground speed down, cm/s (+ down)
-  std::uint16_t hdg_cdeg = 0xFFFF; ///< heading 0..35999 cdeg, UINT16_MAX = unknown
+  std::int16_t vx_cm_s = 0;          ///< ground speed north, cm/s
+  std::int16_t vy_cm_s = 0;          ///< ground speed east, cm/s
+  std::int16_t vz_cm_s = 0;          ///< ground speed down, cm/s (+ down)
+  std::uint16_t hdg_cdeg = 0xFFFF;   ///< heading 0..35999 cdeg, UINT16_MAX = unknown
 
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
   static GlobalPositionInt decode(std::span<const std::uint8_t, kMaxLen> in);
@@ -161,17 +169,17 @@ struct ManualControl {
   static constexpr std::size_t kMinLen = 11, kMaxLen = 30;
   static constexpr const char* kName = "MANUAL_CONTROL";
 
-  std::int16_t x = 0;        ///< pitch axis, -1000..1000, + forward; INT16_MAX = invalid
-  std::int16_t y = 0;        ///< roll axis, -1000..1000, + right
-  std::int16_t z = 0;        ///< thrust, 0..1000 (or -1000..1000 by convention), + up
-  std::int16_t r = 0;        ///< yaw axis, -1000..1000, + clockwise
-  std::uint16_t buttons = 0; ///< button bits 0..15
-  std::uint8_t target = 0;   ///< target system
+  std::int16_t x = 0;         ///< pitch axis, -1000..1000, + forward; INT16_MAX = invalid
+  std::int16_t y = 0;         ///< roll axis, -1000..1000, + right
+  std::int16_t z = 0;         ///< thrust, 0..1000 (or -1000..1000 by convention), + up
+  std::int16_t r = 0;         ///< yaw axis, -1000..1000, + clockwise
+  std::uint16_t buttons = 0;  ///< button bits 0..15
+  std::uint8_t target = 0;    ///< target system
   // v2 extensions:
-  std::uint16_t buttons2 = 0;          ///< button bits 16..31
-  std::uint8_t enabled_extensions = 0; ///< bit 0: s valid, bit 1: t valid, bits 2..7: aux1..6
-  std::int16_t s = 0, t = 0;           ///< pitch/roll-only axes, -1000..1000
-  std::array<std::int16_t, 6> aux{};   ///< aux1..aux6, -1000..1000
+  std::uint16_t buttons2 = 0;           ///< button bits 16..31
+  std::uint8_t enabled_extensions = 0;  ///< bit 0: s valid, bit 1: t valid, bits 2..7: aux1..6
+  std::int16_t s = 0, t = 0;            ///< pitch/roll-only axes, -1000..1000
+  std::array<std::int16_t, 6> aux{};    ///< aux1..aux6, -1000..1000
 
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
   static ManualControl decode(std::span<const std::uint8_t, kMaxLen> in);
@@ -187,10 +195,10 @@ struct VfrHud {
 
   float airspeed_m_s = 0;
   float groundspeed_m_s = 0;
-  float alt_m = 0;          ///< altitude (MSL), m, + up
-  float climb_m_s = 0;      ///< + up
-  std::int16_t heading_deg = 0;   ///< 0..359, compass
-  std::uint16_t throttle_pct = 0; ///< 0..100 %
+  float alt_m = 0;                 ///< altitude (MSL), m, + up
+  float climb_m_s = 0;             ///< + up
+  std::int16_t heading_deg = 0;    ///< 0..359, compass
+  std::uint16_t throttle_pct = 0;  ///< 0..100 %
 
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
   static VfrHud decode(std::span<const std::uint8_t, kMaxLen> in);
@@ -204,11 +212,11 @@ struct CommandLong {
   static constexpr std::size_t kMinLen = 33, kMaxLen = 33;
   static constexpr const char* kName = "COMMAND_LONG";
 
-  std::array<float, 7> param{};     ///< param1..param7 (param[0] is param1); meaning per command
-  std::uint16_t command = 0;        ///< MAV_CMD
+  std::array<float, 7> param{};  ///< param1..param7 (param[0] is param1); meaning per command
+  std::uint16_t command = 0;     ///< MAV_CMD
   std::uint8_t target_system = 0;
   std::uint8_t target_component = 0;
-  std::uint8_t confirmation = 0;    ///< 0 first transmission, incremented on each retry
+  std::uint8_t confirmation = 0;  ///< 0 first transmission, incremented on each retry
 
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
   static CommandLong decode(std::span<const std::uint8_t, kMaxLen> in);
@@ -236,16 +244,17 @@ struct CommandAck {
 };
 
 /// Fields shared by SET_POSITION_TARGET_LOCAL_NED and POSITION_TARGET_LOCAL_NED. The frame decides
-/// what x/y/z mean: LOCAL_NED (1) = north/east/down; BODY_NED (8) = forward/right/down rotated by the
-/// vehicle's heading only. Fields whose type_mask bit is set are ignored by the receiver.
+/// what x/y/z mean: LOCAL_NED (1) = north/east/down; BODY_NED (8) = forward/right/down rotated by
+/// the vehicle's heading only. Fields whose type_mask bit is set are ignored by the receiver.
 struct PositionTargetFields {
-  std::uint32_t time_boot_ms = 0;  ///< sender time, ms
-  float x_m = 0, y_m = 0, z_m = 0;          ///< position, m (z + down)
-  float vx_m_s = 0, vy_m_s = 0, vz_m_s = 0; ///< velocity, m/s (vz + down)
+  std::uint32_t time_boot_ms = 0;                  ///< sender time, ms
+  float x_m = 0, y_m = 0, z_m = 0;                 ///< position, m (z + down)
+  float vx_m_s = 0, vy_m_s = 0, vz_m_s = 0;        ///< velocity, m/s (vz + down)
   float afx_m_s2 = 0, afy_m_s2 = 0, afz_m_s2 = 0;  ///< acceleration (or force), m/s^2
-  float yaw_rad = 0;               ///< + clockwise seen from above
-  float yaw_rate_rad_s = 0;        ///< + clockwise seen from above
-  std::uint16_t type_mask = 0;     ///< POSITION_TARGET_TYPEMASK, set bit = ignore (1479: vel + yaw rate)
+  float yaw_rad = 0;                               ///< + clockwise seen from above
+  float yaw_rate_rad_s = 0;                        ///< + clockwise seen from above
+  std::uint16_t type_mask =
+      0;  ///< POSITION_TARGET_TYPEMASK, set bit = ignore (1479: vel + yaw rate)
   std::uint8_t coordinate_frame = kFrameLocalNed;  ///< MAV_FRAME (1 LOCAL_NED, 8 BODY_NED)
   bool operator==(const PositionTargetFields&) const = default;
 };
@@ -285,21 +294,21 @@ struct BatteryStatus {
   static constexpr const char* kName = "BATTERY_STATUS";
   static constexpr std::uint16_t kCellUnused = 0xFFFF;  ///< voltages_mV entry not present
 
-  std::int32_t current_consumed_mAh = -1;  ///< -1 = unknown
-  std::int32_t energy_consumed_hJ = -1;    ///< hecto-joules (100 J), -1 = unknown
-  std::int16_t temperature_cdegC = 0x7FFF; ///< 0.01 degC, INT16_MAX = unknown
+  std::int32_t current_consumed_mAh = -1;       ///< -1 = unknown
+  std::int32_t energy_consumed_hJ = -1;         ///< hecto-joules (100 J), -1 = unknown
+  std::int16_t temperature_cdegC = 0x7FFF;      ///< 0.01 degC, INT16_MAX = unknown
   std::array<std::uint16_t, 10> voltages_mV{};  ///< cells 1..10, mV; UINT16_MAX = not present
-  std::int16_t current_battery_cA = -1;    ///< 10 mA, -1 = unknown
-  std::uint8_t id = 0;                     ///< battery instance
-  std::uint8_t battery_function = 0;       ///< MAV_BATTERY_FUNCTION
-  std::uint8_t type = 0;                   ///< MAV_BATTERY_TYPE
-  std::int8_t battery_remaining_pct = -1;  ///< 0..100 %, -1 = unknown
+  std::int16_t current_battery_cA = -1;         ///< 10 mA, -1 = unknown
+  std::uint8_t id = 0;                          ///< battery instance
+  std::uint8_t battery_function = 0;            ///< MAV_BATTERY_FUNCTION
+  std::uint8_t type = 0;                        ///< MAV_BATTERY_TYPE
+  std::int8_t battery_remaining_pct = -1;       ///< 0..100 %, -1 = unknown
   // v2 extensions:
-  std::int32_t time_remaining_s = 0;       ///< 0 = unknown
-  std::uint8_t charge_state = 0;           ///< MAV_BATTERY_CHARGE_STATE
+  std::int32_t time_remaining_s = 0;               ///< 0 = unknown
+  std::uint8_t charge_state = 0;                   ///< MAV_BATTERY_CHARGE_STATE
   std::array<std::uint16_t, 4> voltages_ext_mV{};  ///< cells 11..14, mV; 0 = not present
-  std::uint8_t mode = 0;                   ///< MAV_BATTERY_MODE
-  std::uint32_t fault_bitmask = 0;         ///< MAV_BATTERY_FAULT bits
+  std::uint8_t mode = 0;                           ///< MAV_BATTERY_MODE
+  std::uint32_t fault_bitmask = 0;                 ///< MAV_BATTERY_FAULT bits
 
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
   static BatteryStatus decode(std::span<const std::uint8_t, kMaxLen> in);
@@ -329,11 +338,11 @@ struct Statustext {
   static constexpr std::size_t kMinLen = 51, kMaxLen = 54;
   static constexpr const char* kName = "STATUSTEXT";
 
-  std::uint8_t severity = 6;        ///< MAV_SEVERITY, 0 emergency .. 7 debug (6 info)
-  std::array<char, 50> text{};      ///< not NUL-terminated when all 50 characters are used
+  std::uint8_t severity = 6;    ///< MAV_SEVERITY, 0 emergency .. 7 debug (6 info)
+  std::array<char, 50> text{};  ///< not NUL-terminated when all 50 characters are used
   // v2 extensions:
-  std::uint16_t id = 0;             ///< non-zero: chunks of one long message share it
-  std::uint8_t chunk_seq = 0;       ///< chunk index within id
+  std::uint16_t id = 0;        ///< non-zero: chunks of one long message share it
+  std::uint8_t chunk_seq = 0;  ///< chunk index within id
 
   /// The text up to the first NUL (at most 50 characters).
   std::string text_string() const;

@@ -1,4 +1,5 @@
-// Little-endian field access at explicit byte offsets of a MAVLink payload (host-order independent).
+// Little-endian field access at explicit byte offsets of a MAVLink payload (host-order
+// independent).
 #pragma once
 
 #include <bit>
