@@ -183,10 +183,11 @@ int run(const Options& o) {
     if (!ec) glove.stop();
   });
   glove.set_on_finished([&] { signals.cancel(); });
+  char duration[32] = "forever";
+  if (p.duration_s > 0.0) std::snprintf(duration, sizeof duration, "%g s", p.duration_s);
   std::printf("glove-sim: %s -> %s:%u scenario=%s imus=%s rate=%g Hz seed=%llu duration=%s\n",
               o.glove_id.c_str(), o.host.c_str(), static_cast<unsigned>(o.port), spec.name.c_str(),
-              layout_names(o.layout).c_str(), o.rate_hz, static_cast<unsigned long long>(o.seed),
-              p.duration_s > 0.0 ? (std::to_string(p.duration_s) + " s").c_str() : "forever");
+              layout_names(o.layout).c_str(), o.rate_hz, static_cast<unsigned long long>(o.seed), duration);
   std::fflush(stdout);
   io.run();
   const glove::VirtualGloveStats& s = glove.stats();
