@@ -17,5 +17,6 @@ inline constexpr int kExitUsage = 2;    ///< bad command line
 int run_version(const Args& args);
 int run_estimate(const Args& args);  ///< g2u estimate: wrist estimator over an IMU CSV
 int run_glove_sim(const Args& args); ///< g2u glove-sim: the virtual glove on UDP
+int run_serve(const Args& args);     ///< g2u serve: the console
 
 }  // namespace g2u::app

@@ -17,6 +17,7 @@ struct Command {
 };
 
 const Command kCommands[] = {
+    {"serve", "the console: glove in, UAV out, recording, dashboard and API", g2u::app::run_serve},
     {"version", "print the version", g2u::app::run_version},
     {"estimate", "run the wrist orientation estimator over an IMU CSV", g2u::app::run_estimate},
     {"glove-sim", "the virtual glove: synthetic IMUs streaming protocol v1 over UDP", g2u::app::run_glove_sim},

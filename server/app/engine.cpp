@@ -1,0 +1,512 @@
+// The console engine: the event loop, the glove and UAV links, the pipeline and the state stream.
+#include "app/engine.hpp"
+
+#include <csignal>
+#include <cstdio>
+
+#include "api/snapshot_json.hpp"
+#include "api/ws_hub.hpp"
+#include "app/clock.hpp"
+#include "app/commands.hpp"
+#include "app/files.hpp"
+#include "app/haptic_json.hpp"
+#include "glove/glove_socket.hpp"
+#include "glove/scenario.hpp"
+#include "glove/virtual_glove.hpp"
+#include "storage/profile_store.hpp"
+#include "storage/recorder.hpp"
+#include "storage/telemetry_pack.hpp"
+#include "uav/mavlink_link.hpp"
+#include "uav/sim_link.hpp"
+
+namespace g2u::app {
+
+namespace {
+
+sim::World load_world(const std::string& name_or_path) {
+  std::string path = name_or_path;
+  if (path.find('/') == std::string::npos && path.find(".json") == std::string::npos) {
+    path = std::string(G2U_DATA_DIR) + "/worlds/" + path + ".json";
+  }
+  sim::WorldLoad w = sim::load_world_file(path);
+  if (!w.world) throw std::runtime_error("world: " + w.error);
+  return *w.world;
+}
+
+nlohmann::json sim_event_json(const sim::SimEvent& e) {
+  return {{"event", sim::to_string(e.kind)}, {"name", e.name},
+          {"pos_ned_m", {e.pos_ned_m.x, e.pos_ned_m.y, e.pos_ned_m.z}}, {"speed_m_s", e.speed_m_s},
+          {"direction", e.direction}};
+}
+
+constexpr auto kControlPeriod = std::chrono::microseconds(20'000);  // 50 Hz arbiter tick
+constexpr auto kStatePeriod = std::chrono::microseconds(33'333);    // 30 Hz state stream
+constexpr TimeUs kOtherGloveForgetUs = 5'000'000;
+}  // namespace
+
+Engine::Engine(ServeOptions options, Config config)
+    : options_(std::move(options)),
+      config_(std::move(config)),
+      signals_(io_, SIGINT, SIGTERM),
+      control_timer_(io_),
+      state_timer_(io_),
+      pipeline_(config_.pipeline),
+      wizard_(config_.pipeline) {}
+
+Engine::~Engine() = default;
+
+void Engine::start() {
+  start_us_ = monotonic_now_us();
+  if (!options_.db_path.empty()) {
+    recorder_ = std::make_unique<storage::Recorder>(options_.db_path, config_.recorder);
+    profiles_ = std::make_unique<storage::ProfileStore>(options_.db_path);
+  }
+  load_profile();
+  glove_socket_ = std::make_unique<glove::GloveSocket>(
+      io_, [this](std::string_view d, const asio::ip::udp::endpoint& from, TimeUs now) {
+        on_glove_datagram(d, from, now);
+      });
+  glove_socket_->open(options_.glove_host, options_.glove_port);
+
+  uav_ = make_uav_link();
+  uav_->start([this](const Telemetry& t) { on_telemetry(t); });
+
+  api::WsHub::Options wo;
+  wo.host = options_.http_host;
+  wo.port = options_.ws_port.value_or(options_.http_port == 0 ? 0 : options_.http_port + 1);
+  const std::string token = options_.token;
+  ws_ = std::make_unique<api::WsHub>(io_, wo, [token](const std::string& resource, const std::string& origin) {
+    if (!token.empty() && resource.find("token=" + token) == std::string::npos) return 401;
+    (void)origin;  // the state stream is read-only; the token guards it off loopback
+    return 0;
+  });
+  ws_->start();
+
+  if (!options_.sim_glove.empty()) start_sim_glove();
+  signals_.async_wait([this](std::error_code ec, int) {
+    if (!ec) stop();
+  });
+  schedule(control_timer_, kControlPeriod, &Engine::control_tick);
+  schedule(state_timer_, kStatePeriod, &Engine::state_tick);
+}
+
+int Engine::run() {
+  io_.run();
+  return kExitOk;
+}
+
+void Engine::stop() {
+  asio::post(io_, [this] {
+    const TimeUs now = monotonic_now_us();
+    if (recorder_) recorder_->end_session(now, "shutdown");
+    if (sim_glove_) sim_glove_->stop();
+    if (uav_) uav_->stop();
+    if (glove_socket_) glove_socket_->close();
+    if (ws_) ws_->stop();
+    control_timer_.cancel();
+    state_timer_.cancel();
+    signals_.cancel();
+    io_.stop();
+  });
+}
+
+void Engine::schedule(asio::steady_timer& timer, std::chrono::microseconds period, void (Engine::*fn)()) {
+  timer.expires_after(period);
+  timer.async_wait([this, &timer, period, fn](std::error_code ec) {
+    if (ec) return;
+    (this->*fn)();
+    schedule(timer, period, fn);
+  });
+}
+
+std::unique_ptr<uav::UavLink> Engine::make_uav_link() {
+  if (options_.uav == "sim") {
+    auto link = std::make_unique<uav::SimLink>(io_, config_.sim, load_world(options_.world));
+    link->on_event([this](const sim::SimEvent& e) {
+      broadcast_event("sim", sim_event_json(e), monotonic_now_us());
+    });
+    return link;
+  }
+  return uav::make_mavlink_link(io_, options_.uav);
+}
+
+void Engine::start_sim_glove() {
+  // The same virtual glove as `g2u glove-sim`, on this loop, sending to our own glove port.
+  const std::string path = glove::resolve_scenario(options_.sim_glove, glove::default_scenario_dir());
+  const glove::ScenarioSpec spec = glove::load_scenario_file(path);
+  glove::VirtualGloveParams vp;
+  vp.host = "127.0.0.1";
+  vp.port = glove_socket_->port();
+  vp.out = nullptr;
+  vp.model.seed = options_.sim_glove_seed;
+  const auto motion = std::make_shared<glove::Scenario>(spec, options_.sim_glove_seed);
+  sim_glove_ = std::make_unique<glove::VirtualGlove>(io_, vp, glove::imu_params_for(spec, vp.model.layout_mask), motion);
+  sim_glove_->start();
+}
+
+// --- Glove input ---------------------------------------------------------------------------
+
+void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::endpoint& from,
+                               TimeUs now_us) {
+  GloveFrame frame;
+  const RejectReason reason = decoder_.decode(datagram, frame);
+  rejects_.add(reason);
+  if (reason != RejectReason::none) return;
+  if (obeyed_glove_.empty()) {
+    obeyed_glove_ = config_.glove_id.empty() ? frame.glove_id : config_.glove_id;
+  }
+  if (frame.glove_id != obeyed_glove_) {
+    other_gloves_[frame.glove_id] = now_us;
+    return;
+  }
+  glove_endpoint_ = from;
+  if (recorder_) {
+    if (!recorder_->session_id() && !auto_session_paused_) begin_session(now_us);
+    recorder_->input(storage::InputKind::glove_datagram, now_us, datagram);
+  }
+  on_frame(frame, now_us);
+}
+
+void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
+  const Pipeline::FrameOutput out = pipeline_.on_frame(frame, receive_us);
+  if (!out.used) return;
+  ++frames_;
+  last_frame_us_ = receive_us;
+  if (std::isfinite(frame.bat_v)) {
+    glove_battery_v_ = frame.bat_v;
+    glove_battery_known_ = true;
+  }
+  wizard_.on_frame(out, receive_us);
+  for (const GestureEvent& g : out.gestures) {
+    last_gesture_ = std::make_pair(g.kind, t_ms(receive_us));
+    broadcast_event("gesture", {{"gesture", api::to_string(g.kind)}}, receive_us);
+  }
+  const Pipeline::Decision d = pipeline_.decide(telemetry_, receive_us);
+  apply_command(d, receive_us);
+  const TimeUs done_us = monotonic_now_us();
+  pipeline_latency_.add(static_cast<double>(done_us - receive_us));
+  if (recorder_) {
+    recorder_->estimate(receive_us, out.pose);
+  }
+}
+
+// --- Control -------------------------------------------------------------------------------
+
+void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
+  uav_->set_setpoint(d.command, now_us);
+  glove_to_setpoint_.add(static_cast<double>(monotonic_now_us() - now_us));
+  if (d.command.gripper != GripperAction::none) {
+    const uav::Action a = d.command.gripper == GripperAction::close ? uav::Action::gripper_close
+                                                                    : uav::Action::gripper_open;
+    uav_->request(a, 0.0, [this, a](const uav::ActionResult& r) {
+      broadcast_event("uav", {{"action", uav::to_string(a)}, {"result", r.code}, {"message", r.message}},
+                      monotonic_now_us());
+    });
+  }
+  if (d.alarms.glove_stale) {
+    raise_alarm("glove_stale", "no fresh glove frame: hovering (zero velocity)", now_us);
+  } else {
+    clear_alarm("glove_stale", now_us);
+  }
+  if (d.alarms.stale_action_requested && !stale_action_taken_) {
+    stale_action_taken_ = true;
+    const bool land = config_.pipeline.arbiter.stale_action == StaleAction::land;
+    raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding", now_us);
+    if (telemetry_.armed && telemetry_.landed != LandedState::on_ground) {
+      uav_->request(land ? uav::Action::land : uav::Action::hold, 0.0, [](const uav::ActionResult&) {});
+    }
+  } else if (!d.alarms.stale_action_requested && stale_action_taken_) {
+    stale_action_taken_ = false;
+    clear_alarm("glove_lost", now_us);
+  }
+  last_command_ = d.command;
+  if (recorder_) recorder_->command(now_us, d.command);
+}
+
+void Engine::control_tick() {
+  const TimeUs now = monotonic_now_us();
+  if (recorder_ && recorder_->session_id()) recorder_->input(storage::InputKind::tick, now, {});
+  apply_command(pipeline_.decide(telemetry_, now), now);
+  wizard_.on_tick(now);
+  for (auto it = other_gloves_.begin(); it != other_gloves_.end();) {
+    it = now - it->second > kOtherGloveForgetUs ? other_gloves_.erase(it) : std::next(it);
+  }
+  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config_.session_end_silence_ms * 1000) {
+    if (recorder_->session_id()) stop_session("glove_silence");
+    auto_session_paused_ = false;
+  }
+  if (recorder_) {
+    const auto st = recorder_->stats();
+    if (st.dropped > 0 || !st.healthy) {
+      raise_alarm("recorder", st.healthy ? "recorder queue full: rows dropped" : "recording failed: " + st.last_error, now);
+    }
+  }
+}
+
+// --- Telemetry and haptics -----------------------------------------------------------------
+
+void Engine::on_telemetry(const Telemetry& t) {
+  telemetry_ = t;
+  if (recorder_ && recorder_->session_id()) {
+    recorder_->input(storage::InputKind::telemetry, t.now_us, storage::pack_telemetry(t));
+    recorder_->telemetry(t);
+  }
+  if (!t.link_ok) raise_alarm("uav_link_lost", "no telemetry from the UAV", t.now_us);
+  else clear_alarm("uav_link_lost", t.now_us);
+  const HapticDecision h = pipeline_.haptics(t, t.now_us);
+  if (h.send) send_haptic(h.cue, t.now_us);
+}
+
+void Engine::send_haptic(const HapticCue& cue, TimeUs now_us) {
+  if (cue.level != haptic_.level || cue.pattern != haptic_.pattern) {
+    broadcast_event("haptic", {{"level", cue.level}, {"intensity", cue.intensity}, {"pattern", to_string(cue.pattern)}},
+                    now_us);
+  }
+  haptic_ = cue;
+  haptic_sent_us_ = now_us;
+  if (recorder_ && recorder_->session_id()) recorder_->haptic(now_us, cue);
+  if (glove_endpoint_) glove_socket_->send_to(haptic_datagram(cue, ++haptic_seq_), *glove_endpoint_);
+}
+
+// --- Alarms, events, state stream ----------------------------------------------------------
+
+void Engine::raise_alarm(const std::string& code, const std::string& message, TimeUs now_us) {
+  auto [it, inserted] = alarms_.try_emplace(code);
+  if (!inserted && it->second.message == message) return;
+  it->second = {code, message, inserted ? t_ms(now_us) : it->second.since_ms};
+  broadcast_event("alarm", {{"code", code}, {"active", true}, {"message", message}}, now_us);
+}
+
+void Engine::clear_alarm(const std::string& code, TimeUs now_us) {
+  if (alarms_.erase(code) == 0) return;
+  broadcast_event("alarm", {{"code", code}, {"active", false}, {"message", ""}}, now_us);
+}
+
+void Engine::broadcast_event(const std::string& kind, nlohmann::json fields, TimeUs now_us) {
+  const std::string msg = api::event_message(kind, t_ms(now_us), std::move(fields));
+  if (ws_) ws_->broadcast(msg, false);
+  if (recorder_ && recorder_->session_id()) recorder_->event(now_us, kind, msg);
+}
+
+void Engine::state_tick() {
+  // The glove keeps vibrating only while refreshed: resend the cue well within its ttl.
+  const TimeUs now = monotonic_now_us();
+  if (haptic_.level > 0 && now - haptic_sent_us_ > static_cast<TimeUs>(haptic_.ttl_ms) * 500) {
+    send_haptic(haptic_, now);
+  }
+  if (ws_ && ws_->stats().clients > 0) ws_->broadcast(api::to_json(snapshot()).dump(), true);
+}
+
+api::Snapshot Engine::snapshot() const {
+  const TimeUs now = monotonic_now_us();
+  api::Snapshot s;
+  s.t_ms = t_ms(now);
+  if (recorder_) s.session_id = recorder_->session_id();
+  s.glove_id = obeyed_glove_;
+  s.glove_connected = last_frame_us_ != 0 && now - last_frame_us_ < 1'000'000;
+  s.last_frame_age_ms = last_frame_us_ == 0 ? -1 : (now - last_frame_us_) / 1000;
+  s.glove_stale = last_frame_us_ == 0 || now - last_frame_us_ > config_.pipeline.arbiter.stale_after_ms * 1000;
+  const SequenceStats seq = pipeline_.sequence_stats();
+  s.glove_rate_hz = seq.rate_hz;
+  s.glove_loss_pct = seq.loss_fraction * 100.0;
+  s.glove_battery_v = glove_battery_v_;
+  s.glove_battery_known = glove_battery_known_;
+  s.frames = frames_;
+  for (std::size_t r = 1; r < kRejectReasonCount; ++r) {
+    if (rejects_.by_reason[r] > 0) s.rejected.emplace_back(to_string(static_cast<RejectReason>(r)), rejects_.by_reason[r]);
+  }
+  for (const auto& [id, t] : other_gloves_) s.other_gloves.push_back(id);
+  s.hand = pipeline_.pose();
+  s.finger_in_layout = pipeline_.finger_layout();
+  s.gripper_closed = pipeline_.gripper_closed();
+  s.last_gesture = last_gesture_;
+  s.command = last_command_;
+  s.uav_link = uav_ ? uav_->kind() : "";
+  s.telemetry = telemetry_;
+  s.haptic = haptic_;
+  s.speed_thresholds_m_s = config_.speed_thresholds();
+  for (const auto& [code, a] : alarms_) s.alarms.push_back(a);
+  s.pipeline_latency_us = pipeline_latency_.percentiles();
+  s.glove_to_setpoint_us = glove_to_setpoint_.percentiles();
+  if (uav_) {
+    const uav::LinkHealth h = uav_->health();
+    s.setpoint_rate_hz = h.setpoint_rate_hz;
+    s.uav_messages_in = h.messages_in;
+    s.uav_messages_out = h.messages_out;
+    s.uav_errors_in = h.errors_in;
+    s.uav_reconnects = h.reconnects;
+    s.uav_detail = h.detail;
+  }
+  if (ws_) {
+    const auto ws = ws_->stats();
+    s.ws_clients = ws.clients;
+    s.ws_messages_skipped = ws.messages_skipped;
+  }
+  return s;
+}
+
+nlohmann::json Engine::info() const {
+  const std::string ws_url = "ws://" + (options_.http_host == "0.0.0.0" ? std::string("127.0.0.1") : options_.http_host) +
+                             ":" + std::to_string(ws_port()) + "/ws";
+  return {{"name", "g2u"},
+          {"version", G2U_VERSION},
+          {"http_port", http_port()},
+          {"ws_port", ws_port()},
+          {"ws_url", ws_url},
+          {"glove_port", glove_port()},
+          {"token_required", !options_.token.empty()},
+          {"glove", {{"id", obeyed_glove_}, {"frames", frames_}, {"simulated", !options_.sim_glove.empty()},
+                     {"scenario", options_.sim_glove}}},
+          {"uav", {{"link", uav_ ? uav_->kind() : ""}, {"connection", options_.uav},
+                   {"detail", uav_ ? uav_->health().detail : ""}}},
+          {"recording", {{"enabled", recorder_ != nullptr}, {"db_path", options_.db_path}}}};
+}
+
+std::uint16_t Engine::http_port() const { return http_port_; }
+std::uint16_t Engine::ws_port() const { return ws_ ? ws_->port() : 0; }
+std::uint16_t Engine::glove_port() const { return glove_socket_ ? glove_socket_->port() : 0; }
+
+// --- Operator requests ---------------------------------------------------------------------
+
+void Engine::operator_input(const OperatorInput& in, const std::string& json, TimeUs now_us) {
+  if (recorder_ && recorder_->session_id()) recorder_->input(storage::InputKind::operator_input, now_us, json);
+  pipeline_.apply(in, now_us);
+}
+
+void Engine::reset_pose() {
+  const TimeUs now = monotonic_now_us();
+  operator_input({OperatorOp::reset_pose, 0.0}, R"({"op":"reset_pose"})", now);
+  broadcast_event("pose", {{"action", "reset"}}, now);
+}
+
+std::optional<uav::ActionResult> Engine::uav_action(uav::Action action, double param) {
+  const TimeUs now = monotonic_now_us();
+  if (action == uav::Action::takeoff) {
+    const bool fresh = last_frame_us_ != 0 &&
+                       now - last_frame_us_ <= static_cast<TimeUs>(config_.pipeline.arbiter.stale_after_ms * 1000);
+    const TakeoffCheck check =
+        takeoff_allowed(pipeline_.pose().reference_set, fresh, param, telemetry_, now, config_.pipeline.arbiter);
+    if (!check.allowed) return uav::ActionResult{false, "takeoff_refused", check.message};
+    operator_input({OperatorOp::takeoff, param}, nlohmann::json{{"op", "takeoff"}, {"alt_m", param}}.dump(), now);
+  }
+  if (action == uav::Action::hold) {
+    // Hold latches zero velocity until the hand returns to neutral: part of the replayed input.
+    operator_input({OperatorOp::hold, 0.0}, R"({"op":"hold"})", now);
+  }
+  uav_->request(action, param, [this, action](const uav::ActionResult& r) {
+    broadcast_event("uav", {{"action", uav::to_string(action)}, {"result", r.code}, {"message", r.message}},
+                    monotonic_now_us());
+  });
+  return std::nullopt;
+}
+
+std::optional<CalibrationWizard::Refusal> Engine::start_calibration(const std::string& step) {
+  auto refused = wizard_.start(step, monotonic_now_us());
+  for (auto& e : wizard_.take_events()) broadcast_event("calibration", std::move(e), monotonic_now_us());
+  return refused;
+}
+
+ConfigErrors Engine::set_config(const nlohmann::json& j) {
+  Config next = config_;
+  ConfigErrors errors = apply_json(next, j);
+  if (!errors.empty()) return errors;
+  config_ = next;
+  pipeline_.set_params(config_.pipeline);
+  const TimeUs now = monotonic_now_us();
+  if (recorder_ && recorder_->session_id()) {
+    recorder_->input(storage::InputKind::operator_input, now,
+                     nlohmann::json{{"op", "config"}, {"config", to_json(config_)}}.dump());
+  }
+  if (!options_.config_path.empty()) write_text_file(options_.config_path, to_json(config_).dump(2));
+  broadcast_event("config", {{"changed", j}}, now);
+  return {};
+}
+
+nlohmann::json Engine::save_calibration() {
+  config_.pipeline.calibration = wizard_.result(config_.pipeline.calibration);
+  pipeline_.set_params(config_.pipeline);
+  const GloveCalibration& c = config_.pipeline.calibration;
+  if (recorder_ && recorder_->session_id()) {
+    recorder_->input(storage::InputKind::operator_input, monotonic_now_us(),
+                     nlohmann::json{{"op", "calibration"}, {"calibration", calibration_to_json(c)}}.dump());
+  }
+  if (c.neutral.present) {
+    operator_input({OperatorOp::reset_pose, 0.0}, R"({"op":"reset_pose"})", monotonic_now_us());
+  }
+  const nlohmann::json profile = calibration_to_json(c);
+  std::string where;
+  if (profiles_) {
+    profiles_->save_profile(config_.operator_name, profile);
+    where = "database " + options_.db_path + ", operator '" + config_.operator_name + "'";
+  } else {
+    const std::string path = options_.data_dir + "/profile-" + config_.operator_name + ".json";
+    write_text_file(path, profile.dump(2));
+    where = path;
+  }
+  wizard_.clear();
+  broadcast_event("calibration", {{"step", "save"}, {"status", "done"}, {"saved_to", where}}, monotonic_now_us());
+  return {{"status", "saved"}, {"operator", config_.operator_name}, {"saved_to", where}, {"profile", profile}};
+}
+
+void Engine::load_profile() {
+  // The profile lives in the database; a profile file of an older console is imported once.
+  std::optional<nlohmann::json> profile;
+  const std::string file = options_.data_dir + "/profile-" + config_.operator_name + ".json";
+  if (profiles_) {
+    profiles_->import_profile_file(config_.operator_name, file);
+    profile = profiles_->load_profile(config_.operator_name);
+  } else if (const auto text = read_text_file(file)) {
+    profile = nlohmann::json::parse(*text, nullptr, false);
+  }
+  if (!profile) return;
+  try {
+    config_.pipeline.calibration = calibration_from_json(*profile);
+    pipeline_.set_params(config_.pipeline);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("operator profile '" + config_.operator_name + "': " + e.what() +
+                             " (recalibrate, or remove the profile)");
+  }
+}
+
+std::optional<std::int64_t> Engine::session_id() const {
+  return recorder_ ? recorder_->session_id() : std::nullopt;
+}
+
+uav::ActionResult Engine::start_session() {
+  if (!recorder_) return {false, "not_recording", "this console does not record sessions (--no-record)"};
+  if (recorder_->session_id()) return {false, "session_running", "a session is already being recorded"};
+  auto_session_paused_ = false;
+  begin_session(monotonic_now_us());
+  return {true, "started", ""};
+}
+
+void Engine::stop_session(const std::string& reason) {
+  if (!recorder_ || !recorder_->session_id()) return;
+  const TimeUs now = monotonic_now_us();
+  const std::int64_t id = *recorder_->session_id();
+  recorder_->end_session(now, reason);
+  // After an operator's stop, the glove stream does not open a new session until it pauses.
+  auto_session_paused_ = reason == "stop";
+  broadcast_event("session", {{"action", "stopped"}, {"session_id", id}, {"reason", reason}}, now);
+}
+
+nlohmann::json Engine::session_config_json() const {
+  return {{"config", to_json(config_)}, {"calibration", calibration_to_json(config_.pipeline.calibration)},
+          {"world", options_.world}, {"operator", config_.operator_name}};
+}
+
+void Engine::begin_session(TimeUs now_us) {
+  storage::SessionInfo info;
+  info.glove_id = obeyed_glove_;
+  info.uav_link = options_.uav;
+  info.config_json = session_config_json().dump();
+  info.software_version = G2U_VERSION;
+  info.started_unix_ms = unix_now_ms();
+  info.start_us = now_us;
+  // Every session replays from a fresh pipeline with the recorded config and calibration.
+  pipeline_ = Pipeline(config_.pipeline);
+  const std::int64_t id = recorder_->begin_session(info);
+  broadcast_event("session", {{"action", "started"}, {"session_id", id}}, now_us);
+}
+
+}  // namespace g2u::app

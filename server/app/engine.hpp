@@ -1,0 +1,183 @@
+// The console engine: one Asio event loop owning the glove socket, the UAV link, the timers, the
+// pipeline and the WebSocket hub (DESIGN §3). HTTP handlers run elsewhere and hand their work to
+// the loop with call().
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <future>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <asio/io_context.hpp>
+#include <asio/ip/udp.hpp>
+#include <asio/post.hpp>
+#include <asio/signal_set.hpp>
+#include <asio/steady_timer.hpp>
+#include <nlohmann/json.hpp>
+
+#include "api/snapshot.hpp"
+#include "app/calibration_wizard.hpp"
+#include "app/config.hpp"
+#include "app/latency_stats.hpp"
+#include "g2u/frame_decoder.hpp"
+#include "g2u/pipeline.hpp"
+#include "uav/uav_link.hpp"
+
+namespace g2u::api {
+class WsHub;
+}
+namespace g2u::glove {
+class GloveSocket;
+class VirtualGlove;
+}
+namespace g2u::storage {
+class Recorder;
+class ProfileStore;
+}
+
+namespace g2u::app {
+
+/// What `g2u serve` was asked to do (flags over the config file).
+struct ServeOptions {
+  std::string http_host = "127.0.0.1";
+  std::uint16_t http_port = 8080;
+  std::optional<std::uint16_t> ws_port;  ///< default: http_port + 1 (0 when http_port is 0)
+  std::string glove_host = "0.0.0.0";
+  std::uint16_t glove_port = 9750;
+  std::string uav = "sim";               ///< "sim" or a mavlink: connection string
+  std::string db_path;                   ///< empty: recording off (set by serve from the data dir)
+  std::string sim_glove;                 ///< scenario name or file; empty: none
+  std::uint64_t sim_glove_seed = 1;
+  std::string token;                     ///< required off loopback
+  std::string web_root;                  ///< serve the dashboard from this folder instead
+  std::string world = "empty";           ///< simulator world name or file
+  std::string data_dir;                  ///< profiles and the default database live here
+  std::string config_path;               ///< where PUT /api/config persists (empty: not persisted)
+};
+
+/// Thrown by Engine::call when the loop did not answer in time.
+struct LoopTimeout : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Engine {
+ public:
+  Engine(ServeOptions options, Config config);
+  ~Engine();
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  /// Opens every socket and starts every service. Throws std::runtime_error with a clear message.
+  void start();
+  /// Runs the loop until SIGINT/SIGTERM or stop(); returns the exit code.
+  int run();
+  /// Asks the loop to stop (any thread).
+  void stop();
+
+  /// Runs f on the loop thread and returns its result (any thread but the loop's).
+  template <class F>
+  auto call(F&& f, std::chrono::milliseconds timeout = std::chrono::milliseconds(2000))
+      -> decltype(f()) {
+    using R = decltype(f());
+    auto task = std::make_shared<std::packaged_task<R()>>(std::forward<F>(f));
+    std::future<R> result = task->get_future();
+    asio::post(io_, [task] { (*task)(); });
+    if (result.wait_for(timeout) != std::future_status::ready) {
+      throw LoopTimeout("the console loop did not answer within " + std::to_string(timeout.count()) + " ms");
+    }
+    return result.get();
+  }
+
+  // --- Loop-thread API used by the routes (app/routes.cpp) through call(). ---
+  nlohmann::json info() const;
+  api::Snapshot snapshot() const;
+  void reset_pose();
+  void set_http_port(std::uint16_t port) { http_port_ = port; }
+  /// Starts an action; the result arrives later as a "uav" event. Returns a refusal right away
+  /// when the console itself refuses (e.g. takeoff without a reference pose).
+  std::optional<uav::ActionResult> uav_action(uav::Action action, double param);
+  const Config& config() const { return config_; }
+  /// Validated and applied; returns the field errors when refused (nothing applied then).
+  ConfigErrors set_config(const nlohmann::json& j);
+  const CalibrationWizard& wizard() const { return wizard_; }
+  std::optional<CalibrationWizard::Refusal> start_calibration(const std::string& step);
+  /// Saves the wizard's results to the operator profile and applies them.
+  nlohmann::json save_calibration();
+  std::optional<std::int64_t> session_id() const;
+  /// POST /api/sessions/start: a session now, before the glove streams.
+  uav::ActionResult start_session();
+  void stop_session(const std::string& reason);
+  const ServeOptions& options() const { return options_; }
+  std::uint16_t http_port() const;
+  std::uint16_t ws_port() const;
+  std::uint16_t glove_port() const;
+
+ private:
+  void on_glove_datagram(std::string_view datagram, const asio::ip::udp::endpoint& from, TimeUs now_us);
+  void on_frame(const GloveFrame& frame, TimeUs receive_us);
+  void on_telemetry(const Telemetry& t);
+  void control_tick();
+  void state_tick();
+  void apply_command(const Pipeline::Decision& d, TimeUs now_us);
+  void send_haptic(const HapticCue& cue, TimeUs now_us);
+  void raise_alarm(const std::string& code, const std::string& message, TimeUs now_us);
+  void clear_alarm(const std::string& code, TimeUs now_us);
+  void broadcast_event(const std::string& kind, nlohmann::json fields, TimeUs now_us);
+  void schedule(asio::steady_timer& timer, std::chrono::microseconds period, void (Engine::*fn)());
+  std::int64_t t_ms(TimeUs now_us) const { return (now_us - start_us_) / 1000; }
+  std::unique_ptr<uav::UavLink> make_uav_link();
+  void start_sim_glove();
+  void load_profile();
+  void begin_session(TimeUs now_us);
+  nlohmann::json session_config_json() const;
+  void operator_input(const OperatorInput& in, const std::string& json, TimeUs now_us);
+
+  ServeOptions options_;
+  Config config_;
+  asio::io_context io_;
+  asio::signal_set signals_;
+  asio::steady_timer control_timer_;
+  asio::steady_timer state_timer_;
+  FrameDecoder decoder_;
+  RejectCounters rejects_;
+  Pipeline pipeline_;
+  CalibrationWizard wizard_;
+  std::unique_ptr<glove::GloveSocket> glove_socket_;
+  std::unique_ptr<glove::VirtualGlove> sim_glove_;
+  std::unique_ptr<uav::UavLink> uav_;
+  std::unique_ptr<api::WsHub> ws_;
+  std::unique_ptr<storage::Recorder> recorder_;
+  std::unique_ptr<storage::ProfileStore> profiles_;
+  std::uint16_t http_port_ = 0;
+  TimeUs start_us_ = 0;
+
+  // The obeyed glove and the others heard.
+  std::string obeyed_glove_;
+  std::optional<asio::ip::udp::endpoint> glove_endpoint_;
+  std::map<std::string, TimeUs> other_gloves_;
+  TimeUs last_frame_us_ = 0;
+  std::uint64_t frames_ = 0;
+  double glove_battery_v_ = 0.0;
+  bool glove_battery_known_ = false;
+
+  // Latest outputs.
+  Telemetry telemetry_;
+  FlightCommand last_command_;
+  HapticCue haptic_;
+  TimeUs haptic_sent_us_ = 0;
+  std::uint32_t haptic_seq_ = 0;
+  std::optional<std::pair<GestureKind, std::int64_t>> last_gesture_;
+  std::map<std::string, api::Alarm> alarms_;
+  LatencyStats pipeline_latency_;
+  LatencyStats glove_to_setpoint_;
+  bool stale_action_taken_ = false;
+  bool auto_session_paused_ = false;
+};
+
+}  // namespace g2u::app

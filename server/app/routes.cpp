@@ -1,0 +1,154 @@
+// REST routes: parse and validate the request, run the work on the engine's loop, render JSON.
+#include "app/routes.hpp"
+
+#include <charconv>
+
+#include "api/http_server.hpp"
+#include "api/snapshot_json.hpp"
+#include "app/engine.hpp"
+
+namespace g2u::app {
+
+namespace {
+
+using api::HttpRequest;
+using api::HttpResponse;
+using api::json_error;
+using nlohmann::json;
+
+HttpResponse ok(const json& body, int status = 200) {
+  HttpResponse r;
+  r.status = status;
+  r.body = body.dump();
+  return r;
+}
+
+/// Parses a JSON object body; an empty body is an empty object.
+std::optional<json> parse_body(const HttpRequest& req, HttpResponse& error) {
+  if (req.body.empty()) return json::object();
+  json j = json::parse(req.body, nullptr, false);
+  if (j.is_discarded()) {
+    error = json_error(400, "malformed_json", "the request body is not valid JSON");
+    return std::nullopt;
+  }
+  if (!j.is_object()) {
+    error = json_error(400, "wrong_type", "the request body must be a JSON object");
+    return std::nullopt;
+  }
+  return j;
+}
+
+/// Runs f on the loop; a loop that does not answer is a 503, not a hung request.
+template <class F>
+HttpResponse on_loop(Engine& engine, F&& f) {
+  try {
+    return engine.call(std::forward<F>(f));
+  } catch (const LoopTimeout& e) {
+    return json_error(503, "busy", e.what());
+  }
+}
+
+HttpResponse action_route(Engine& engine, uav::Action action, double param) {
+  return on_loop(engine, [&engine, action, param] {
+    if (auto refused = engine.uav_action(action, param)) {
+      return json_error(409, refused->code, refused->message);
+    }
+    return ok({{"action", uav::to_string(action)}, {"status", "requested"}}, 202);
+  });
+}
+
+void register_uav_routes(api::HttpServer& http, Engine& engine) {
+  const std::pair<const char*, uav::Action> simple[] = {
+      {"arm", uav::Action::arm}, {"disarm", uav::Action::disarm}, {"land", uav::Action::land},
+      {"hold", uav::Action::hold}, {"gripper/close", uav::Action::gripper_close},
+      {"gripper/open", uav::Action::gripper_open}};
+  for (const auto& [name, action] : simple) {
+    const uav::Action a = action;
+    http.route("POST", std::string("/api/uav/") + name,
+               [&engine, a](const HttpRequest&) { return action_route(engine, a, 0.0); });
+  }
+  http.route("POST", "/api/uav/takeoff", [&engine](const HttpRequest& req) {
+    HttpResponse err;
+    auto body = parse_body(req, err);
+    if (!body) return err;
+    double alt_m = engine.call([&engine] { return engine.config().takeoff_alt_m; });
+    if (body->contains("alt_m")) {
+      const json& v = (*body)["alt_m"];
+      if (!v.is_number()) return json_error(400, "wrong_type", "alt_m must be a number (metres)", "alt_m");
+      alt_m = v.get<double>();
+    }
+    if (!(alt_m >= 0.5 && alt_m <= 50.0)) {
+      return json_error(400, "out_of_range", "alt_m must be between 0.5 and 50 m", "alt_m");
+    }
+    return action_route(engine, uav::Action::takeoff, alt_m);
+  });
+}
+
+void register_config_routes(api::HttpServer& http, Engine& engine) {
+  http.route("GET", "/api/config", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] { return ok(to_json(engine.config())); });
+  });
+  http.route("PUT", "/api/config", [&engine](const HttpRequest& req) {
+    HttpResponse err;
+    auto body = parse_body(req, err);
+    if (!body) return err;
+    return on_loop(engine, [&engine, &body] {
+      const ConfigErrors errors = engine.set_config(*body);
+      if (!errors.empty()) {
+        HttpResponse r = json_error(422, "invalid_field", errors.front().message, errors.front().field);
+        json j = json::parse(r.body);
+        j["error"]["errors"] = json::array();
+        for (const ConfigError& e : errors) j["error"]["errors"].push_back({{"field", e.field}, {"message", e.message}});
+        r.body = j.dump();
+        return r;
+      }
+      return ok(to_json(engine.config()));
+    });
+  });
+}
+
+void register_calibration_routes(api::HttpServer& http, Engine& engine) {
+  http.route("GET", "/api/calibration", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] { return ok(engine.wizard().to_json()); });
+  });
+  http.route("POST", "/api/calibration/([a-z_]+)/start", [&engine](const HttpRequest& req) {
+    const std::string step = req.params.at(0);
+    return on_loop(engine, [&engine, &step] {
+      if (const auto refused = engine.start_calibration(step)) {
+        return json_error(refused->status, refused->code, refused->message, "step");
+      }
+      return ok(engine.wizard().to_json(), 202);
+    });
+  });
+  http.route("POST", "/api/calibration/save", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] {
+      if (!engine.wizard().complete()) {
+        return json_error(409, "calibration_incomplete",
+                          "finish every required step before saving: " + engine.wizard().missing_steps());
+      }
+      return ok(engine.save_calibration());
+    });
+  });
+}
+
+}  // namespace
+
+void register_routes(api::HttpServer& http, Engine& engine) {
+  http.route("GET", "/api/info", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] { return ok(engine.info()); });
+  });
+  http.route("GET", "/api/state", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] { return ok(api::to_json(engine.snapshot())); });
+  });
+  http.route("POST", "/api/pose/reset", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] {
+      engine.reset_pose();
+      return ok({{"status", "requested"}, {"message", "the next glove frame becomes the neutral pose"}}, 202);
+    });
+  });
+  register_uav_routes(http, engine);
+  register_config_routes(http, engine);
+  register_calibration_routes(http, engine);
+}
+
+}  // namespace g2u::app

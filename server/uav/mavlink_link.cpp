@@ -1,0 +1,288 @@
+// MAVLink link: GcsProtocol driven by Asio sockets and a deadline timer on the console loop.
+#include "uav/mavlink_link.hpp"
+
+#include <array>
+#include <charconv>
+#include <map>
+#include <stdexcept>
+
+#include <asio/ip/udp.hpp>
+#include <asio/serial_port.hpp>
+#include <asio/write.hpp>
+#include <asio/steady_timer.hpp>
+
+#include "app/clock.hpp"
+#include "uav/mavlink/gcs_protocol.hpp"
+
+namespace g2u::uav {
+
+namespace {
+
+std::uint16_t parse_port(const std::string& s, const std::string& text) {
+  unsigned v = 0;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || s.empty() || v == 0 || v > 65535) {
+    throw std::invalid_argument("bad port in '" + text + "'");
+  }
+  return static_cast<std::uint16_t>(v);
+}
+
+ActionResult result_of(const mavlink::CommandResult& r) {
+  ActionResult a;
+  a.ok = r.outcome == mavlink::CommandOutcome::accepted;
+  a.code = mavlink::to_string(r.outcome);
+  a.message = "MAV_CMD " + std::to_string(r.command) + ": " + a.code + " after " + std::to_string(r.attempts) +
+              " transmission(s)";
+  return a;
+}
+
+class MavlinkLink final : public UavLink {
+ public:
+  MavlinkLink(asio::io_context& io, MavlinkEndpoint ep)
+      : io_(io), ep_(std::move(ep)), udp_(io), serial_(io), timer_(io) {}
+
+  std::string kind() const override { return "mavlink"; }
+
+  void start(TelemetryHandler on_telemetry) override {
+    on_telemetry_ = std::move(on_telemetry);
+    open();
+    running_ = true;
+    pump(app::monotonic_now_us());
+  }
+
+  void stop() override {
+    running_ = false;
+    std::error_code ec;
+    timer_.cancel();
+    udp_.close(ec);
+    serial_.close(ec);
+  }
+
+  void set_setpoint(const FlightCommand& cmd, TimeUs now_us) override {
+    gcs_.set_velocity(cmd, now_us);
+    pump(now_us);  // a changed setpoint goes out at once
+  }
+
+  void request(Action action, double param, ActionDone done) override {
+    const TimeUs now = app::monotonic_now_us();
+    std::uint32_t ticket = 0;
+    switch (action) {
+      case Action::arm:
+        gcs_.engage_control(now);  // OFFBOARD / GUIDED: setpoints are already streaming
+        ticket = gcs_.arm(now);
+        break;
+      case Action::disarm: ticket = gcs_.disarm(now); break;
+      case Action::takeoff: ticket = gcs_.takeoff(param, now); takeoff_pending_ = true; break;
+      case Action::land: ticket = gcs_.land(now); break;
+      case Action::hold:
+        // Hold is zero velocity in the control mode: the pipeline latches it; re-engage the mode
+        // in case the autopilot left it.
+        gcs_.engage_control(now);
+        if (done) done({true, "accepted", "holding position (zero velocity setpoints)"});
+        pump(now);
+        return;
+      case Action::gripper_close: ticket = gcs_.set_gripper(true, now); break;
+      case Action::gripper_open: ticket = gcs_.set_gripper(false, now); break;
+    }
+    pending_[ticket] = std::move(done);
+    pump(now);
+  }
+
+  Telemetry telemetry() const override { return telemetry_; }
+
+  LinkHealth health() const override {
+    LinkHealth h;
+    h.connected = gcs_.link_ok();
+    const auto& c = gcs_.counters();
+    h.messages_in = c.frames_in;
+    h.messages_out = c.heartbeats_sent + c.setpoints_sent + c.commands_sent;
+    h.errors_in = gcs_.parser().counters().bad_crc + serial_parser_.counters().bad_crc;
+    h.reconnects = c.link_losses;
+    h.setpoint_rate_hz = setpoint_rate_hz_;
+    h.detail = std::string(gcs_.autopilot() == 12 ? "PX4" : gcs_.autopilot() == 3 ? "ArduPilot" : "no autopilot yet") +
+               (gcs_.vehicle_known() ? " sys " + std::to_string(gcs_.vehicle_sysid()) : "");
+    return h;
+  }
+
+ private:
+  void open() {
+    std::error_code ec;
+    if (ep_.kind == MavlinkEndpoint::Kind::serial) {
+      serial_.open(ep_.device, ec);
+      if (ec) throw std::runtime_error("mavlink: cannot open " + ep_.device + ": " + ec.message());
+      serial_.set_option(asio::serial_port_base::baud_rate(ep_.baud), ec);
+      read_serial();
+      return;
+    }
+    const auto addr = asio::ip::make_address(ep_.host.empty() ? "0.0.0.0" : ep_.host, ec);
+    if (ec) throw std::runtime_error("mavlink: bad address '" + ep_.host + "'");
+    if (ep_.kind == MavlinkEndpoint::Kind::udp_listen) {
+      udp_.open(asio::ip::udp::v4(), ec);
+      if (!ec) udp_.set_option(asio::socket_base::reuse_address(true), ec);
+      if (!ec) udp_.bind({addr, ep_.port}, ec);
+      if (ec) throw std::runtime_error("mavlink: cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) + ": " + ec.message());
+    } else {
+      udp_.open(asio::ip::udp::v4(), ec);
+      if (!ec) udp_.bind({asio::ip::address_v4::any(), 0}, ec);
+      if (ec) throw std::runtime_error("mavlink: cannot open a UDP socket: " + ec.message());
+      peer_ = asio::ip::udp::endpoint(addr, ep_.port);
+    }
+    read_udp();
+  }
+
+  void read_udp() {
+    udp_.async_receive_from(asio::buffer(rx_), from_, [this](std::error_code ec, std::size_t n) {
+      if (ec == asio::error::operation_aborted || !running_) return;
+      if (!ec) {
+        if (ep_.kind == MavlinkEndpoint::Kind::udp_listen) peer_ = from_;
+        const TimeUs now = app::monotonic_now_us();
+        gcs_.on_datagram(std::span<const std::uint8_t>(rx_.data(), n), now);
+        pump(now);
+      }
+      read_udp();
+    });
+  }
+
+  void read_serial() {
+    serial_.async_read_some(asio::buffer(rx_), [this](std::error_code ec, std::size_t n) {
+      if (ec == asio::error::operation_aborted || !running_) return;
+      if (ec) return;  // device gone: the link times out and the engine raises the alarm
+      const TimeUs now = app::monotonic_now_us();
+      for (const mavlink::Frame& f : serial_parser_.feed(std::span<const std::uint8_t>(rx_.data(), n))) {
+        gcs_.on_frame(f, now);
+      }
+      pump(now);
+      read_serial();
+    });
+  }
+
+  void send(const std::vector<std::uint8_t>& frame) {
+    std::error_code ec;
+    if (ep_.kind == MavlinkEndpoint::Kind::serial) {
+      asio::write(serial_, asio::buffer(frame), ec);  // a few dozen bytes: the UART buffer takes them
+    } else if (peer_) {
+      udp_.send_to(asio::buffer(frame), *peer_, 0, ec);
+    }
+  }
+
+  // Runs the protocol up to now: sends what is due, reports results, re-arms the deadline timer.
+  void pump(TimeUs now_us) {
+    if (!running_) return;
+    const std::uint64_t sent_before = gcs_.counters().setpoints_sent;
+    mavlink::GcsOutput out = gcs_.poll(now_us);
+    for (const auto& f : out.frames) send(f);
+    note_setpoints(gcs_.counters().setpoints_sent - sent_before, now_us);
+    for (const mavlink::CommandResult& r : out.results) {
+      auto it = pending_.find(r.ticket);
+      if (it == pending_.end()) continue;
+      if (it->second) it->second(result_of(r));
+      pending_.erase(it);
+    }
+    publish_telemetry(now_us);
+    arm_timer();
+  }
+
+  void publish_telemetry(TimeUs now_us) {
+    Telemetry t = gcs_.telemetry();
+    t.now_us = now_us;
+    t.link_ok = gcs_.link_ok();
+    const bool changed = t.link_ok != telemetry_.link_ok || gcs_.counters().frames_in != frames_seen_;
+    frames_seen_ = gcs_.counters().frames_in;
+    telemetry_ = t;
+    // After an autopilot takeoff the vehicle loiters in its own mode: hand control back to the
+    // glove (OFFBOARD / GUIDED) once it is in the air.
+    if (takeoff_pending_ && t.landed == LandedState::in_air) {
+      takeoff_pending_ = false;
+      gcs_.engage_control(now_us);
+    }
+    if (changed && on_telemetry_) on_telemetry_(telemetry_);
+  }
+
+  void note_setpoints(std::uint64_t n, TimeUs now_us) {
+    if (window_start_us_ == 0) window_start_us_ = now_us;
+    window_count_ += n;
+    if (now_us - window_start_us_ >= 1'000'000) {
+      setpoint_rate_hz_ = static_cast<double>(window_count_) * 1e6 / static_cast<double>(now_us - window_start_us_);
+      window_start_us_ = now_us;
+      window_count_ = 0;
+    }
+  }
+
+  void arm_timer() {
+    const TimeUs now = app::monotonic_now_us();
+    TimeUs wait = gcs_.next_deadline_us() - now;
+    // Also wake at 10 Hz so link loss is noticed and telemetry age is reported.
+    wait = std::clamp<TimeUs>(wait, 0, 100'000);
+    timer_.expires_after(std::chrono::microseconds(wait));
+    timer_.async_wait([this](std::error_code ec) {
+      if (!ec) pump(app::monotonic_now_us());
+    });
+  }
+
+  asio::io_context& io_;
+  MavlinkEndpoint ep_;
+  mavlink::GcsProtocol gcs_;
+  mavlink::Parser serial_parser_;
+  asio::ip::udp::socket udp_;
+  asio::serial_port serial_;
+  asio::steady_timer timer_;
+  std::optional<asio::ip::udp::endpoint> peer_;
+  asio::ip::udp::endpoint from_;
+  std::array<std::uint8_t, 2048> rx_{};
+  TelemetryHandler on_telemetry_;
+  Telemetry telemetry_;
+  std::uint64_t frames_seen_ = 0;
+  std::map<std::uint32_t, ActionDone> pending_;
+  bool running_ = false;
+  bool takeoff_pending_ = false;
+  TimeUs window_start_us_ = 0;
+  std::uint64_t window_count_ = 0;
+  double setpoint_rate_hz_ = 0.0;
+};
+
+}  // namespace
+
+MavlinkEndpoint parse_connection(const std::string& text) {
+  std::string s = text;
+  if (s.rfind("mavlink:", 0) == 0) s = s.substr(8);
+  MavlinkEndpoint ep;
+  auto host_port = [&text](const std::string& rest, MavlinkEndpoint& e) {
+    const auto colon = rest.rfind(':');
+    if (colon == std::string::npos) throw std::invalid_argument("expected HOST:PORT in '" + text + "'");
+    e.host = rest.substr(0, colon);
+    e.port = parse_port(rest.substr(colon + 1), text);
+  };
+  if (s.rfind("udp://", 0) == 0) {
+    ep.kind = MavlinkEndpoint::Kind::udp_listen;
+    host_port(s.substr(6), ep);
+    if (ep.host.empty()) ep.host = "0.0.0.0";
+  } else if (s.rfind("udpout://", 0) == 0) {
+    ep.kind = MavlinkEndpoint::Kind::udp_out;
+    host_port(s.substr(9), ep);
+    if (ep.host.empty()) throw std::invalid_argument("udpout needs a host: '" + text + "'");
+  } else if (s.rfind("serial://", 0) == 0) {
+    ep.kind = MavlinkEndpoint::Kind::serial;
+    const std::string rest = s.substr(9);
+    const auto colon = rest.rfind(':');
+    ep.device = colon == std::string::npos ? rest : rest.substr(0, colon);
+    if (colon != std::string::npos) {
+      unsigned b = 0;
+      const std::string bs = rest.substr(colon + 1);
+      const auto [p, ec] = std::from_chars(bs.data(), bs.data() + bs.size(), b);
+      if (ec != std::errc() || p != bs.data() + bs.size() || b == 0) throw std::invalid_argument("bad baud rate in '" + text + "'");
+      ep.baud = b;
+    }
+    if (ep.device.empty()) throw std::invalid_argument("serial needs a device: '" + text + "'");
+  } else {
+    throw std::invalid_argument("unknown UAV link '" + text +
+                                "' (expected sim, mavlink:udp://:PORT, mavlink:udpout://HOST:PORT or "
+                                "mavlink:serial:///dev/ttyUSB0:57600)");
+  }
+  return ep;
+}
+
+std::unique_ptr<UavLink> make_mavlink_link(asio::io_context& io, const std::string& connection) {
+  return std::make_unique<MavlinkLink>(io, parse_connection(connection));
+}
+
+}  // namespace g2u::uav
