@@ -172,6 +172,11 @@ HttpServer::HttpServer(Options options) : impl_(std::make_unique<Impl>()) {
     if (!res.body.empty()) return;
     if (res.status == 413) {
       write(res, json_error(413, "body_too_large", "request body exceeds the limit"));
+    } else if (res.status == 400 && (req.method == "POST" || req.method == "PUT") && !req.has_header("Content-Length") &&
+               !req.has_header("Transfer-Encoding")) {
+      // cpp-httplib 0.11 waits for a body it was not told the length of, then gives up.
+      write(res, json_error(400, "length_required",
+                            req.method + " needs a body or Content-Length: 0 (curl: -d '' or -d '{}')"));
     } else if (res.status >= 400) {
       write(res, json_error(res.status, "bad_request", "cannot serve " + req.method + " " + req.path));
     }
