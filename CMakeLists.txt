@@ -36,6 +36,9 @@ set(G2U_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "The steering folder with the BROAD trials (tests skip where it is absent)")
 
 add_subdirectory(firmware/core)
+if(EXISTS ${CMAKE_SOURCE_DIR}/web/CMakeLists.txt)
+  add_subdirectory(web)  # the dashboard bundle, embedded as g2u_web_assets
+endif()
 add_subdirectory(server)
 
 if(G2U_BUILD_TESTS)

@@ -44,7 +44,9 @@ async function free_port() {
 
 async function start_console(scenario, db) {
   const port = await free_port();
-  const args = ['serve', '--http', `127.0.0.1:${port}`, '--sim-glove', scenario, '--db', db];
+  let ws_port = await free_port();
+  while (ws_port === port) ws_port = await free_port();
+  const args = ['serve', '--http', `127.0.0.1:${port}`, '--ws', String(ws_port), '--sim-glove', scenario, '--db', db];
   console.log(`# starting ${G2U} ${args.join(' ')}`);
   const proc = spawn(G2U, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   let log = '';

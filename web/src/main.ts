@@ -1,7 +1,7 @@
 // App shell: hash router, the shared WebSocket and state store, the render loop, the alarm banner.
 import './style.css';
 import 'uplot/dist/uPlot.min.css';
-import { ws_url } from './api';
+import { api, with_token, ws_url } from './api';
 import { set_text, toggle_class } from './dom';
 import type { Page } from './page';
 import { StateStore } from './state_store';
@@ -15,7 +15,9 @@ import { SettingsPage } from './pages/settings';
 import { alarm_lines } from './alarms';
 
 const store = new StateStore();
-const socket = new ReconnectingSocket(ws_url(), store, {
+// The WebSocket is on its own port: GET /api/info names it (ws_url); same-origin /ws is the fallback.
+let ws_target = ws_url();
+const socket = new ReconnectingSocket(() => ws_target, store, {
   create: (url) => new WebSocket(url) as unknown as SocketLike,
   now: () => performance.now(),
   set_timeout: (fn, ms) => setTimeout(fn, ms),
@@ -93,5 +95,10 @@ function frame(): void {
 
 window.addEventListener('hashchange', route);
 route();
-socket.start();
+api<{ ws_url?: string }>('GET', '/api/info')
+  .then((info) => {
+    if (typeof info?.ws_url === 'string' && /^wss?:\/\//.test(info.ws_url)) ws_target = with_token(info.ws_url);
+  })
+  .catch(() => {})
+  .finally(() => socket.start());
 requestAnimationFrame(frame);

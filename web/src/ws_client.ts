@@ -30,7 +30,7 @@ export class ReconnectingSocket {
   on_status: (s: LinkStatus) => void = () => {};
 
   constructor(
-    private url: string,
+    private url: string | (() => string),
     private store: StateStore,
     private deps: WsDeps,
     private params: BackoffParams = DEFAULT_BACKOFF,
@@ -68,7 +68,7 @@ export class ReconnectingSocket {
     this.set_status('connecting');
     let s: SocketLike;
     try {
-      s = this.deps.create(this.url);
+      s = this.deps.create(typeof this.url === 'function' ? this.url() : this.url);
     } catch {
       this.schedule();
       return;
