@@ -124,6 +124,37 @@ TEST(BroadAccuracy, RobustBeatsTheTargets) {
   for (int i = 0; i < 4; ++i) EXPECT_LE(s[i].total_deg, 4.0) << kTrials[i];  // no trial falls apart
 }
 
+TEST(BroadAccuracy, RobustHoldsAtGloveRates) {
+  REQUIRE_BROAD();
+  // The parameters are time constants, not per-sample gains: at a third and a sixth of the rate
+  // (95 and 48 Hz, like the glove) the figures must stay close. Decimation averages the gyro over
+  // the dropped samples (what a sensor's own low-pass does) and keeps the last acc and mag.
+  for (int n : {3, 6}) {
+    Score avg;
+    for (const Trial& t : trials()) {
+      std::vector<app::ImuCsvRow> imu;
+      std::vector<app::TruthCsvRow> truth;
+      for (std::size_t i = static_cast<std::size_t>(n) - 1; i < t.imu.size(); i += static_cast<std::size_t>(n)) {
+        app::ImuCsvRow r = t.imu[i];
+        Vec3 g{};
+        for (std::size_t k = i + 1 - static_cast<std::size_t>(n); k <= i; ++k) g = g + t.imu[k].sample.gyr_deg_s;
+        r.sample.gyr_deg_s = g / n;
+        imu.push_back(r);
+        truth.push_back(t.truth[i]);
+      }
+      const Score s = score(app::estimate_series(imu, kRateHz / n, WristEstimatorParams{}), truth);
+      std::printf("robust 9D at %6.2f Hz %-34s %7.2f %7.2f\n", kRateHz / n, t.name.c_str(), s.total_deg,
+                  s.inclination_deg);
+      avg.total_deg += s.total_deg / 4.0;
+      avg.inclination_deg += s.inclination_deg / 4.0;
+    }
+    std::printf("robust 9D at %6.2f Hz %-34s %7.2f %7.2f\n", kRateHz / n, "average", avg.total_deg,
+                avg.inclination_deg);
+    EXPECT_LE(avg.total_deg, 2.5) << n;
+    EXPECT_LE(avg.inclination_deg, 0.8) << n;
+  }
+}
+
 TEST(BroadAccuracy, RobustSixAxisInclination) {
   REQUIRE_BROAD();
   WristEstimatorParams p;
