@@ -36,6 +36,8 @@ describe('format', () => {
     ['stale_ms', 'ms', 'stale'],
     ['gain', '', 'gain'],
     ['altitude_step_m', 'm', 'altitude step'],
+    ['gain_m_s_per_deg', 'm/s per °', 'gain'],
+    ['gain_deg_s_per_deg', '°/s per °', 'gain'],
   ])('%s: unit %s, label %s', (name, unit, label) => {
     expect(unit_from_name(name)).toBe(unit);
     expect(label_from_name(name)).toBe(label);

@@ -54,6 +54,8 @@ export function fmt_pct(v: unknown, digits = 0): string {
 /** The unit a field's name ends in (STYLE: units in names), for form labels. */
 export function unit_from_name(name: string): string {
   const table: [RegExp, string][] = [
+    [/_m_s_per_deg$/, 'm/s per °'],
+    [/_deg_s_per_deg$/, '°/s per °'],
     [/_m_s2$/, 'm/s²'],
     [/_m_s$/, 'm/s'],
     [/_deg_s$/, '°/s'],
@@ -76,6 +78,6 @@ export function unit_from_name(name: string): string {
 
 /** "speed_thresholds_m_s" -> "speed thresholds" (unit dropped: it is shown apart). */
 export function label_from_name(name: string): string {
-  const unit_suffix = /_(m_s2|m_s|deg_s|rad_s|deg|rad|ms|us|s|hz|m|v|pct|g|uT)$/i;
+  const unit_suffix = /_(m_s_per_deg|deg_s_per_deg|m_s2|m_s|deg_s|rad_s|deg|rad|ms|us|s|hz|m|v|pct|g|uT)$/i;
   return name.replace(unit_suffix, '').replace(/_/g, ' ');
 }
