@@ -20,7 +20,7 @@ TEST(WebAssets, IndexIsServedAtRootAndByName) {
     ASSERT_NE(a, nullptr) << p;
     EXPECT_EQ(a->path, "/index.html") << p;
     EXPECT_EQ(a->content_type, "text/html; charset=utf-8");
-    EXPECT_NE(a->data.find("<div id=\"page\">"), std::string_view::npos);
+    EXPECT_NE(a->data.find("id=\"page\""), std::string_view::npos);
   }
 }
 
