@@ -10,6 +10,7 @@
 #include <cstring>
 #include <mutex>
 #include <thread>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -128,6 +129,7 @@ struct Recorder::Impl {
   }
   std::int64_t pending_session_drops = 0;  // queue-full drops not yet charged to the session
   bool retention_due = false;
+  std::int64_t batch_drops = 0;  // writer thread: drops not yet charged to a session row
 
   void run();
   void process(std::vector<Record>& batch);
@@ -148,7 +150,9 @@ void Recorder::Impl::apply(Record& r) {
                                 "ON CONFLICT(key) DO UPDATE SET value = excluded.value");
           s.bind_text(1, std::to_string(v.id + 1)).run();
         } else if constexpr (std::is_same_v<T, EndRec>) {
-          if (session) finish_session(v.now_us, v.reason);
+          if (!session) return;
+          session->add_dropped(std::exchange(batch_drops, 0));
+          finish_session(v.now_us, v.reason);
         } else if (!session) {
           return;  // data queued for a session that is already closed: impossible by construction
         } else if constexpr (std::is_same_v<T, InputRec>) {
@@ -185,9 +189,12 @@ void Recorder::Impl::process(std::vector<Record>& batch) {
   }
   try {
     sql::Transaction tx(*db);
-    if (session) session->add_dropped(drops);
+    batch_drops = drops;  // charged to the session the drops happened in (ended in this batch or open)
     for (Record& r : batch) apply(r);
-    if (session) session->write_pending();
+    if (session) {
+      session->add_dropped(std::exchange(batch_drops, 0));
+      session->write_pending();
+    }
     tx.commit();
     std::lock_guard lk(m);
     st.written += data;

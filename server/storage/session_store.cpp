@@ -53,8 +53,12 @@ json summary_of(const sql::Statement& st) {
 
 void put_number(std::ostream& out, double v) {
   if (!std::isfinite(v)) return;  // empty CSV field
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  char buf[64];
+  // Plain decimals for the usual magnitudes (spreadsheets), shortest round-trip digits always.
+  const double a = std::fabs(v);
+  const bool fixed = a == 0.0 || (a >= 1e-6 && a < 1e15);
+  const auto r = fixed ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, v);
   out.write(buf, r.ptr - buf);
 }
 
