@@ -46,19 +46,18 @@ constexpr TimeUs kOtherGloveForgetUs = 5'000'000;
 
 Engine::Engine(ServeOptions options, Config config)
     : options_(std::move(options)),
-      config_(std::move(config)),
       signals_(io_, SIGINT, SIGTERM),
       control_timer_(io_),
       state_timer_(io_),
-      pipeline_(config_.pipeline),
-      wizard_(config_.pipeline) {}
+      core_(config),
+      wizard_(config.pipeline) {}
 
 Engine::~Engine() = default;
 
 void Engine::start() {
   start_us_ = monotonic_now_us();
   if (!options_.db_path.empty()) {
-    recorder_ = std::make_unique<storage::Recorder>(options_.db_path, config_.recorder);
+    recorder_ = std::make_unique<storage::Recorder>(options_.db_path, config().recorder);
     profiles_ = std::make_unique<storage::ProfileStore>(options_.db_path);
   }
   load_profile();
@@ -121,7 +120,7 @@ void Engine::schedule(asio::steady_timer& timer, std::chrono::microseconds perio
 
 std::unique_ptr<uav::UavLink> Engine::make_uav_link() {
   if (options_.uav == "sim") {
-    auto link = std::make_unique<uav::SimLink>(io_, config_.sim, load_world(options_.world));
+    auto link = std::make_unique<uav::SimLink>(io_, config().sim, load_world(options_.world));
     link->on_event([this](const sim::SimEvent& e) {
       broadcast_event("sim", sim_event_json(e), monotonic_now_us());
     });
@@ -153,7 +152,7 @@ void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::e
   rejects_.add(reason);
   if (reason != RejectReason::none) return;
   if (obeyed_glove_.empty()) {
-    obeyed_glove_ = config_.glove_id.empty() ? frame.glove_id : config_.glove_id;
+    obeyed_glove_ = config().glove_id.empty() ? frame.glove_id : config().glove_id;
   }
   if (frame.glove_id != obeyed_glove_) {
     other_gloves_[frame.glove_id] = now_us;
@@ -168,7 +167,8 @@ void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::e
 }
 
 void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
-  const Pipeline::FrameOutput out = pipeline_.on_frame(frame, receive_us);
+  const SessionCore::FrameStep step = core_.on_frame(frame, receive_us);
+  const Pipeline::FrameOutput& out = step.frame;
   if (!out.used) return;
   ++frames_;
   last_frame_us_ = receive_us;
@@ -181,8 +181,7 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
     last_gesture_ = std::make_pair(g.kind, t_ms(receive_us));
     broadcast_event("gesture", {{"gesture", api::to_string(g.kind)}}, receive_us);
   }
-  const Pipeline::Decision d = pipeline_.decide(telemetry_, receive_us);
-  apply_command(d, receive_us);
+  apply_command(*step.decision, receive_us);
   const TimeUs done_us = monotonic_now_us();
   pipeline_latency_.add(static_cast<double>(done_us - receive_us));
   if (recorder_) {
@@ -210,9 +209,9 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
   }
   if (d.alarms.stale_action_requested && !stale_action_taken_) {
     stale_action_taken_ = true;
-    const bool land = config_.pipeline.arbiter.stale_action == StaleAction::land;
+    const bool land = config().pipeline.arbiter.stale_action == StaleAction::land;
     raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding", now_us);
-    if (telemetry_.armed && telemetry_.landed != LandedState::on_ground) {
+    if (core_.telemetry().armed && core_.telemetry().landed != LandedState::on_ground) {
       uav_->request(land ? uav::Action::land : uav::Action::hold, 0.0, [](const uav::ActionResult&) {});
     }
   } else if (!d.alarms.stale_action_requested && stale_action_taken_) {
@@ -226,12 +225,15 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
 void Engine::control_tick() {
   const TimeUs now = monotonic_now_us();
   if (recorder_ && recorder_->session_id()) recorder_->input(storage::InputKind::tick, now, {});
-  apply_command(pipeline_.decide(telemetry_, now), now);
+  const SessionCore::TickStep step = core_.on_tick(now);
+  apply_command(step.decision, now);
+  if (step.haptic.send) send_haptic(step.haptic.cue, now);
+  for (auto& e : wizard_.take_events()) broadcast_event("calibration", std::move(e), now);
   wizard_.on_tick(now);
   for (auto it = other_gloves_.begin(); it != other_gloves_.end();) {
     it = now - it->second > kOtherGloveForgetUs ? other_gloves_.erase(it) : std::next(it);
   }
-  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config_.session_end_silence_ms * 1000) {
+  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config().session_end_silence_ms * 1000) {
     if (recorder_->session_id()) stop_session("glove_silence");
     auto_session_paused_ = false;
   }
@@ -246,14 +248,13 @@ void Engine::control_tick() {
 // --- Telemetry and haptics -----------------------------------------------------------------
 
 void Engine::on_telemetry(const Telemetry& t) {
-  telemetry_ = t;
   if (recorder_ && recorder_->session_id()) {
     recorder_->input(storage::InputKind::telemetry, t.now_us, storage::pack_telemetry(t));
     recorder_->telemetry(t);
   }
   if (!t.link_ok) raise_alarm("uav_link_lost", "no telemetry from the UAV", t.now_us);
   else clear_alarm("uav_link_lost", t.now_us);
-  const HapticDecision h = pipeline_.haptics(t, t.now_us);
+  const HapticDecision h = core_.on_telemetry(t);
   if (h.send) send_haptic(h.cue, t.now_us);
 }
 
@@ -289,11 +290,7 @@ void Engine::broadcast_event(const std::string& kind, nlohmann::json fields, Tim
 }
 
 void Engine::state_tick() {
-  // The glove keeps vibrating only while refreshed: resend the cue well within its ttl.
-  const TimeUs now = monotonic_now_us();
-  if (haptic_.level > 0 && now - haptic_sent_us_ > static_cast<TimeUs>(haptic_.ttl_ms) * 500) {
-    send_haptic(haptic_, now);
-  }
+  // (The haptic policy schedules its own refreshes, on telemetry and on the control tick.)
   if (ws_ && ws_->stats().clients > 0) ws_->broadcast(api::to_json(snapshot()).dump(), true);
 }
 
@@ -305,8 +302,8 @@ api::Snapshot Engine::snapshot() const {
   s.glove_id = obeyed_glove_;
   s.glove_connected = last_frame_us_ != 0 && now - last_frame_us_ < 1'000'000;
   s.last_frame_age_ms = last_frame_us_ == 0 ? -1 : (now - last_frame_us_) / 1000;
-  s.glove_stale = last_frame_us_ == 0 || now - last_frame_us_ > config_.pipeline.arbiter.stale_after_ms * 1000;
-  const SequenceStats seq = pipeline_.sequence_stats();
+  s.glove_stale = last_frame_us_ == 0 || now - last_frame_us_ > config().pipeline.arbiter.stale_after_ms * 1000;
+  const SequenceStats seq = core_.pipeline().sequence_stats();
   s.glove_rate_hz = seq.rate_hz;
   s.glove_loss_pct = seq.loss_fraction * 100.0;
   s.glove_battery_v = glove_battery_v_;
@@ -316,15 +313,15 @@ api::Snapshot Engine::snapshot() const {
     if (rejects_.by_reason[r] > 0) s.rejected.emplace_back(to_string(static_cast<RejectReason>(r)), rejects_.by_reason[r]);
   }
   for (const auto& [id, t] : other_gloves_) s.other_gloves.push_back(id);
-  s.hand = pipeline_.pose();
-  s.finger_in_layout = pipeline_.finger_layout();
-  s.gripper_closed = pipeline_.gripper_closed();
+  s.hand = core_.pipeline().pose();
+  s.finger_in_layout = core_.pipeline().finger_layout();
+  s.gripper_closed = core_.pipeline().gripper_closed();
   s.last_gesture = last_gesture_;
   s.command = last_command_;
   s.uav_link = uav_ ? uav_->kind() : "";
-  s.telemetry = telemetry_;
+  s.telemetry = core_.telemetry();
   s.haptic = haptic_;
-  s.speed_thresholds_m_s = config_.speed_thresholds();
+  s.speed_thresholds_m_s = config().speed_thresholds();
   for (const auto& [code, a] : alarms_) s.alarms.push_back(a);
   s.pipeline_latency_us = pipeline_latency_.percentiles();
   s.glove_to_setpoint_us = glove_to_setpoint_.percentiles();
@@ -368,14 +365,16 @@ std::uint16_t Engine::glove_port() const { return glove_socket_ ? glove_socket_-
 
 // --- Operator requests ---------------------------------------------------------------------
 
-void Engine::operator_input(const OperatorInput& in, const std::string& json, TimeUs now_us) {
-  if (recorder_ && recorder_->session_id()) recorder_->input(storage::InputKind::operator_input, now_us, json);
-  pipeline_.apply(in, now_us);
+void Engine::operator_input(const nlohmann::json& request, TimeUs now_us) {
+  if (recorder_ && recorder_->session_id()) {
+    recorder_->input(storage::InputKind::operator_input, now_us, request.dump());
+  }
+  core_.on_operator(request, now_us);
 }
 
 void Engine::reset_pose() {
   const TimeUs now = monotonic_now_us();
-  operator_input({OperatorOp::reset_pose, 0.0}, R"({"op":"reset_pose"})", now);
+  operator_input({{"op", "reset_pose"}}, now);
   broadcast_event("pose", {{"action", "reset"}}, now);
 }
 
@@ -383,15 +382,15 @@ std::optional<uav::ActionResult> Engine::uav_action(uav::Action action, double p
   const TimeUs now = monotonic_now_us();
   if (action == uav::Action::takeoff) {
     const bool fresh = last_frame_us_ != 0 &&
-                       now - last_frame_us_ <= static_cast<TimeUs>(config_.pipeline.arbiter.stale_after_ms * 1000);
+                       now - last_frame_us_ <= static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
     const TakeoffCheck check =
-        takeoff_allowed(pipeline_.pose().reference_set, fresh, param, telemetry_, now, config_.pipeline.arbiter);
+        takeoff_allowed(core_.pipeline().pose().reference_set, fresh, param, core_.telemetry(), now, config().pipeline.arbiter);
     if (!check.allowed) return uav::ActionResult{false, "takeoff_refused", check.message};
-    operator_input({OperatorOp::takeoff, param}, nlohmann::json{{"op", "takeoff"}, {"alt_m", param}}.dump(), now);
+    operator_input({{"op", "takeoff"}, {"alt_m", param}}, now);
   }
   if (action == uav::Action::hold) {
     // Hold latches zero velocity until the hand returns to neutral: part of the replayed input.
-    operator_input({OperatorOp::hold, 0.0}, R"({"op":"hold"})", now);
+    operator_input({{"op", "hold"}}, now);
   }
   uav_->request(action, param, [this, action](const uav::ActionResult& r) {
     broadcast_event("uav", {{"action", uav::to_string(action)}, {"result", r.code}, {"message", r.message}},
@@ -407,63 +406,52 @@ std::optional<CalibrationWizard::Refusal> Engine::start_calibration(const std::s
 }
 
 ConfigErrors Engine::set_config(const nlohmann::json& j) {
-  Config next = config_;
+  Config next = core_.config();
   ConfigErrors errors = apply_json(next, j);
   if (!errors.empty()) return errors;
-  config_ = next;
-  pipeline_.set_params(config_.pipeline);
   const TimeUs now = monotonic_now_us();
-  if (recorder_ && recorder_->session_id()) {
-    recorder_->input(storage::InputKind::operator_input, now,
-                     nlohmann::json{{"op", "config"}, {"config", to_json(config_)}}.dump());
-  }
-  if (!options_.config_path.empty()) write_text_file(options_.config_path, to_json(config_).dump(2));
+  operator_input({{"op", "config"}, {"config", to_json(next)}}, now);
+  if (!options_.config_path.empty()) write_text_file(options_.config_path, to_json(next).dump(2));
   broadcast_event("config", {{"changed", j}}, now);
   return {};
 }
 
 nlohmann::json Engine::save_calibration() {
-  config_.pipeline.calibration = wizard_.result(config_.pipeline.calibration);
-  pipeline_.set_params(config_.pipeline);
-  const GloveCalibration& c = config_.pipeline.calibration;
-  if (recorder_ && recorder_->session_id()) {
-    recorder_->input(storage::InputKind::operator_input, monotonic_now_us(),
-                     nlohmann::json{{"op", "calibration"}, {"calibration", calibration_to_json(c)}}.dump());
-  }
-  if (c.neutral.present) {
-    operator_input({OperatorOp::reset_pose, 0.0}, R"({"op":"reset_pose"})", monotonic_now_us());
-  }
+  const GloveCalibration c = wizard_.result(config().pipeline.calibration);
+  operator_input({{"op", "calibration"}, {"calibration", calibration_to_json(c)}}, monotonic_now_us());
+  if (c.neutral.present) operator_input({{"op", "reset_pose"}}, monotonic_now_us());
   const nlohmann::json profile = calibration_to_json(c);
   std::string where;
   if (profiles_) {
-    profiles_->save_profile(config_.operator_name, profile);
-    where = "database " + options_.db_path + ", operator '" + config_.operator_name + "'";
+    profiles_->save_profile(config().operator_name, profile);
+    where = "database " + options_.db_path + ", operator '" + config().operator_name + "'";
   } else {
-    const std::string path = options_.data_dir + "/profile-" + config_.operator_name + ".json";
+    const std::string path = options_.data_dir + "/profile-" + config().operator_name + ".json";
     write_text_file(path, profile.dump(2));
     where = path;
   }
   wizard_.clear();
   broadcast_event("calibration", {{"step", "save"}, {"status", "done"}, {"saved_to", where}}, monotonic_now_us());
-  return {{"status", "saved"}, {"operator", config_.operator_name}, {"saved_to", where}, {"profile", profile}};
+  return {{"status", "saved"}, {"operator", config().operator_name}, {"saved_to", where}, {"profile", profile}};
 }
 
 void Engine::load_profile() {
   // The profile lives in the database; a profile file of an older console is imported once.
   std::optional<nlohmann::json> profile;
-  const std::string file = options_.data_dir + "/profile-" + config_.operator_name + ".json";
+  const std::string file = options_.data_dir + "/profile-" + config().operator_name + ".json";
   if (profiles_) {
-    profiles_->import_profile_file(config_.operator_name, file);
-    profile = profiles_->load_profile(config_.operator_name);
+    profiles_->import_profile_file(config().operator_name, file);
+    profile = profiles_->load_profile(config().operator_name);
   } else if (const auto text = read_text_file(file)) {
     profile = nlohmann::json::parse(*text, nullptr, false);
   }
   if (!profile) return;
   try {
-    config_.pipeline.calibration = calibration_from_json(*profile);
-    pipeline_.set_params(config_.pipeline);
+    Config c = core_.config();
+    c.pipeline.calibration = calibration_from_json(*profile);
+    core_.restart(c);
   } catch (const std::exception& e) {
-    throw std::runtime_error("operator profile '" + config_.operator_name + "': " + e.what() +
+    throw std::runtime_error("operator profile '" + config().operator_name + "': " + e.what() +
                              " (recalibrate, or remove the profile)");
   }
 }
@@ -491,8 +479,8 @@ void Engine::stop_session(const std::string& reason) {
 }
 
 nlohmann::json Engine::session_config_json() const {
-  return {{"config", to_json(config_)}, {"calibration", calibration_to_json(config_.pipeline.calibration)},
-          {"world", options_.world}, {"operator", config_.operator_name}};
+  return {{"config", to_json(config())}, {"calibration", calibration_to_json(config().pipeline.calibration)},
+          {"world", options_.world}, {"operator", config().operator_name}};
 }
 
 void Engine::begin_session(TimeUs now_us) {
@@ -504,7 +492,7 @@ void Engine::begin_session(TimeUs now_us) {
   info.started_unix_ms = unix_now_ms();
   info.start_us = now_us;
   // Every session replays from a fresh pipeline with the recorded config and calibration.
-  pipeline_ = Pipeline(config_.pipeline);
+  core_.restart(core_.config());
   const std::int64_t id = recorder_->begin_session(info);
   broadcast_event("session", {{"action", "started"}, {"session_id", id}}, now_us);
 }

@@ -25,6 +25,7 @@
 #include "app/calibration_wizard.hpp"
 #include "app/config.hpp"
 #include "app/latency_stats.hpp"
+#include "app/session_core.hpp"
 #include "g2u/frame_decoder.hpp"
 #include "g2u/pipeline.hpp"
 #include "uav/uav_link.hpp"
@@ -102,7 +103,7 @@ class Engine {
   /// Starts an action; the result arrives later as a "uav" event. Returns a refusal right away
   /// when the console itself refuses (e.g. takeoff without a reference pose).
   std::optional<uav::ActionResult> uav_action(uav::Action action, double param);
-  const Config& config() const { return config_; }
+  const Config& config() const { return core_.config(); }
   /// Validated and applied; returns the field errors when refused (nothing applied then).
   ConfigErrors set_config(const nlohmann::json& j);
   const CalibrationWizard& wizard() const { return wizard_; }
@@ -136,17 +137,17 @@ class Engine {
   void load_profile();
   void begin_session(TimeUs now_us);
   nlohmann::json session_config_json() const;
-  void operator_input(const OperatorInput& in, const std::string& json, TimeUs now_us);
+  /// Records an operator request as a session input and applies it (the one path replay takes).
+  void operator_input(const nlohmann::json& request, TimeUs now_us);
 
   ServeOptions options_;
-  Config config_;
   asio::io_context io_;
   asio::signal_set signals_;
   asio::steady_timer control_timer_;
   asio::steady_timer state_timer_;
   FrameDecoder decoder_;
   RejectCounters rejects_;
-  Pipeline pipeline_;
+  SessionCore core_;
   CalibrationWizard wizard_;
   std::unique_ptr<glove::GloveSocket> glove_socket_;
   std::unique_ptr<glove::VirtualGlove> sim_glove_;
@@ -167,7 +168,6 @@ class Engine {
   bool glove_battery_known_ = false;
 
   // Latest outputs.
-  Telemetry telemetry_;
   FlightCommand last_command_;
   HapticCue haptic_;
   TimeUs haptic_sent_us_ = 0;

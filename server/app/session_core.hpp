@@ -1,0 +1,56 @@
+// The console's deterministic core: the pipeline plus the latest telemetry, driven by exactly the
+// inputs the recorder stores (glove frames, telemetry, control ticks, operator requests).
+//
+// The engine drives it live; `g2u replay` drives it from a recorded session. Both go through
+// these four calls, so a replay reproduces the session's commands and haptic cues bit for bit.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "app/config.hpp"
+#include "g2u/pipeline.hpp"
+
+namespace g2u::app {
+
+class SessionCore {
+ public:
+  struct FrameStep {
+    Pipeline::FrameOutput frame;
+    std::optional<Pipeline::Decision> decision;  ///< set when the frame was used
+  };
+  struct TickStep {
+    Pipeline::Decision decision;
+    HapticDecision haptic;
+  };
+
+  explicit SessionCore(const Config& config);
+
+  /// A decoded frame of the obeyed glove received at now_us.
+  FrameStep on_frame(const GloveFrame& frame, TimeUs now_us);
+  /// New telemetry (t.now_us is its console time): the haptic decision for it.
+  HapticDecision on_telemetry(const Telemetry& t);
+  /// The 50 Hz control tick: the command, and the haptic decision (the link-lost cue must keep
+  /// being refreshed even when no telemetry arrives).
+  TickStep on_tick(TimeUs now_us);
+  /// An operator request as recorded: {"op":"reset_pose"|"hold"|"takeoff"(alt_m)|"config"(config)|
+  /// "calibration"(calibration)}. Throws std::invalid_argument on a malformed request.
+  void on_operator(const nlohmann::json& request, TimeUs now_us);
+
+  /// Starts over with `config` (a new session).
+  void restart(const Config& config);
+
+  const Config& config() const { return config_; }
+  Config& mutable_config() { return config_; }
+  const Pipeline& pipeline() const { return pipeline_; }
+  const Telemetry& telemetry() const { return telemetry_; }
+
+ private:
+  Config config_;
+  Pipeline pipeline_;
+  Telemetry telemetry_;
+};
+
+}  // namespace g2u::app
