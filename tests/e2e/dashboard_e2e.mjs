@@ -86,6 +86,9 @@ const num = (t) => Number(String(t).replace(/[^0-9+\-.]/g, ''));
 async function live_checks(page, base) {
   await page.goto(`${base}/#/live`);
   await page.waitForFunction(() => document.querySelector('[data-testid=tilt-forward]')?.textContent !== '–', null, { timeout: 10000 });
+  // relative angles exist once a reference pose is set: press R (the shortcut) first
+  await page.keyboard.press('r');
+  await sleep(300);
   const samples = [];
   for (let i = 0; i < 20; i++) {
     samples.push([num(await page.textContent('[data-testid=tilt-forward]')), num(await page.textContent('[data-testid=tilt-right]'))]);
@@ -142,16 +145,17 @@ async function live_checks(page, base) {
 async function settings_checks(page, base) {
   await page.goto(`${base}/#/settings`);
   await page.waitForSelector('[data-testid=settings-form]', { timeout: 5000 });
-  const field = '[data-field="haptic.speed_thresholds_m_s"]';
-  const has = await page.$(field);
+  const path = await page.evaluate(() => [...document.querySelectorAll('[data-field]')].map((e) => e.getAttribute('data-field')).find((p) => p.endsWith('speed_thresholds_m_s')));
+  const field = `[data-field="${path}"]`;
+  const has = path ? await page.$(field) : null;
   check(!!has, 'settings: the haptic speed thresholds are in the form');
   if (has) {
     const before = await page.inputValue(field);
     await page.fill(field, '3, 2, 1');
     expected_http_errors = 1;
     await page.click('[data-testid=settings-save]');
-    await page.waitForFunction(() => (document.querySelector('[data-error-for="haptic.speed_thresholds_m_s"]')?.textContent ?? '') !== '', null, { timeout: 3000 }).catch(() => {});
-    const msg = await page.textContent('[data-error-for="haptic.speed_thresholds_m_s"]');
+    await page.waitForFunction((p) => (document.querySelector(`[data-error-for="${p}"]`)?.textContent ?? '') !== '', path, { timeout: 3000 }).catch(() => {});
+    const msg = await page.textContent(`[data-error-for="${path}"]`);
     check(!!msg, `settings: the API's validation message shows beside the field (${msg})`);
     await page.screenshot({ path: join(ART, 'settings_error.png') });
     expected_http_errors = 0;

@@ -51,8 +51,13 @@ export class ReviewPage implements Page {
     let trk: SeriesResponse;
     try {
       s = await api<SessionDetail>('GET', `/api/sessions/${this.id}`);
+      // ask only for the series the session has (an unknown name is a 400)
+      const have = Array.isArray(s.series_names) && s.series_names.length ? new Set(s.series_names) : null;
+      const known = (names: string[]) => (have ? names.filter((n) => have.has(n)) : names);
       const q = (names: string[], n: number) => `/api/sessions/${this.id}/series?names=${encodeURIComponent(names.join(','))}&max_points=${n}`;
-      [plot, trk] = await Promise.all([api<SeriesResponse>('GET', q(PLOT_SERIES, 1600)), api<SeriesResponse>('GET', q(TRACK_SERIES, 2000))]);
+      const none: SeriesResponse = { t_s: [], series: {} };
+      const fetch_series = (names: string[], n: number) => (names.length ? api<SeriesResponse>('GET', q(names, n)) : Promise.resolve(none));
+      [plot, trk] = await Promise.all([fetch_series(known(PLOT_SERIES), 1600), fetch_series(known(TRACK_SERIES), 2000)]);
     } catch (e) {
       if (this.alive) this.root.replaceChildren(el('h2', {}, `Session ${this.id}`), el('p', { class: 'form-error' }, `Cannot load it: ${(e as Error).message}`), el('a', { href: '#/sessions' }, 'back to the list'));
       return;
