@@ -40,7 +40,7 @@ g2u_add_gtest_dir(g2u_sim_tests sim g2u_uavsim)
 g2u_add_gtest_dir(g2u_uav_tests uav g2u_mavlink)
 g2u_add_gtest_dir(g2u_storage_tests storage g2u_storage)
 g2u_add_gtest_dir(g2u_glove_tests glove g2u_glove g2u_pipeline)
-g2u_add_gtest_dir(g2u_app_tests app g2u_app)
+g2u_add_gtest_dir(g2u_app_tests app g2u_app g2u_glove)
 
 # Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
 foreach(sub crosscheck system)

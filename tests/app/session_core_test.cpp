@@ -1,0 +1,124 @@
+// SessionCore (the deterministic core shared by the engine and replay): whole-pipeline runs on the
+// virtual glove's datagrams are bit-identical, bounded and finite.
+#include "app/session_core.hpp"
+
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "app/glove_frames.hpp"
+#include "g2u/frame_decoder.hpp"
+
+namespace g2u::app {
+namespace {
+
+struct Output {
+  std::vector<FlightCommand> commands;
+  std::vector<HandPose> poses;
+  std::vector<HapticCue> haptics;
+};
+
+// A flying drone whose telemetry follows the commands crudely: enough to exercise every stage.
+Telemetry flying(TimeUs now_us, const FlightCommand& c) {
+  Telemetry t;
+  t.now_us = now_us;
+  t.link_ok = true;
+  t.armed = true;
+  t.landed = LandedState::in_air;
+  t.pos_ned_m = {0, 0, -c.altitude_target_m};
+  t.vel_ned_m_s = {c.forward_m_s, c.right_m_s, c.down_m_s};
+  return t;
+}
+
+Output run(const std::vector<test::RecordedDatagram>& datagrams, const Config& config) {
+  SessionCore core(config);
+  FrameDecoder decoder;
+  GloveFrame frame;
+  Output out;
+  TimeUs next_tick = datagrams.front().now_us;
+  core.on_operator({{"op", "takeoff"}, {"alt_m", 2.0}}, next_tick);
+  for (std::size_t i = 0; i < datagrams.size(); ++i) {
+    const auto& d = datagrams[i];
+    if (i == 400) core.on_operator({{"op", "reset_pose"}}, d.now_us);
+    EXPECT_EQ(decoder.decode(d.bytes, frame), RejectReason::none) << decoder.last_detail();
+    const auto step = core.on_frame(frame, d.now_us);
+    if (step.decision) out.commands.push_back(step.decision->command);
+    out.poses.push_back(step.frame.pose);
+    if (d.now_us >= next_tick) {  // 50 Hz control tick and telemetry, interleaved like the engine
+      next_tick += 20000;
+      const auto tick = core.on_tick(d.now_us);
+      out.commands.push_back(tick.decision.command);
+      const auto h = core.on_telemetry(flying(d.now_us, tick.decision.command));
+      if (h.send) out.haptics.push_back(h.cue);
+    }
+  }
+  return out;
+}
+
+bool same_bits(const void* a, const void* b, std::size_t n) { return std::memcmp(a, b, n) == 0; }
+
+TEST(SessionCore, SameInputsGiveBitIdenticalOutputs) {
+  const auto datagrams = test::scenario_datagrams("flight", 30.0);
+  ASSERT_GT(datagrams.size(), 5000u);
+  const Output a = run(datagrams, default_config());
+  const Output b = run(datagrams, default_config());
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  ASSERT_EQ(a.haptics.size(), b.haptics.size());
+  for (std::size_t i = 0; i < a.commands.size(); ++i) {
+    const FlightCommand& x = a.commands[i];
+    const FlightCommand& y = b.commands[i];
+    ASSERT_TRUE(same_bits(&x.forward_m_s, &y.forward_m_s, sizeof(double)) &&
+                same_bits(&x.right_m_s, &y.right_m_s, sizeof(double)) &&
+                same_bits(&x.yaw_rate_deg_s, &y.yaw_rate_deg_s, sizeof(double)) &&
+                same_bits(&x.down_m_s, &y.down_m_s, sizeof(double)) && x.motion_enabled == y.motion_enabled)
+        << "command " << i;
+  }
+  for (std::size_t i = 0; i < a.poses.size(); ++i) {
+    ASSERT_TRUE(same_bits(&a.poses[i].wrist_q, &b.poses[i].wrist_q, sizeof(Quat))) << "pose " << i;
+  }
+}
+
+TEST(SessionCore, FlightScenarioCommandsMotionWithinLimits) {
+  Config config = default_config();
+  const auto datagrams = test::scenario_datagrams("flight", 30.0);
+  const Output out = run(datagrams, config);
+  std::size_t moving = 0;
+  for (const FlightCommand& c : out.commands) {
+    ASSERT_TRUE(std::isfinite(c.forward_m_s) && std::isfinite(c.right_m_s) && std::isfinite(c.down_m_s) &&
+                std::isfinite(c.yaw_rate_deg_s));
+    EXPECT_LE(std::hypot(c.forward_m_s, c.right_m_s), config.pipeline.arbiter.max_speed_m_s + 1e-9);
+    EXPECT_LE(std::fabs(c.yaw_rate_deg_s), config.pipeline.arbiter.max_yaw_rate_deg_s + 1e-9);
+    if (c.motion_enabled && std::hypot(c.forward_m_s, c.right_m_s) > 0.2) ++moving;
+  }
+  // The flight scenario tilts the hand for most of its length: the drone must be commanded to move.
+  EXPECT_GT(moving, out.commands.size() / 5);
+}
+
+TEST(SessionCore, TiltForwardCommandsForwardAndRightCommandsRight) {
+  const auto datagrams = test::scenario_datagrams("tilts", 40.0);
+  const Output out = run(datagrams, default_config());
+  double max_forward = 0.0, min_forward = 0.0, max_right = 0.0, min_right = 0.0;
+  for (const FlightCommand& c : out.commands) {
+    max_forward = std::max(max_forward, c.forward_m_s);
+    min_forward = std::min(min_forward, c.forward_m_s);
+    max_right = std::max(max_right, c.right_m_s);
+    min_right = std::min(min_right, c.right_m_s);
+  }
+  // The tilts scenario holds forward, back, left and right tilts in turn (docs/virtual-glove.md).
+  EXPECT_GT(max_forward, 1.0);
+  EXPECT_LT(min_forward, -1.0);
+  EXPECT_GT(max_right, 1.0);
+  EXPECT_LT(min_right, -1.0);
+}
+
+TEST(SessionCore, MalformedOperatorRequestIsRefused) {
+  SessionCore core(default_config());
+  EXPECT_THROW(core.on_operator({{"op", "fly_away"}}, 0), std::invalid_argument);
+  EXPECT_THROW(core.on_operator({{"op", "takeoff"}}, 0), std::invalid_argument);
+  EXPECT_THROW(core.on_operator({{"op", "config"}, {"config", {{"mapping", {{"max_speed_m_s", -1}}}}}}, 0),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace g2u::app
