@@ -156,6 +156,7 @@ struct RobustEstimatorState {
   double mag_recovery_time_s = 0.0;   ///< remaining time of faster correction after a disturbance
   double mag_heading_updates = 0.0;   ///< heading corrections applied since the reference was set
   MagStatus mag_status = MagStatus::absent;
+  double mag_elapsed_s = 0.0;         ///< time since the previous magnetometer sample
 
   double coeff_dt_s = 0.0;  ///< sample period the coefficients were computed for (0: not yet)
   double dt_avg_s = 0.0;    ///< running average of dt; coefficients follow it when it drifts > 10 %

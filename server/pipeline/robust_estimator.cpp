@@ -46,6 +46,12 @@ inline Mat3 rotation_matrix(Quat q) {
 inline std::array<double, 3> arr(Vec3 v) { return {v.x, v.y, v.z}; }
 inline Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
+/// Per-sample gain k (computed for period dt0) scaled to a step of dt: 1 - (1 - k)^(dt / dt0).
+inline double gain_for(double k, double dt0, double dt) {
+  if (!(dt0 > 0.0) || std::fabs(dt - dt0) <= 1e-9 * dt0) return k;
+  return 1.0 - std::pow(1.0 - k, dt / dt0);
+}
+
 /// Steady-state measurement variance that makes a scalar Kalman filter with process variance v per
 /// sample converge to the posterior variance p: r = p (p + v) / v.
 inline double steady_state_r(double p, double v) { return v > 0.0 ? p * (p + v) / v : p; }
@@ -234,6 +240,7 @@ void RobustEstimator::update_mag_reference(double dt_s, double gyr_norm_rad_s) {
   RobustEstimatorState& s = state_;
   const double th_dip = params_.mag_dip_th_deg * kDegToRad;
   const double n = s.mag_norm_uT, d = s.mag_dip_rad;
+  const double k_ref = gain_for(coeffs_.k_mag_ref, coeffs_.dt_s, dt_s);
   if (s.mag_ref_set) {
     const bool match = std::fabs(n - s.mag_ref_norm_uT) < params_.mag_norm_th * s.mag_ref_norm_uT &&
                        std::fabs(d - s.mag_ref_dip_rad) < th_dip;
@@ -252,8 +259,8 @@ void RobustEstimator::update_mag_reference(double dt_s, double gyr_norm_rad_s) {
     }
     if (s.mag_disturbed) s.mag_disturbed_time_s += dt_s;
     if (!s.mag_disturbed) {  // follow slow changes of an undisturbed field
-      s.mag_ref_norm_uT += coeffs_.k_mag_ref * (n - s.mag_ref_norm_uT);
-      s.mag_ref_dip_rad += coeffs_.k_mag_ref * (d - s.mag_ref_dip_rad);
+      s.mag_ref_norm_uT += k_ref * (n - s.mag_ref_norm_uT);
+      s.mag_ref_dip_rad += k_ref * (d - s.mag_ref_dip_rad);
       s.mag_cand_time_s = 0.0;
       return;
     }
@@ -267,8 +274,8 @@ void RobustEstimator::update_mag_reference(double dt_s, double gyr_norm_rad_s) {
     s.mag_cand_time_s = 0.0;
     return;
   }
-  s.mag_cand_norm_uT += coeffs_.k_mag_ref * (n - s.mag_cand_norm_uT);
-  s.mag_cand_dip_rad += coeffs_.k_mag_ref * (d - s.mag_cand_dip_rad);
+  s.mag_cand_norm_uT += k_ref * (n - s.mag_cand_norm_uT);
+  s.mag_cand_dip_rad += k_ref * (d - s.mag_cand_dip_rad);
   // A new field must prove itself while the sensor turns (an attached magnet turns with it and
   // changes norm and dip); the very first one only needs to be steady.
   if (!s.mag_ref_set || gyr_norm_rad_s >= params_.mag_new_min_gyr_deg_s * kDegToRad)
@@ -292,7 +299,7 @@ void RobustEstimator::correct_heading(Vec3 mag_e, double dt_s) {
   // North is +y in ENU: turn E' about up so the horizontal field points along +y.
   const double delta_mag = wrap_pi(0.5 * kPi - std::atan2(mag_e.y, mag_e.x));
   const double err = wrap_pi(delta_mag - s.delta_rad);
-  double k = coeffs_.k_mag;
+  double k = gain_for(coeffs_.k_mag, coeffs_.dt_s, dt_s);
   // First corrections average the field (k = 1, 1/2, 1/3, ...) until the filter gain takes over.
   if (s.mag_heading_updates * k < 1.0) k = std::max(k, 1.0 / (s.mag_heading_updates + 1.0));
   s.mag_heading_updates = std::min(s.mag_heading_updates + 1.0, 1e12);
@@ -314,8 +321,9 @@ void RobustEstimator::update_mag(Vec3 mag_uT, double gyr_norm_rad_s, double dt_s
     s.mag_norm_uT = n;
     s.mag_dip_rad = dip;
   } else {
-    s.mag_norm_uT += coeffs_.k_mag_current * (n - s.mag_norm_uT);
-    s.mag_dip_rad += coeffs_.k_mag_current * (dip - s.mag_dip_rad);
+    const double k = gain_for(coeffs_.k_mag_current, coeffs_.dt_s, dt_s);
+    s.mag_norm_uT += k * (n - s.mag_norm_uT);
+    s.mag_dip_rad += k * (dip - s.mag_dip_rad);
   }
   if (!params_.mag_disturbance_rejection) {
     s.mag_status = MagStatus::ok;
@@ -355,8 +363,12 @@ Quat RobustEstimator::update(const ImuSample& smp, double dt_s) {
   const double clip = params_.bias_clip_deg_s * kDegToRad;
   s.bias_rad_s = {clamp(s.bias_rad_s.x, -clip, clip), clamp(s.bias_rad_s.y, -clip, clip),
                   clamp(s.bias_rad_s.z, -clip, clip)};
+  // The magnetometer may run slower than the gyro (every n-th sample): its filters and timers
+  // advance by the time since its previous sample (at most 1 s).
+  s.mag_elapsed_s = std::min(s.mag_elapsed_s + dt_s, 1.0);
   if (params_.use_mag && sc.mag_usable) {
-    update_mag(smp.mag_uT, norm(w), dt_s);
+    update_mag(smp.mag_uT, norm(w), s.mag_elapsed_s);
+    s.mag_elapsed_s = 0.0;
   } else {
     s.mag_status = MagStatus::absent;
   }

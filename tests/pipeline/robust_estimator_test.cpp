@@ -286,6 +286,34 @@ TEST(RobustEstimator, MagnetometerStoppingAndSixAxisMode) {
   }
 }
 
+TEST(RobustEstimator, SlowerMagnetometerKeepsItsTimeConstants) {
+  // A magnetometer on every n-th sample (the GY-91's AK8963 runs at <= 100 Hz): reference learning
+  // (5 s) and the heading correction (9 s) run on time, not on magnetometer sample counts.
+  for (int every : {1, 4, 10}) {
+    SynthSpec sp;
+    sp.rate_hz = 200.0;
+    sp.duration_s = 40.0;
+    auto v = synthesize(sp);
+    for (std::size_t i = 0; i < v.size(); ++i) v[i].s.has_mag = (i % static_cast<std::size_t>(every)) == 0;
+    RobustEstimator f;
+    MagStatus at_4s = MagStatus::absent, at_6s = MagStatus::absent;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      f.update(v[i].s, 0.005);
+      if (v[i].s.has_mag && v[i].t_s < 4.5) at_4s = f.mag_status();
+      if (v[i].s.has_mag && v[i].t_s < 6.0) at_6s = f.mag_status();
+      if (i == 2000) {  // t = 10 s: turn the heading estimate 20 deg away; it must come back at 9 s
+        RobustEstimatorState st = f.state();
+        st.delta_rad += 20.0 * kDegToRad;
+        f.set_state(st);
+      }
+    }
+    EXPECT_EQ(at_4s, MagStatus::learning) << every;
+    EXPECT_EQ(at_6s, MagStatus::ok) << every;
+    // 30 s after the kick = 3.3 tau: 20 deg * exp(-30/9) = 0.7 deg left, whatever the mag rate.
+    EXPECT_NEAR(heading_error_deg(f.orientation(), v.back().truth), 20.0 * std::exp(-30.0 / 9.0), 0.3) << every;
+  }
+}
+
 TEST(RobustEstimator, BadInputNeverYieldsNaNAndIsCounted) {
   RobustEstimator f;
   ImuSample ok;
@@ -323,8 +351,9 @@ TEST(RobustEstimator, BadInputNeverYieldsNaNAndIsCounted) {
   EXPECT_EQ(k.bad_dt, 300u);
   EXPECT_EQ(k.saturated, 300u);  // sat acc, sat gyr, huge
   EXPECT_EQ(k.mag_nonfinite, 200u);  // NaN and beyond any magnetometer range
-  // After the abuse, good data brings it back to the truth.
-  for (int i = 0; i < 3000; ++i) f.update(ok, 0.01);
+  // After the abuse (the 1e5 deg/s samples scramble the attitude), good data brings it back:
+  // inclination within seconds, heading with tau_mag = 9 s (60 s = 6.7 tau).
+  for (int i = 0; i < 6000; ++i) f.update(ok, 0.01);
   const Quat truth = Madgwick::from_acc_mag(ok.acc_g, ok.mag_uT);
   EXPECT_LT(total_error_deg(f.orientation(), kNwuToEnu * truth), 0.5);
 }
