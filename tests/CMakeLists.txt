@@ -59,6 +59,7 @@ if(G2U_BUILD_BENCH)
     target_link_libraries(g2u_bench PRIVATE g2u_mavlink)
     target_link_libraries(g2u_bench PRIVATE g2u_uavsim)
     target_link_libraries(g2u_bench PRIVATE g2u_app)  # estimator bench reads BROAD via app/imu_csv
+    target_link_libraries(g2u_bench PRIVATE g2u_glove)  # pipeline bench: the virtual glove's datagrams
     target_compile_definitions(g2u_bench PRIVATE G2U_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                G2U_BROAD_DIR="${G2U_SHARED_DIR}/broad")
   endif()
