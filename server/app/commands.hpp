@@ -20,5 +20,7 @@ int run_glove_sim(const Args& args); ///< g2u glove-sim: the virtual glove on UD
 int run_serve(const Args& args);     ///< g2u serve: the console
 int run_replay(const Args& args);    ///< g2u replay: re-run a recorded session and compare
 int run_export(const Args& args);    ///< g2u export: a session as CSV files
+int run_config(const Args& args);    ///< g2u config: defaults, checks and docs of the settings
+int run_drone_sim(const Args& args); ///< g2u drone-sim: simulated PX4-like autopilot on MAVLink
 
 }  // namespace g2u::app

@@ -20,9 +20,11 @@ const Command kCommands[] = {
     {"serve", "the console: glove in, UAV out, recording, dashboard and API", g2u::app::run_serve},
     {"replay", "re-run a recorded session through the pipeline and compare", g2u::app::run_replay},
     {"export", "write a recorded session's streams as CSV files", g2u::app::run_export},
+    {"config", "print the default settings, check a settings file, or document them", g2u::app::run_config},
     {"version", "print the version", g2u::app::run_version},
     {"estimate", "run the wrist orientation estimator over an IMU CSV", g2u::app::run_estimate},
     {"glove-sim", "the virtual glove: synthetic IMUs streaming protocol v1 over UDP", g2u::app::run_glove_sim},
+    {"drone-sim", "a simulated PX4-like multicopter speaking MAVLink v2 over UDP", g2u::app::run_drone_sim},
 };
 
 void print_usage(std::FILE* out) {
