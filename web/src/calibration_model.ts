@@ -14,7 +14,11 @@ export function apply_calibration_event(steps: CalibrationStep[], ev: EventMessa
     if (out.status === 'done') out.progress = 1;
     if (ev.quality !== undefined) out.quality = typeof ev.quality === 'number' ? ev.quality : null;
     if (ev.reason !== undefined) out.reason = ev.reason === null ? null : String(ev.reason);
-    if (out.status === 'running') out.reason = null;
+    if (ev.detail !== undefined) out.detail = ev.detail === null ? null : String(ev.detail);
+    if (out.status === 'running') {
+      out.reason = null;
+      out.detail = null;
+    }
     return out;
   });
 }
@@ -25,6 +29,21 @@ export function current_step_index(steps: CalibrationStep[]): number {
   return i < 0 ? Math.max(0, steps.length - 1) : i;
 }
 
+/** A step the operator may skip (the API marks it required: false). */
+export function optional_step(s: CalibrationStep): boolean {
+  return s.required === false;
+}
+
+/** Every required step done (what the save needs); the steps decide, `complete` is only a hint. */
 export function all_done(info: CalibrationInfo): boolean {
-  return info.steps.length > 0 && info.steps.every((s) => s.status === 'done');
+  const required = info.steps.filter((s) => !optional_step(s));
+  return required.length > 0 && required.every((s) => s.status === 'done');
+}
+
+/** The refusal as the page shows it: the sentence, then the reason code. */
+export function refusal_text(s: CalibrationStep): string {
+  const detail = s.detail?.trim();
+  const code = s.reason?.trim();
+  if (detail && code) return `${detail} (${code})`;
+  return detail || code || 'no reason given';
 }

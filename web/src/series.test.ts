@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { align_series, event_marks, index_at } from './series';
+import { align_series, body_velocity_columns, event_marks, fill_gaps, index_at } from './series';
 
 describe('align_series', () => {
   it('puts the requested series in order after t, null for missing or short columns', () => {
@@ -52,5 +52,44 @@ describe('event_marks', () => {
       [5, 'haptic 2'],
       [6, 'haptic off'],
     ]);
+  });
+});
+
+describe('fill_gaps', () => {
+  const t = [0, 0.1, 0.2, 0.3, 0.4, 2.0, 2.1];
+  it('interpolates nulls between samples closer than the limit, keeps a longer gap', () => {
+    expect(fill_gaps(t, [0, null, 2, null, 4, null, 6], 0.5)).toEqual([0, 1, 2, 3, 4, null, 6]);
+  });
+  it('holds the previous value for a step signal', () => {
+    expect(fill_gaps(t, [1, null, null, 3, null, null, null], 0.5, 'hold')).toEqual([1, 1, 1, 3, null, null, null]);
+  });
+  it('leaves leading and trailing nulls and does not modify its input', () => {
+    const col = [null, 1, null, 3, null, null, null];
+    expect(fill_gaps(t, col, 10)).toEqual([null, 1, 2, 3, null, null, null]);
+    expect(col).toEqual([null, 1, null, 3, null, null, null]);
+  });
+  it('bridges a gap of exactly the limit (in s) but not one beyond it', () => {
+    expect(fill_gaps([0, 1, 2], [0, null, 4], 2)).toEqual([0, 2, 4]);
+    expect(fill_gaps([0, 1, 2], [0, null, 4], 1.99)).toEqual([0, null, 4]);
+  });
+});
+
+describe('body_velocity_columns', () => {
+  it.each([
+    // vn, ve, yaw_deg -> forward, right
+    [1, 0, 0, 1, 0],
+    [0, 1, 0, 0, 1],
+    [0, 1, 90, 1, 0],
+    [1, 0, 90, 0, -1],
+    [-2, 0, 180, 2, 0],
+  ])('vn %d ve %d heading %d° -> forward %d right %d', (vn, ve, yaw, f, r) => {
+    const out = body_velocity_columns([vn], [ve], [yaw]);
+    expect(out.forward[0]).toBeCloseTo(f, 12);
+    expect(out.right[0]).toBeCloseTo(r, 12);
+  });
+  it('gives null where a component or the heading is missing', () => {
+    const out = body_velocity_columns([1, null, 1], [0, 0, 0], [0, 0, null]);
+    expect(out.forward).toEqual([1, null, null]);
+    expect(out.right).toEqual([0, null, null]);
   });
 });

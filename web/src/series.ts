@@ -59,3 +59,50 @@ export function event_marks(events: SessionEvent[] | undefined): EventMark[] {
   }
   return out.sort((a, b) => a.t_s - b.t_s);
 }
+
+/**
+ * Bridges the nulls of one column where its own samples are at most `max_gap_s` apart: series of
+ * different streams share one time axis, so each has nulls at the other streams' rows; a real
+ * outage (a longer gap) stays a gap. `linear` interpolates, `hold` repeats the previous value (for
+ * step signals such as the haptic level). Leading and trailing nulls stay.
+ */
+export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_s: number, mode: 'linear' | 'hold' = 'linear'): (number | null)[] {
+  const out = col.slice();
+  let prev = -1;
+  for (let i = 0; i < col.length; i++) {
+    if (col[i] === null || col[i] === undefined) continue;
+    if (prev >= 0 && i - prev > 1) {
+      const t0 = t[prev] as number, t1 = t[i] as number;
+      if (t1 - t0 <= max_gap_s) {
+        const v0 = col[prev] as number, v1 = col[i] as number;
+        for (let k = prev + 1; k < i; k++) {
+          const f = t1 > t0 ? ((t[k] as number) - t0) / (t1 - t0) : 0;
+          out[k] = mode === 'hold' ? v0 : v0 + (v1 - v0) * f;
+        }
+      }
+    }
+    prev = i;
+  }
+  return out;
+}
+
+/**
+ * UAV velocity in its body frame (forward, right), row by row, from the recorded NED velocity
+ * (north, east) and heading (deg clockwise from north); null where one of them is missing.
+ */
+export function body_velocity_columns(vn: (number | null)[], ve: (number | null)[], yaw_deg: (number | null)[]): { forward: (number | null)[]; right: (number | null)[] } {
+  const forward: (number | null)[] = [];
+  const right: (number | null)[] = [];
+  for (let i = 0; i < vn.length; i++) {
+    const n = vn[i], e = ve[i], y = yaw_deg[i];
+    if (n === null || e === null || y === null || n === undefined || e === undefined || y === undefined) {
+      forward.push(null);
+      right.push(null);
+      continue;
+    }
+    const psi = (y * Math.PI) / 180;
+    forward.push(n * Math.cos(psi) + e * Math.sin(psi));
+    right.push(-n * Math.sin(psi) + e * Math.cos(psi));
+  }
+  return { forward, right };
+}

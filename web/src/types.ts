@@ -102,19 +102,27 @@ export interface CalibrationStep {
   id: string;
   title: string;
   instruction: string;
-  pose?: string;
+  pose?: string; // drawing key; absent: the step id picks it
   duration_s: number;
+  required?: boolean; // false: the step may be skipped (magnetometer)
   status: StepStatus;
   progress?: number;
-  quality?: number | null;
-  quality_label?: string;
-  reason?: string | null;
+  quality?: number | null; // once done
+  quality_unit?: string; // unit of quality (deg/s, deg, uT)
+  reason?: string | null; // refusal reason code (e.g. "moving")
+  detail?: string | null; // the sentence for the operator (refusal or result)
 }
 
 export interface CalibrationInfo {
   steps: CalibrationStep[];
-  profile?: { name?: string; saved_ms?: number | null; dirty?: boolean; [k: string]: unknown };
-  complete?: boolean;
+  complete?: boolean; // every required step done
+  missing?: string; // required steps not done, comma separated
+}
+
+export interface CalibrationSaved {
+  status: string; // "saved"
+  operator?: string;
+  saved_to?: string;
 }
 
 export interface SessionSummary {
@@ -143,10 +151,29 @@ export interface Obstacle {
   name?: string;
 }
 
+export interface Gate {
+  name?: string;
+  center_ned_m: Vec3;
+  heading_deg: number; // passage direction, deg clockwise from north
+  width_m: number;
+  height_m: number;
+}
+
+export interface WorldObject {
+  name?: string;
+  pos_ned_m: Vec3; // grasp point
+  grasp_radius_m?: number;
+  height_m?: number;
+}
+
 export interface World {
   name?: string;
+  error?: string; // the world file could not be read (then obstacles is empty)
   bounds_ned_m?: { min: Vec3; max: Vec3 };
   obstacles: Obstacle[];
+  gates?: Gate[];
+  objects?: WorldObject[];
+  start?: { pos_ned_m: Vec3; heading_deg: number };
 }
 
 export interface SessionEvent {

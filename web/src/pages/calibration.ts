@@ -1,12 +1,12 @@
 // Calibration wizard: the steps the API offers, each with instruction, pose drawing, live
 // progress (WS calibration events, with a 1 s poll as a fallback), quality, retry, and save.
 import { api, ApiError } from '../api';
-import { apply_calibration_event, all_done, current_step_index } from '../calibration_model';
+import { apply_calibration_event, all_done, current_step_index, optional_step, refusal_text } from '../calibration_model';
 import { el, set_text, toast } from '../dom';
-import { fmt, fmt_datetime } from '../format';
+import { fmt } from '../format';
 import { pose_svg } from '../illustrations';
 import type { Page } from '../page';
-import type { CalibrationInfo, CalibrationStep, EventMessage } from '../types';
+import type { CalibrationInfo, CalibrationSaved, CalibrationStep, EventMessage } from '../types';
 
 export class CalibrationPage implements Page {
   private root!: HTMLElement;
@@ -16,6 +16,7 @@ export class CalibrationPage implements Page {
   private poll: ReturnType<typeof setInterval> | null = null;
   private alive = true;
   private rendered_key = '';
+  private saved_to = '';
 
   mount(root: HTMLElement): void {
     this.root = root;
@@ -88,16 +89,15 @@ export class CalibrationPage implements Page {
       list.append(el('li', {
         class: i === this.selected ? 'current' : '', 'data-step': s.id,
         onclick: () => { this.selected = i; this.user_selected = true; this.render(); },
-      }, el('span', {}, `${i + 1}. ${s.title}`), el('span', { class: `status ${s.status}` }, s.status)));
+      }, el('span', {}, `${i + 1}. ${s.title}${optional_step(s) ? ' (optional)' : ''}`), el('span', { class: `status ${s.status}` }, s.status)));
     });
     const done = all_done(info);
-    const profile = info.profile;
+    const missing = info.steps.filter((s) => !optional_step(s) && s.status !== 'done').map((s) => s.title);
     const save = el('section', { class: 'panel', style: 'margin-top:10px' },
       el('h3', {}, 'Operator profile'),
-      el('p', {}, profile?.name ? `Profile: ${profile.name}` : 'Profile: default',
-        profile?.saved_ms ? ` · last saved ${fmt_datetime(profile.saved_ms)}` : ' · not saved yet'),
+      el('p', { 'data-testid': 'cal-saved-to' }, this.saved_to ? `Saved to ${this.saved_to}` : 'Not saved in this visit.'),
       el('button', { class: 'primary', 'data-testid': 'cal-save', disabled: !done, onclick: () => this.save() }, 'Save calibration'),
-      done ? null : el('p', { class: 'muted' }, 'Complete every step to save.'));
+      done ? null : el('p', { class: 'muted' }, `To do before saving: ${missing.join(', ')}.`));
     this.host().replaceChildren(el('div', { class: 'wizard' }, el('div', {}, list, save), this.step_view(step, this.selected, info.steps.length)));
   }
 
@@ -107,6 +107,7 @@ export class CalibrationPage implements Page {
     pose.innerHTML = pose_svg(s.pose, s.id);
     const can_start = s.status !== 'running';
     const start_label = s.status === 'refused' ? 'Retry' : s.status === 'done' ? 'Redo' : 'Start';
+    const skip = optional_step(s) && s.status !== 'done' && s.status !== 'running';
     return el('section', { class: 'panel', 'data-testid': 'cal-step', 'data-step': s.id, 'data-status': s.status },
       el('h2', {}, `Step ${i + 1} of ${n}: ${s.title}`),
       el('div', { style: 'display:flex;gap:16px;align-items:flex-start' }, pose,
@@ -115,12 +116,13 @@ export class CalibrationPage implements Page {
       el('div', { class: 'progress', 'data-testid': 'cal-progress' }, el('div', { class: 'fill', style: `width:${pct}%` })),
       el('p', {}, el('span', { 'data-testid': 'cal-progress-text', class: 'num' }, `${pct} %`), ' · quality: ',
         el('span', { class: 'num', 'data-testid': 'cal-quality' }, s.quality === null || s.quality === undefined ? '–' : fmt(s.quality, 3)),
-        s.quality_label ? ` (${s.quality_label})` : ''),
-      s.status === 'refused' ? el('div', { class: 'refusal', 'data-testid': 'cal-reason' }, `Refused: ${s.reason ?? 'no reason given'}`) : null,
+        s.quality_unit && s.quality !== null && s.quality !== undefined ? ` ${s.quality_unit}` : '',
+        s.status === 'done' && s.detail ? el('span', { class: 'muted' }, ` (${s.detail})`) : ''),
+      s.status === 'refused' ? el('div', { class: 'refusal', 'data-testid': 'cal-reason' }, `Refused: ${refusal_text(s)}. Put the hand in the pose and retry.`) : null,
       el('div', { class: 'controls' },
         el('button', { 'data-testid': 'cal-back', disabled: i === 0, onclick: () => this.go(i - 1) }, 'Back'),
         el('button', { class: 'primary', 'data-testid': 'cal-start', disabled: !can_start, onclick: () => this.start(s.id) }, start_label),
-        el('button', { 'data-testid': 'cal-next', disabled: i + 1 >= n || s.status !== 'done', onclick: () => this.go(i + 1) }, 'Next')));
+        el('button', { 'data-testid': 'cal-next', disabled: i + 1 >= n || !(s.status === 'done' || skip), onclick: () => this.go(i + 1) }, skip ? 'Skip' : 'Next')));
   }
 
   private go(i: number): void {
@@ -142,8 +144,10 @@ export class CalibrationPage implements Page {
 
   private async save(): Promise<void> {
     try {
-      await api('POST', '/api/calibration/save', {});
-      toast('Calibration saved to the operator profile');
+      const r = await api<CalibrationSaved>('POST', '/api/calibration/save', {});
+      this.saved_to = r?.saved_to ?? 'the operator profile';
+      this.user_selected = false;
+      toast(`Calibration saved${r?.operator ? ` for operator '${r.operator}'` : ''}`);
       await this.load();
     } catch (e) {
       toast(`Save failed: ${e instanceof ApiError ? e.message : String(e)}`, true);

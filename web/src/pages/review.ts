@@ -5,18 +5,11 @@ import { api, ApiError, with_token } from '../api';
 import { confirm_dialog, el, toast } from '../dom';
 import { fmt, fmt_datetime, fmt_duration } from '../format';
 import type { Page } from '../page';
-import { align_series, event_marks, index_at } from '../series';
+import { available, PLOT_MAX_POINTS, PLOT_SERIES, review_columns, series_url, track_from, TRACK_MAX_POINTS, TRACK_SERIES, type Column, type ReviewColumns, type Track } from '../review_data';
+import { event_marks, index_at } from '../series';
 import type { SeriesResponse, SessionDetail } from '../types';
 import { TimePlot } from '../widgets/plot';
-import { TopDownView, Trajectory3D, type Track } from '../widgets/trajectory';
-
-export const PLOT_SERIES = [
-  'hand.rate_x_deg_s', 'hand.rate_y_deg_s', 'hand.rate_z_deg_s',
-  'hand.tilt_forward_deg', 'hand.tilt_right_deg', 'hand.yaw_left_deg',
-  'uav.vel_forward_m_s', 'uav.vel_right_m_s', 'uav.ground_speed_m_s',
-  'command.forward_m_s', 'command.right_m_s', 'haptic.level',
-];
-export const TRACK_SERIES = ['uav.pos_n_m', 'uav.pos_e_m', 'uav.pos_d_m'];
+import { TopDownView, Trajectory3D } from '../widgets/trajectory';
 
 export class ReviewPage implements Page {
   private root!: HTMLElement;
@@ -52,24 +45,23 @@ export class ReviewPage implements Page {
     try {
       s = await api<SessionDetail>('GET', `/api/sessions/${this.id}`);
       // ask only for the series the session has (an unknown name is a 400)
-      const have = Array.isArray(s.series_names) && s.series_names.length ? new Set(s.series_names) : null;
-      const known = (names: string[]) => (have ? names.filter((n) => have.has(n)) : names);
-      const q = (names: string[], n: number) => `/api/sessions/${this.id}/series?names=${encodeURIComponent(names.join(','))}&max_points=${n}`;
       const none: SeriesResponse = { t_s: [], series: {} };
-      const fetch_series = (names: string[], n: number) => (names.length ? api<SeriesResponse>('GET', q(names, n)) : Promise.resolve(none));
-      [plot, trk] = await Promise.all([fetch_series(known(PLOT_SERIES), 1600), fetch_series(known(TRACK_SERIES), 2000)]);
+      const fetch_series = (wanted: readonly string[], n: number) => {
+        const url = series_url(this.id, available(wanted, s.series_names), n);
+        return url ? api<SeriesResponse>('GET', url) : Promise.resolve(none);
+      };
+      [plot, trk] = await Promise.all([fetch_series(PLOT_SERIES, PLOT_MAX_POINTS), fetch_series(TRACK_SERIES, TRACK_MAX_POINTS)]);
     } catch (e) {
       if (this.alive) this.root.replaceChildren(el('h2', {}, `Session ${this.id}`), el('p', { class: 'form-error' }, `Cannot load it: ${(e as Error).message}`), el('a', { href: '#/sessions' }, 'back to the list'));
       return;
     }
     if (!this.alive) return;
-    const cols = align_series(trk, TRACK_SERIES);
-    this.track = { t_s: cols[0] as number[], n: cols[1].map((v) => v ?? NaN), e: cols[2].map((v) => v ?? NaN), d: cols[3].map((v) => v ?? NaN) };
+    this.track = track_from(trk);
     this.duration_s = Math.max(s.duration_s ?? 0, this.track.t_s[this.track.t_s.length - 1] ?? 0);
-    this.build(s, align_series(plot, PLOT_SERIES));
+    this.build(s, review_columns(plot));
   }
 
-  private build(s: SessionDetail, d: (number | null)[][]): void {
+  private build(s: SessionDetail, d: ReviewColumns): void {
     const notes = el('textarea', { rows: 3, style: 'width:100%', 'data-testid': 'notes' }) as HTMLTextAreaElement;
     notes.value = s.notes ?? '';
     const slider = el('input', { type: 'range', min: 0, max: this.duration_s, step: 0.05, value: 0, 'data-testid': 'replay-slider' }) as HTMLInputElement;
@@ -98,19 +90,19 @@ export class ReviewPage implements Page {
           el('section', { class: 'panel' }, el('h3', {}, 'Notes'), notes,
             el('button', { 'data-testid': 'save-notes', onclick: () => this.save_notes(notes.value) }, 'Save notes')))));
     const marks = event_marks(s.events);
-    const mk = (title: string, left: string, idx: number[], labels: string[], colors: string[], scales: ('left' | 'right')[]) => {
+    const mk = (title: string, left: string, cols: Column[], labels: string[], colors: string[], scales: ('left' | 'right')[]) => {
       const host = el('div', { class: 'panel', 'data-testid': 'review-plot' });
       plots_host.append(host);
       const p = new TimePlot(host, labels.map((label, k) => ({ label, color: colors[k], scale: scales[k], dash: scales[k] === 'right' ? [8, 4] : undefined })),
-        { title, left_unit: left, right_unit: 'm/s', height: 210, sync_key: `session-${s.id}` });
+        { title, left_unit: left, right_unit: 'm/s', height: 200, sync_key: `session-${s.id}` });
       p.marks = marks;
-      p.set_data([d[0], ...idx.map((k) => d[k + 1])]);
+      p.set_data([d.t, ...cols]);
       this.plots.push(p);
     };
     const blue = '#0b4f9c', green = '#2e7d32', purple = '#6a1b9a', red = '#c62828', orange = '#ef6c00';
-    mk('Glove angular rate vs UAV velocity', '°/s', [0, 1, 2, 6, 7], ['ωx °/s', 'ωy °/s', 'ωz °/s', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
-    mk('Hand angles vs UAV velocity', '°', [3, 4, 5, 6, 7], ['tilt fwd °', 'tilt right °', 'yaw left °', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
-    mk('Command, speed and haptic level', 'level', [11, 9, 10, 8], ['haptic level', 'cmd fwd m/s', 'cmd right m/s', 'ground speed m/s'], [red, blue, green, '#111'], ['left', 'right', 'right', 'right']);
+    mk('Glove angular rate vs UAV velocity', '°/s', [d.rate_x, d.rate_y, d.rate_z, d.uav_forward, d.uav_right], ['ωx °/s', 'ωy °/s', 'ωz °/s', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
+    mk('Hand angles vs UAV velocity', '°', [d.tilt_forward, d.tilt_right, d.yaw_left, d.uav_forward, d.uav_right], ['tilt fwd °', 'tilt right °', 'yaw left °', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
+    mk('Command, speed and haptic level', 'level', [d.haptic_level, d.cmd_forward, d.cmd_right, d.ground_speed], ['haptic level', 'cmd fwd m/s', 'cmd right m/s', 'ground speed m/s'], [red, blue, green, '#111'], ['left', 'right', 'right', 'right']);
     this.top = new TopDownView(this.track, s.world);
     this.root.querySelector('.topdown-host')?.append(this.top.canvas);
     this.view3d = new Trajectory3D(view3d_host, this.track, s.world);

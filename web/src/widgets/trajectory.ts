@@ -3,15 +3,11 @@
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { ned_to_three } from '../frames';
+import type { Track } from '../review_data';
 import type { Vec3, World } from '../types';
 import { webgl_available } from './webgl';
 
-export interface Track {
-  t_s: number[];
-  n: number[];
-  e: number[];
-  d: number[];
-}
+export type { Track };
 
 /** Bounds (north/east, m) covering the track and the obstacles, with a margin, square. */
 export function plan_bounds(track: Track, world: World | null | undefined): { n0: number; n1: number; e0: number; e1: number } {
@@ -26,10 +22,23 @@ export function plan_bounds(track: Track, world: World | null | undefined): { n0
     add(o.center_ned_m[0] - hs[0], o.center_ned_m[1] - hs[1]);
     add(o.center_ned_m[0] + hs[0], o.center_ned_m[1] + hs[1]);
   }
+  for (const g of world?.gates ?? []) {
+    const [dn, de] = gate_half_span(g.heading_deg, g.width_m);
+    add(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
+    add(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
+  }
+  for (const o of world?.objects ?? []) add(o.pos_ned_m[0], o.pos_ned_m[1]);
   if (!Number.isFinite(n0)) { n0 = -5; n1 = 5; e0 = -5; e1 = 5; }
   const span = Math.max(n1 - n0, e1 - e0, 4) * 1.15;
   const cn = (n0 + n1) / 2, ce = (e0 + e1) / 2;
   return { n0: cn - span / 2, n1: cn + span / 2, e0: ce - span / 2, e1: ce + span / 2 };
+}
+
+/** North and east offsets from a gate's centre to one end of its opening (across the heading). */
+export function gate_half_span(heading_deg: number, width_m: number): [number, number] {
+  const h = ((Number.isFinite(heading_deg) ? heading_deg : 0) * Math.PI) / 180;
+  const w = (Number.isFinite(width_m) ? width_m : 2) / 2;
+  return [-Math.sin(h) * w, Math.cos(h) * w];
 }
 
 export class TopDownView {
@@ -77,6 +86,27 @@ export class TopDownView {
         const [x1, y1] = this.px(cn - s[0] / 2, ce + s[1] / 2);
         ctx.fillRect(x0, y0, x1 - x0, y1 - y0); ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
       }
+    }
+    // geofence
+    const bmin = this.world?.bounds_ned_m?.min, bmax = this.world?.bounds_ned_m?.max;
+    if (bmin && bmax) {
+      const [x0, y0] = this.px(bmax[0], bmin[1]);
+      const [x1, y1] = this.px(bmin[0], bmax[1]);
+      ctx.strokeStyle = '#b71c1c'; ctx.lineWidth = 2; ctx.setLineDash([8, 6]);
+      ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
+      ctx.setLineDash([]);
+    }
+    // gates: the opening as a thick green bar; objects: orange squares
+    for (const g of this.world?.gates ?? []) {
+      const [dn, de] = gate_half_span(g.heading_deg, g.width_m);
+      const [xa, ya] = this.px(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
+      const [xb, yb] = this.px(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
+      ctx.strokeStyle = '#1b6e20'; ctx.lineWidth = 6; ctx.beginPath(); ctx.moveTo(xa, ya); ctx.lineTo(xb, yb); ctx.stroke();
+    }
+    for (const o of this.world?.objects ?? []) {
+      const [x, y] = this.px(o.pos_ned_m[0], o.pos_ned_m[1]);
+      ctx.fillStyle = '#ef6c00'; ctx.strokeStyle = '#111'; ctx.lineWidth = 2;
+      ctx.fillRect(x - 6, y - 6, 12, 12); ctx.strokeRect(x - 6, y - 6, 12, 12);
     }
     // track: flown part dark, the rest light
     const seg = (from: number, to: number, color: string) => {
@@ -142,6 +172,31 @@ export class Trajectory3D {
       }
       mesh.position.set(c[0], c[1], c[2]);
       this.scene.add(mesh);
+    }
+    const gate_mat = new THREE.MeshLambertMaterial({ color: 0x1b6e20 });
+    for (const g of world?.gates ?? []) {
+      // the opening's frame: two posts and a top and bottom bar, across the heading
+      const frame = new THREE.Group();
+      const w = g.width_m, h = g.height_m, bar = 0.08;
+      const part = (sx: number, sy: number, x: number, y: number) => {
+        const m = new THREE.Mesh(new THREE.BoxGeometry(sx, sy, bar), gate_mat);
+        m.position.set(x, y, 0);
+        frame.add(m);
+      };
+      part(bar, h, -w / 2, 0); part(bar, h, w / 2, 0); part(w, bar, 0, h / 2); part(w, bar, 0, -h / 2);
+      const c = ned_to_three(g.center_ned_m);
+      frame.position.set(c[0], c[1], c[2]);
+      // three: x east, z south; the frame's plane faces the gate heading (clockwise from north)
+      frame.rotation.y = -(g.heading_deg * Math.PI) / 180;
+      this.scene.add(frame);
+    }
+    const obj_mat = new THREE.MeshLambertMaterial({ color: 0xef6c00 });
+    for (const o of world?.objects ?? []) {
+      const h = o.height_m ?? 0.2;
+      const m = new THREE.Mesh(new THREE.BoxGeometry(0.3, h, 0.3), obj_mat);
+      const c = ned_to_three(o.pos_ned_m);
+      m.position.set(c[0], c[1] - h / 2, c[2]);
+      this.scene.add(m);
     }
     this.pts = track.n.map((n, i) => (Number.isFinite(n) && Number.isFinite(track.e[i]) && Number.isFinite(track.d[i]) ? ned_to_three([n, track.e[i], track.d[i]]) : null));
     const valid = this.pts.filter((p): p is Vec3 => p !== null).map((p) => new THREE.Vector3(...p));
