@@ -40,6 +40,10 @@ void put_varint(std::string& out, std::uint64_t v) {
 }
 
 bool get_varint(const char*& p, const char* end, std::uint64_t& v) {
+  if (p < end && (static_cast<std::uint8_t>(*p) & 0x80) == 0) {
+    v = static_cast<std::uint8_t>(*p++);
+    return true;
+  }
   v = 0;
   for (int shift = 0; shift < 64 && p < end; shift += 7) {
     const auto b = static_cast<std::uint8_t>(*p++);
@@ -98,20 +102,62 @@ void ColumnEncoder::set_text(std::size_t col, std::string_view v) {
 
 void ColumnEncoder::end_row() { ++rows_; }
 
-std::string ColumnEncoder::finish() {
+std::string ColumnEncoder::snapshot() const {
   std::string out;
+  std::size_t total = 16;
+  for (const Col& c : cols_) total += c.bytes.size() + 4;
+  out.reserve(total);
   out.push_back(static_cast<char>(kBlockVersion));
   put_varint(out, rows_);
   put_varint(out, cols_.size());
   for (const Col& c : cols_) put_varint(out, c.bytes.size());
+  for (const Col& c : cols_) out += c.bytes;
+  return out;
+}
+
+std::string ColumnEncoder::finish() {
+  std::string out = snapshot();
   for (Col& c : cols_) {
-    out += c.bytes;
     c.bytes.clear();
     c.prev_bits = 0;
     c.prev_text.clear();
     c.first = true;
   }
   rows_ = 0;
+  return out;
+}
+
+std::optional<BlockLayout> parse_layout(std::string_view prefix, std::size_t ncols) {
+  const char* p = prefix.data();
+  const char* end = p + prefix.size();
+  if (p == end) return std::nullopt;
+  if (static_cast<std::uint8_t>(*p) != kBlockVersion) malformed("version");
+  ++p;
+  std::uint64_t rows = 0, n = 0;
+  if (!get_varint(p, end, rows) || !get_varint(p, end, n)) return std::nullopt;
+  if (n != ncols) malformed("column count");
+  BlockLayout l;
+  l.rows = rows;
+  for (std::size_t c = 0; c < ncols; ++c) {
+    std::uint64_t s = 0;
+    if (!get_varint(p, end, s)) return std::nullopt;
+    l.size.push_back(s);
+  }
+  std::size_t at = static_cast<std::size_t>(p - prefix.data());
+  for (std::size_t s : l.size) {
+    l.offset.push_back(at);
+    at += s;
+  }
+  return l;
+}
+
+std::string sparse_block(const BlockLayout& layout, const std::vector<std::string>& column_bytes) {
+  std::string out;
+  out.push_back(static_cast<char>(kBlockVersion));
+  put_varint(out, layout.rows);
+  put_varint(out, column_bytes.size());
+  for (const std::string& b : column_bytes) put_varint(out, b.size());
+  for (const std::string& b : column_bytes) out += b;
   return out;
 }
 
@@ -139,6 +185,7 @@ void ColumnDecoder::read_i64(std::size_t col, std::vector<std::int64_t>& out) co
   const char* p = ranges_[col].data();
   const char* end = p + ranges_[col].size();
   std::uint64_t prev = 0;
+  out.reserve(out.size() + rows_);
   for (std::size_t i = 0; i < rows_; ++i) {
     std::uint64_t u = 0;
     if (!get_varint(p, end, u)) malformed("i64");
@@ -151,11 +198,18 @@ void ColumnDecoder::read_f64(std::size_t col, std::vector<double>& out) const {
   const ColSpec& spec = cols_[col];
   if (spec.type == ColType::text) malformed("text column read as number");
   if (spec.type == ColType::i64 || spec.type == ColType::quantized) {
-    std::vector<std::int64_t> v;
-    v.reserve(rows_);
-    read_i64(col, v);
-    for (std::int64_t q : v) {
-      out.push_back(spec.type == ColType::i64 ? static_cast<double>(q) : dequantize(q, spec.resolution));
+    const char* p = ranges_[col].data();
+    const char* end = p + ranges_[col].size();
+    const bool quantized = spec.type == ColType::quantized;
+    std::uint64_t prev = 0;
+    const std::size_t base = out.size();
+    out.resize(base + rows_);
+    for (std::size_t i = 0; i < rows_; ++i) {
+      std::uint64_t u = 0;
+      if (!get_varint(p, end, u)) malformed("i64");
+      prev += static_cast<std::uint64_t>(unzigzag(u));
+      const auto q = static_cast<std::int64_t>(prev);
+      out[base + i] = quantized ? dequantize(q, spec.resolution) : static_cast<double>(q);
     }
     return;
   }

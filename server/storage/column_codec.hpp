@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -48,6 +49,8 @@ class ColumnEncoder {
   std::size_t rows() const { return rows_; }
   /// The block bytes; the encoder is then empty (the next block starts from zero state).
   std::string finish();
+  /// The block bytes of the rows so far, the encoder unchanged (more rows may follow).
+  std::string snapshot() const;
 
  private:
   struct Col {
@@ -60,6 +63,16 @@ class ColumnEncoder {
   std::vector<Col> cols_;
   std::size_t rows_ = 0;
 };
+
+/// Where each column lies in a block, from its header (the first bytes of the block).
+struct BlockLayout {
+  std::size_t rows = 0;
+  std::vector<std::size_t> offset, size;  ///< per column, bytes from the block start
+};
+/// Parses the header from a prefix of the block; nullopt when the prefix is too short.
+std::optional<BlockLayout> parse_layout(std::string_view prefix, std::size_t ncols);
+/// A block holding only the listed columns' bytes (the others empty), for ColumnDecoder.
+std::string sparse_block(const BlockLayout& layout, const std::vector<std::string>& column_bytes);
 
 /// Reads a block: rows() and any column decoded on demand. Throws std::runtime_error on a
 /// malformed block (never reads past it).

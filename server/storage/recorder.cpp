@@ -3,6 +3,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -244,10 +245,13 @@ void Recorder::Impl::run() {
     }
     if (!batch.empty()) process(batch);
     batch.clear();
+    timespec cpu{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &cpu);
     {
       std::lock_guard lk(m);
       flush_done = ticket;
       st.queue_depth = data_in_queue;
+      st.writer_cpu_s = static_cast<double>(cpu.tv_sec) + 1e-9 * static_cast<double>(cpu.tv_nsec);
     }
     flushed.notify_all();
     if (stop) {

@@ -22,6 +22,7 @@ struct RecorderStats {
   std::uint64_t batches = 0;      ///< committed transactions
   std::uint64_t write_errors = 0; ///< failed transactions
   std::uint64_t sessions_removed = 0;  ///< by retention
+  double writer_cpu_s = 0.0;      ///< CPU time the writer thread has used, s
   std::size_t queue_depth = 0;
   std::size_t queue_high_water = 0;
   std::string last_error;         ///< last write error (kept after recovery)

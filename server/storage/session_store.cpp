@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -107,12 +108,15 @@ template <class F>
 void SessionStore::for_each_chunk(std::int64_t id, Stream s, std::optional<TimeUs> from_us,
                                   std::optional<TimeUs> to_us, F&& f) const {
   sql::Statement st(*db_,
-                    "SELECT rows, raw_bytes, codec_reset, data FROM chunks WHERE session_id = ?1 AND stream = ?2 "
+                    "SELECT rows, raw_bytes, codec_reset, data, t0_us, t1_us FROM chunks WHERE session_id = ?1 AND stream = ?2 "
                     "AND t0_us <= ?3 AND t1_us >= ?4 ORDER BY id");
   st.bind(1, id).bind(2, static_cast<int>(s));
   st.bind(3, to_us.value_or(std::numeric_limits<std::int64_t>::max()));
   st.bind(4, from_us.value_or(std::numeric_limits<std::int64_t>::min()));
-  while (st.step()) f(static_cast<std::size_t>(st.int64(1)), st.int64(2) != 0, st.blob(3));
+  while (st.step()) {
+    const bool inside = (!from_us || st.int64(4) >= *from_us) && (!to_us || st.int64(5) <= *to_us);
+    f(static_cast<std::size_t>(st.int64(1)), st.int64(2) != 0, st.blob(3), inside);
+  }
 }
 
 json SessionStore::list() const {
@@ -225,11 +229,34 @@ std::optional<json> SessionStore::series(std::int64_t id, const std::vector<std:
   std::size_t total_rows = 0;
   for (auto& [stream, sd] : data) {
     const auto cols = columns_of(stream);
-    for_each_chunk(id, stream, from_us, to_us, [&](std::size_t, bool, std::string_view blob) {
-      ColumnDecoder d(cols, blob);
+    // Only the header and the needed columns are read from each chunk (incremental blob I/O).
+    std::vector<std::pair<std::int64_t, bool>> chunk_ids;
+    {
+      sql::Statement cq(*db_,
+                        "SELECT id, t0_us >= ?3 AND t1_us <= ?4 FROM chunks WHERE session_id = ?1 AND stream = ?2 "
+                        "AND t0_us <= ?4 AND t1_us >= ?3 ORDER BY id");
+      cq.bind(1, id).bind(2, static_cast<int>(stream));
+      cq.bind(3, from_us.value_or(std::numeric_limits<std::int64_t>::min()));
+      cq.bind(4, to_us.value_or(std::numeric_limits<std::int64_t>::max()));
+      while (cq.step()) chunk_ids.emplace_back(cq.int64(0), cq.int64(1) != 0);
+    }
+    std::vector<std::string> parts(cols.size());
+    std::string head;
+    for (const auto& [chunk_id, inside] : chunk_ids) {
+      sql::Blob blob(*db_, "chunks", "data", chunk_id);
+      head.clear();
+      blob.read(0, std::min<std::size_t>(blob.size(), 16 + 10 * cols.size()), head);
+      const auto layout = parse_layout(head, cols.size());
+      if (!layout) throw std::runtime_error("malformed chunk header");
+      for (auto& p : parts) p.clear();
+      blob.read(layout->offset[0], layout->size[0], parts[0]);
+      for (auto& [c, v] : sd.cols) blob.read(layout->offset[c], layout->size[c], parts[c]);
+      const std::string sparse = sparse_block(*layout, parts);
+      ColumnDecoder d(cols, sparse);
       const std::size_t first = sd.t.size();
       d.read_i64(0, sd.t);
       for (auto& [c, v] : sd.cols) d.read_f64(c, v);
+      if (inside) continue;
       // Trim rows outside the range (chunks overlap its ends).
       std::size_t w = first;
       for (std::size_t r = first; r < sd.t.size(); ++r) {
@@ -240,7 +267,7 @@ std::optional<json> SessionStore::series(std::int64_t id, const std::vector<std:
       }
       sd.t.resize(w);
       for (auto& [c, v] : sd.cols) v.resize(w);
-    });
+    }
     total_rows += sd.t.size();
   }
   // Apply masks (e.g. an absent finger reads null).
@@ -320,7 +347,7 @@ bool SessionStore::export_csv(std::int64_t id, const std::string& stream, std::o
     out << "t_s,now_us,kind,payload\n";
     InputDecoder dec;
     std::vector<InputRow> rows;
-    for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt, [&](std::size_t raw, bool reset, std::string_view blob) {
+    for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt, [&](std::size_t raw, bool reset, std::string_view blob, bool) {
       if (reset) dec = InputDecoder{};
       rows.clear();
       dec.decode_chunk(blob, raw, rows);
@@ -338,7 +365,7 @@ bool SessionStore::export_csv(std::int64_t id, const std::string& stream, std::o
   out << "t_s";
   for (const ColSpec& c : cols) out << ',' << c.name;
   out << '\n';
-  for_each_chunk(id, *s, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob) {
+  for_each_chunk(id, *s, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob, bool) {
     ColumnDecoder d(cols, blob);
     std::vector<std::int64_t> t;
     d.read_i64(0, t);
@@ -366,7 +393,7 @@ std::vector<InputRow> SessionStore::inputs(std::int64_t id) const {
   std::lock_guard lk(m_);
   std::vector<InputRow> rows;
   InputDecoder dec;
-  for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt, [&](std::size_t raw, bool reset, std::string_view blob) {
+  for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt, [&](std::size_t raw, bool reset, std::string_view blob, bool) {
     if (reset) dec = InputDecoder{};
     dec.decode_chunk(blob, raw, rows);
   });
@@ -376,7 +403,7 @@ std::vector<InputRow> SessionStore::inputs(std::int64_t id) const {
 std::vector<CommandRow> SessionStore::commands(std::int64_t id) const {
   std::lock_guard lk(m_);
   std::vector<CommandRow> rows;
-  for_each_chunk(id, Stream::command, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob) {
+  for_each_chunk(id, Stream::command, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob, bool) {
     decode_commands(ColumnDecoder(columns_of(Stream::command), blob), rows);
   });
   return rows;
@@ -385,7 +412,7 @@ std::vector<CommandRow> SessionStore::commands(std::int64_t id) const {
 std::vector<HapticRow> SessionStore::haptics(std::int64_t id) const {
   std::lock_guard lk(m_);
   std::vector<HapticRow> rows;
-  for_each_chunk(id, Stream::haptic, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob) {
+  for_each_chunk(id, Stream::haptic, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob, bool) {
     decode_haptics(ColumnDecoder(columns_of(Stream::haptic), blob), rows);
   });
   return rows;

@@ -106,6 +106,29 @@ void SessionWriter::write_chunk(Stream stream, TimeUs t0, TimeUs t1, std::size_t
   summary_.bytes += static_cast<std::int64_t>(data.size());
 }
 
+void SessionWriter::write_numeric(NumericStream& s) {
+  const std::size_t rows = s.enc.rows();
+  if (rows == 0 || rows == s.written_rows) return;
+  const std::string block = s.enc.snapshot();
+  if (s.chunk_id == 0) {
+    write_chunk(s.stream, s.t0_us, s.t1_us, rows, block.size(), false, block);
+    s.chunk_id = db_.last_insert_rowid();
+  } else {
+    sql::Statement st(db_, "UPDATE chunks SET t0_us = ?2, t1_us = ?3, rows = ?4, raw_bytes = ?5, data = ?6 WHERE id = ?1");
+    st.bind(1, s.chunk_id).bind(2, s.t0_us).bind(3, s.t1_us).bind(4, static_cast<std::int64_t>(rows));
+    st.bind(5, static_cast<std::int64_t>(block.size())).bind_blob(6, block).run();
+    summary_.bytes += static_cast<std::int64_t>(block.size()) - s.written_bytes;
+  }
+  s.written_bytes = static_cast<std::int64_t>(block.size());
+  s.written_rows = rows;
+  if (rows >= kChunkRows) {  // close it: the next row starts a new chunk
+    (void)s.enc.finish();
+    s.chunk_id = 0;
+    s.written_rows = 0;
+    s.written_bytes = 0;
+  }
+}
+
 void SessionWriter::write_pending() {
   if (inputs_.items() > 0) {
     const std::size_t rows = inputs_.items();
@@ -114,12 +137,7 @@ void SessionWriter::write_pending() {
     write_chunk(Stream::inputs, inputs_t0_, inputs_t1_, rows, raw, inputs_reset_, z);
     inputs_reset_ = false;
   }
-  for (NumericStream& s : numeric_) {
-    if (s.enc.rows() == 0) continue;
-    const std::size_t rows = s.enc.rows();
-    const std::string block = s.enc.finish();
-    write_chunk(s.stream, s.t0_us, s.t1_us, rows, block.size(), false, block);
-  }
+  for (NumericStream& s : numeric_) write_numeric(s);
   sql::Statement st(db_,
                     "UPDATE sessions SET last_us = ?2, frames = ?3, frames_lost = ?4, distance_m = ?5, "
                     "max_speed_m_s = ?6, haptic_warnings = ?7, gestures = ?8, dropped = ?9, bytes = ?10 WHERE id = ?1");
@@ -140,7 +158,13 @@ void SessionWriter::write_end(TimeUs now_us, const std::string& reason) {
 void SessionWriter::discard_pending() {
   inputs_ = InputEncoder{};
   inputs_reset_ = true;
-  for (NumericStream& s : numeric_) (void)s.enc.finish();
+  // The stored versions of the open chunks stay as they were committed; start new ones.
+  for (NumericStream& s : numeric_) {
+    (void)s.enc.finish();
+    s.chunk_id = 0;
+    s.written_rows = 0;
+    s.written_bytes = 0;
+  }
 }
 
 }  // namespace g2u::storage

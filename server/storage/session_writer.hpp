@@ -29,6 +29,9 @@ struct SessionSummary {
   TimeUs last_us = 0;                ///< latest recorded time
 };
 
+/// Rows per numeric chunk (about 5 s at 200 Hz, 1 s at 1 kHz).
+inline constexpr std::size_t kChunkRows = 1024;
+
 class SessionWriter {
  public:
   SessionWriter(sql::Db& db, std::int64_t id, const SessionInfo& info);
@@ -51,15 +54,21 @@ class SessionWriter {
   const SessionSummary& summary() const { return summary_; }
 
  private:
+  /// A numeric stream's open chunk: rewritten at every commit until it holds kChunkRows rows,
+  /// so a long session has few, large chunks (fast range reads) and every commit is durable.
   struct NumericStream {
     Stream stream;
     ColumnEncoder enc;
     TimeUs t0_us = 0, t1_us = 0;
+    std::int64_t chunk_id = 0;       // row of the open chunk, 0 = not written yet
+    std::size_t written_rows = 0;    // rows in the stored version
+    std::int64_t written_bytes = 0;  // its size
   };
   void touch(TimeUs t);
   void begin_row(NumericStream& s, TimeUs t);
   void write_chunk(Stream stream, TimeUs t0, TimeUs t1, std::size_t rows, std::size_t raw, bool reset,
                    const std::string& data);
+  void write_numeric(NumericStream& s);
 
   sql::Db& db_;
   std::int64_t id_;

@@ -113,6 +113,20 @@ std::string_view Statement::blob(int c) const {
   return p ? std::string_view(p, static_cast<std::size_t>(sqlite3_column_bytes(st_, c))) : std::string_view();
 }
 
+Blob::Blob(Db& db, const char* table, const char* column, std::int64_t rowid) : db_(db) {
+  db_.check(sqlite3_blob_open(db.handle(), "main", table, column, rowid, 0, &blob_), "blob open");
+}
+
+Blob::~Blob() { sqlite3_blob_close(blob_); }
+
+std::size_t Blob::size() const { return static_cast<std::size_t>(sqlite3_blob_bytes(blob_)); }
+
+void Blob::read(std::size_t offset, std::size_t n, std::string& out) {
+  const std::size_t base = out.size();
+  out.resize(base + n);
+  db_.check(sqlite3_blob_read(blob_, out.data() + base, static_cast<int>(n), static_cast<int>(offset)), "blob read");
+}
+
 Transaction::Transaction(Db& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
 
 Transaction::~Transaction() {

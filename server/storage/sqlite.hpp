@@ -8,6 +8,7 @@
 
 struct sqlite3;
 struct sqlite3_stmt;
+struct sqlite3_blob;
 
 namespace g2u::storage::sql {
 
@@ -81,6 +82,22 @@ class Statement {
  private:
   Db& db_;
   sqlite3_stmt* st_ = nullptr;
+};
+
+/// Incremental read access to one blob cell (reads a part without loading the whole value).
+class Blob {
+ public:
+  Blob(Db& db, const char* table, const char* column, std::int64_t rowid);
+  ~Blob();
+  Blob(const Blob&) = delete;
+  Blob& operator=(const Blob&) = delete;
+  std::size_t size() const;
+  /// Appends bytes [offset, offset + n) to out. Throws Error.
+  void read(std::size_t offset, std::size_t n, std::string& out);
+
+ private:
+  Db& db_;
+  sqlite3_blob* blob_ = nullptr;
 };
 
 /// BEGIN IMMEDIATE on construction, ROLLBACK on destruction unless commit() was called.

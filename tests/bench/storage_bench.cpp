@@ -1,6 +1,7 @@
 // Session recording: sustained 1 kHz recording with zero loss and the writer's CPU, bytes per hour
 // of flight at 200 Hz, and a series query over a one-hour session downsampled to 2000 points.
 #include <benchmark/benchmark.h>
+#include <sqlite3.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
@@ -95,13 +96,17 @@ void BM_Record1kHzFor60s(benchmark::State& state) {
       st = r.stats();
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double writer_cpu = (process_cpu_s() - cpu0) - (thread_cpu_s() - me0);
+    const double feeder_cpu = thread_cpu_s() - me0;
+    const double process_cpu = process_cpu_s() - cpu0;
+    const double writer_cpu = st.writer_cpu_s;
     state.SetIterationTime(wall);
     state.counters["dropped"] = static_cast<double>(st.dropped);
     state.counters["records"] = static_cast<double>(f.records);
     state.counters["records_per_s"] = static_cast<double>(f.records) / wall;
     state.counters["x_realtime"] = 60.0 / wall;
     state.counters["writer_cpu_s_per_60s"] = writer_cpu;
+    state.counters["feeder_cpu_s"] = feeder_cpu;
+    state.counters["process_cpu_s"] = process_cpu;
     state.counters["writer_cpu_pct_at_1kHz"] = 100.0 * writer_cpu / 60.0;
     state.counters["MB_per_h_at_1kHz"] = static_cast<double>(file_size(dir.file("g2u.db"))) * 60.0 / 1e6;
     if (st.dropped != 0 || st.written != f.records + 0) state.SkipWithError("records were lost");
@@ -117,6 +122,8 @@ struct HourSession {
   std::int64_t bytes = 0;
   std::uint64_t datagram_bytes = 0;
   std::uint64_t dropped = 0;
+  std::int64_t stream_bytes[5] = {};
+  std::int64_t stream_chunks[5] = {};
   HourSession() : path(dir.file("hour.db")) {
     {
       Recorder r(path);
@@ -126,6 +133,16 @@ struct HourSession {
       dropped = r.stats().dropped;
     }
     bytes = file_size(path);  // the last connection checkpointed and removed the WAL
+    sqlite3* db = nullptr;
+    sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+    sqlite3_stmt* st = nullptr;
+    sqlite3_prepare_v2(db, "SELECT stream, sum(length(data)), count(*) FROM chunks GROUP BY stream", -1, &st, nullptr);
+    while (sqlite3_step(st) == SQLITE_ROW) {
+      stream_bytes[sqlite3_column_int(st, 0)] = sqlite3_column_int64(st, 1);
+      stream_chunks[sqlite3_column_int(st, 0)] = sqlite3_column_int64(st, 2);
+    }
+    sqlite3_finalize(st);
+    sqlite3_close(db);
     id = SessionStore(path).list()[0]["id"].get<std::int64_t>();
   }
 };
@@ -148,6 +165,11 @@ void BM_SeriesQueryOneHourTo2000Points(benchmark::State& state) {
   state.counters["MB_per_h_at_200Hz"] = static_cast<double>(h.bytes) / 1e6;
   state.counters["raw_datagram_MB_per_h"] = static_cast<double>(h.datagram_bytes) / 1e6;
   state.counters["dropped"] = static_cast<double>(h.dropped);
+  const char* names_of[5] = {"inputs", "estimates", "commands", "telemetry", "haptics"};
+  for (int s = 0; s < 5; ++s) {
+    state.counters[std::string("MB_") + names_of[s]] = static_cast<double>(h.stream_bytes[s]) / 1e6;
+    state.counters[std::string("chunks_") + names_of[s]] = static_cast<double>(h.stream_chunks[s]);
+  }
 }
 BENCHMARK(BM_SeriesQueryOneHourTo2000Points)->Unit(benchmark::kMillisecond);
 

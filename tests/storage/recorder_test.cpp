@@ -516,7 +516,10 @@ TEST(Crash, SigkillMidSessionLosesAtMostTheLastFlushAndIsMarkedInterrupted) {
       r.command(now, test::make_command(now, 0.005 * i));
       if (i % 200 == 199) {  // once a second of session time, say how far we got (after a flush)
         r.flush();
-        std::ofstream(progress, std::ios::trunc) << i + 1 << std::endl;
+        {
+          std::ofstream(progress + ".tmp", std::ios::trunc) << i + 1 << std::endl;
+        }
+        std::filesystem::rename(progress + ".tmp", progress);  // atomic: the parent never reads half a file
       }
       std::this_thread::sleep_for(std::chrono::microseconds(500));
     }
