@@ -1,0 +1,227 @@
+// g2u drone-sim: the simulated multicopter behind the PX4-like facade, speaking MAVLink v2 over UDP.
+#include <asio.hpp>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "app/cli.hpp"
+#include "app/clock.hpp"
+#include "app/commands.hpp"
+#include "uav/drone_sim.hpp"
+#include "uav/mavlink_link.hpp"
+#include "uav/sim/world.hpp"
+
+namespace g2u::app {
+namespace {
+
+const char* kUsage =
+    "usage: g2u drone-sim --mavlink udp://[HOST]:PORT|udpout://HOST:PORT [options]\n\n"
+    "A simulated quadrotor behind a PX4-like autopilot (sysid 1, compid 1, MAV_AUTOPILOT_PX4) speaking\n"
+    "MAVLink v2, for testing `g2u serve --uav mavlink:...` like PX4 SITL. State changes (armed, mode,\n"
+    "landed, gripper, acks, STATUSTEXT) are printed on stdout.\n\n"
+    "  --mavlink URL    udp://[HOST]:PORT listens (port 0: any free port) and replies to the last sender;\n"
+    "                   udpout://HOST:PORT sends to the ground station (e.g. g2u serve --uav\n"
+    "                   mavlink:udp://:14540 with --mavlink udpout://127.0.0.1:14540)\n"
+    "  --world NAME|FILE simulator world from data/worlds, or a .json path (default empty)\n"
+    "  --sysid N        MAVLink system id, 1..254 (default 1)\n"
+    "  --rate HZ        ATTITUDE and LOCAL_POSITION_NED rate until SET_MESSAGE_INTERVAL, (0, 1000]\n"
+    "                   (default 50)\n"
+    "  --home-amsl M    home altitude above mean sea level, m (default 34)\n"
+    "  --loss P         drop each datagram, in and out, with probability P in [0, 1) (default 0)\n"
+    "  --seed N         seed of the loss draws (default 1)\n";
+
+sim::World load_world(const std::string& name_or_path) {
+  std::string path = name_or_path;
+  if (path.find('/') == std::string::npos && path.find(".json") == std::string::npos) {
+    path = std::string(G2U_DATA_DIR) + "/worlds/" + path + ".json";
+  }
+  sim::WorldLoad w = sim::load_world_file(path);
+  if (!w.world) throw std::runtime_error("world: " + w.error);
+  return *w.world;
+}
+
+/// SplitMix64: a seeded, platform-independent loss draw.
+class LossDraw {
+ public:
+  LossDraw(double p, std::uint64_t seed) : p_(p), s_(seed) {}
+  bool drop() {
+    if (p_ <= 0.0) return false;
+    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ull);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53 < p_;
+  }
+
+ private:
+  double p_;
+  std::uint64_t s_;
+};
+
+class DroneSimShell {
+ public:
+  DroneSimShell(asio::io_context& io, uav::DroneSim sim, uav::MavlinkEndpoint ep, LossDraw loss)
+      : io_(io), sim_(std::move(sim)), ep_(std::move(ep)), loss_(loss), socket_(io), timer_(io), signals_(io, SIGINT, SIGTERM) {}
+
+  void start() {
+    std::error_code ec;
+    socket_.open(asio::ip::udp::v4(), ec);
+    if (ep_.kind == uav::MavlinkEndpoint::Kind::udp_listen) {
+      const auto addr = asio::ip::make_address(ep_.host, ec);
+      if (ec) throw std::runtime_error("bad listen address '" + ep_.host + "'");
+      socket_.bind({addr, ep_.port}, ec);
+      if (ec) throw std::runtime_error("cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) + ": " + ec.message());
+      std::printf("drone-sim: listening udp://%s:%u sysid=%u autopilot=PX4\n", ep_.host.c_str(),
+                  static_cast<unsigned>(socket_.local_endpoint().port()), static_cast<unsigned>(sim_.params().sysid));
+    } else {
+      asio::ip::udp::resolver resolver(io_);
+      const auto results = resolver.resolve(asio::ip::udp::v4(), ep_.host, std::to_string(ep_.port), ec);
+      if (ec || results.empty()) throw std::runtime_error("cannot resolve '" + ep_.host + "': " + ec.message());
+      peer_ = *results.begin();
+      socket_.bind({asio::ip::address_v4::any(), 0}, ec);
+      if (ec) throw std::runtime_error("cannot open a UDP socket: " + ec.message());
+      std::printf("drone-sim: sending udpout://%s:%u from port %u sysid=%u autopilot=PX4\n", ep_.host.c_str(),
+                  static_cast<unsigned>(ep_.port), static_cast<unsigned>(socket_.local_endpoint().port()),
+                  static_cast<unsigned>(sim_.params().sysid));
+    }
+    std::fflush(stdout);
+    signals_.async_wait([this](std::error_code e, int) {
+      if (!e) stop();
+    });
+    read();
+    tick();
+  }
+
+  void stop() {
+    std::error_code ec;
+    stopped_ = true;
+    timer_.cancel();
+    socket_.close(ec);
+    signals_.cancel();
+  }
+
+  void print_summary() const {
+    const auto& c = sim_.counters();
+    const auto& pc = sim_.parser().counters();
+    std::printf("drone-sim: done datagrams_in=%llu frames_in=%llu gcs_heartbeats=%llu commands=%llu setpoints=%llu "
+                "setpoints_rejected=%llu frames_out=%llu bad_crc=%llu dropped_in=%llu dropped_out=%llu\n",
+                static_cast<unsigned long long>(c.datagrams_in), static_cast<unsigned long long>(c.frames_in),
+                static_cast<unsigned long long>(c.gcs_heartbeats), static_cast<unsigned long long>(c.commands),
+                static_cast<unsigned long long>(c.setpoints), static_cast<unsigned long long>(c.setpoints_rejected),
+                static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(pc.bad_crc),
+                static_cast<unsigned long long>(dropped_in_), static_cast<unsigned long long>(dropped_out_));
+    std::fflush(stdout);
+  }
+
+ private:
+  void read() {
+    socket_.async_receive_from(asio::buffer(rx_), from_, [this](std::error_code ec, std::size_t n) {
+      if (stopped_ || ec == asio::error::operation_aborted) return;
+      if (!ec) {
+        if (loss_.drop()) {
+          ++dropped_in_;
+        } else {
+          if (ep_.kind == uav::MavlinkEndpoint::Kind::udp_listen) peer_ = from_;
+          uav::DroneSimOutput out;
+          sim_.on_datagram(std::span<const std::uint8_t>(rx_.data(), n), monotonic_now_us(), out);
+          flush(out);
+        }
+      }
+      read();
+    });
+  }
+
+  void tick() {
+    if (stopped_) return;
+    uav::DroneSimOutput out;
+    sim_.poll(monotonic_now_us(), out);
+    flush(out);
+    const TimeUs wait = std::clamp<TimeUs>(sim_.next_deadline_us() - monotonic_now_us(), 0, 20'000);
+    timer_.expires_after(std::chrono::microseconds(wait));
+    timer_.async_wait([this](std::error_code ec) {
+      if (!ec) tick();
+    });
+  }
+
+  void flush(const uav::DroneSimOutput& out) {
+    for (const auto& f : out.frames) {
+      if (!peer_) continue;  // listening and nobody has spoken yet
+      if (loss_.drop()) {
+        ++dropped_out_;
+        continue;
+      }
+      std::error_code ec;
+      socket_.send_to(asio::buffer(f), *peer_, 0, ec);  // loopback/LAN: never blocks for long
+    }
+    for (const auto& n : out.notes) std::printf("drone-sim: %s\n", n.text.c_str());
+    if (!out.notes.empty()) std::fflush(stdout);
+  }
+
+  asio::io_context& io_;
+  uav::DroneSim sim_;
+  uav::MavlinkEndpoint ep_;
+  LossDraw loss_;
+  asio::ip::udp::socket socket_;
+  asio::steady_timer timer_;
+  asio::signal_set signals_;
+  std::optional<asio::ip::udp::endpoint> peer_;
+  asio::ip::udp::endpoint from_;
+  std::array<std::uint8_t, 2048> rx_{};
+  std::uint64_t dropped_in_ = 0, dropped_out_ = 0;
+  bool stopped_ = false;
+};
+
+uav::MavlinkEndpoint parse_endpoint(const std::string& url) {
+  uav::MavlinkEndpoint ep;
+  try {
+    ep = uav::parse_connection(url);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--mavlink: ") + e.what());
+  }
+  if (ep.kind == uav::MavlinkEndpoint::Kind::serial) throw UsageError("--mavlink: serial is not supported by drone-sim (udp:// or udpout://)");
+  return ep;
+}
+
+}  // namespace
+
+int run_drone_sim(const Args& args) {
+  const Cli cli(args, {"--mavlink", "--world", "--sysid", "--rate", "--loss", "--seed", "--home-amsl"}, {});
+  if (cli.help()) {
+    std::printf("%s", kUsage);
+    return kExitOk;
+  }
+  if (!cli.positional().empty()) throw UsageError("unexpected argument '" + cli.positional().front() + "'");
+  const auto url = cli.get("--mavlink");
+  if (!url) throw UsageError("--mavlink udp://[HOST]:PORT or udpout://HOST:PORT is required");
+  uav::MavlinkEndpoint ep;
+  const std::string text = *url;
+  // Port 0 (any free port) is allowed for listening; parse_connection refuses it, so map it here.
+  const bool any_port = text.size() > 2 && text.compare(text.size() - 2, 2, ":0") == 0 && text.rfind("udp://", 0) == 0;
+  ep = parse_endpoint(any_port ? text.substr(0, text.size() - 1) + "1" : text);
+  if (any_port) ep.port = 0;
+
+  uav::DroneSimParams p;
+  const double sysid = cli.number("--sysid", 1, 254).value_or(1);
+  if (std::floor(sysid) != sysid) throw UsageError("--sysid: expected an integer 1..254");
+  p.sysid = static_cast<std::uint8_t>(sysid);
+  const double rate = cli.number("--rate", 0.0, 1000.0).value_or(50.0);
+  if (!(rate > 0.0)) throw UsageError("--rate: expected a rate in (0, 1000] Hz");
+  p.telemetry_rate_hz = rate;
+  p.home_amsl_m = cli.number("--home-amsl", -500.0, 9000.0).value_or(34.0);
+  const double loss = cli.number("--loss", 0.0, 1.0).value_or(0.0);
+  if (loss >= 1.0) throw UsageError("--loss: expected a probability in [0, 1)");
+  const auto seed = static_cast<std::uint64_t>(cli.number("--seed", 0, 9007199254740992.0).value_or(1));
+
+  sim::Px4Facade facade(sim::Px4FacadeParams{}, sim::Multicopter(sim::MulticopterParams{}, load_world(cli.get_or("--world", "empty"))));
+  asio::io_context io;
+  DroneSimShell shell(io, uav::DroneSim(p, std::move(facade)), ep, LossDraw(loss, seed));
+  shell.start();
+  io.run();
+  shell.print_summary();
+  return kExitOk;
+}
+
+}  // namespace g2u::app

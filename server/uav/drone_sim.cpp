@@ -1,0 +1,277 @@
+// drone-sim's MAVLink autopilot endpoint: GCS frames into the PX4-like facade, telemetry streams out.
+#include "uav/drone_sim.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace g2u::uav {
+namespace {
+
+using namespace g2u::mavlink;
+
+constexpr double kEarthRadiusM = 6'371'000.0;
+constexpr double kPi = 3.14159265358979323846;
+
+TimeUs period_us(double rate_hz) {
+  return rate_hz > 0.0 && std::isfinite(rate_hz) ? static_cast<TimeUs>(std::llround(1e6 / rate_hz)) : -1;
+}
+
+const char* landed_name(std::uint8_t s) {
+  switch (s) {
+    case kLandedOnGround: return "on_ground";
+    case kLandedInAir: return "in_air";
+    case 3: return "taking_off";
+    case 4: return "landing";
+    default: return "undefined";
+  }
+}
+
+std::int16_t cm_s(double v_m_s) {
+  return static_cast<std::int16_t>(std::clamp(std::lround(v_m_s * 100.0), -32767L, 32767L));
+}
+
+}  // namespace
+
+DroneSim::DroneSim(const DroneSimParams& p, sim::Px4Facade facade)
+    : p_(p), facade_(std::move(facade)), encoder_(p.sysid, p.compid) {
+  streams_ = {{Heartbeat::kId, p_.heartbeat_period_us},
+              {Attitude::kId, period_us(p_.telemetry_rate_hz)},
+              {LocalPositionNed::kId, period_us(p_.telemetry_rate_hz)},
+              {GlobalPositionInt::kId, period_us(p_.global_rate_hz)},
+              {SysStatus::kId, period_us(p_.status_rate_hz)},
+              {BatteryStatus::kId, period_us(p_.status_rate_hz)},
+              {ExtendedSysState::kId, period_us(p_.status_rate_hz)}};
+}
+
+float DroneSim::takeoff_p7_to_relative(float p7_amsl_m, double home_amsl_m) {
+  if (std::isnan(p7_amsl_m)) return p7_amsl_m;  // PX4: NaN = MIS_TAKEOFF_ALT (the facade's default)
+  return static_cast<float>(static_cast<double>(p7_amsl_m) - home_amsl_m);
+}
+
+std::uint32_t DroneSim::boot_ms(TimeUs now_us) const {
+  return static_cast<std::uint32_t>((now_us - start_us_) / 1000);
+}
+
+// ---- input -------------------------------------------------------------------------------------
+
+void DroneSim::on_datagram(std::span<const std::uint8_t> bytes, TimeUs now_us, DroneSimOutput& out) {
+  if (!started_) poll(now_us, out);
+  ++counters_.datagrams_in;
+  for (const Frame& f : parser_.feed_datagram(bytes)) on_frame(f, now_us, out);
+  report_changes(now_us, out);
+}
+
+void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
+  ++counters_.frames_in;
+  if (f.sysid == p_.sysid && f.compid == p_.compid) {  // our own echo, or a clash of ids
+    ++counters_.ignored;
+    return;
+  }
+  if (const auto hb = decode_as<Heartbeat>(f)) {
+    if (hb->type != kMavTypeGcs) {
+      ++counters_.ignored;
+      return;
+    }
+    ++counters_.gcs_heartbeats;
+    gcs_sysid_ = f.sysid;
+    gcs_compid_ = f.compid;
+    facade_.on_heartbeat(now_us);
+    return;
+  }
+  if (const auto c = decode_as<CommandLong>(f)) {
+    if (c->target_system != 0 && c->target_system != p_.sysid) {
+      ++counters_.ignored;
+      return;
+    }
+    on_command(f, *c, now_us, out);
+    return;
+  }
+  if (const auto sp = decode_as<SetPositionTargetLocalNed>(f)) {
+    if (sp->target_system != 0 && sp->target_system != p_.sysid) {
+      ++counters_.ignored;
+      return;
+    }
+    ++counters_.setpoints;
+    const sim::VelocityTarget vt{sp->coordinate_frame, sp->type_mask, sp->vx_m_s, sp->vy_m_s, sp->vz_m_s,
+                                 sp->yaw_rate_rad_s};
+    if (facade_.on_setpoint(vt, now_us) != sim::SetpointResult::accepted) ++counters_.setpoints_rejected;
+    return;
+  }
+  ++counters_.ignored;
+}
+
+void DroneSim::on_command(const Frame& f, const CommandLong& c, TimeUs now_us, DroneSimOutput& out) {
+  ++counters_.commands;
+  sim::CommandLong in{c.command, c.param};
+  if (c.command == sim::kCmdNavTakeoff) in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
+  const sim::CommandAck ack = facade_.on_command(in, now_us);
+  CommandAck m;
+  m.command = ack.command;
+  m.result = static_cast<std::uint8_t>(ack.result);
+  m.target_system = f.sysid;
+  m.target_component = f.compid;
+  send(m, out);
+  out.notes.push_back({now_us, "ack " + std::to_string(c.command) + " " + sim::to_string(ack.result)});
+  if (c.command == sim::kCmdSetMessageInterval && ack.result == sim::MavResult::accepted) {
+    // A new interval applies from now: the stream's next message is due one new period later.
+    for (Stream& s : streams_) {
+      if (s.msgid == static_cast<std::uint32_t>(c.param[0])) {
+        const TimeUs per = period_of(s);
+        s.next_us = per > 0 ? now_us + per : now_us;
+      }
+    }
+  }
+}
+
+// ---- output ------------------------------------------------------------------------------------
+
+TimeUs DroneSim::period_of(const Stream& s) const {
+  const std::int32_t requested = facade_.message_interval_us(s.msgid);
+  if (requested < 0) return -1;
+  if (requested == 0) return s.default_period_us;
+  return std::max<TimeUs>(requested, 1000);  // at most 1 kHz
+}
+
+void DroneSim::poll(TimeUs now_us, DroneSimOutput& out) {
+  if (!started_) {
+    started_ = true;
+    start_us_ = now_us;
+    for (Stream& s : streams_) s.next_us = now_us;
+  }
+  facade_.update(now_us);
+  last_update_us_ = now_us;
+  for (Stream& s : streams_) {
+    const TimeUs per = period_of(s);
+    if (per < 0 || now_us < s.next_us) continue;
+    emit(s.msgid, now_us, out);
+    // Keep the cadence; after a long pause start again from now rather than bursting.
+    s.next_us = now_us - s.next_us > per ? now_us + per : s.next_us + per;
+  }
+  for (const sim::Px4Notice& n : facade_.take_notices()) {
+    Statustext st;
+    st.severity = n.severity;
+    st.set_text(n.text);
+    send(st, out);
+    out.notes.push_back({now_us, "statustext " + n.text});
+  }
+  report_changes(now_us, out);
+}
+
+TimeUs DroneSim::next_deadline_us() const {
+  TimeUs next = last_update_us_ + p_.physics_period_us;
+  for (const Stream& s : streams_) {
+    if (period_of(s) > 0) next = std::min(next, s.next_us);
+  }
+  return next;
+}
+
+void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
+  const sim::Px4Status st = facade_.status();
+  const Telemetry t = facade_.telemetry();
+  const sim::MulticopterState& vs = facade_.vehicle().state();
+  const std::uint32_t ms = boot_ms(now_us);
+  switch (msgid) {
+    case Heartbeat::kId: {
+      Heartbeat hb;
+      hb.type = st.type;
+      hb.autopilot = st.autopilot;
+      hb.base_mode = st.base_mode;
+      hb.custom_mode = st.custom_mode;
+      hb.system_status = st.system_status;
+      send(hb, out);
+      break;
+    }
+    case Attitude::kId: {
+      Attitude a;
+      a.time_boot_ms = ms;
+      a.roll_rad = static_cast<float>(t.roll_rad);
+      a.pitch_rad = static_cast<float>(t.pitch_rad);
+      a.yaw_rad = static_cast<float>(t.yaw_rad);
+      a.yawspeed_rad_s = static_cast<float>(vs.yaw_rate_deg_s * kPi / 180.0);
+      send(a, out);
+      break;
+    }
+    case LocalPositionNed::kId: {
+      LocalPositionNed l;
+      l.time_boot_ms = ms;
+      l.x_m = static_cast<float>(t.pos_ned_m.x);
+      l.y_m = static_cast<float>(t.pos_ned_m.y);
+      l.z_m = static_cast<float>(t.pos_ned_m.z);
+      l.vx_m_s = static_cast<float>(t.vel_ned_m_s.x);
+      l.vy_m_s = static_cast<float>(t.vel_ned_m_s.y);
+      l.vz_m_s = static_cast<float>(t.vel_ned_m_s.z);
+      send(l, out);
+      break;
+    }
+    case GlobalPositionInt::kId: {
+      GlobalPositionInt g;
+      g.time_boot_ms = ms;
+      const double lat = p_.home_lat_deg + t.pos_ned_m.x / kEarthRadiusM * 180.0 / kPi;
+      const double lon = p_.home_lon_deg + t.pos_ned_m.y / (kEarthRadiusM * std::cos(p_.home_lat_deg * kPi / 180.0)) * 180.0 / kPi;
+      g.lat_degE7 = static_cast<std::int32_t>(std::llround(lat * 1e7));
+      g.lon_degE7 = static_cast<std::int32_t>(std::llround(lon * 1e7));
+      g.relative_alt_mm = static_cast<std::int32_t>(std::llround(t.altitude_m() * 1000.0));
+      g.alt_mm = static_cast<std::int32_t>(std::llround((p_.home_amsl_m + t.altitude_m()) * 1000.0));
+      g.vx_cm_s = cm_s(t.vel_ned_m_s.x);
+      g.vy_cm_s = cm_s(t.vel_ned_m_s.y);
+      g.vz_cm_s = cm_s(t.vel_ned_m_s.z);
+      double hdg = t.yaw_rad * 180.0 / kPi;
+      if (hdg < 0) hdg += 360.0;
+      g.hdg_cdeg = static_cast<std::uint16_t>(std::lround(hdg * 100.0) % 36000);
+      send(g, out);
+      break;
+    }
+    case SysStatus::kId: {
+      SysStatus s;
+      constexpr std::uint32_t kSensors = 1 | 2 | 4 | 8 | 32;  // gyro, accel, mag, baro, GPS
+      s.sensors_present = s.sensors_enabled = s.sensors_health = kSensors;
+      s.load_permille = 250;
+      s.voltage_battery_mV = static_cast<std::uint16_t>(std::clamp(std::lround(t.battery_v * 1000.0), 0L, 65534L));
+      s.current_battery_cA = static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
+      s.battery_remaining_pct = static_cast<std::int8_t>(std::clamp(std::lround(t.battery_pct), 0L, 100L));
+      send(s, out);
+      break;
+    }
+    case BatteryStatus::kId: {
+      BatteryStatus b;
+      const int cells = std::clamp(facade_.vehicle().params().battery.cells, 1, 10);
+      b.voltages_mV.fill(BatteryStatus::kCellUnused);
+      const long cell_mv = std::clamp(std::lround(t.battery_v * 1000.0 / cells), 0L, 65534L);
+      for (int i = 0; i < cells; ++i) b.voltages_mV[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cell_mv);
+      b.current_battery_cA = static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
+      b.current_consumed_mAh = static_cast<std::int32_t>(std::lround(vs.battery.consumed_mah));
+      b.battery_function = 1;  // MAV_BATTERY_FUNCTION_ALL
+      b.type = 1;              // MAV_BATTERY_TYPE_LIPO
+      b.battery_remaining_pct = static_cast<std::int8_t>(std::clamp(std::lround(t.battery_pct), 0L, 100L));
+      send(b, out);
+      break;
+    }
+    case ExtendedSysState::kId: {
+      ExtendedSysState e;
+      e.landed_state = st.landed_state;
+      send(e, out);
+      break;
+    }
+    default: break;
+  }
+}
+
+void DroneSim::report_changes(TimeUs now_us, DroneSimOutput& out) {
+  const sim::Px4Status st = facade_.status();
+  const bool gripper = facade_.vehicle().state().gripper_closed;
+  if (!reported_ || st.armed != last_status_.armed) out.notes.push_back({now_us, st.armed ? "armed" : "disarmed"});
+  if (!reported_ || st.mode != last_status_.mode) out.notes.push_back({now_us, std::string("mode ") + sim::to_string(st.mode)});
+  if (!reported_ || st.landed_state != last_status_.landed_state) {
+    out.notes.push_back({now_us, std::string("landed ") + landed_name(st.landed_state)});
+  }
+  if (reported_ ? st.gcs_link_ok != last_status_.gcs_link_ok : st.gcs_link_ok) {
+    out.notes.push_back({now_us, st.gcs_link_ok ? "gcs connected" : "gcs lost"});
+  }
+  if (reported_ && gripper != last_gripper_closed_) out.notes.push_back({now_us, gripper ? "gripper closed" : "gripper open"});
+  reported_ = true;
+  last_status_ = st;
+  last_gripper_closed_ = gripper;
+}
+
+}  // namespace g2u::uav

@@ -1,0 +1,111 @@
+// The autopilot side of MAVLink for `g2u drone-sim`: the PX4-like facade behind a MAVLink v2
+// endpoint (decode GCS frames -> facade inputs, facade state -> telemetry streams), pure and
+// clock-free (no sockets): the shell in app/drone_sim_cmd.cpp owns the socket, clock and signals.
+//
+// On the wire it behaves as PX4 SITL does toward a ground station (sysid 1, compid 1, autopilot 12,
+// type 2): HEARTBEAT at 1 Hz; ATTITUDE and LOCAL_POSITION_NED at the telemetry rate;
+// GLOBAL_POSITION_INT, SYS_STATUS, BATTERY_STATUS, EXTENDED_SYS_STATE at the status rate;
+// SET_MESSAGE_INTERVAL changes any of them; COMMAND_ACK at once for every COMMAND_LONG addressed to
+// it; STATUSTEXT for the facade's notices. NAV_TAKEOFF param7 is read as AMSL like PX4: the home
+// altitude (home_amsl_m, reported in GLOBAL_POSITION_INT.alt) is subtracted before the facade,
+// which takes metres above home; NaN stays NaN (the facade's default, PX4 MIS_TAKEOFF_ALT 2.5 m).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "uav/mavlink/codec.hpp"
+#include "uav/sim/px4_facade.hpp"
+
+namespace g2u::uav {
+
+struct DroneSimParams {
+  std::uint8_t sysid = 1;                  ///< our system id. Default 1 (PX4 MAV_SYS_ID)
+  std::uint8_t compid = 1;                 ///< MAV_COMP_ID_AUTOPILOT1
+  double home_amsl_m = 34.0;               ///< home altitude above mean sea level, m. Default 34
+  double home_lat_deg = 52.5163;           ///< home latitude, deg. Default 52.5163 (Berlin)
+  double home_lon_deg = 13.3777;           ///< home longitude, deg. Default 13.3777
+  double telemetry_rate_hz = 50.0;         ///< ATTITUDE, LOCAL_POSITION_NED default rate, Hz. Default 50
+  double status_rate_hz = 2.0;             ///< SYS_STATUS, BATTERY_STATUS, EXTENDED_SYS_STATE, Hz. Default 2
+  double global_rate_hz = 5.0;             ///< GLOBAL_POSITION_INT default rate, Hz. Default 5
+  TimeUs heartbeat_period_us = 1'000'000;  ///< HEARTBEAT, us. Default 1 s
+  TimeUs physics_period_us = 10'000;       ///< facade update at least this often, us. Default 10 ms
+};
+
+/// A line for the operator/tests: a state change, an ack or a notice.
+struct DroneSimNote {
+  TimeUs now_us = 0;
+  std::string text;  ///< e.g. "armed", "mode OFFBOARD", "landed in_air", "ack 400 accepted"
+};
+
+struct DroneSimOutput {
+  std::vector<std::vector<std::uint8_t>> frames;  ///< to send to the GCS, in order
+  std::vector<DroneSimNote> notes;
+};
+
+struct DroneSimCounters {
+  std::uint64_t datagrams_in = 0, frames_in = 0;
+  std::uint64_t gcs_heartbeats = 0, commands = 0, setpoints = 0, setpoints_rejected = 0;
+  std::uint64_t ignored = 0;  ///< frames not for us or of no interest (other targets, our own ids)
+  std::uint64_t frames_out = 0;
+};
+
+class DroneSim {
+ public:
+  DroneSim(const DroneSimParams& p, sim::Px4Facade facade);
+
+  /// One received datagram at now_us; acks and notices produced by it are appended to out.
+  void on_datagram(std::span<const std::uint8_t> bytes, TimeUs now_us, DroneSimOutput& out);
+  /// Advances the vehicle to now_us and appends every stream message that is due.
+  void poll(TimeUs now_us, DroneSimOutput& out);
+  /// When poll() next has work.
+  TimeUs next_deadline_us() const;
+
+  const sim::Px4Facade& facade() const { return facade_; }
+  sim::Px4Facade& facade() { return facade_; }
+  const DroneSimCounters& counters() const { return counters_; }
+  const mavlink::Parser& parser() const { return parser_; }
+  const DroneSimParams& params() const { return p_; }
+
+  /// NAV_TAKEOFF param7 as PX4 reads it (AMSL) -> metres above home for the facade (NaN stays).
+  static float takeoff_p7_to_relative(float p7_amsl_m, double home_amsl_m);
+
+ private:
+  /// A periodic stream: msgid and its next due time.
+  struct Stream {
+    std::uint32_t msgid;
+    TimeUs default_period_us;
+    TimeUs next_us = 0;
+  };
+
+  void on_frame(const mavlink::Frame& f, TimeUs now_us, DroneSimOutput& out);
+  void on_command(const mavlink::Frame& f, const mavlink::CommandLong& c, TimeUs now_us, DroneSimOutput& out);
+  TimeUs period_of(const Stream& s) const;  ///< -1: disabled
+  void emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out);
+  void report_changes(TimeUs now_us, DroneSimOutput& out);
+  std::uint32_t boot_ms(TimeUs now_us) const;
+  template <class M>
+  void send(const M& m, DroneSimOutput& out) {
+    out.frames.push_back(encoder_.encode(m));
+    ++counters_.frames_out;
+  }
+
+  DroneSimParams p_;
+  sim::Px4Facade facade_;
+  mavlink::Encoder encoder_;
+  mavlink::Parser parser_;
+  DroneSimCounters counters_;
+  std::vector<Stream> streams_;
+  bool started_ = false;
+  TimeUs start_us_ = 0;
+  TimeUs last_update_us_ = 0;
+  std::uint8_t gcs_sysid_ = 0, gcs_compid_ = 0;  ///< last GCS heard (ack targets)
+  // Last reported state (for change notes).
+  bool reported_ = false;
+  sim::Px4Status last_status_;
+  bool last_gripper_closed_ = false;
+};
+
+}  // namespace g2u::uav
