@@ -275,6 +275,9 @@ std::optional<json> SessionStore::series(std::int64_t id, const std::vector<std:
   for (const SeriesSpec* s : specs) {
     StreamData& sd = data[s->stream];
     std::vector<double> v = sd.cols[s->column];
+    if (s->scale != 1.0) {
+      for (double& x : v) x *= s->scale;
+    }
     if (s->mask_column >= 0) {
       const auto& mask = sd.cols[static_cast<std::size_t>(s->mask_column)];
       for (std::size_t i = 0; i < v.size(); ++i) {

@@ -2,6 +2,7 @@
 #include "storage/streams.hpp"
 
 #include <array>
+#include <cmath>
 
 namespace g2u::storage {
 namespace {
@@ -9,7 +10,8 @@ namespace {
 using CT = ColType;
 constexpr double kDegRes = 1e-4;      // angles, deg
 constexpr double kRateRes = 1e-3;     // angular rates, deg/s
-constexpr double kQuatRes = 1e-7;     // quaternion components
+constexpr double kFlexRateRes = 1e-2; // finger flex rates, deg/s (review only)
+constexpr double kQuatRes = 1e-6;     // quaternion components (about 1e-4 deg)
 constexpr double kUnitRes = 1e-5;     // closure 0..1
 constexpr double kPosRes = 1e-4;      // m
 constexpr double kVelRes = 1e-4;      // m/s
@@ -43,11 +45,11 @@ const std::array<ColSpec, 32> kEstimateCols = {{
     {"middle_closure", CT::quantized, kUnitRes},
     {"ring_closure", CT::quantized, kUnitRes},
     {"little_closure", CT::quantized, kUnitRes},
-    {"thumb_flex_rate_deg_s", CT::quantized, kRateRes},
-    {"index_flex_rate_deg_s", CT::quantized, kRateRes},
-    {"middle_flex_rate_deg_s", CT::quantized, kRateRes},
-    {"ring_flex_rate_deg_s", CT::quantized, kRateRes},
-    {"little_flex_rate_deg_s", CT::quantized, kRateRes},
+    {"thumb_flex_rate_deg_s", CT::quantized, kFlexRateRes},
+    {"index_flex_rate_deg_s", CT::quantized, kFlexRateRes},
+    {"middle_flex_rate_deg_s", CT::quantized, kFlexRateRes},
+    {"ring_flex_rate_deg_s", CT::quantized, kFlexRateRes},
+    {"little_flex_rate_deg_s", CT::quantized, kFlexRateRes},
 }};
 constexpr std::size_t kEstFlags = 16, kEstFlex = 17, kEstClosure = 22, kEstFlexRate = 27;
 
@@ -66,7 +68,7 @@ const std::array<ColSpec, 9> kCommandCols = {{
 
 // Telemetry, in the units of the series (the exact telemetry is in the inputs).
 // flags: bit 0 link_ok, 1 armed, 2 gripper_closed.
-const std::array<ColSpec, 16> kTelemetryCols = {{
+const std::array<ColSpec, 18> kTelemetryCols = {{
     {"t_us", CT::i64},
     {"north_m", CT::quantized, kPosRes},
     {"east_m", CT::quantized, kPosRes},
@@ -83,6 +85,8 @@ const std::array<ColSpec, 16> kTelemetryCols = {{
     {"flags", CT::i64},
     {"landed", CT::i64},
     {"mode", CT::text},
+    {"vel_forward_m_s", CT::quantized, kVelRes},  // body frame (rotated by yaw)
+    {"vel_right_m_s", CT::quantized, kVelRes},
 }};
 
 const std::array<ColSpec, 6> kHapticCols = {{
@@ -121,6 +125,11 @@ std::vector<SeriesSpec> build_series() {
       {"uav.pitch_deg", Stream::telemetry, 9},      {"uav.yaw_deg", Stream::telemetry, 10},
       {"uav.battery_v", Stream::telemetry, 11},
       {"haptic.level", Stream::haptic, 1},          {"haptic.intensity", Stream::haptic, 2},
+      // The dashboard's names (docs/api.md, "Dashboard additions"): aliases and body-frame speeds.
+      {"command.forward_m_s", Stream::command, 2},  {"command.right_m_s", Stream::command, 3},
+      {"uav.pos_n_m", Stream::telemetry, 1},        {"uav.pos_e_m", Stream::telemetry, 2},
+      {"uav.pos_d_m", Stream::telemetry, 3, -1, 0, -1.0},
+      {"uav.vel_forward_m_s", Stream::telemetry, 16}, {"uav.vel_right_m_s", Stream::telemetry, 17},
   };
   s.insert(s.end(), rest.begin(), rest.end());
   return s;
@@ -215,6 +224,9 @@ void encode_telemetry(ColumnEncoder& e, const Telemetry& t) {
   e.set_i64(13, (t.link_ok ? 1 : 0) | (t.armed ? 2 : 0) | (t.gripper_closed ? 4 : 0));
   e.set_i64(14, static_cast<std::int64_t>(t.landed));
   e.set_text(15, t.mode);
+  const double cy = std::cos(t.yaw_rad), sy = std::sin(t.yaw_rad);
+  e.set_f64(16, t.vel_ned_m_s.x * cy + t.vel_ned_m_s.y * sy);
+  e.set_f64(17, -t.vel_ned_m_s.x * sy + t.vel_ned_m_s.y * cy);
   e.end_row();
 }
 

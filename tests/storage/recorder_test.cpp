@@ -348,6 +348,15 @@ TEST(SessionStore, SeriesRangeDownsamplingAndNulls) {
   EXPECT_EQ(hi, fhi);
   EXPECT_EQ(lo, flo);
   for (const auto& v : (*j)["series"]["finger.little.flex_deg"]) EXPECT_TRUE(v.is_null());  // absent finger
+  // The dashboard's aliases: pos_d is minus the altitude, command.* is cmd.*.
+  j = store.series(id, {"uav.pos_d_m", "uav.altitude_m", "command.forward_m_s", "cmd.forward_m_s"}, 2.0, 3.0, 0);
+  ASSERT_TRUE(j);
+  ASSERT_FALSE((*j)["t_s"].empty());
+  for (std::size_t i = 0; i < (*j)["t_s"].size(); ++i) {
+    const auto& sr = (*j)["series"];
+    if (!sr["uav.altitude_m"][i].is_null()) EXPECT_EQ(sr["uav.pos_d_m"][i].get<double>(), -sr["uav.altitude_m"][i].get<double>());
+    EXPECT_EQ(sr["command.forward_m_s"][i], sr["cmd.forward_m_s"][i]);
+  }
   EXPECT_THROW(store.series(id, {"no.such"}, std::nullopt, std::nullopt, 10), std::invalid_argument);
   EXPECT_FALSE(store.series(id + 5, {"hand.tilt_forward_deg"}, std::nullopt, std::nullopt, 10));
 }
