@@ -110,7 +110,15 @@ void Engine::stop() {
 }
 
 void Engine::schedule(asio::steady_timer& timer, std::chrono::microseconds period, void (Engine::*fn)()) {
-  timer.expires_after(period);
+  // Deadline-based: the next tick is due one period after the previous deadline, so the time a
+  // tick takes (a large snapshot, a loaded machine) does not stretch the period (expires_after
+  // made the 30 Hz state stream run at ~23 Hz under load). A tick late by more than a period
+  // restarts the schedule from now instead of bursting to catch up.
+  const auto now = asio::steady_timer::clock_type::now();
+  const bool first = timer.expiry() == asio::steady_timer::time_point();
+  auto next = (first ? now : timer.expiry()) + period;
+  if (next < now) next = now;
+  timer.expires_at(next);
   timer.async_wait([this, &timer, period, fn](std::error_code ec) {
     if (ec) return;
     (this->*fn)();

@@ -3,6 +3,8 @@
 import { spawn } from 'node:child_process';
 import dgram from 'node:dgram';
 import fs from 'node:fs';
+import http from 'node:http';
+import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
 import WebSocket from 'ws';
@@ -94,9 +96,9 @@ export function start(args, { ready = null, env = {}, timeoutMs = 15000 } = {}) 
  * Starts `g2u serve` on ephemeral ports with its own data folder. Resolves to
  * {http, ws, glovePort, base, dataDir, db, get(), post(), put(), del(), state(), stop()}.
  */
-export async function startServe(extraArgs = [], { dataDir = tempDir(), gloveHost = '127.0.0.1' } = {}) {
-  const args = ['serve', '--http', '127.0.0.1:0', '--glove', `udp://${gloveHost}:0`, '--data-dir', dataDir, ...extraArgs];
-  const h = await start(args, { ready: /^g2u serve: listening http=http:\/\/127\.0\.0\.1:(\d+) ws=(\d+) glove=udp:\/\/[^:]+:(\d+)/ });
+export async function startServe(extraArgs = [], { dataDir = tempDir(), gloveHost = '127.0.0.1', httpHost = '127.0.0.1' } = {}) {
+  const args = ['serve', '--http', `${httpHost}:0`, '--glove', `udp://${gloveHost}:0`, '--data-dir', dataDir, ...extraArgs];
+  const h = await start(args, { ready: /^g2u serve: listening http=http:\/\/[^:]+:(\d+) ws=(\d+) glove=udp:\/\/[^:]+:(\d+)/ });
   const base = `http://127.0.0.1:${h.match[1]}`;
   const request = async (method, route, body, headers = {}) => {
     const init = { method, headers: { ...headers } };
@@ -167,4 +169,104 @@ export async function udpSocket() {
     send: (buf, port) => new Promise((r) => socket.send(buf, port, '127.0.0.1', r)),
     close: () => socket.close(),
   };
+}
+
+/**
+ * One HTTP request with full control of the headers (Host, Origin, no Content-Length...), over
+ * node:http. Resolves to {status, json, text, headers}.
+ */
+export function rawHttp(port, { method = 'GET', path: route = '/', headers = {}, body = null } = {}) {
+  return new Promise((resolve, reject) => {
+    const req = http.request({ host: '127.0.0.1', port, method, path: route, headers, setHost: !('Host' in headers) }, (res) => {
+      const chunks = [];
+      res.on('data', (c) => chunks.push(c));
+      res.on('end', () => {
+        const text = Buffer.concat(chunks).toString();
+        let json = null;
+        try { json = JSON.parse(text); } catch { /* not JSON */ }
+        resolve({ status: res.statusCode, json, text, headers: res.headers });
+      });
+    });
+    req.on('error', reject);
+    if (body !== null) req.write(body);
+    req.end();
+  });
+}
+
+/**
+ * A WebSocket client that completes the handshake on a raw TCP socket and then never reads
+ * (the socket is paused): {socket, close()}.
+ */
+export function stalledWsClient(wsPort, route = '/ws') {
+  return new Promise((resolve, reject) => {
+    const socket = net.connect({ host: '127.0.0.1', port: wsPort }, () => {
+      const key = Buffer.from('g2u-system-test!').toString('base64');
+      socket.write(`GET ${route} HTTP/1.1\r\nHost: 127.0.0.1:${wsPort}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n` +
+                   `Sec-WebSocket-Key: ${key}\r\nSec-WebSocket-Version: 13\r\n\r\n`);
+    });
+    let head = '';
+    const onData = (d) => {
+      head += d.toString('latin1');
+      if (!head.includes('\r\n\r\n')) return;
+      socket.off('data', onData);
+      socket.pause();  // never read again: the kernel buffers fill, then the console's
+      if (!head.startsWith('HTTP/1.1 101')) reject(new Error(`handshake refused: ${head.split('\r\n')[0]}`));
+      else resolve({ socket, close: () => socket.destroy() });
+    };
+    socket.on('data', onData);
+    socket.on('error', reject);
+  });
+}
+
+/** Percentile p (0..100) of an array of numbers (nearest rank). */
+export function percentile(values, p) {
+  if (values.length === 0) return NaN;
+  const s = [...values].sort((a, b) => a - b);
+  return s[Math.min(s.length - 1, Math.max(0, Math.ceil((p / 100) * s.length) - 1))];
+}
+
+// Every key of the documented snapshot (docs/api.md "The state snapshot"), with its JSON type.
+const SNAPSHOT_KEYS = {
+  type: 'string', t_ms: 'number', session_id: 'number|null',
+  'glove.id': 'string', 'glove.connected': 'boolean', 'glove.stale': 'boolean', 'glove.last_frame_age_ms': 'number',
+  'glove.rate_hz': 'number', 'glove.loss_pct': 'number', 'glove.battery_v': 'number', 'glove.frames': 'number',
+  'glove.rejected': 'object', 'glove.other_gloves': 'array',
+  'hand.reference_set': 'boolean', 'hand.q': 'array', 'hand.q_rel': 'array', 'hand.roll_deg': 'number',
+  'hand.pitch_deg': 'number', 'hand.yaw_deg': 'number', 'hand.tilt_forward_deg': 'number',
+  'hand.tilt_right_deg': 'number', 'hand.yaw_left_deg': 'number', 'hand.rate_deg_s': 'array',
+  'hand.quasi_static': 'boolean', 'hand.finger_lock': 'boolean', 'hand.fingers': 'object',
+  'hand.fingers.index.present': 'boolean', 'hand.fingers.index.flex_deg': 'number', 'hand.fingers.index.closure': 'number',
+  'hand.fingers.middle.closure': 'number', 'hand.fingers.thumb.closure': 'number',
+  'gesture.gripper': 'string', 'gesture.last': 'null|object',
+  'command.forward_m_s': 'number', 'command.right_m_s': 'number', 'command.down_m_s': 'number',
+  'command.yaw_rate_deg_s': 'number', 'command.altitude_target_m': 'number', 'command.motion_enabled': 'boolean',
+  'uav.link': 'string', 'uav.link_ok': 'boolean', 'uav.armed': 'boolean', 'uav.mode': 'string', 'uav.landed': 'string',
+  'uav.altitude_m': 'number', 'uav.ground_speed_m_s': 'number', 'uav.pos_ned_m': 'array', 'uav.vel_ned_m_s': 'array',
+  'uav.roll_deg': 'number', 'uav.pitch_deg': 'number', 'uav.yaw_deg': 'number', 'uav.battery_v': 'number',
+  'uav.battery_pct': 'number', 'uav.gripper_closed': 'boolean',
+  'haptic.level': 'number', 'haptic.intensity': 'number', 'haptic.pattern': 'string', 'haptic.speed_thresholds_m_s': 'array',
+  alarms: 'array',
+  'health.pipeline_latency_us.p50': 'number', 'health.pipeline_latency_us.p99': 'number',
+  'health.glove_to_setpoint_us.p50': 'number', 'health.glove_to_setpoint_us.p99': 'number',
+  'health.setpoint_rate_hz': 'number', 'health.ws_clients': 'number', 'health.ws_messages_skipped': 'number',
+};
+
+function typeOf(v) {
+  if (v === null) return 'null';
+  return Array.isArray(v) ? 'array' : typeof v;
+}
+
+function at(obj, dotted) {
+  return dotted.split('.').reduce((o, k) => (o !== undefined && o !== null && k in o ? o[k] : undefined), obj);
+}
+
+/** Every documented key present with its type; returns the list of problems. */
+export function snapshotProblems(s) {
+  const problems = [];
+  for (const [key, type] of Object.entries(SNAPSHOT_KEYS)) {
+    const v = at(s, key);
+    if (v === undefined) problems.push(`${key} missing`);
+    else if (!type.split('|').includes(typeOf(v))) problems.push(`${key} is ${typeOf(v)}, expected ${type}`);
+  }
+  return problems;
 }
