@@ -88,7 +88,13 @@ HttpResponse series(Context* ctx, const HttpRequest& req, std::int64_t id) {
   const std::string names_text = req.query_value("names").value_or("");
   const auto names = split(names_text);
   if (names.empty()) return json_error(400, "missing_field", "names= lists the series (comma separated)", "names");
-  auto r = ctx->store->series(id, names, from, to, max_points ? static_cast<std::size_t>(*max_points) : 2000);
+  std::optional<nlohmann::json> r;
+  try {
+    r = ctx->store->series(id, names, from, to, max_points ? static_cast<std::size_t>(*max_points) : 2000);
+  } catch (const std::invalid_argument& e) {
+    // The store names the unknown series; the error points the client at the names parameter.
+    return json_error(400, "unknown_series", e.what(), "names");
+  }
   if (!r) return no_session(id);
   return ok(*r);
 }
