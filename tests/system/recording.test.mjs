@@ -1,0 +1,177 @@
+// Issue-5 system tests: a session recorded from the virtual glove with the sim replays with zero
+// differences (also with operator actions mid-session, and a tampered one does not); a g2u serve
+// killed with SIGKILL mid-flight leaves an intact database, the session marked interrupted and its
+// data up to the last second.
+import assert from 'node:assert/strict';
+import { execFile } from 'node:child_process';
+import fs from 'node:fs';
+import path from 'node:path';
+import { test } from 'node:test';
+import { G2U, sleep, startGloveSim, startServe, tempDir, waitFor, writeScript } from './lib.mjs';
+
+// A looping hand: neutral, forward, neutral, right, neutral, a grip; 14 s per loop.
+const SCRIPT = {
+  description: 'recording test: tilts and a grip, looping',
+  loop: true,
+  duration_s: 14,
+  keyframes: [
+    { t_s: 0, roll_deg: 0, pitch_deg: 0, yaw_deg: 0, fingers: { all: 10 } },
+    { t_s: 4.0 }, { t_s: 4.5, pitch_deg: 20 }, { t_s: 7.0 }, { t_s: 7.5, pitch_deg: 0 },
+    { t_s: 8.0, roll_deg: -15 }, { t_s: 9.5 }, { t_s: 10.0, roll_deg: 0 }, { t_s: 10.8 },
+    { t_s: 11.0, fingers: { all: 80 } }, { t_s: 12.2 }, { t_s: 12.4, fingers: { all: 10 } }, { t_s: 14 },
+  ],
+};
+
+function run(args) {
+  return new Promise((resolve) => {
+    execFile(args[0], args.slice(1), { timeout: 30000 }, (err, stdout, stderr) =>
+      resolve({ code: err ? (err.code ?? 1) : 0, stdout, stderr }));
+  });
+}
+const replay = (id, db) => run([G2U, 'replay', String(id), '--db', db, '--quiet']);
+const sqlite = (db, sql) => run(['sqlite3', db, sql]);
+
+// 6-axis wrist: with the magnetometer the heading jumps once the first field reference is accepted
+// (flight_sim.test.mjs, todo test), which engages Finger Lock and would swallow the grip.
+async function sixAxis(serve) {
+  const r = await serve.put('/api/config', { wrist: { use_mag: false } });
+  assert.equal(r.status, 200, r.text);
+}
+
+async function takeOff(serve) {
+  assert.equal((await serve.post('/api/pose/reset')).status, 202);
+  await waitFor('reference pose', async () => (await serve.state()).hand.reference_set, 2000);
+  assert.equal((await serve.post('/api/uav/arm')).status, 202);
+  await waitFor('armed', async () => (await serve.state()).uav.armed, 2000);
+  const r = await serve.post('/api/uav/takeoff', { alt_m: 1.5 });
+  assert.equal(r.status, 202, r.text);
+  await waitFor('in the air', async () => (await serve.state()).uav.landed === 'in_air', 8000);
+}
+
+async function land(serve) {
+  assert.equal((await serve.post('/api/uav/land')).status, 202);
+  await waitFor('landed', async () => (await serve.state()).uav.landed === 'on_ground', 10000);
+}
+
+async function stopSession(serve, id) {
+  const r = await serve.post(`/api/sessions/${id}/stop`);
+  assert.equal(r.status, 200, r.text);
+  await waitFor('session closed', async () => (await serve.get(`/api/sessions/${id}`)).json.live === false, 3000);
+  await sleep(400);  // the writer's last batch (flush every 200 ms)
+}
+
+test('sessions from the virtual glove with the sim replay identically, with operator actions too; a tampered one differs', async () => {
+  const dir = tempDir();
+  const serve = await startServe(['--uav', 'sim']);
+  let glove;
+  try {
+    await sixAxis(serve);
+    glove = await startGloveSim(serve.glovePort, { script: writeScript(dir, 'loop', SCRIPT) });
+    await waitFor('a session', async () => (await serve.state()).session_id, 3000);
+    const first = (await serve.state()).session_id;
+    await takeOff(serve);
+    await waitFor('flying forward', async () => (await serve.state()).uav.ground_speed_m_s > 1.5, 6000);
+    await waitFor('the grip', async () => (await serve.state()).uav.gripper_closed, 8000);
+    await land(serve);
+    await stopSession(serve, first);
+
+    const r1 = await replay(first, serve.db);
+    assert.equal(r1.code, 0, r1.stdout + r1.stderr);
+    assert.match(r1.stdout, /^identical$/m, r1.stdout);
+    const frames = Number(r1.stdout.match(/\((\d+) glove frames/)[1]);
+    const commands = Number(r1.stdout.match(/commands: (\d+) recorded/)[1]);
+    const cues = Number(r1.stdout.match(/haptic cues: (\d+) recorded/)[1]);
+    assert.ok(frames > 1500, `${frames} frames replayed`);
+    assert.ok(commands > 1500, `${commands} commands compared`);
+    assert.ok(cues > 0, `${cues} haptic cues compared (the forward flight passes 1.5 m/s)`);
+    assert.match(r1.stdout, /commands: \d+ recorded, \d+ replayed, 0 differ/);
+
+    // Operator actions mid-session: Reset pose, hold while tilted, a config change, land.
+    const started = await serve.post('/api/sessions/start');
+    assert.equal(started.status, 201, started.text);
+    const second = started.json.session_id;
+    await takeOff(serve);
+    await waitFor('moving', async () => (await serve.state()).command.motion_enabled &&
+      Math.abs((await serve.state()).command.forward_m_s) + Math.abs((await serve.state()).command.right_m_s) > 0.5, 14000);
+    assert.equal((await serve.post('/api/uav/hold')).status, 202);
+    const put = await serve.put('/api/config', { mapping: { max_speed_m_s: 2 }, haptics: { speed_thresholds_m_s: [1, 1.5, 1.8] } });
+    assert.equal(put.status, 200, put.text);
+    await sleep(1500);
+    assert.equal((await serve.post('/api/pose/reset')).status, 202);
+    await sleep(1000);
+    await land(serve);
+    await stopSession(serve, second);
+    const r2 = await replay(second, serve.db);
+    assert.equal(r2.code, 0, r2.stdout + r2.stderr);
+    assert.match(r2.stdout, /^identical$/m);
+    const ops = Number(r2.stdout.match(/(\d+) operator requests/)[1]);
+    assert.ok(ops >= 5, `${ops} operator requests replayed (reset x2, takeoff, hold, config)`);
+
+    // The comparison can fail: a copy whose recorded config says another speed limit differs.
+    const copy = path.join(dir, 'tampered.db');
+    const backup = await sqlite(serve.db, `.backup '${copy}'`);
+    assert.equal(backup.code, 0, backup.stderr);
+    const upd = await sqlite(copy, `UPDATE sessions SET config_json = json_set(config_json, '$.config.mapping.max_speed_m_s', 0.5) WHERE id = ${first}`);
+    assert.equal(upd.code, 0, upd.stderr);
+    const bad = await replay(first, copy);
+    assert.equal(bad.code, 1, bad.stdout);
+    assert.match(bad.stdout, /^DIFFERENT: /m, bad.stdout);
+    assert.doesNotMatch(bad.stdout, /^identical$/m);
+  } finally {
+    await glove?.stop();
+    const r = await serve.stop('SIGTERM');
+    assert.equal(r.code, 0, serve.output());
+  }
+});
+
+test('SIGKILL mid-flight: integrity ok, the session marked interrupted, its data up to the last second', async () => {
+  const dir = tempDir();
+  const dataDir = tempDir();
+  const serve = await startServe(['--uav', 'sim'], { dataDir });
+  let glove;
+  let restarted;
+  try {
+    await sixAxis(serve);
+    glove = await startGloveSim(serve.glovePort, { script: writeScript(dir, 'loop', SCRIPT) });
+    await waitFor('a session', async () => (await serve.state()).session_id, 3000);
+    const id = (await serve.state()).session_id;
+    await takeOff(serve);
+    await waitFor('flying forward', async () => (await serve.state()).uav.ground_speed_m_s > 1.5, 6000);
+    await sleep(500);
+    const before = (await serve.get(`/api/sessions/${id}`)).json;
+    assert.equal(before.live, true);
+    serve.proc.kill('SIGKILL');
+    const killedUnixMs = Date.now();
+    const { signal } = await serve.exited;
+    assert.equal(signal, 'SIGKILL');
+    await glove.stop();
+    glove = null;
+
+    const check = await sqlite(serve.db, 'PRAGMA integrity_check');
+    assert.equal(check.code, 0, check.stderr);
+    assert.equal(check.stdout.trim(), 'ok');
+
+    restarted = await startServe(['--uav', 'sim'], { dataDir });
+    const list = (await restarted.get('/api/sessions')).json;
+    const s = list.find((x) => x.id === id);
+    assert.ok(s, JSON.stringify(list));
+    assert.equal(s.interrupted, true, JSON.stringify(s));
+    assert.equal(s.live, false);
+    assert.equal(typeof s.ended_ms, 'number');
+    const expected_s = (killedUnixMs - s.started_ms) / 1000;
+    assert.ok(s.duration_s >= expected_s - 1.0 && s.duration_s <= expected_s + 0.5,
+      `recorded ${s.duration_s.toFixed(2)} s of a session killed after ${expected_s.toFixed(2)} s`);
+    assert.ok(s.max_speed_m_s > 1.5, `max speed ${s.max_speed_m_s}`);
+    const series = await restarted.get(`/api/sessions/${id}/series?names=uav.ground_speed_m_s,hand.tilt_forward_deg,cmd.forward_m_s&max_points=100000`);
+    assert.equal(series.status, 200, series.text.slice(0, 300));
+    const t = series.json.t_s;
+    assert.ok(t.at(-1) >= expected_s - 1.0, `series end at ${t.at(-1).toFixed(2)} s of ${expected_s.toFixed(2)} s`);
+    const lastSpeed = series.json.series['uav.ground_speed_m_s'].filter((v) => v !== null).at(-1);
+    assert.ok(lastSpeed > 1.0, `the last recorded speed ${lastSpeed} is from the flight`);
+    assert.equal(restarted.proc.exitCode, null, 'the console runs on the reopened database');
+  } finally {
+    await glove?.stop();
+    if (restarted) assert.equal((await restarted.stop('SIGTERM')).code, 0, restarted.output());
+    else await serve.stop('SIGKILL');
+  }
+});
