@@ -42,6 +42,7 @@ nlohmann::json sim_event_json(const sim::SimEvent& e) {
 constexpr auto kControlPeriod = std::chrono::microseconds(20'000);  // 50 Hz arbiter tick
 constexpr auto kStatePeriod = std::chrono::microseconds(33'333);    // 30 Hz state stream
 constexpr TimeUs kOtherGloveForgetUs = 5'000'000;
+constexpr TimeUs kEstimatePeriodUs = 10'000;  // estimates recorded at <= 100 Hz
 }  // namespace
 
 Engine::Engine(ServeOptions options, Config config)
@@ -192,7 +193,9 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
   apply_command(*step.decision, receive_us);
   const TimeUs done_us = monotonic_now_us();
   pipeline_latency_.add(static_cast<double>(done_us - receive_us));
-  if (recorder_) {
+  // Estimates are for review plots: 100 Hz is plenty, and replay recomputes them at full rate.
+  if (recorder_ && receive_us - last_estimate_us_ >= kEstimatePeriodUs) {
+    last_estimate_us_ = receive_us;
     recorder_->estimate(receive_us, out.pose);
   }
 }

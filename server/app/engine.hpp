@@ -163,6 +163,7 @@ class Engine {
   std::optional<asio::ip::udp::endpoint> glove_endpoint_;
   std::map<std::string, TimeUs> other_gloves_;
   TimeUs last_frame_us_ = 0;
+  TimeUs last_estimate_us_ = 0;
   std::uint64_t frames_ = 0;
   double glove_battery_v_ = 0.0;
   bool glove_battery_known_ = false;

@@ -57,9 +57,12 @@ Fed feed(Recorder& r, int seconds, int rate_hz, bool full, std::size_t capacity)
     const std::string d = maker.next(static_cast<std::uint32_t>(i), static_cast<std::uint64_t>(now));
     f.datagram_bytes += d.size();
     r.input(InputKind::glove_datagram, now, d);
-    r.estimate(now, test::make_pose(t_s, static_cast<std::uint64_t>(now)));
+    // The console records estimates at <= 100 Hz (server/app/engine.cpp); the 1 kHz stress run
+    // records one per frame.
+    const bool estimate = !full || rate_hz <= 100 || i % (rate_hz / 100) == 0;
+    if (estimate) r.estimate(now, test::make_pose(t_s, static_cast<std::uint64_t>(now)));
     r.command(now, test::make_command(now, t_s));
-    f.records += 3;
+    f.records += estimate ? 3 : 2;
     const int per_50hz = rate_hz / 50;
     if (full && i % per_50hz == 0) {
       const Telemetry t = test::make_telemetry(now + 7, t_s);
