@@ -166,3 +166,29 @@ test('flight with --uav sim: tilt sign and magnitude, haptic hysteresis, gripper
     assert.equal(r.code, 0, serve.output());
   }
 });
+
+// Known bug (reported, not fixed here: the wrist estimator is another stage's). With the default
+// 9-axis wrist, the robust estimator accepts its first magnetic reference 5 s after start
+// (mag_new_first_time_s) and the heading then jumps (~20 deg with the virtual glove's uncalibrated
+// hard iron). A Reset pose taken before that leaves a still hand reading as yaw left/right beyond
+// the deadzone: the drone yaws on its own and Finger Lock swallows the gestures. Marked todo so the
+// suite stays green while it is open; it runs and reports every time.
+test('a still hand after an early Reset pose commands no yaw once the magnetometer is in use', {
+  todo: 'heading jump when the robust estimator accepts its first magnetic reference (5 s after start)',
+}, async () => {
+  const serve = await startServe(['--uav', 'sim', '--no-record']);
+  let glove;
+  try {
+    glove = await startGloveSim(serve.glovePort, { scenario: 'still' });
+    await waitFor('glove frames', async () => (await serve.state()).glove.frames > 20, 3000);
+    assert.equal((await serve.post('/api/pose/reset')).status, 202);
+    await waitFor('reference pose', async () => (await serve.state()).hand.reference_set, 2000);
+    await sleep(6500);
+    const s = await serve.state();
+    assert.ok(Math.abs(s.hand.yaw_left_deg) < 5, `still hand reads yaw_left ${s.hand.yaw_left_deg.toFixed(1)} deg (heading ${s.hand.yaw_deg.toFixed(1)})`);
+    assert.equal(s.hand.finger_lock, false, 'Finger Lock engaged under a still hand');
+  } finally {
+    await glove?.stop();
+    await serve.stop('SIGTERM');
+  }
+});
