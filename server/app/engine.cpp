@@ -4,6 +4,7 @@
 #include <csignal>
 #include <cstdio>
 
+#include "api/http_server.hpp"
 #include "api/snapshot_json.hpp"
 #include "api/ws_hub.hpp"
 #include "app/clock.hpp"
@@ -74,11 +75,8 @@ void Engine::start() {
   api::WsHub::Options wo;
   wo.host = options_.http_host;
   wo.port = options_.ws_port.value_or(options_.http_port == 0 ? 0 : options_.http_port + 1);
-  const std::string token = options_.token;
-  ws_ = std::make_unique<api::WsHub>(io_, wo, [token](const std::string& resource, const std::string& origin) {
-    if (!token.empty() && resource.find("token=" + token) == std::string::npos) return 401;
-    (void)origin;  // the state stream is read-only; the token guards it off loopback
-    return 0;
+  ws_ = std::make_unique<api::WsHub>(io_, wo, [this](const std::string& resource, const std::string& origin) {
+    return authorize_ws(resource, origin);
   });
   ws_->start();
 
@@ -88,6 +86,33 @@ void Engine::start() {
   });
   schedule(control_timer_, kControlPeriod, &Engine::control_tick);
   schedule(state_timer_, kStatePeriod, &Engine::state_tick);
+}
+
+int Engine::authorize_ws(const std::string& resource, const std::string& origin) const {
+  const std::string& token = options_.token;
+  if (!token.empty()) {
+    // The token is one query parameter: ?token=T or &token=T, matched whole.
+    const auto q = resource.find('?');
+    bool ok = false;
+    std::size_t start = q == std::string::npos ? std::string::npos : q + 1;
+    while (start != std::string::npos && start < resource.size()) {
+      const auto end = resource.find('&', start);
+      if (resource.compare(start, end == std::string::npos ? std::string::npos : end - start, "token=" + token) == 0) ok = true;
+      start = end == std::string::npos ? end : end + 1;
+    }
+    if (!ok) return 401;
+  }
+  // A browser page of another site must not read the live state (cross-site WebSocket): a
+  // handshake that carries an Origin must come from the dashboard's own origin, i.e. the HTTP
+  // port on a loopback name (or any host when a token guards the console).
+  if (origin.empty()) return 0;
+  const std::string prefix = "http://";
+  if (origin.rfind(prefix, 0) != 0) return 403;
+  const std::string host_port = origin.substr(prefix.size());
+  const auto colon = host_port.rfind(':');
+  if (colon == std::string::npos || host_port.substr(colon + 1) != std::to_string(http_port_)) return 403;
+  if (!token.empty()) return 0;
+  return api::HttpServer::loopback_host(host_port) ? 0 : 403;
 }
 
 int Engine::run() {

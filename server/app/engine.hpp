@@ -120,6 +120,8 @@ class Engine {
   std::uint16_t glove_port() const;
 
  private:
+  /// The WebSocket handshake rule (0 = accept, else the HTTP status): token, same origin.
+  int authorize_ws(const std::string& resource, const std::string& origin) const;
   void on_glove_datagram(std::string_view datagram, const asio::ip::udp::endpoint& from, TimeUs now_us);
   void on_frame(const GloveFrame& frame, TimeUs receive_us);
   void on_telemetry(const Telemetry& t);
