@@ -1,12 +1,16 @@
 // Browser end-to-end test of the dashboard: Debian's chromium driven by playwright-core against a
-// real `g2u serve` with the virtual glove (scenarios `tilts` then `calibration`, one database).
-// Checks: orientation changes as the hand tilts; Reset pose and Hold work; the calibration wizard
-// completes; the recorded session opens in review with plots and trajectory; no console error.
+// real `g2u serve` with the virtual glove, one database: first `--sim-glove tilts` (live view,
+// settings), then a console without a glove of its own fed by a separate `g2u glove-sim --scenario
+// calibration` started at a known instant, so every wizard step runs while the scenario holds its
+// pose. Checks: orientation changes as the hand tilts; Reset pose and Hold work; the calibration
+// wizard shows a refusal with its reason, retries, completes and saves; the recorded session opens
+// in review with plots, trajectory and the world; no console error.
 // Screenshots of every page go to $G2U_ARTIFACTS (default <repo>/build/test-artifacts).
 // Exit 0 pass, 1 fail, 77 skip (chromium absent).
 // Usage: node dashboard_e2e.mjs --g2u PATH/TO/g2u
 // Dev only: G2U_E2E_BASE_URL=http://127.0.0.1:18080 runs the page checks against an already running
-// console (e.g. tests/e2e/dev/mock_console.mjs) instead of starting g2u; ctest never sets it.
+// console (e.g. tests/e2e/dev/mock_console.mjs) instead of starting g2u; G2U_E2E_WEB_ROOT=DIR serves
+// a fresh `vite build` instead of the embedded copy. ctest sets neither.
 import { spawn } from 'node:child_process';
 import { existsSync, mkdirSync, mkdtempSync, rmSync } from 'node:fs';
 import { createServer } from 'node:net';
@@ -25,6 +29,7 @@ const REPO = resolve(new URL('../..', import.meta.url).pathname);
 const G2U = arg('--g2u', process.env.G2U_BINARY || join(REPO, 'build/g2u'));
 const ART = process.env.G2U_ARTIFACTS || join(REPO, 'build/test-artifacts');
 const DEV_URL = process.env.G2U_E2E_BASE_URL || '';
+const DEV_WEB_ROOT = process.env.G2U_E2E_WEB_ROOT || ''; // dev only: serve a fresh vite build (--web-root)
 mkdirSync(ART, { recursive: true });
 
 const failures = [];
@@ -42,11 +47,14 @@ async function free_port() {
   });
 }
 
-async function start_console(scenario, db) {
+// scenario: the built-in virtual glove's scenario, or null for none (glove frames from outside).
+async function start_console(scenario, db, data_dir) {
   const port = await free_port();
   let ws_port = await free_port();
   while (ws_port === port) ws_port = await free_port();
-  const args = ['serve', '--http', `127.0.0.1:${port}`, '--ws', String(ws_port), '--sim-glove', scenario, '--db', db];
+  const args = ['serve', '--http', `127.0.0.1:${port}`, '--ws', String(ws_port), '--glove', 'udp://127.0.0.1:0',
+    '--db', db, '--data-dir', data_dir, '--world', 'warehouse', ...(scenario ? ['--sim-glove', scenario] : []),
+    ...(DEV_WEB_ROOT ? ['--web-root', DEV_WEB_ROOT] : [])];
   console.log(`# starting ${G2U} ${args.join(' ')}`);
   const proc = spawn(G2U, args, { stdio: ['ignore', 'pipe', 'pipe'] });
   let log = '';
@@ -62,6 +70,17 @@ async function start_console(scenario, db) {
   throw new Error(`g2u serve did not answer /api/state within 10 s:\n${log}`);
 }
 
+// A separate virtual glove sending the scenario to the console's glove port; t0_ms when it started.
+function start_glove_sim(glove_port, scenario) {
+  const args = ['glove-sim', '--to', `127.0.0.1:${glove_port}`, '--scenario', scenario];
+  console.log(`# starting ${G2U} ${args.join(' ')}`);
+  const proc = spawn(G2U, args, { stdio: ['ignore', 'pipe', 'pipe'] });
+  let log = '';
+  proc.stdout.on('data', (d) => (log += d));
+  proc.stderr.on('data', (d) => (log += d));
+  return { proc, t0_ms: Date.now(), log: () => log };
+}
+
 async function stop_console(c) {
   if (!c?.proc || c.proc.exitCode !== null) return;
   c.proc.kill('SIGINT');
@@ -75,7 +94,7 @@ function watch_console(page, label) {
   page.on('console', (m) => {
     if (m.type() !== 'error') return;
     // chromium logs every 4xx response as a console error: only the one the test provokes is allowed
-    if (expected_http_errors > 0 && /Failed to load resource: the server responded with a status of 400/.test(m.text())) { expected_http_errors--; return; }
+    if (expected_http_errors > 0 && /Failed to load resource: the server responded with a status of 4(00|22)/.test(m.text())) { expected_http_errors--; return; }
     console_errors.push(`${label}: ${m.text()}`);
   });
   page.on('pageerror', (e) => console_errors.push(`${label}: uncaught ${e.message}`));
@@ -121,14 +140,22 @@ async function live_checks(page, base) {
   await page.waitForSelector('[data-testid=confirm-dialog]');
   await page.screenshot({ path: join(ART, 'live_confirm_arm.png') });
   await page.click('[data-testid=confirm-ok]');
+  let armed = false;
+  for (let i = 0; i < 30 && !armed; i++) { armed = (await get(base, '/api/state')).uav.armed; await sleep(100); }
+  check(armed, 'live: Arm through the confirmation dialog arms the UAV');
   await page.fill('[data-testid=takeoff-alt]', '2');
   await page.click('[data-testid=btn-takeoff]');
   await page.waitForSelector('[data-testid=confirm-dialog]');
   await page.click('[data-testid=confirm-ok]');
-  let armed = false;
-  for (let i = 0; i < 30 && !armed; i++) { armed = (await get(base, '/api/state')).uav.armed; await sleep(100); }
-  check(armed, 'live: Arm through the confirmation dialog arms the UAV');
-  await sleep(1500);
+  // the hand's tilts fly the UAV once it is up: wait for it to move, so the session has a track
+  let moved = 0;
+  for (let i = 0; i < 120 && moved < 1.0; i++) {
+    const u = (await get(base, '/api/state')).uav;
+    moved = u.landed === 'in_air' ? Math.hypot(u.pos_ned_m[0], u.pos_ned_m[1]) : 0;
+    await sleep(100);
+  }
+  check(moved >= 1.0, `live: after Takeoff the hand's tilt flies the UAV (${moved.toFixed(2)} m from home)`);
+  await page.screenshot({ path: join(ART, 'live_flying.png') });
   await page.click('body', { position: { x: 5, y: 700 } });
   await page.keyboard.press('Space');
   let held = false;
@@ -164,48 +191,88 @@ async function settings_checks(page, base) {
   await page.screenshot({ path: join(ART, 'settings.png'), fullPage: true });
 }
 
-async function calibration_checks(page, base) {
+// When each wizard step starts, in s after the calibration scenario starts (data/scenarios/
+// calibration.json): still 0-5 s, fingers open and hand still 6-10 s, figure eights 10-31 s, still
+// with fingers open 31-37 s, fist 38-42 s. Each window holds the step's duration with a margin.
+const CAL_SCHEDULE_S = { gyro_bias: 0.7, neutral_pose: 6.7, magnetometer: 10.5, fingers_open: 32.0, fingers_closed: 38.7 };
+
+const step_status = (page) => page.getAttribute('[data-testid=cal-step]', 'data-status');
+
+// Starts the selected step and waits for its end; returns {status, saw_progress}.
+async function run_step(page, timeout_ms) {
+  await page.click('[data-testid=cal-start]');
+  await page.waitForSelector('[data-testid=cal-step][data-status=running]', { timeout: 5000 }).catch(() => {});
+  let saw_progress = false;
+  const deadline = Date.now() + timeout_ms;
+  let status = await step_status(page);
+  while (Date.now() < deadline && status !== 'done' && status !== 'refused') {
+    const pct = num(await page.textContent('[data-testid=cal-progress-text]').catch(() => '0'));
+    if (pct > 0 && pct < 100) saw_progress = true;
+    await sleep(150);
+    status = await step_status(page);
+  }
+  return { status: status === 'done' || status === 'refused' ? status : 'timeout', saw_progress };
+}
+
+async function select_step(page, id) {
+  await page.click(`[data-testid=cal-steps] li[data-step="${id}"]`);
+  await page.waitForSelector(`[data-testid=cal-step][data-step="${id}"]`, { timeout: 3000 });
+}
+
+async function calibration_checks(page, base, glove_port) {
   await page.goto(`${base}/#/calibration`);
   await page.waitForSelector('[data-testid=cal-step]', { timeout: 5000 });
+  const info = await get(base, '/api/calibration');
+  const ids = info.steps.map((st) => st.id);
   const n = (await page.$$('[data-testid=cal-steps] li')).length;
-  check(n > 0, `calibration: the wizard lists ${n} steps`);
-  await page.click('[data-testid=cal-steps] li:nth-child(1)'); // start from the first step
-  let saw_progress = false;
-  for (let i = 0; i < n; i++) {
-    for (let attempt = 0; attempt < 3; attempt++) {
-      await page.click('[data-testid=cal-start]');
-      await page.waitForSelector('[data-testid=cal-step][data-status=running]', { timeout: 5000 }).catch(() => {});
-      const status = await page.waitForFunction(() => {
-        const s = document.querySelector('[data-testid=cal-step]')?.getAttribute('data-status');
-        return s === 'done' || s === 'refused' ? s : null;
-      }, null, { timeout: 30000, polling: 100 }).then((h) => h.jsonValue()).catch(() => 'timeout');
-      const pct = await page.textContent('[data-testid=cal-progress-text]');
-      if (num(pct) > 0) saw_progress = true;
-      if (status === 'refused') {
-        const reason = await page.textContent('[data-testid=cal-reason]');
-        console.log(`# step ${i + 1} refused (${reason}): retrying`);
-        await page.screenshot({ path: join(ART, 'calibration_refused.png') });
-        continue;
+  check(n === ids.length && ids.every((id) => id in CAL_SCHEDULE_S), `calibration: the wizard lists the API's ${n} steps (${ids.join(', ')})`);
+
+  // No glove yet: the first step is refused, the page says why and offers a retry
+  await select_step(page, ids[0]);
+  const first = await run_step(page, 10000);
+  const reason = first.status === 'refused' ? await page.textContent('[data-testid=cal-reason]') : '';
+  check(first.saw_progress, 'calibration: the progress bar moves while a step runs');
+  check(first.status === 'refused' && /no glove frames/.test(reason ?? ''), `calibration: a step without glove frames is refused with the reason shown (${reason || first.status})`);
+  const retry_label = await page.textContent('[data-testid=cal-start]');
+  check(retry_label === 'Retry', `calibration: the refused step offers Retry (${retry_label})`);
+  await page.screenshot({ path: join(ART, 'calibration_refused.png') });
+
+  // The calibration scenario from now on: each step (the first one retried) inside its window
+  const glove = start_glove_sim(glove_port, 'calibration');
+  const results = {};
+  try {
+    for (const id of ids) {
+      await select_step(page, id);
+      const wait_ms = glove.t0_ms + CAL_SCHEDULE_S[id] * 1000 - Date.now();
+      if (wait_ms < 0) console.log(`# step ${id} starts ${(-wait_ms / 1000).toFixed(2)} s late`);
+      await sleep(Math.max(0, wait_ms));
+      const duration_s = info.steps.find((st) => st.id === id).duration_s;
+      const r = await run_step(page, (duration_s + 8) * 1000);
+      results[id] = r.status;
+      const quality = await page.textContent('[data-testid=cal-quality]');
+      if (r.status === 'refused') {
+        console.log(`# step ${id} refused at +${((Date.now() - glove.t0_ms) / 1000).toFixed(1)} s: ${await page.textContent('[data-testid=cal-reason]')}`);
+      } else {
+        console.log(`# step ${id}: ${r.status}, quality ${quality}`);
       }
-      if (status === 'timeout') { check(false, `calibration: step ${i + 1} finishes within 30 s`); return; }
-      break;
+      check(r.status === 'done' && quality !== '–', `calibration: step ${id} done in its pose window (quality ${quality})`);
+      if (id === ids[0]) await page.screenshot({ path: join(ART, 'calibration_step1_done.png') });
     }
-    if (i === 0) await page.screenshot({ path: join(ART, 'calibration_step1_done.png') });
-    if (i + 1 < n) {
-      const next = await page.$('[data-testid=cal-next]:not([disabled])');
-      if (!next) { check(false, `calibration: step ${i + 1} done and Next enabled`); return; }
-      await next.click();
-    }
+  } finally {
+    if (glove.proc.exitCode === null) glove.proc.kill('SIGINT');
   }
-  check(saw_progress, 'calibration: the progress bar moved');
   await page.waitForSelector('[data-testid=cal-save]:not([disabled])', { timeout: 3000 }).catch(() => {});
   const can_save = await page.$('[data-testid=cal-save]:not([disabled])');
   check(!!can_save, 'calibration: every step done, Save enabled');
+  await page.screenshot({ path: join(ART, 'calibration_all_done.png') });
   if (can_save) {
     await can_save.click();
     await page.waitForSelector('[data-testid=toast]');
     const t = await page.textContent('[data-testid=toast]');
     check(/saved/i.test(t ?? ''), `calibration: saved (${t})`);
+    await page.waitForFunction(() => /Saved to/.test(document.querySelector('[data-testid=cal-saved-to]')?.textContent ?? ''), null, { timeout: 3000 }).catch(() => {});
+    const where = await page.textContent('[data-testid=cal-saved-to]');
+    check(/Saved to/.test(where ?? ''), `calibration: the page says where the profile went (${where})`);
   }
   await page.screenshot({ path: join(ART, 'calibration.png') });
 }
@@ -222,7 +289,7 @@ async function review_checks(page, base, session_id) {
   const plots = (await page.$$('[data-testid=review-plot] .uplot')).length;
   check(plots >= 2, `review: ${plots} synchronised plots`);
   const id = session_id ?? num(await page.textContent('[data-testid=review-title]'));
-  const ser = await get(base, `/api/sessions/${id}/series?names=hand.tilt_forward_deg,uav.pos_n_m&max_points=200`);
+  const ser = await get(base, `/api/sessions/${id}/series?names=hand.tilt_forward_deg,uav.north_m&max_points=200`);
   check(Array.isArray(ser.t_s) && ser.t_s.length > 10, `review: the session has series data (${ser.t_s?.length ?? 0} rows)`);
   const track_px = await page.evaluate(() => {
     const c = document.querySelector('[data-testid=topdown]');
@@ -232,6 +299,18 @@ async function review_checks(page, base, session_id) {
     return n;
   });
   check(track_px > 20, `review: the top-down trajectory is drawn (${track_px} px)`);
+  const detail = await get(base, `/api/sessions/${id}`);
+  const world = detail.world;
+  check(world?.name === 'warehouse' && world.obstacles?.length > 0 && world.gates?.length > 0,
+    `review: the session detail carries its world (${world?.name}, ${world?.obstacles?.length ?? 0} obstacles, ${world?.gates?.length ?? 0} gates)`);
+  const obstacle_px = await page.evaluate(() => {
+    const c = document.querySelector('[data-testid=topdown]');
+    const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    let n = 0;
+    for (let i = 0; i < d.length; i += 4) if (d[i] === 0x8d && d[i + 1] === 0x6e && d[i + 2] === 0x63) n++;
+    return n;
+  });
+  check(obstacle_px > 50, `review: the world's obstacles are drawn top-down (${obstacle_px} px)`);
   check(!!(await page.$('[data-testid=traj3d] canvas')), 'review: the 3D trajectory is drawn');
   const t0 = await page.textContent('[data-testid=replay-time]');
   await page.click('[data-testid=replay-play]');
@@ -260,17 +339,18 @@ try {
     session_id = null;
     await live_checks(page, DEV_URL);
     await settings_checks(page, DEV_URL);
-    await calibration_checks(page, DEV_URL);
+    console.log('# DEV: the calibration part needs a real console and glove-sim: skipped');
     await review_checks(page, DEV_URL, null);
   } else {
     if (!existsSync(G2U)) throw new Error(`g2u binary not found at ${G2U} (pass --g2u)`);
-    c = await start_console('tilts', db);
+    c = await start_console('tilts', db, tmp);
     session_id = await live_checks(page, c.base);
     await settings_checks(page, c.base);
     await page.goto('about:blank');
     await stop_console(c);
-    c = await start_console('calibration', db);
-    await calibration_checks(page, c.base);
+    c = await start_console(null, db, tmp);
+    const info = await get(c.base, '/api/info');
+    await calibration_checks(page, c.base, info.glove_port);
     await review_checks(page, c.base, session_id);
   }
 } catch (e) {

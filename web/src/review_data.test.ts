@@ -49,6 +49,10 @@ describe('review_columns', () => {
     expect(cols.haptic_level).toEqual([1, 1, 1, 2]);
     expect(cols.cmd_forward).toEqual([null, null, null, null]);
   });
+  it('shows the haptic level 0 before the first cue and when the session had none', () => {
+    expect(review_columns({ t_s: [0, 1, 2], series: { 'haptic.level': [null, 2, null] } }).haptic_level).toEqual([0, 2, 2]);
+    expect(review_columns({ t_s: [0, 1], series: {} }).haptic_level).toEqual([0, 0]);
+  });
   it('widens the bridged gap with the downsampling of a long session', () => {
     expect(max_gap_s([0, 10], 1600)).toBe(0.5);
     expect(max_gap_s([0, 3600], 1600)).toBeCloseTo(6.75, 9);

@@ -59,7 +59,9 @@ export function review_columns(resp: SeriesResponse, max_points = PLOT_MAX_POINT
   const cols = align_series(resp, [...PLOT_SERIES]);
   const t = cols[0] as number[];
   const gap = max_gap_s(t, max_points);
-  const c = (name: (typeof PLOT_SERIES)[number], mode: 'linear' | 'hold' = 'linear') => fill_gaps(t, cols[1 + PLOT_SERIES.indexOf(name)], gap, mode);
+  const c = (name: (typeof PLOT_SERIES)[number]) => fill_gaps(t, cols[1 + PLOT_SERIES.indexOf(name)], gap);
+  // the haptic stream records cues only: level 0 before the first one, held between cues
+  const level = fill_gaps(t, cols[1 + PLOT_SERIES.indexOf('haptic.level')], Infinity, 'hold', t.length ? 0 : null);
   const vel = body_velocity_columns(cols[1 + PLOT_SERIES.indexOf('uav.vn_m_s')], cols[1 + PLOT_SERIES.indexOf('uav.ve_m_s')], cols[1 + PLOT_SERIES.indexOf('uav.yaw_deg')]);
   return {
     t,
@@ -68,7 +70,7 @@ export function review_columns(resp: SeriesResponse, max_points = PLOT_MAX_POINT
     uav_forward: fill_gaps(t, vel.forward, gap), uav_right: fill_gaps(t, vel.right, gap),
     ground_speed: c('uav.ground_speed_m_s'),
     cmd_forward: c('cmd.forward_m_s'), cmd_right: c('cmd.right_m_s'),
-    haptic_level: c('haptic.level', 'hold'),
+    haptic_level: level,
   };
 }
 

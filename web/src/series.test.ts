@@ -68,6 +68,10 @@ describe('fill_gaps', () => {
     expect(fill_gaps(t, col, 10)).toEqual([null, 1, 2, 3, null, null, null]);
     expect(col).toEqual([null, 1, null, 3, null, null, null]);
   });
+  it('with an initial value, a step signal is known everywhere: leading initial, trailing last', () => {
+    expect(fill_gaps(t, [null, null, 2, null, null, 3, null], Infinity, 'hold', 0)).toEqual([0, 0, 2, 2, 2, 3, 3]);
+    expect(fill_gaps(t, [null, null, null, null, null, null, null], Infinity, 'hold', 0)).toEqual([0, 0, 0, 0, 0, 0, 0]);
+  });
   it('bridges a gap of exactly the limit (in s) but not one beyond it', () => {
     expect(fill_gaps([0, 1, 2], [0, null, 4], 2)).toEqual([0, 2, 4]);
     expect(fill_gaps([0, 1, 2], [0, null, 4], 1.99)).toEqual([0, null, 4]);

@@ -64,11 +64,17 @@ export function event_marks(events: SessionEvent[] | undefined): EventMark[] {
  * Bridges the nulls of one column where its own samples are at most `max_gap_s` apart: series of
  * different streams share one time axis, so each has nulls at the other streams' rows; a real
  * outage (a longer gap) stays a gap. `linear` interpolates, `hold` repeats the previous value (for
- * step signals such as the haptic level). Leading and trailing nulls stay.
+ * step signals such as the haptic level). Leading and trailing nulls stay, unless `initial` gives
+ * the value before the first sample (then the leading ones take it, and in `hold` mode the
+ * trailing ones keep the last sample: a step signal known over the whole axis).
  */
-export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_s: number, mode: 'linear' | 'hold' = 'linear'): (number | null)[] {
+export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_s: number, mode: 'linear' | 'hold' = 'linear', initial: number | null = null): (number | null)[] {
   const out = col.slice();
   let prev = -1;
+  // a step signal with a known value before its first sample (the haptic level starts off)
+  if (initial !== null) {
+    for (let i = 0; i < out.length && (out[i] === null || out[i] === undefined); i++) out[i] = initial;
+  }
   for (let i = 0; i < col.length; i++) {
     if (col[i] === null || col[i] === undefined) continue;
     if (prev >= 0 && i - prev > 1) {
@@ -82,6 +88,9 @@ export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_
       }
     }
     prev = i;
+  }
+  if (initial !== null && mode === 'hold' && prev >= 0) {
+    for (let k = prev + 1; k < out.length; k++) out[k] = col[prev];
   }
   return out;
 }

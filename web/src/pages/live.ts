@@ -44,13 +44,13 @@ export class LivePage implements Page {
       { label: 'yaw left °', color: '#6a1b9a', scale: 'left' },
       { label: 'UAV fwd m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
       { label: 'UAV right m/s', color: '#ef6c00', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angles vs UAV velocity (last 20 s)', left_unit: '°', right_unit: 'm/s', height: 190 });
+    ], { title: 'Hand angles vs UAV velocity (last 20 s)', left_unit: '°', right_unit: 'm/s', height: 140, left_min_span: 10 });
     this.rate_plot = new TimePlot(this.q('.plot-rates'), [
       { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
       { label: 'ωy °/s', color: '#2e7d32', scale: 'left' },
       { label: 'ωz °/s', color: '#6a1b9a', scale: 'left' },
       { label: 'ground speed m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angular rate vs UAV speed (last 20 s)', left_unit: '°/s', right_unit: 'm/s', height: 190 });
+    ], { title: 'Hand angular rate vs UAV speed (last 20 s)', left_unit: '°/s', right_unit: 'm/s', height: 140, left_min_span: 10 });
     window.addEventListener('keydown', this.key_handler);
     const s = this.store.state();
     if (s) this.render(s);
@@ -101,7 +101,7 @@ export class LivePage implements Page {
       el('div', { class: 'haptic-alert', 'data-testid': 'haptic-alert', hidden: true }),
       el('h3', {}, 'Speed vs haptic thresholds'), this.gauge.root);
     const command = el('section', { class: 'panel' }, el('h3', {}, 'Command (body frame)'),
-      el('div', { style: 'display:flex;gap:8px;align-items:center' }, this.arrow.root,
+      el('div', { class: 'command-body' }, this.arrow.root,
         el('table', { class: 'kv' },
           this.row('forward', 'cmd-forward'), this.row('right', 'cmd-right'), this.row('down', 'cmd-down'),
           this.row('yaw rate', 'cmd-yaw'), this.row('alt target', 'cmd-alt'), this.row('motion', 'cmd-motion'))));
@@ -117,7 +117,8 @@ export class LivePage implements Page {
       el('div', { class: 'controls' },
         b('Arm', 'btn-arm', 'danger', () => this.arm()),
         b('Disarm', 'btn-disarm', '', () => this.disarm()),
-        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), alt, el('span', {}, 'm'),
+        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), alt, el('span', {}, 'm')),
+      el('div', { class: 'controls', style: 'margin-top:6px' },
         b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land')),
         b('Hold (space)', 'btn-hold', '', () => this.post('/api/uav/hold', 'Hold')),
         b('Reset pose (R)', 'btn-reset-pose', '', () => this.post('/api/pose/reset', 'Reset pose'))));
@@ -125,10 +126,12 @@ export class LivePage implements Page {
       el('table', { class: 'kv' }, this.row('link', 'uav-link'), this.row('armed', 'uav-armed'), this.row('mode', 'uav-mode'),
         this.row('state', 'uav-landed'), this.row('altitude', 'uav-alt'), this.row('ground speed', 'uav-speed'),
         this.row('battery', 'uav-battery'), this.row('gripper', 'uav-gripper')));
-    const glove = el('section', { class: 'panel' }, el('h3', {}, 'Glove'),
-      el('table', { class: 'kv' }, this.row('glove', 'glove-id'), this.row('rate', 'glove-rate'), this.row('loss', 'glove-loss'),
-        this.row('last frame', 'glove-age'), this.row('battery', 'glove-battery'), this.row('rejected frames', 'glove-rejected')));
-    const right = el('div', { style: 'display:grid;gap:10px;align-content:start' }, controls, uav, glove);
+    const cell = (label: string, id: string) => el('div', { class: 'cell' }, el('span', {}, label), this.val(id));
+    const glove = el('section', { class: 'panel wide' }, el('h3', {}, 'Glove'),
+      el('div', { class: 'cells' }, cell('glove', 'glove-id'), cell('rate', 'glove-rate'), cell('loss', 'glove-loss'),
+        cell('last frame', 'glove-age'), cell('battery', 'glove-battery'), cell('rejected', 'glove-rejected')));
+    mid.append(glove);
+    const right = el('div', { style: 'display:grid;gap:10px;align-content:start' }, controls, uav);
 
     return el('div', {},
       el('div', { class: 'stale-note', 'data-testid': 'stale-note', hidden: true }, 'Data stale: the values below are not live.'),

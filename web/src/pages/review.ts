@@ -82,11 +82,11 @@ export class ReviewPage implements Page {
         el('a', { href: with_token(`/api/sessions/${s.id}/export.csv`), download: `session-${s.id}.csv`, 'data-testid': 'export-csv' }, 'Export CSV'),
         el('button', { class: 'danger', 'data-testid': 'delete-session', onclick: () => this.remove() }, 'Delete…')),
       el('div', { class: 'replay-bar' }, play, speed, slider, el('span', { class: 'num', 'data-testid': 'replay-time' }, '0.0 s')),
-      el('div', { class: 'review' }, plots_host,
+      el('div', { class: 'review' }, el('div', { style: 'display:grid;gap:8px;align-content:start' }, plots_host,
+        el('section', { class: 'panel' }, el('h3', {}, 'Summary'), summary)),
         el('div', { style: 'display:grid;gap:8px;align-content:start' },
-          el('section', { class: 'panel' }, el('h3', {}, 'Top-down (north up)'), el('div', { class: 'topdown-host' })),
+          el('section', { class: 'panel' }, el('h3', {}, `Top-down (north up)${s.world?.name ? ` · world ${s.world.name}` : ''}`), el('div', { class: 'topdown-host' })),
           el('section', { class: 'panel' }, el('h3', {}, '3D replay (drag to orbit)'), view3d_host),
-          el('section', { class: 'panel' }, el('h3', {}, 'Summary'), summary),
           el('section', { class: 'panel' }, el('h3', {}, 'Notes'), notes,
             el('button', { 'data-testid': 'save-notes', onclick: () => this.save_notes(notes.value) }, 'Save notes')))));
     const marks = event_marks(s.events);

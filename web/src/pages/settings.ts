@@ -39,15 +39,20 @@ export class SettingsPage implements Page {
     const sections = new Map<string, HTMLElement>();
     const form = el('form', { 'data-testid': 'settings-form' });
     form.addEventListener('submit', (ev) => { ev.preventDefault(); void this.save(); });
-    form.append(el('div', { class: 'form-error', 'data-testid': 'form-error' }));
+    const grid = el('div', { class: 'settings-grid' });
+    form.append(el('div', { class: 'settings-bar' },
+      el('button', { class: 'primary', type: 'submit', 'data-testid': 'settings-save' }, 'Save'),
+      el('button', { type: 'button', onclick: () => void this.load() }, 'Reload'),
+      el('span', { class: 'muted' }, 'The console validates every field; a refused value is marked beside it.'),
+      el('div', { class: 'form-error', 'data-testid': 'form-error' })), grid);
     for (const f of this.fields) {
       const sec = f.section || 'general';
       if (!sections.has(sec)) {
         const s = el('fieldset', { class: 'panel settings-section' }, el('legend', { style: 'font-weight:800' }, sec));
         sections.set(sec, s);
-        form.append(s);
+        grid.append(s);
       }
-      const input = el('input', { name: f.path, 'data-field': f.path, type: f.kind === 'boolean' ? 'checkbox' : 'text', style: f.kind === 'boolean' ? '' : 'width:230px' }) as HTMLInputElement;
+      const input = el('input', { name: f.path, 'data-field': f.path, type: f.kind === 'boolean' ? 'checkbox' : 'text' }) as HTMLInputElement;
       if (f.kind === 'boolean') input.checked = Boolean(f.value);
       else input.value = field_text(f);
       this.inputs.set(f.path, input);
@@ -56,8 +61,6 @@ export class SettingsPage implements Page {
         el('label', { for: f.path }, label_from_name(f.name), unit ? el('span', { class: 'muted' }, ` (${unit})`) : null),
         input, el('span', { class: 'err', 'data-error-for': f.path })));
     }
-    form.append(el('div', { class: 'controls' }, el('button', { class: 'primary', type: 'submit', 'data-testid': 'settings-save' }, 'Save'),
-      el('button', { type: 'button', onclick: () => void this.load() }, 'Reload')));
     this.host().replaceChildren(form);
   }
 

@@ -14,6 +14,9 @@ export interface PlotOptions {
   title: string;
   left_unit: string;
   right_unit: string;
+  /** smallest span shown on each y scale (a flat 0 line is not blown up to 0..100) */
+  left_min_span?: number;
+  right_min_span?: number;
   height?: number;
   sync_key?: string;
   x_label?: string;
@@ -30,13 +33,18 @@ export class TimePlot {
       title: o.title,
       width: plot_width(container),
       height: o.height ?? 200,
-      scales: { x: { time: false }, left: { auto: true }, right: { auto: true } },
+      scales: {
+        x: { time: false },
+        left: { auto: true, range: (_u, min, max) => padded_range(min, max, o.left_min_span ?? 2) },
+        right: { auto: true, range: (_u, min, max) => padded_range(min, max, o.right_min_span ?? 1) },
+      },
       cursor: o.sync_key ? { sync: { key: o.sync_key } } : {},
       legend: { live: true },
       axes: [
         { label: o.x_label ?? 't (s)', stroke: '#111', grid: { stroke: '#ddd' } },
-        { scale: 'left', label: o.left_unit, stroke: '#111', grid: { stroke: '#ddd' } },
-        { scale: 'right', label: o.right_unit, side: 1, stroke: '#111', grid: { show: false } },
+        // fixed axis widths: plots stacked on one time axis line up whatever their tick labels
+        { scale: 'left', label: o.left_unit, stroke: '#111', grid: { stroke: '#ddd' }, size: 56 },
+        { scale: 'right', label: o.right_unit, side: 1, stroke: '#111', grid: { show: false }, size: 56 },
       ],
       series: [
         { label: 't' },
@@ -66,8 +74,13 @@ export class TimePlot {
     const ctx = u.ctx;
     const { top, height } = u.bbox;
     ctx.save();
+    let row = 0;
+    let last_x = -Infinity;
     for (const m of this.marks) {
       const x = u.valToPos(m.t_s, 'x', true);
+      // labels of marks close together go on successive lines instead of over each other
+      row = x - last_x < 70 * devicePixelRatio ? (row + 1) % 3 : 0;
+      last_x = x;
       if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) continue;
       ctx.strokeStyle = m.color;
       ctx.lineWidth = 2 * devicePixelRatio;
@@ -79,7 +92,7 @@ export class TimePlot {
       ctx.setLineDash([]);
       ctx.fillStyle = m.color;
       ctx.font = `${11 * devicePixelRatio}px sans-serif`;
-      ctx.fillText(m.label, x + 3, top + 12 * devicePixelRatio);
+      ctx.fillText(m.label, x + 3, top + (12 + 12 * row) * devicePixelRatio);
     }
     if (this.cursor_t !== null) {
       const x = u.valToPos(this.cursor_t, 'x', true);
@@ -97,6 +110,22 @@ export class TimePlot {
     this.ro.disconnect();
     this.plot.destroy();
   }
+}
+
+/**
+ * A y range covering [min, max] with 5 % headroom and at least `min_span` wide (centred on the
+ * data); an empty scale (no finite value) gets [-min_span/2, min_span/2].
+ */
+export function padded_range(min: number | null, max: number | null, min_span: number): [number, number] {
+  if (min === null || max === null || !Number.isFinite(min) || !Number.isFinite(max)) return [-min_span / 2, min_span / 2];
+  const pad = (max - min) * 0.05;
+  let lo = min - pad, hi = max + pad;
+  if (hi - lo < min_span) {
+    const c = (min + max) / 2;
+    lo = c - min_span / 2;
+    hi = c + min_span / 2;
+  }
+  return [lo, hi];
 }
 
 /** Inner width of the container (content box), so the plot never pushes its container wider. */

@@ -27,3 +27,16 @@ describe('plan_bounds', () => {
     expect(b.n1 - b.n0).toBeCloseTo(b.e1 - b.e0, 9);
   });
 });
+
+describe('plan_bounds and the geofence', () => {
+  const track = { t_s: [0], n: [0], e: [0], d: [0] };
+  it('shows a room-size fence whole', () => {
+    const b = plan_bounds(track, { obstacles: [], bounds_ned_m: { min: [-2, -10, -6], max: [28, 10, 0] } });
+    expect(b.n0).toBeLessThanOrEqual(-2);
+    expect(b.n1).toBeGreaterThanOrEqual(28);
+  });
+  it('ignores the default ±100 m fence', () => {
+    const b = plan_bounds(track, { obstacles: [], bounds_ned_m: { min: [-100, -100, -50], max: [100, 100, 0] } });
+    expect(b.n1 - b.n0).toBeLessThan(10);
+  });
+});

@@ -9,6 +9,9 @@ import { webgl_available } from './webgl';
 
 export type { Track };
 
+/** Widest geofence (m) the plan view zooms out to show. */
+export const MAX_DRAWN_FENCE_M = 100;
+
 /** Bounds (north/east, m) covering the track and the obstacles, with a margin, square. */
 export function plan_bounds(track: Track, world: World | null | undefined): { n0: number; n1: number; e0: number; e1: number } {
   let n0 = Infinity, n1 = -Infinity, e0 = Infinity, e1 = -Infinity;
@@ -28,6 +31,12 @@ export function plan_bounds(track: Track, world: World | null | undefined): { n0
     add(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
   }
   for (const o of world?.objects ?? []) add(o.pos_ned_m[0], o.pos_ned_m[1]);
+  // a geofence of room size is part of the picture; a large default one (±100 m) is not
+  const bmin = world?.bounds_ned_m?.min, bmax = world?.bounds_ned_m?.max;
+  if (bmin && bmax && Math.max(bmax[0] - bmin[0], bmax[1] - bmin[1]) <= MAX_DRAWN_FENCE_M) {
+    add(bmin[0], bmin[1]);
+    add(bmax[0], bmax[1]);
+  }
   if (!Number.isFinite(n0)) { n0 = -5; n1 = 5; e0 = -5; e1 = 5; }
   const span = Math.max(n1 - n0, e1 - e0, 4) * 1.15;
   const cn = (n0 + n1) / 2, ce = (e0 + e1) / 2;
@@ -125,7 +134,8 @@ export class TopDownView {
     const n = this.track.n[i], e = this.track.e[i];
     if (Number.isFinite(n) && Number.isFinite(e)) {
       const [x, y] = this.px(n, e);
-      ctx.fillStyle = '#c62828'; ctx.beginPath(); ctx.arc(x, y, 8, 0, Math.PI * 2); ctx.fill();
+      // a ring, so the track under the UAV stays visible
+      ctx.strokeStyle = '#c62828'; ctx.lineWidth = 3; ctx.beginPath(); ctx.arc(x, y, 8, 0, Math.PI * 2); ctx.stroke();
     }
     ctx.fillStyle = '#111'; ctx.font = 'bold 14px sans-serif';
     ctx.fillText('N ↑', W - 36, 18);
