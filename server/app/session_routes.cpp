@@ -7,6 +7,7 @@
 #include "api/http_server.hpp"
 #include "app/engine.hpp"
 #include "storage/session_store.hpp"
+#include "uav/sim/world.hpp"
 
 namespace g2u::app {
 
@@ -50,6 +51,60 @@ std::vector<std::string> split(const std::string& s) {
     if (!item.empty()) out.push_back(item);
   }
   return out;
+}
+
+json ned(Vec3 v) { return json::array({v.x, v.y, v.z}); }
+
+// The world a session flew in, in the shape the review page draws (docs/api.md "Sessions"):
+// obstacles as centre + extents (box: north, east, down sizes; cylinder: radius, height), gates,
+// graspable objects and the geofence. `name_or_path` is what --world was given (the session's
+// config snapshot), resolved as the engine does. An unreadable file gives {"name", "error"}.
+json world_json(const std::string& name_or_path) {
+  std::string path = name_or_path;
+  if (path.find('/') == std::string::npos && path.find(".json") == std::string::npos) {
+    path = std::string(G2U_DATA_DIR) + "/worlds/" + path + ".json";
+  }
+  const sim::WorldLoad load = sim::load_world_file(path);
+  if (!load.world) return {{"name", name_or_path}, {"error", load.error}, {"obstacles", json::array()}};
+  const sim::World& w = *load.world;
+  json obstacles = json::array();
+  for (const sim::BoxObstacle& b : w.boxes) {
+    obstacles.push_back({{"kind", "box"}, {"name", b.name},
+                         {"center_ned_m", ned((b.min_ned_m + b.max_ned_m) * 0.5)},
+                         {"size_m", ned(b.max_ned_m - b.min_ned_m)}});
+  }
+  for (const sim::CylinderObstacle& c : w.cylinders) {
+    obstacles.push_back({{"kind", "cylinder"}, {"name", c.name},
+                         {"center_ned_m", {c.north_m, c.east_m, -0.5 * (c.bottom_alt_m + c.top_alt_m)}},
+                         {"radius_m", c.radius_m}, {"height_m", c.top_alt_m - c.bottom_alt_m}});
+  }
+  json gates = json::array();
+  for (const sim::Gate& g : w.gates) {
+    gates.push_back({{"name", g.name}, {"center_ned_m", ned(g.center_ned_m)}, {"heading_deg", g.heading_deg},
+                     {"width_m", g.width_m}, {"height_m", g.height_m}});
+  }
+  json objects = json::array();
+  for (const sim::GraspableObject& o : w.objects) {
+    objects.push_back({{"name", o.name}, {"pos_ned_m", ned(o.pos_ned_m)}, {"grasp_radius_m", o.grasp_radius_m},
+                       {"height_m", o.height_m}});
+  }
+  return {{"name", w.name},
+          {"bounds_ned_m", {{"min", ned(w.bounds_min_ned_m)}, {"max", ned(w.bounds_max_ned_m)}}},
+          {"obstacles", std::move(obstacles)},
+          {"gates", std::move(gates)},
+          {"objects", std::move(objects)},
+          {"start", {{"pos_ned_m", ned(w.start.pos_ned_m)}, {"heading_deg", w.start.heading_deg}}}};
+}
+
+// The session detail plus its world (null when the snapshot names none).
+json detail_with_world(json detail) {
+  const json& cfg = detail.contains("config") ? detail["config"] : json();
+  if (cfg.is_object() && cfg.contains("world") && cfg["world"].is_string() && !cfg["world"].get<std::string>().empty()) {
+    detail["world"] = world_json(cfg["world"].get<std::string>());
+  } else {
+    detail["world"] = nullptr;
+  }
+  return detail;
 }
 
 HttpResponse no_session(std::int64_t id) {
@@ -124,7 +179,7 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
   });
   http.route("GET", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest&, std::int64_t id) {
     auto s = ctx->store->get(id);
-    return s ? ok(*s) : no_session(id);
+    return s ? ok(detail_with_world(std::move(*s))) : no_session(id);
   }));
   http.route("PUT", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) {
     const json body = json::parse(req.body, nullptr, false);
