@@ -243,8 +243,11 @@ test('sessions: list, detail, series and its bad queries, export.csv, notes, del
   const stop = await serve.post(`/api/sessions/${id}/stop`);
   assert.equal(stop.status, 200, stop.text);
   assertError(await serve.post(`/api/sessions/${id}/stop`), 409, 'not_running');
-  const stopped = (await serve.get(`/api/sessions/${id}`)).json;
-  assert.equal(stopped.live, false);
+  // The end is written by the recorder's thread (batches every 200 ms): closed within a second.
+  const stopped = await waitFor('the stopped session closed', async () => {
+    const d = (await serve.get(`/api/sessions/${id}`)).json;
+    return d.live === false && d;
+  }, 1000);
   assert.equal(typeof stopped.ended_ms, 'number');
   assert.equal((await serve.state()).session_id, null, 'the glove stream does not reopen a session at once');
 
