@@ -30,16 +30,25 @@ CalibrationWizard::CalibrationWizard(const PipelineParams& params) {
 }
 
 void CalibrationWizard::clear() {
+  const auto step = [](std::string id, std::string title, std::string instruction, double duration_s, bool required) {
+    Step s;
+    s.id = std::move(id);
+    s.title = std::move(title);
+    s.instruction = std::move(instruction);
+    s.duration_s = duration_s;
+    s.required = required;
+    return s;
+  };
   steps_ = {
-      {"gyro_bias", "Hold still",
-       "Rest the hand flat on the table, palm down, and keep it completely still.", 3.0, true},
-      {"neutral_pose", "Neutral pose",
-       "Hold the hand in your relaxed flying pose: flat, fingers open, pointing ahead. Keep it there.", 2.0, true},
-      {"magnetometer", "Turn the hand",
-       "Slowly turn the hand in every direction (figure eights, palm up and down). Skip indoors near steel.", 20.0,
-       false},
-      {"fingers_open", "Fingers open", "Open the hand fully and hold it open.", 2.0, true},
-      {"fingers_closed", "Fingers closed", "Close the fingers into a loose fist and hold.", 2.0, true},
+      step("gyro_bias", "Hold still", "Rest the hand flat on the table, palm down, and keep it completely still.", 3.0,
+           true),
+      step("neutral_pose", "Neutral pose",
+           "Hold the hand in your relaxed flying pose: flat, fingers open, pointing ahead. Keep it there.", 2.0, true),
+      step("magnetometer", "Turn the hand",
+           "Slowly turn the hand in every direction (figure eights, palm up and down). Skip indoors near steel.",
+           20.0, false),
+      step("fingers_open", "Fingers open", "Open the hand fully and hold it open.", 2.0, true),
+      step("fingers_closed", "Fingers closed", "Close the fingers into a loose fist and hold.", 2.0, true),
   };
   running_ = -1;
   gyro_bias_ = {};

@@ -19,14 +19,20 @@ std::vector<double> Config::speed_thresholds() const {
 namespace {
 
 // Table builders: a field bound to a member reached through an accessor lambda.
-template <class Get>
-ConfigField number(std::string path, std::string unit, std::string desc, double lo, double hi, Get ref) {
+ConfigField described(std::string path, std::string unit, std::string desc, double lo, double hi, Kind kind) {
   ConfigField f;
   f.path = std::move(path);
   f.unit = std::move(unit);
   f.description = std::move(desc);
   f.min = lo;
   f.max = hi;
+  f.kind = kind;
+  return f;
+}
+
+template <class Get>
+ConfigField number(std::string path, std::string unit, std::string desc, double lo, double hi, Get ref) {
+  ConfigField f = described(std::move(path), std::move(unit), std::move(desc), lo, hi, Kind::number);
   f.get = [ref](const Config& c) { return json(ref(const_cast<Config&>(c))); };
   f.set = [ref](Config& c, const json& v) { ref(c) = v.get<double>(); };
   return f;
@@ -34,8 +40,7 @@ ConfigField number(std::string path, std::string unit, std::string desc, double 
 
 template <class Get>
 ConfigField integer(std::string path, std::string unit, std::string desc, double lo, double hi, Get ref) {
-  ConfigField f = number(std::move(path), std::move(unit), std::move(desc), lo, hi, ref);
-  f.kind = Kind::integer;
+  ConfigField f = described(std::move(path), std::move(unit), std::move(desc), lo, hi, Kind::integer);
   f.get = [ref](const Config& c) { return json(ref(const_cast<Config&>(c))); };
   f.set = [ref](Config& c, const json& v) {
     ref(c) = static_cast<std::remove_reference_t<decltype(ref(c))>>(v.get<std::int64_t>());

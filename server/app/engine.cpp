@@ -338,7 +338,7 @@ api::Snapshot Engine::snapshot() const {
   s.glove_id = obeyed_glove_;
   s.glove_connected = last_frame_us_ != 0 && now - last_frame_us_ < 1'000'000;
   s.last_frame_age_ms = last_frame_us_ == 0 ? -1 : (now - last_frame_us_) / 1000;
-  s.glove_stale = last_frame_us_ == 0 || now - last_frame_us_ > config().pipeline.arbiter.stale_after_ms * 1000;
+  s.glove_stale = last_frame_us_ == 0 || static_cast<double>(now - last_frame_us_) > config().pipeline.arbiter.stale_after_ms * 1000.0;
   const SequenceStats seq = core_.pipeline().sequence_stats();
   s.glove_rate_hz = seq.rate_hz;
   s.glove_loss_pct = seq.loss_fraction * 100.0;
