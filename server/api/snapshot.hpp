@@ -40,7 +40,8 @@ struct Snapshot {
   bool glove_battery_known = false;
   std::uint64_t frames = 0;
   std::vector<std::pair<std::string, std::uint64_t>> rejected;  ///< reason -> count (non-zero)
-  std::vector<std::string> other_gloves;
+  std::vector<std::string> other_gloves;    ///< at most 16 other gloves heard in the last 5 s
+  std::uint64_t other_gloves_unlisted = 0;  ///< frames from further gloves, counted only
 
   // Hand and gestures.
   HandPose hand;

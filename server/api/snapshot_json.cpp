@@ -51,7 +51,8 @@ json glove_json(const Snapshot& s) {
           {"battery_v", s.glove_battery_known ? num(s.glove_battery_v) : json(nullptr)},
           {"frames", s.frames},
           {"rejected", rejected},
-          {"other_gloves", s.other_gloves}};
+          {"other_gloves", s.other_gloves},
+          {"other_gloves_unlisted_frames", s.other_gloves_unlisted}};
 }
 
 json hand_json(const Snapshot& s) {

@@ -51,7 +51,10 @@ struct WsHub::Impl {
       ++stats.messages_skipped;
       if (it != clients.end() && ++it->second >= options.max_skipped_in_a_row) {
         ++stats.clients_dropped;
-        con->close(websocketpp::close::status::policy_violation, "not reading", ec);
+        // A client that does not read will not answer the close handshake either: forget it now
+        // and cut the TCP connection rather than wait for the close timeout.
+        clients.erase(it);
+        con->terminate(ec);
       }
       return;
     }

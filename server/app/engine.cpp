@@ -43,6 +43,7 @@ nlohmann::json sim_event_json(const sim::SimEvent& e) {
 constexpr auto kControlPeriod = std::chrono::microseconds(20'000);  // 50 Hz arbiter tick
 constexpr auto kStatePeriod = std::chrono::microseconds(33'333);    // 30 Hz state stream
 constexpr TimeUs kOtherGloveForgetUs = 5'000'000;
+constexpr std::size_t kMaxOtherGloves = 16;      // listed in the snapshot, the rest only counted
 constexpr TimeUs kEstimatePeriodUs = 10'000;  // estimates recorded at <= 100 Hz
 }  // namespace
 
@@ -189,7 +190,12 @@ void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::e
     obeyed_glove_ = config().glove_id.empty() ? frame.glove_id : config().glove_id;
   }
   if (frame.glove_id != obeyed_glove_) {
-    other_gloves_[frame.glove_id] = now_us;
+    // Remember a bounded number of other gloves: a flood of made-up ids must not grow memory.
+    if (other_gloves_.size() < kMaxOtherGloves || other_gloves_.count(frame.glove_id) != 0) {
+      other_gloves_[frame.glove_id] = now_us;
+    } else {
+      ++other_gloves_dropped_;
+    }
     return;
   }
   glove_endpoint_ = from;
@@ -349,6 +355,7 @@ api::Snapshot Engine::snapshot() const {
     if (rejects_.by_reason[r] > 0) s.rejected.emplace_back(to_string(static_cast<RejectReason>(r)), rejects_.by_reason[r]);
   }
   for (const auto& [id, t] : other_gloves_) s.other_gloves.push_back(id);
+  s.other_gloves_unlisted = other_gloves_dropped_;
   s.hand = core_.pipeline().pose();
   s.finger_in_layout = core_.pipeline().finger_layout();
   s.gripper_closed = core_.pipeline().gripper_closed();

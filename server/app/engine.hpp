@@ -164,6 +164,7 @@ class Engine {
   std::string obeyed_glove_;
   std::optional<asio::ip::udp::endpoint> glove_endpoint_;
   std::map<std::string, TimeUs> other_gloves_;
+  std::uint64_t other_gloves_dropped_ = 0;  ///< frames of other gloves beyond the listed ones
   TimeUs last_frame_us_ = 0;
   TimeUs last_estimate_us_ = 0;
   std::uint64_t frames_ = 0;
