@@ -44,13 +44,13 @@ export class LivePage implements Page {
       { label: 'yaw left °', color: '#6a1b9a', scale: 'left' },
       { label: 'UAV fwd m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
       { label: 'UAV right m/s', color: '#ef6c00', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angles vs UAV velocity (last 20 s)', left_unit: '°', right_unit: 'm/s', height: 140, left_min_span: 10 });
+    ], { title: 'Hand angles vs UAV velocity (last 20 s, t in s)', left_unit: '°', right_unit: 'm/s', height: 125, left_min_span: 10, x_label: '', legend_values: false });
     this.rate_plot = new TimePlot(this.q('.plot-rates'), [
       { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
       { label: 'ωy °/s', color: '#2e7d32', scale: 'left' },
       { label: 'ωz °/s', color: '#6a1b9a', scale: 'left' },
       { label: 'ground speed m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angular rate vs UAV speed (last 20 s)', left_unit: '°/s', right_unit: 'm/s', height: 140, left_min_span: 10 });
+    ], { title: 'Hand angular rate vs UAV speed (last 20 s, t in s)', left_unit: '°/s', right_unit: 'm/s', height: 125, left_min_span: 10, x_label: '', legend_values: false });
     window.addEventListener('keydown', this.key_handler);
     const s = this.store.state();
     if (s) this.render(s);
@@ -117,9 +117,10 @@ export class LivePage implements Page {
       el('div', { class: 'controls' },
         b('Arm', 'btn-arm', 'danger', () => this.arm()),
         b('Disarm', 'btn-disarm', '', () => this.disarm()),
-        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), alt, el('span', {}, 'm')),
+        b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land'))),
       el('div', { class: 'controls', style: 'margin-top:6px' },
-        b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land')),
+        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), el('span', {}, 'to'), alt, el('span', {}, 'm')),
+      el('div', { class: 'controls', style: 'margin-top:6px' },
         b('Hold (space)', 'btn-hold', '', () => this.post('/api/uav/hold', 'Hold')),
         b('Reset pose (R)', 'btn-reset-pose', '', () => this.post('/api/pose/reset', 'Reset pose'))));
     const uav = el('section', { class: 'panel' }, el('h3', {}, 'UAV'),

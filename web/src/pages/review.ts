@@ -69,11 +69,11 @@ export class ReviewPage implements Page {
     const play = el('button', { 'data-testid': 'replay-play', onclick: () => this.toggle_play() }, 'Play') as HTMLButtonElement;
     const speed = el('select', { 'data-testid': 'replay-speed' }, ...[1, 2, 4, 8].map((v) => el('option', { value: v }, `${v}×`))) as HTMLSelectElement;
     speed.addEventListener('change', () => (this.speed = Number(speed.value)));
-    const summary = el('table', { class: 'kv' },
+    const summary = el('div', { class: 'cells', 'data-testid': 'summary' },
       ...([['started', fmt_datetime(s.started_ms)], ['duration', fmt_duration(s.duration_s)], ['glove', s.glove_id], ['UAV link', s.uav_link],
         ['distance', fmt(s.distance_m, 1, 'm')], ['max speed', fmt(s.max_speed_m_s, 2, 'm/s')], ['haptic warnings', String(s.haptic_warnings ?? 0)],
         ['gestures', String(s.gestures ?? 0)], ['frames lost', String(s.frames_lost ?? 0)], ['interrupted', s.interrupted ? 'yes' : 'no']] as [string, string][])
-        .map(([k, v]) => el('tr', {}, el('td', {}, k), el('td', {}, v ?? '–'))));
+        .map(([k, v]) => el('div', { class: 'cell' }, el('span', {}, k), el('span', { class: 'num' }, v ?? '–'))));
     const plots_host = el('div', { style: 'display:grid;gap:8px;align-content:start' });
     const view3d_host = el('div', { class: 'traj3d', 'data-testid': 'traj3d' });
     this.root.replaceChildren(

@@ -41,6 +41,12 @@ export class SpeedGauge {
     this.needle.setAttribute('transform', `translate(${x.toFixed(1)},${BAR_Y - 4})`);
     const txt = `${Number.isFinite(speed_m_s) ? speed_m_s.toFixed(2) : '–'} m/s   ·   haptic level ${level}/${m.ticks.length}`;
     if (this.label.textContent !== txt) this.label.textContent = txt;
+    // the label beside the needle, on the side with room, never under it
+    const right_of_needle = x < W / 2;
+    const lx = (right_of_needle ? x + 16 : x - 16).toFixed(0);
+    if (this.label.getAttribute('x') !== lx) this.label.setAttribute('x', lx);
+    const anchor = right_of_needle ? 'start' : 'end';
+    if (this.label.getAttribute('text-anchor') !== anchor) this.label.setAttribute('text-anchor', anchor);
   }
 
   private draw_scale(max: number, ticks: { value: number; frac: number; level: number }[]): void {

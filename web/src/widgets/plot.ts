@@ -19,7 +19,10 @@ export interface PlotOptions {
   right_min_span?: number;
   height?: number;
   sync_key?: string;
+  /** x axis title; '' for none (saves its height) */
   x_label?: string;
+  /** the legend shows the values under the cursor (default true); false: names only */
+  legend_values?: boolean;
 }
 
 export class TimePlot {
@@ -39,9 +42,9 @@ export class TimePlot {
         right: { auto: true, range: (_u, min, max) => padded_range(min, max, o.right_min_span ?? 1) },
       },
       cursor: o.sync_key ? { sync: { key: o.sync_key } } : {},
-      legend: { live: true },
+      legend: { live: o.legend_values ?? true },
       axes: [
-        { label: o.x_label ?? 't (s)', stroke: '#111', grid: { stroke: '#ddd' } },
+        { label: o.x_label === '' ? undefined : (o.x_label ?? 't (s)'), stroke: '#111', grid: { stroke: '#ddd' } },
         // fixed axis widths: plots stacked on one time axis line up whatever their tick labels
         { scale: 'left', label: o.left_unit, stroke: '#111', grid: { stroke: '#ddd' }, size: 56 },
         { scale: 'right', label: o.right_unit, side: 1, stroke: '#111', grid: { show: false }, size: 56 },
