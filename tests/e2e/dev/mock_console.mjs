@@ -1,6 +1,8 @@
 // DEV MOCK ONLY: a stand-in for `g2u serve` to develop the dashboard pages before the real server
-// exists. Speaks the shapes of docs/api.md (including the dashboard's proposed additions) with a
-// made-up tilting hand. Never used by the real end-to-end test (tests/e2e/dashboard_e2e.mjs).
+// exists. Speaks the shapes the real console serves (docs/api.md "What the dashboard reads": bare
+// sessions array, store series names, calibration steps with required/quality_unit/reason/detail,
+// config 422) with a made-up tilting hand. The real server is the contract: when the two differ,
+// fix this file. Never used by the real end-to-end test (tests/e2e/dashboard_e2e.mjs).
 // Usage: node tests/e2e/dev/mock_console.mjs [--port 8080] [--web-root web/dist]
 import { createServer } from 'node:http';
 import { createHash } from 'node:crypto';
@@ -19,17 +21,19 @@ const config = {
   mapping: { forward: { gain_m_s_per_deg: 0.08, deadzone_deg: 5, expo: 0.3 }, lateral: { gain_m_s_per_deg: 0.08, deadzone_deg: 5 },
     yaw: { gain_deg_s_per_deg: 1.5, deadzone_deg: 8 } },
   limits: { max_speed_m_s: 3, max_yaw_rate_deg_s: 60, max_climb_m_s: 1 },
-  haptic: { speed_thresholds_m_s: [1.5, 2.5, 3.5], enabled: true },
+  haptics: { speed_thresholds_m_s: [1.5, 2.5, 3.5], hysteresis_m_s: 0.2 },
   safety: { glove_stale_ms: 250, glove_lost_action: 'hold', glove_lost_ms: 2000 },
 };
+// Steps in the shape of GET /api/calibration on the real console (server/app/calibration_wizard.cpp).
 const steps = [
-  { id: 'gyro_bias', title: 'Hold still', instruction: 'Lay the glove flat on the table and do not touch it.', pose: 'still', duration_s: 3, quality_label: 'residual gyro bias, deg/s' },
-  { id: 'reference_pose', title: 'Reference pose', instruction: 'Hold the hand flat, palm down, fingers forward, at the height you will fly from.', pose: 'flat', duration_s: 2, quality_label: 'tilt spread, deg' },
-  { id: 'fingers_open', title: 'Fingers open', instruction: 'Open the hand fully and keep it open.', pose: 'open', duration_s: 2, quality_label: 'flex spread, deg' },
-  { id: 'fingers_closed', title: 'Close the fist', instruction: 'Close the fist firmly and hold it.', pose: 'fist', duration_s: 2, quality_label: 'flex range, deg' },
-].map((s) => ({ ...s, status: 'pending', progress: 0, quality: null, reason: null }));
+  { id: 'gyro_bias', title: 'Hold still', instruction: 'Rest the hand flat on the table, palm down, and keep it completely still.', duration_s: 3, required: true, quality_unit: 'deg/s' },
+  { id: 'neutral_pose', title: 'Neutral pose', instruction: 'Hold the hand in your relaxed flying pose: flat, fingers open, pointing ahead. Keep it there.', duration_s: 2, required: true, quality_unit: 'deg' },
+  { id: 'magnetometer', title: 'Turn the hand', instruction: 'Slowly turn the hand in every direction (figure eights, palm up and down).', duration_s: 4, required: false, quality_unit: 'uT' },
+  { id: 'fingers_open', title: 'Fingers open', instruction: 'Open the hand fully and hold it open.', duration_s: 2, required: true, quality_unit: 'deg' },
+  { id: 'fingers_closed', title: 'Fingers closed', instruction: 'Close the fingers into a loose fist and hold.', duration_s: 2, required: true, quality_unit: 'deg' },
+].map((s) => ({ ...s, status: 'pending', progress: 0 }));
 let refuse_once = true;
-const profile = { name: 'default', saved_ms: null, dirty: false };
+const missing = () => steps.filter((s) => s.required && s.status !== 'done').map((s) => s.id).join(', ');
 const sessions = [1, 2, 3].map((id) => ({ id, started_ms: t0 - (4 - id) * 3600e3, ended_ms: t0 - (4 - id) * 3600e3 + 95e3, duration_s: 95 - id * 10,
   glove_id: 'G2U-01', uav_link: id === 3 ? 'mavlink' : 'sim', distance_m: 20 + id * 7.5, max_speed_m_s: 1.2 + id * 0.6, haptic_warnings: id - 1,
   gestures: 3 * id, frames_lost: id * 4, interrupted: id === 2, notes: id === 1 ? 'first flight' : '' }));
@@ -67,17 +71,22 @@ function state() {
   };
 }
 
+// Series names as the real store gives them (storage::SessionStore::series_names(), a subset).
+const SERIES_NAMES = ['hand.tilt_forward_deg', 'hand.tilt_right_deg', 'hand.yaw_left_deg', 'hand.rate_x_deg_s', 'hand.rate_y_deg_s', 'hand.rate_z_deg_s',
+  'cmd.forward_m_s', 'cmd.right_m_s', 'uav.north_m', 'uav.east_m', 'uav.altitude_m', 'uav.vn_m_s', 'uav.ve_m_s', 'uav.ground_speed_m_s', 'uav.yaw_deg', 'haptic.level'];
+
 function series(id, names, max_points) {
   const s = sessions.find((x) => x.id === id);
   const n = Math.min(max_points || 1000, 1500), out = { t_s: [], series: {}, downsampled: true };
   names.forEach((k) => (out.series[k] = []));
   for (let i = 0; i < n; i++) {
     const t = (i / (n - 1)) * s.duration_s; out.t_s.push(t);
+    const vf = 3 * Math.sin(t * 0.6 - 0.3), vr = 1.2 * Math.sin(t * 0.9 - 0.3); // heading 0: north = forward
     const v = { 'hand.tilt_forward_deg': 25 * Math.sin(t * 0.6), 'hand.tilt_right_deg': 15 * Math.sin(t * 0.9), 'hand.yaw_left_deg': 20 * Math.sin(t * 0.3),
       'hand.rate_x_deg_s': 13.5 * Math.cos(t * 0.9), 'hand.rate_y_deg_s': 15 * Math.cos(t * 0.6), 'hand.rate_z_deg_s': 6 * Math.cos(t * 0.3),
-      'uav.vel_forward_m_s': 3 * Math.sin(t * 0.6 - 0.3), 'uav.vel_right_m_s': 1.2 * Math.sin(t * 0.9 - 0.3), 'uav.ground_speed_m_s': Math.hypot(3 * Math.sin(t * 0.6 - 0.3), 1.2 * Math.sin(t * 0.9 - 0.3)),
-      'command.forward_m_s': 3 * Math.sin(t * 0.6), 'command.right_m_s': 1.2 * Math.sin(t * 0.9), 'haptic.level': Math.abs(3 * Math.sin(t * 0.6 - 0.3)) > 2.5 ? 2 : Math.abs(3 * Math.sin(t * 0.6 - 0.3)) > 1.5 ? 1 : 0,
-      'uav.pos_n_m': 8 * Math.sin(t * 0.1), 'uav.pos_e_m': 5 * Math.sin(t * 0.2), 'uav.pos_d_m': -1.5 - 0.5 * Math.sin(t * 0.05) };
+      'uav.vn_m_s': vf, 'uav.ve_m_s': vr, 'uav.yaw_deg': 0, 'uav.ground_speed_m_s': Math.hypot(vf, vr),
+      'cmd.forward_m_s': 3 * Math.sin(t * 0.6), 'cmd.right_m_s': 1.2 * Math.sin(t * 0.9), 'haptic.level': Math.abs(vf) > 2.5 ? 2 : Math.abs(vf) > 1.5 ? 1 : 0,
+      'uav.north_m': 8 * Math.sin(t * 0.1), 'uav.east_m': 5 * Math.sin(t * 0.2), 'uav.altitude_m': 1.5 + 0.5 * Math.sin(t * 0.05) };
     names.forEach((k) => out.series[k].push(k in v ? v[k] : null));
   }
   return out;
@@ -89,18 +98,20 @@ const body_of = (req) => new Promise((r) => { let b = ''; req.on('data', (c) => 
 const broadcast = (msg) => { for (const c of clients) send(c, JSON.stringify(msg)); };
 
 function run_step(s) {
-  s.status = 'running'; s.progress = 0; s.reason = null;
+  s.status = 'running'; s.progress = 0; delete s.reason; delete s.detail; delete s.quality;
   const t_start = Date.now();
   const timer = setInterval(() => {
     s.progress = Math.min(1, (Date.now() - t_start) / (s.duration_s * 1000));
-    if (s.id === 'reference_pose' && refuse_once && s.progress > 0.5) {
-      refuse_once = false; clearInterval(timer); s.status = 'refused'; s.reason = 'the hand moved (tilt spread 9.5 deg > 3 deg)';
-      broadcast({ type: 'event', kind: 'calibration', t_ms: Date.now() - t0, step: s.id, status: 'refused', progress: s.progress, quality: 9.5, reason: s.reason });
+    if (s.progress < 1) { broadcast({ type: 'event', kind: 'calibration', t_ms: Date.now() - t0, step: s.id, status: 'running', progress: s.progress }); return; }
+    clearInterval(timer);
+    if (s.id === 'neutral_pose' && refuse_once) {
+      refuse_once = false; s.status = 'refused'; s.reason = 'moving'; s.detail = 'orientation spread 9.50 deg > 3.00';
+      broadcast({ type: 'event', kind: 'calibration', t_ms: Date.now() - t0, step: s.id, status: 'refused', progress: 1, reason: s.reason, detail: s.detail });
       return;
     }
-    if (s.progress >= 1) { clearInterval(timer); s.status = 'done'; s.quality = 0.02; profile.dirty = true; }
-    broadcast({ type: 'event', kind: 'calibration', t_ms: Date.now() - t0, step: s.id, status: s.status, progress: s.progress, quality: s.quality, reason: null });
-  }, 100);
+    s.status = 'done'; s.quality = 0.02;
+    broadcast({ type: 'event', kind: 'calibration', t_ms: Date.now() - t0, step: s.id, status: 'done', progress: 1, quality: s.quality });
+  }, 200);
 }
 
 async function api(req, res, url) {
@@ -115,26 +126,35 @@ async function api(req, res, url) {
   if (m === 'GET' && p === '/api/config') return json(res, 200, config);
   if (m === 'PUT' && p === '/api/config') {
     const b = await body_of(req);
-    const th = b?.haptic?.speed_thresholds_m_s;
-    if (!Array.isArray(th) || th.some((v, i) => i && v <= th[i - 1])) return err(res, 400, 'invalid_field', 'speed_thresholds_m_s must be increasing', 'haptic.speed_thresholds_m_s');
-    if (!(b.limits?.max_speed_m_s > 0 && b.limits.max_speed_m_s <= 10)) return err(res, 400, 'invalid_field', 'max_speed_m_s must be in (0, 10]', 'limits.max_speed_m_s');
+    const th = b?.haptics?.speed_thresholds_m_s;
+    if (!Array.isArray(th) || th.some((v, i) => i && v <= th[i - 1])) return err(res, 422, 'invalid_field', 'thresholds must be strictly increasing', 'haptics.speed_thresholds_m_s');
+    if (!(b.limits?.max_speed_m_s > 0 && b.limits.max_speed_m_s <= 10)) return err(res, 422, 'invalid_field', 'max_speed_m_s must be in (0, 10]', 'limits.max_speed_m_s');
     Object.assign(config, b); return json(res, 200, config);
   }
-  if (m === 'GET' && p === '/api/calibration') return json(res, 200, { steps, profile, complete: steps.every((s) => s.status === 'done') });
+  if (m === 'GET' && p === '/api/calibration') return json(res, 200, { steps, complete: missing() === '', missing: missing() });
   let mm = p.match(/^\/api\/calibration\/(\w+)\/start$/);
-  if (m === 'POST' && mm) { const s = steps.find((x) => x.id === mm[1]); if (!s) return err(res, 404, 'not_found', 'no such step'); run_step(s); return json(res, 202, { step: s }); }
-  if (m === 'POST' && p === '/api/calibration/save') { profile.saved_ms = Date.now(); profile.dirty = false; return json(res, 200, { ok: true, profile }); }
-  if (m === 'GET' && p === '/api/sessions') return json(res, 200, { sessions });
+  if (m === 'POST' && mm) {
+    const s = steps.find((x) => x.id === mm[1]);
+    if (!s) return err(res, 404, 'unknown_step', `no calibration step '${mm[1]}'`, 'step');
+    if (s.id === 'fingers_closed' && steps.find((x) => x.id === 'fingers_open').status !== 'done') return err(res, 409, 'needs_fingers_open', 'calibrate the open hand first (fingers_open)', 'step');
+    run_step(s); return json(res, 202, { steps, complete: missing() === '', missing: missing() });
+  }
+  if (m === 'POST' && p === '/api/calibration/save') {
+    if (missing()) return err(res, 409, 'calibration_incomplete', `finish every required step before saving: ${missing()}`);
+    steps.forEach((s) => { s.status = 'pending'; s.progress = 0; delete s.quality; });
+    return json(res, 200, { status: 'saved', operator: 'default', saved_to: 'mock', profile: {} });
+  }
+  if (m === 'GET' && p === '/api/sessions') return json(res, 200, sessions);
   mm = p.match(/^\/api\/sessions\/(\d+)(\/series|\/export\.csv)?$/);
   if (mm) {
     const id = Number(mm[1]), s = sessions.find((x) => x.id === id);
     if (!s) return err(res, 404, 'not_found', `no session ${id}`);
     if (mm[2] === '/series') return json(res, 200, series(id, (url.searchParams.get('names') || '').split(',').filter(Boolean), Number(url.searchParams.get('max_points'))));
     if (mm[2] === '/export.csv') { res.writeHead(200, { 'Content-Type': 'text/csv' }); return res.end('t_s,x\n0,0\n'); }
-    if (m === 'GET') return json(res, 200, { ...s, series_names: [], events: [{ t_s: 12, kind: 'gesture', gesture: 'gripper_close' }, { t_s: 30, kind: 'haptic', level: 2, intensity: 0.7 }, { t_s: 33, kind: 'haptic', level: 0 }],
+    if (m === 'GET') return json(res, 200, { ...s, series_names: SERIES_NAMES, events: [{ t_s: 12, kind: 'gesture', gesture: 'gripper_close' }, { t_s: 30, kind: 'haptic', level: 2, intensity: 0.7 }, { t_s: 33, kind: 'haptic', level: 0 }],
       world: { name: 'courtyard', obstacles: [{ kind: 'box', center_ned_m: [4, -3, -1], size_m: [2, 1, 2] }, { kind: 'cylinder', center_ned_m: [-3, 4, -1.5], radius_m: 0.6, height_m: 3 }] } });
     if (m === 'PUT') { const b = await body_of(req); s.notes = String(b?.notes ?? ''); return json(res, 200, s); }
-    if (m === 'DELETE') { sessions.splice(sessions.indexOf(s), 1); res.writeHead(204); return res.end(); }
+    if (m === 'DELETE') { sessions.splice(sessions.indexOf(s), 1); return json(res, 200, { deleted: id }); }
   }
   return err(res, 404, 'not_found', `no route ${m} ${p}`);
 }
