@@ -186,6 +186,12 @@ std::vector<ConfigField> build_fields() {
              [](Config& c) -> double& { return c.takeoff_alt_m; }));
   add(integer("session.end_silence_ms", "ms", "a recorded session ends after this much glove silence", 1000,
               3600000, [](Config& c) -> std::int64_t& { return c.session_end_silence_ms; }));
+  add(integer("storage.retention_max_mb", "MB",
+              "delete the oldest finished sessions while the database is larger (0 off; checked at start and after each session; read at start)",
+              0, 10'000'000, [](Config& c) -> std::int64_t& { return c.retention_max_mb; }));
+  add(integer("storage.retention_max_age_days", "days",
+              "delete finished sessions older than this (0 off; checked at start and after each session; read at start)", 0, 36500,
+              [](Config& c) -> int& { return c.recorder.retention_max_age_days; }));
   return f;
 }
 
@@ -294,6 +300,7 @@ void check_cross_fields(const Config& c, ConfigErrors& errors) {
 
 // The reference pose's motion deadzones follow the mapping's, so Finger Lock and motion agree.
 void derive(Config& c) {
+  c.recorder.retention_max_bytes = c.retention_max_mb * 1'000'000;
   c.pipeline.reference.deadzone_tilt_deg =
       std::min(c.pipeline.mapping.forward.deadzone_deg, c.pipeline.mapping.right.deadzone_deg);
   c.pipeline.reference.deadzone_yaw_deg = c.pipeline.mapping.yaw.deadzone_deg;
