@@ -25,8 +25,14 @@ struct ReferencePoseParams {
   double deadzone_yaw_deg = 8.0;
   /// Finger Lock stays engaged this long after the hand returns inside the deadzone, ms. Default 500.
   double lock_holdoff_ms = 500.0;
-  /// The hand is still while |wrist gyro| is below this, deg/s. Default 3 deg/s.
+  /// The hand is still while |wrist rate| (bias-corrected, low-passed: still_filter_hz) is below
+  /// this, deg/s. Default 3 deg/s.
   double still_gyro_deg_s = 3.0;
+  /// Cut-off of the low-pass (two first-order stages) applied to the bias-corrected wrist rate
+  /// before the still test, Hz: below the 8-12 Hz band of physiological tremor, so a hand that
+  /// only trembles is still (0.2 deg of tremor at 9 Hz is 11 deg/s peak, 0.5 deg/s after it);
+  /// 0 = no low-pass. Default 2 Hz.
+  double still_filter_hz = 2.0;
   /// Quasi-static after being still this long, ms. Default 500 ms.
   double still_min_ms = 500.0;
   /// Zero-back works only within this angle of the reference, deg. Default 3 deg.
@@ -43,6 +49,11 @@ struct ReferencePoseInput {
   std::uint64_t t_us = 0;          ///< glove time of the frame
   Quat wrist_q;                    ///< wrist estimate, hand -> earth (ENU), unit
   Vec3 wrist_rate_deg_s;           ///< calibrated wrist gyro, hand frame, deg/s
+  Vec3 wrist_bias_deg_s;           ///< the estimator's gyro bias estimate (subtracted for the still test), deg/s
+  /// The wrist estimator re-aligned its heading frame in this step (earth turned about up by this,
+  /// + counter-clockwise; WristEstimator::heading_step_rad), rad: the reference turns with it, so
+  /// the relative attitude does not jump. Default 0.
+  double heading_step_rad = 0.0;
   std::array<FingerState, kFingerCount> fingers{};  ///< from the finger filter, copied to the pose
   std::uint32_t btn = 0;           ///< glove button bits; a rising bit 0 resets the pose
   bool reset_requested = false;    ///< console's Reset pose (one shot, e.g. POST /api/pose/reset)
@@ -60,6 +71,7 @@ struct ReferencePoseCounters {
   std::uint64_t rejected_q = 0;   ///< non-finite or non-unit wrist_q: neutral pose, lock engaged
   std::uint64_t resets = 0;       ///< reference captured (button, request or set_reference)
   double zero_back_total_deg = 0.0;  ///< total angle Zero-back has moved the reference
+  std::uint64_t heading_reanchors = 0;  ///< reference turned with an estimator heading re-alignment
 };
 
 /// Everything that evolves in the reference pose.
@@ -69,7 +81,10 @@ struct ReferencePoseState {
   bool have_frame = false;           ///< last_t_us and last_btn are valid
   std::uint64_t last_t_us = 0;
   std::uint32_t last_btn = 0;
-  bool still = false;                ///< gyro below the still threshold now
+  bool still = false;                ///< filtered rate below the still threshold now
+  bool still_filter_set = false;     ///< the still low-pass holds a value (restarts after a gap)
+  Vec3 still_lp1_deg_s;              ///< first low-pass stage of the bias-corrected rate
+  Vec3 still_lp2_deg_s;              ///< second stage: the rate the still test judges
   std::uint64_t still_since_us = 0;  ///< glove time the current still period began
   bool lock_holdoff = false;         ///< a hold-off is running since last_motion_t_us
   std::uint64_t last_motion_t_us = 0;  ///< last frame with the wrist outside the deadzone

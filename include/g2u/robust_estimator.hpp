@@ -30,6 +30,12 @@ struct RobustEstimatorParams {
   bool rest_bias_estimation = true;
   /// Estimate the horizontal gyro bias in motion from the inclination correction. Default true.
   bool motion_bias_estimation = true;
+  /// Estimate the vertical gyro bias in motion from the magnetometer's heading correction while
+  /// the field is trusted (the accelerometer cannot see it). Default true.
+  bool mag_bias_estimation = true;
+  /// Time constant with which that vertical bias follows the heading correction (the integral
+  /// term of the heading loop; >= 4 tau_mag keeps the loop without overshoot). Default 100 s.
+  double mag_bias_time_s = 100.0;
   /// Detect magnetic disturbances (norm, dip vs a learned reference) and stop heading corrections
   /// while disturbed. Default true (false: every magnetometer sample corrects the heading).
   bool mag_disturbance_rejection = true;
@@ -56,6 +62,10 @@ struct RobustEstimatorParams {
   double rest_th_gyr_deg_s = 2.0;
   /// Rest threshold on |acc - lp(acc)|. Default 0.05 g (0.49 m/s^2).
   double rest_th_acc_g = 0.05;
+  /// The rest thresholds apply to gyro and acc low-passed at this cut-off first, below the
+  /// 8-12 Hz band of physiological tremor: a hand that only trembles rests (its mean rate is the
+  /// bias). 0 = raw signals (VQF's detector, which a human hand never satisfies). Default 2 Hz.
+  double rest_tremor_cutoff_hz = 2.0;
 
   /// Low-pass time constant of the field norm and dip used for disturbance detection. Default 0.05 s.
   double mag_current_tau_s = 0.05;
@@ -107,7 +117,9 @@ struct RobustEstimatorCoefficients {
   double dt_s = 0.0;             ///< the sample period they were computed for
   LowPassCoefficients acc_lp;    ///< tau_acc_s
   LowPassCoefficients rest_lp;   ///< rest_filter_tau_s
+  LowPassCoefficients tremor_lp;  ///< rest_tremor_cutoff_hz (pass-through when 0)
   double k_mag = 0.0;            ///< heading correction gain per sample
+  double k_mag_bias = 0.0;       ///< vertical bias integral gain per sample, dt / mag_bias_time_s
   double k_mag_ref = 0.0;        ///< reference norm/dip follower gain per sample
   double k_mag_current = 0.0;    ///< current norm/dip low-pass gain per sample
   double bias_p0 = 0.0;          ///< initial bias variance, (rad/s)^2
@@ -138,6 +150,8 @@ struct RobustEstimatorState {
 
   LowPassState<3> rest_gyr_lp;  ///< raw gyro, rad/s
   LowPassState<3> rest_acc_lp;  ///< acc, g
+  LowPassState<3> tremor_gyr_lp;  ///< raw gyro below the tremor band, rad/s
+  LowPassState<3> tremor_acc_lp;  ///< acc below the tremor band, g
   double rest_time_s = 0.0;     ///< time the rest conditions have held
   bool rest = false;            ///< at rest now
 
@@ -154,7 +168,14 @@ struct RobustEstimatorState {
   double mag_undisturbed_time_s = 0.0;
   double mag_disturbed_time_s = 0.0;  ///< length of the current disturbance
   double mag_recovery_time_s = 0.0;   ///< remaining time of faster correction after a disturbance
-  double mag_heading_updates = 0.0;   ///< heading corrections applied since the reference was set
+  double mag_heading_updates = 0.0;   ///< heading corrections since the heading was (re)aligned
+  /// Sensor up direction (row 3 of S -> E') and its product with the bias, first-order low-passed
+  /// with tau_mag so they match the age of the heading correction (vertical bias from the mag).
+  std::array<double, 4> mag_bias_lp{};
+  bool mag_bias_lp_set = false;
+  bool heading_output = false;        ///< an orientation with a heading has been returned
+  double heading_step_rad = 0.0;      ///< heading re-alignment made by the latest update (+ ccw)
+  std::uint64_t heading_alignments = 0;  ///< re-alignments after the first output
   MagStatus mag_status = MagStatus::absent;
   double mag_elapsed_s = 0.0;         ///< time since the previous magnetometer sample
 
@@ -179,6 +200,11 @@ class RobustEstimator {
   Vec3 bias_deg_s() const { return state_.bias_rad_s * kRadToDeg; }
   bool at_rest() const { return state_.rest; }
   MagStatus mag_status() const { return state_.mag_status; }
+  /// The step by which the latest update re-aligned the heading frame (E turned about up), rad;
+  /// 0 on every other update. A re-alignment is the start of an alignment to a magnetometer field
+  /// (the first field after samples without one, or a changed field while the first reference is
+  /// learned): a reference pose captured before it turns with it (ReferencePoseInput).
+  double heading_step_rad() const { return state_.heading_step_rad; }
 
   const RobustEstimatorState& state() const { return state_; }
   void set_state(const RobustEstimatorState& s);
@@ -204,7 +230,8 @@ class RobustEstimator {
   void update_bias(Vec3 omega_corr_rad_s, bool motion_valid);
   void update_mag(Vec3 mag_uT, double gyr_norm_rad_s, double dt_s);
   void update_mag_reference(double dt_s, double gyr_norm_rad_s);
-  void correct_heading(Vec3 mag_e, double dt_s);
+  void correct_heading(Vec3 mag_e, double dt_s, bool trusted);
+  void update_mag_bias(double omega_h_rad_s, double dt_s);
 
   RobustEstimatorParams params_;
   RobustEstimatorCoefficients coeffs_;

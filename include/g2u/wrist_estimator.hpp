@@ -52,6 +52,9 @@ class WristEstimator {
   MagStatus mag_status() const;
   /// Gyro bias estimate (robust only; zero for Madgwick), deg/s.
   Vec3 bias_deg_s() const;
+  /// Heading re-alignment made by the latest update (robust only, RobustEstimator::heading_step_rad;
+  /// zero for Madgwick), rad.
+  double heading_step_rad() const;
   WristFilterKind kind() const { return params_.kind; }
   const WristEstimatorParams& params() const { return params_; }
 

@@ -81,6 +81,8 @@ Pipeline::FrameOutput Pipeline::on_frame(const GloveFrame& frame, TimeUs now_us)
   ref.t_us = frame.t_us;
   ref.wrist_q = wrist_.update(wrist, dt_s);
   ref.wrist_rate_deg_s = wrist.gyr_deg_s;
+  ref.wrist_bias_deg_s = wrist_.bias_deg_s();
+  ref.heading_step_rad = wrist_.heading_step_rad();
   ref.fingers = fingers_.update(out.calibrated);
   ref.btn = frame.btn;
   ref.reset_requested = reset_requested_;

@@ -38,7 +38,24 @@ bool ReferencePose::reset_edge(const ReferencePoseInput& in) const {
 }
 
 void ReferencePose::update_still(const ReferencePoseInput& in, double dt_s) {
-  const bool still_now = is_finite(in.wrist_rate_deg_s) && norm(in.wrist_rate_deg_s) < params_.still_gyro_deg_s;
+  const Vec3 bias = is_finite(in.wrist_bias_deg_s) ? in.wrist_bias_deg_s : Vec3{};
+  const Vec3 rate = in.wrist_rate_deg_s - bias;
+  if (!is_finite(rate)) {
+    state_.still = false;
+    return;
+  }
+  // Tremor (8-12 Hz, zero mean) is not movement: judge the rate below its band. A gap or the first
+  // frame starts the filter at the current rate.
+  if (!state_.still_filter_set || dt_s <= 0.0 || params_.still_filter_hz <= 0.0) {
+    state_.still_lp1_deg_s = rate;
+    state_.still_lp2_deg_s = rate;
+    state_.still_filter_set = true;
+  } else {
+    const double a = 1.0 - std::exp(-2.0 * kPi * params_.still_filter_hz * dt_s);
+    state_.still_lp1_deg_s = state_.still_lp1_deg_s + (rate - state_.still_lp1_deg_s) * a;
+    state_.still_lp2_deg_s = state_.still_lp2_deg_s + (state_.still_lp1_deg_s - state_.still_lp2_deg_s) * a;
+  }
+  const bool still_now = norm(state_.still_lp2_deg_s) < params_.still_gyro_deg_s;
   if (still_now && (!state_.still || dt_s <= 0.0)) state_.still_since_us = in.t_us;  // (re)start
   state_.still = still_now;
 }
@@ -85,6 +102,11 @@ HandPose ReferencePose::update(const ReferencePoseInput& in) {
   state_.last_t_us = in.t_us;
   state_.last_btn = in.btn;
 
+  if (state_.reference_set && std::isfinite(in.heading_step_rad) && in.heading_step_rad != 0.0) {
+    // The estimator's earth frame turned about up under us: turn the reference with it.
+    state_.ref_q = normalized(from_axis_angle({0.0, 0.0, 1.0}, in.heading_step_rad) * state_.ref_q);
+    ++state_.counters.heading_reanchors;
+  }
   const double n = norm(in.wrist_q);
   if (!is_finite(in.wrist_q) || std::fabs(n - 1.0) > 0.01) {
     ++state_.counters.rejected_q;  // neutral attitude, fingers locked, still timer restarted

@@ -141,8 +141,14 @@ RobustEstimatorCoefficients RobustEstimator::make_coefficients(const RobustEstim
   c.dt_s = dt_s;
   c.acc_lp = butterworth(p.tau_acc_s, dt_s);
   c.rest_lp = butterworth(p.rest_filter_tau_s, dt_s);
+  // A cut-off fc is a time constant sqrt(2) / (2 pi fc) for butterworth().
+  c.tremor_lp = p.rest_tremor_cutoff_hz > 0.0 ? butterworth(std::sqrt(2.0) / (2.0 * kPi * p.rest_tremor_cutoff_hz), dt_s)
+                                              : LowPassCoefficients{};
   auto gain = [dt_s](double tau_s) { return tau_s > 0.0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0; };
   c.k_mag = gain(p.tau_mag_s);
+  // Integral gain of the vertical bias from the heading correction: with the proportional gain
+  // 1/tau_mag the loop s^2 + s/tau_mag + 1/(tau_mag T) has no overshoot for T >= 4 tau_mag.
+  c.k_mag_bias = p.mag_bias_time_s > 0.0 ? dt_s / p.mag_bias_time_s : 0.0;
   c.k_mag_ref = gain(p.mag_ref_tau_s);
   c.k_mag_current = gain(p.mag_current_tau_s);
   const double s0 = p.bias_sigma_init_deg_s * kDegToRad;
@@ -187,10 +193,14 @@ void RobustEstimator::update_rest(Vec3 gyr_rad_s, Vec3 acc_g, double dt_s) {
   RobustEstimatorState& s = state_;
   const Vec3 g_lp = vec(low_pass<3>(arr(gyr_rad_s), coeffs_.rest_lp, dt_s, s.rest_gyr_lp));
   const Vec3 a_lp = vec(low_pass<3>(arr(acc_g), coeffs_.rest_lp, dt_s, s.rest_acc_lp));
+  // Tremor (8-12 Hz, zero mean) is not motion: the thresholds judge the signals below its band.
+  const Vec3 g_f = vec(low_pass<3>(arr(gyr_rad_s), coeffs_.tremor_lp, dt_s, s.tremor_gyr_lp));
+  const Vec3 a_f = vec(low_pass<3>(arr(acc_g), coeffs_.tremor_lp, dt_s, s.tremor_acc_lp));
   const double th_g = params_.rest_th_gyr_deg_s * kDegToRad;
   const double clip = params_.bias_clip_deg_s * kDegToRad;
-  const bool still = norm(gyr_rad_s - g_lp) < th_g && norm(acc_g - a_lp) < params_.rest_th_acc_g &&
-                     norm(g_lp) < clip;
+  // The mean rate must be one the (per-axis) bias clip can represent: each axis within it.
+  const bool representable = std::fabs(g_lp.x) < clip && std::fabs(g_lp.y) < clip && std::fabs(g_lp.z) < clip;
+  const bool still = norm(g_f - g_lp) < th_g && norm(a_f - a_lp) < params_.rest_th_acc_g && representable;
   s.rest_time_s = still ? s.rest_time_s + dt_s : 0.0;
   s.rest = s.rest_time_s >= params_.rest_min_time_s;
   if (s.rest && params_.rest_bias_estimation) {
@@ -272,6 +282,9 @@ void RobustEstimator::update_mag_reference(double dt_s, double gyr_norm_rad_s) {
     s.mag_cand_norm_uT = n;
     s.mag_cand_dip_rad = d;
     s.mag_cand_time_s = 0.0;
+    // No reference yet: the heading follows the candidate field provisionally; a different field
+    // restarts that alignment (a heading step the reference pose is told about).
+    if (!s.mag_ref_set) s.mag_heading_updates = 0.0;
     return;
   }
   s.mag_cand_norm_uT += k_ref * (n - s.mag_cand_norm_uT);
@@ -282,7 +295,7 @@ void RobustEstimator::update_mag_reference(double dt_s, double gyr_norm_rad_s) {
     s.mag_cand_time_s += dt_s;
   const double needed = s.mag_ref_set ? params_.mag_new_time_s : params_.mag_new_first_time_s;
   if (s.mag_cand_time_s < needed) return;
-  if (!s.mag_ref_set) s.mag_heading_updates = 0.0;  // first reference: initialise the heading fast
+  // The first reference is the field the heading is already aligned to: no restart, no jump.
   s.mag_ref_set = true;
   s.mag_ref_norm_uT = s.mag_cand_norm_uT;
   s.mag_ref_dip_rad = s.mag_cand_dip_rad;
@@ -292,22 +305,60 @@ void RobustEstimator::update_mag_reference(double dt_s, double gyr_norm_rad_s) {
   s.mag_cand_time_s = 0.0;
 }
 
-void RobustEstimator::correct_heading(Vec3 mag_e, double dt_s) {
+void RobustEstimator::correct_heading(Vec3 mag_e, double dt_s, bool trusted) {
   RobustEstimatorState& s = state_;
   const double h = std::hypot(mag_e.x, mag_e.y);
   if (!(h > 1e-3 * norm(mag_e))) return;  // field (nearly) vertical: no heading information
   // North is +y in ENU: turn E' about up so the horizontal field points along +y.
   const double delta_mag = wrap_pi(0.5 * kPi - std::atan2(mag_e.y, mag_e.x));
   const double err = wrap_pi(delta_mag - s.delta_rad);
-  double k = gain_for(coeffs_.k_mag, coeffs_.dt_s, dt_s);
-  // First corrections average the field (k = 1, 1/2, 1/3, ...) until the filter gain takes over.
-  if (s.mag_heading_updates * k < 1.0) k = std::max(k, 1.0 / (s.mag_heading_updates + 1.0));
+  const double k_filter = gain_for(coeffs_.k_mag, coeffs_.dt_s, dt_s);
+  double k = k_filter;
+  // An alignment starts at once (k = 1), then averages the field (k = 1/2, 1/3, ...) until the
+  // filter gain takes over.
+  const bool restart = s.mag_heading_updates <= 0.0;
+  const bool averaging = s.mag_heading_updates * k < 1.0;
+  if (averaging) k = std::max(k, 1.0 / (s.mag_heading_updates + 1.0));
   s.mag_heading_updates = std::min(s.mag_heading_updates + 1.0, 1e12);
-  if (s.mag_recovery_time_s > 0.0) {
+  const bool recovering = s.mag_recovery_time_s > 0.0;
+  if (recovering) {
     k = std::min(1.0, k * params_.mag_rejection_factor);
     s.mag_recovery_time_s = std::max(0.0, s.mag_recovery_time_s - dt_s);
   }
   s.delta_rad = wrap_pi(s.delta_rad + k * err);
+  if (restart && s.heading_output) {  // the heading frame moved under an orientation already output
+    s.heading_step_rad = wrap_pi(s.heading_step_rad + k * err);
+    ++s.heading_alignments;
+  }
+  // In steady state the correction rate k err / dt is the vertical drift the bias error causes.
+  if (trusted && !averaging && !recovering && !s.rest && params_.mag_bias_estimation && dt_s > 0.0)
+    update_mag_bias(k_filter * err / dt_s, dt_s);
+}
+
+void RobustEstimator::update_mag_bias(double omega_h_rad_s, double dt_s) {
+  RobustEstimatorState& s = state_;
+  // A vertical bias error e_v (earth frame) turns the estimate about up at e_v; the correction
+  // turns delta back: omega_h = -e_v. Measurement of (R b)_z: lp(u . b) - omega_h, with u the
+  // sensor's up direction (row 3 of R) low-passed like the correction ages (tau_mag).
+  const Mat3 r = rotation_matrix(s.q_acc * s.q_gyr);
+  const std::array<double, 4> x{r[6], r[7], r[8], r[6] * s.bias_rad_s.x + r[7] * s.bias_rad_s.y + r[8] * s.bias_rad_s.z};
+  const double k = gain_for(coeffs_.k_mag, coeffs_.dt_s, dt_s);
+  for (std::size_t i = 0; i < x.size(); ++i)
+    s.mag_bias_lp[i] = s.mag_bias_lp_set ? s.mag_bias_lp[i] + k * (x[i] - s.mag_bias_lp[i]) : x[i];
+  s.mag_bias_lp_set = true;
+  const Vec3 hu{s.mag_bias_lp[0], s.mag_bias_lp[1], s.mag_bias_lp[2]};
+  const double nu = s.mag_bias_lp[3] - omega_h_rad_s - dot(hu, s.bias_rad_s);
+  // Integral step along the (low-passed) up direction: weaker when the hand turned a lot, and
+  // scaled by how uncertain that bias component still is (u^T P u relative to the initial
+  // variance): a bias measured at rest is not dragged by the heading correction's transients.
+  const Mat3& p = s.bias_p;
+  const double pu = hu.x * (p[0] * hu.x + p[1] * hu.y + p[2] * hu.z) + hu.y * (p[3] * hu.x + p[4] * hu.y + p[5] * hu.z) +
+                    hu.z * (p[6] * hu.x + p[7] * hu.y + p[8] * hu.z);
+  const double weight = coeffs_.bias_p0 > 0.0 ? std::min(1.0, pu / coeffs_.bias_p0) : 1.0;
+  const double ki = coeffs_.dt_s > 0.0 ? weight * coeffs_.k_mag_bias * dt_s / coeffs_.dt_s : 0.0;
+  const double clip = params_.bias_clip_deg_s * kDegToRad;
+  const Vec3 b = s.bias_rad_s + hu * (ki * nu);
+  s.bias_rad_s = {clamp(b.x, -clip, clip), clamp(b.y, -clip, clip), clamp(b.z, -clip, clip)};
 }
 
 void RobustEstimator::update_mag(Vec3 mag_uT, double gyr_norm_rad_s, double dt_s) {
@@ -327,23 +378,28 @@ void RobustEstimator::update_mag(Vec3 mag_uT, double gyr_norm_rad_s, double dt_s
   }
   if (!params_.mag_disturbance_rejection) {
     s.mag_status = MagStatus::ok;
-    correct_heading(m_e, dt_s);
+    correct_heading(m_e, dt_s, true);
     return;
   }
   update_mag_reference(dt_s, gyr_norm_rad_s);
   if (!s.mag_ref_set) {
+    // Learning the reference: the heading is aligned to the steady candidate field at once and
+    // corrected smoothly (not trusted for the bias), so a pose captured now does not see a jump
+    // when the reference is set.
     s.mag_status = MagStatus::learning;
+    correct_heading(m_e, dt_s, false);
   } else if (s.mag_disturbed) {
     s.mag_status = s.mag_disturbed_time_s >= params_.mag_unusable_time_s ? MagStatus::unusable
                                                                         : MagStatus::disturbed;
   } else {
     s.mag_status = MagStatus::ok;
-    correct_heading(m_e, dt_s);
+    correct_heading(m_e, dt_s, true);
   }
 }
 
 Quat RobustEstimator::update(const ImuSample& smp, double dt_s) {
   RobustEstimatorState& s = state_;
+  s.heading_step_rad = 0.0;
   const ScreenedSample sc = screen_sample(smp, dt_s, params_.limits, s.counters);
   if (!sc.integrate) return orientation();
   update_coefficients(dt_s);
@@ -378,6 +434,7 @@ Quat RobustEstimator::update(const ImuSample& smp, double dt_s) {
     state_.counters = c;
     ++state_.counters.numeric_resets;
   }
+  state_.heading_output = true;
   return orientation();
 }
 

@@ -89,4 +89,9 @@ Vec3 WristEstimator::bias_deg_s() const {
   return {};
 }
 
+double WristEstimator::heading_step_rad() const {
+  if (const auto* r = std::get_if<RobustEstimator>(&filter_)) return r->heading_step_rad();
+  return 0.0;
+}
+
 }  // namespace g2u

@@ -118,22 +118,91 @@ TEST(ReferencePose, ZeroBackPullsSlowlyOnlyWhenStillNearNeutralAndNotMoving) {
 }
 
 TEST(ReferencePose, QuasiStaticNeedsTheMinimumStillTime) {
-  // 10 ms frames; the hand moves (5 deg/s) only in the frame at 510 ms; a 480 ms frame gap at 1.5 s.
+  // 10 ms frames at 0.5 deg/s; a one-frame 5 deg/s blip at 300 ms (tremor-like: not movement); the
+  // hand moves at 5 deg/s from 510 to 810 ms; frames stop from 1.52 s to 2.0 s (gap > max_dt).
+  // The still test judges the rate after two 2 Hz first-order stages: above 3 deg/s from 650 ms
+  // to 900 ms (computed from a = 1 - exp(-2 pi 2 Hz 10 ms)), so quasi-static again 500 ms later.
   struct Check { std::uint64_t t_us; bool quasi_static; };
-  const Check checks[] = {{0, false},         {490'000, false},   {500'000, true},  {510'000, false},
-                          {1'010'000, false}, {1'020'000, true},  {1'020'000 + 480'000, false},
-                          {1'990'000, false}, {2'000'000, true}};
+  const Check checks[] = {{0, false},         {490'000, false},   {500'000, true},    {640'000, true},
+                          {650'000, false},   {900'000, false},   {1'400'000, false}, {1'410'000, true},
+                          {2'000'000, false}, {2'490'000, false}, {2'500'000, true}};
   ReferencePose rp;
   std::uint64_t t = 0;
   for (const Check& c : checks) {
     HandPose p;
-    const bool gap = c.t_us == 1'500'000;
-    if (gap) t = c.t_us;
     for (; t <= c.t_us; t += 10'000) {
-      p = rp.update(input(t, Quat{}, t == 510'000 ? Vec3{5, 0, 0} : Vec3{0.5, 0, 0}));
+      if (t > 1'520'000 && t < 2'000'000) t = 2'000'000;
+      const bool moving = (t >= 510'000 && t < 810'000) || t == 300'000;
+      p = rp.update(input(t, Quat{}, moving ? Vec3{5, 0, 0} : Vec3{0.5, 0, 0}));
     }
     EXPECT_EQ(p.quasi_static, c.quasi_static) << c.t_us;
   }
+}
+
+TEST(ReferencePose, TremorAndBiasAreStillMovementIsNot) {
+  // 3 s at 100 Hz; quasi-static at the end or not. Tremor: 0.2 deg at 9 Hz on every axis (11.3
+  // deg/s peak, physiological), far above the 3 deg/s threshold before the low-pass.
+  const double w = 2.0 * kPi * 9.0, tremor = 0.2 * w;  // deg/s peak
+  struct Case {
+    const char* what;
+    Vec3 bias;           // added to the rate
+    Vec3 bias_estimate;  // passed as wrist_bias_deg_s
+    double move_deg_s;   // slow movement about x
+    double wave_deg_s;   // 1 Hz waving about y, peak
+    bool quasi_static;
+  };
+  const Case cases[] = {
+      {"tremor and a small bias", {0, 0, -1.85}, {}, 0, 0, true},
+      {"tremor, large bias, estimated", {2.5, 0, -2.5}, {2.5, 0, -2.5}, 0, 0, true},
+      {"tremor, large bias, not estimated", {2.5, 0, -2.5}, {}, 0, 0, false},
+      {"slow movement", {}, {}, 5.0, 0, false},
+      {"waving the hand", {}, {}, 0, 20.0, false},
+  };
+  for (const Case& c : cases) {
+    ReferencePose rp;
+    HandPose p;
+    for (std::uint64_t t = 0; t <= 3'000'000u; t += 10'000) {
+      const double ts = static_cast<double>(t) * 1e-6;
+      const Vec3 rate = Vec3{tremor * std::cos(w * ts), tremor * std::cos(1.07 * w * ts + 1.0),
+                             tremor * std::cos(0.95 * w * ts + 2.0)} +
+                        c.bias + Vec3{c.move_deg_s, c.wave_deg_s * std::sin(2.0 * kPi * ts), 0};
+      ReferencePoseInput in = input(t, Quat{}, rate);
+      in.wrist_bias_deg_s = c.bias_estimate;
+      p = rp.update(in);
+    }
+    EXPECT_EQ(p.quasi_static, c.quasi_static) << c.what;
+  }
+}
+
+TEST(ReferencePose, HeadingStepTurnsTheReferenceWithTheEstimator) {
+  // The estimator turns its earth frame by +30 deg about up (a magnetometer alignment): the same
+  // hand now reads 30 deg further counter-clockwise, and the relative attitude must not jump.
+  const Quat ref = deg_about({0, 1, 0}, 2.0);
+  const Quat hand = deg_about({0, 0, 1}, 3.0) * deg_about({1, 0, 0}, 1.0);
+  const Quat turn = deg_about({0, 0, 1}, 30.0);
+  ReferencePose rp;
+  rp.set_reference(ref);
+  const HandPose before = rp.update(input(10'000, hand));
+  ReferencePoseInput in = input(20'000, turn * hand);
+  in.heading_step_rad = 30.0 * kDegToRad;
+  const HandPose after = rp.update(in);
+  EXPECT_NEAR(after.yaw_left_deg, before.yaw_left_deg, 1e-9);
+  EXPECT_NEAR(after.tilt_forward_deg, before.tilt_forward_deg, 1e-9);
+  EXPECT_NEAR(after.tilt_right_deg, before.tilt_right_deg, 1e-9);
+  EXPECT_EQ(rp.state().counters.heading_reanchors, 1u);
+  // Without the step the same input is a 30 deg yaw (and the lock engages).
+  ReferencePose plain;
+  plain.set_reference(ref);
+  plain.update(input(10'000, hand));
+  const HandPose jumped = plain.update(input(20'000, turn * hand));
+  EXPECT_GT(jumped.yaw_left_deg - before.yaw_left_deg, 29.0);
+  EXPECT_TRUE(jumped.finger_lock);
+  // No reference yet: nothing to turn, nothing counted.
+  ReferencePose none;
+  ReferencePoseInput first = input(10'000, hand);
+  first.heading_step_rad = 0.5;
+  none.update(first);
+  EXPECT_EQ(none.state().counters.heading_reanchors, 0u);
 }
 
 TEST(ReferencePose, FingerLockWhileOutsideDeadzoneAndForTheHoldOff) {
