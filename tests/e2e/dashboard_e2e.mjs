@@ -156,7 +156,8 @@ async function live_checks(page, base) {
   }
   check(moved >= 1.0, `live: after Takeoff the hand's tilt flies the UAV (${moved.toFixed(2)} m from home)`);
   await page.screenshot({ path: join(ART, 'live_flying.png') });
-  await page.click('body', { position: { x: 5, y: 700 } });
+  // the shortcut acts when no field has the focus (the takeoff altitude had it)
+  await page.evaluate(() => { if (document.activeElement instanceof HTMLElement) document.activeElement.blur(); });
   await page.keyboard.press('Space');
   let held = false;
   for (let i = 0; i < 20 && !held; i++) {
