@@ -173,6 +173,10 @@ class MavlinkLink final : public UavLink {
     for (const auto& f : out.frames) send(f);
     note_setpoints(gcs_.counters().setpoints_sent - sent_before, now_us);
     for (const mavlink::CommandResult& r : out.results) {
+      // A refused takeoff must not hand control back to OFFBOARD when the vehicle later flies.
+      if (r.command == mavlink::kCmdNavTakeoff && r.outcome != mavlink::CommandOutcome::accepted) {
+        takeoff_pending_ = false;
+      }
       auto it = pending_.find(r.ticket);
       if (it == pending_.end()) continue;
       if (it->second) it->second(result_of(r));

@@ -138,6 +138,8 @@ void GcsProtocol::on_connected(TimeUs now_us) {
   telemetry_ = Telemetry{};
   home_known_ = false;
   pending_events_.push_back(GcsEvent::link_up);
+  // Greet the vehicle at once: PX4 refuses to arm until it has heard a GCS heartbeat.
+  next_heartbeat_us_ = now_us;
   for (const MessageInterval& mi : params_.intervals) {
     set_message_interval(mi.msgid, mi.interval_us, now_us);
   }
