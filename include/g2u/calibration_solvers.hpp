@@ -30,15 +30,29 @@ struct SolveResult {
 
 // ---- Gyro bias from a still window ------------------------------------------------------------
 
+/// A resting human hand trembles (8-12 Hz, up to ~0.2 deg: 11 deg/s peak) but does not move: the
+/// movement checks judge the signals below the tremor band, and the bias is the window mean
+/// whatever the tremor (it has zero mean).
 struct GyroBiasParams {
   std::size_t min_samples = 100;     ///< fewer samples: too_few_samples. Default 100 (1 s at 100 Hz).
-  double max_gyro_std_deg_s = 1.0;   ///< per-axis gyro std-dev above this: moving. Default 1 deg/s.
-  double max_acc_std_g = 0.02;       ///< per-axis acc std-dev above this: moving. Default 0.02 g.
+  /// Rate of the samples, Hz: sets the low-pass and the rotation integral (the wizard passes the
+  /// measured rate). Default 100 Hz.
+  double sample_rate_hz = 100.0;
+  /// Cut-off of the low-pass (two first-order stages) applied before the std-dev checks, Hz; below
+  /// the tremor band. 0 = raw samples. Default 2 Hz.
+  double tremor_cutoff_hz = 2.0;
+  double max_gyro_std_deg_s = 1.0;   ///< per-axis std-dev of the low-passed gyro above this: moving. Default 1 deg/s.
+  double max_acc_std_g = 0.02;       ///< per-axis std-dev of the low-passed acc above this: moving. Default 0.02 g.
+  /// The hand turned: largest angle of the integrated rate (window mean removed) from the start
+  /// of the window above this: moving (a slow sway the std-dev check misses). A resting hand
+  /// turns well under 1 deg (tremor ~0.2 deg); the glove's own boot zero-offset, applied ~1 s
+  /// after power-up, shifts the mean rate once and reads as ~2 deg over 5 s. Default 5 deg.
+  double max_rotation_deg = 5.0;
   double max_bias_deg_s = 30.0;      ///< |bias| component above this: bias_implausible. Default 30 deg/s.
 };
 
 /// Mean gyro over a still window of raw samples (sensor frame). quality = RMS over axes of the
-/// gyro std-dev, deg/s.
+/// raw gyro std-dev (noise and tremor), deg/s.
 SolveResult<Vec3> solve_gyro_bias(std::span<const ImuSample> samples, const GyroBiasParams& params = {});
 
 // ---- Neutral reference pose -------------------------------------------------------------------

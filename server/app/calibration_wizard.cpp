@@ -150,7 +150,10 @@ void CalibrationWizard::solve_gyro_bias(Step& step) {
   double worst = 0.0;
   for (int i = 0; i < kImuCount; ++i) {
     if (!present_[static_cast<std::size_t>(i)]) continue;
-    const auto r = g2u::solve_gyro_bias(imu_samples_[static_cast<std::size_t>(i)]);
+    const auto& samples = imu_samples_[static_cast<std::size_t>(i)];
+    GyroBiasParams gp;  // the solver's low-pass and rotation integral need the frame rate
+    if (samples.size() > 1 && step.duration_s > 0.0) gp.sample_rate_hz = static_cast<double>(samples.size()) / step.duration_s;
+    const auto r = g2u::solve_gyro_bias(samples, gp);
     if (!r.ok) {
       report(step, r, "deg/s");
       step.detail = std::string(kImuNames[static_cast<std::size_t>(i)]) + ": " + r.detail;

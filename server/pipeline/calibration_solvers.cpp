@@ -51,6 +51,40 @@ double rms_of(Vec3 v) { return std::sqrt((v.x * v.x + v.y * v.y + v.z * v.z) / 3
 
 }  // namespace
 
+namespace {
+
+/// Movement measures of a window: std-dev of gyro and acc below the tremor band, and the largest
+/// excursion of the integrated rate (mean removed), deg.
+struct Movement {
+  Vec3 gyr_lp_std_deg_s;
+  Vec3 acc_lp_std_g;
+  double rotation_deg = 0.0;
+};
+
+Movement movement_of(std::span<const ImuSample> samples, Vec3 gyr_mean, Vec3 acc_mean, const GyroBiasParams& p) {
+  const double dt = p.sample_rate_hz > 0.0 ? 1.0 / p.sample_rate_hz : 0.01;
+  const double a = p.tremor_cutoff_hz > 0.0 ? 1.0 - std::exp(-2.0 * kPi * p.tremor_cutoff_hz * dt) : 1.0;
+  // Both stages start at the window mean: no start-up transient from where the tremor happened to be.
+  Vec3 g1 = gyr_mean, g2 = gyr_mean, a1 = acc_mean, a2 = acc_mean, angle_deg;
+  AxisStats g_lp, a_lp;
+  Movement m;
+  for (const ImuSample& s : samples) {
+    g1 = g1 + (s.gyr_deg_s - g1) * a;
+    g2 = g2 + (g1 - g2) * a;
+    a1 = a1 + (s.acc_g - a1) * a;
+    a2 = a2 + (a1 - a2) * a;
+    g_lp.add(g2);
+    a_lp.add(a2);
+    angle_deg = angle_deg + (s.gyr_deg_s - gyr_mean) * dt;  // small angles: the vector sum
+    m.rotation_deg = std::max(m.rotation_deg, norm(angle_deg));
+  }
+  m.gyr_lp_std_deg_s = g_lp.std_dev();
+  m.acc_lp_std_g = a_lp.std_dev();
+  return m;
+}
+
+}  // namespace
+
 SolveResult<Vec3> solve_gyro_bias(std::span<const ImuSample> samples, const GyroBiasParams& p) {
   if (samples.size() < p.min_samples) {
     return refuse<Vec3>("too_few_samples", fmt("%.0f samples < %.0f", static_cast<double>(samples.size()),
@@ -63,11 +97,16 @@ SolveResult<Vec3> solve_gyro_bias(std::span<const ImuSample> samples, const Gyro
     acc.add(s.acc_g);
   }
   const double quality = rms_of(gyr.std_dev());
-  if (max_of(gyr.std_dev()) > p.max_gyro_std_deg_s) {
-    return refuse<Vec3>("moving", fmt("gyro std-dev %.2f deg/s > %.2f", max_of(gyr.std_dev()), p.max_gyro_std_deg_s), quality);
+  // Refuse movement, not tremor: every check looks below the tremor band or at the net rotation.
+  const Movement m = movement_of(samples, gyr.mean, acc.mean, p);
+  if (max_of(m.gyr_lp_std_deg_s) > p.max_gyro_std_deg_s) {
+    return refuse<Vec3>("moving", fmt("low-passed gyro std-dev %.2f deg/s > %.2f", max_of(m.gyr_lp_std_deg_s), p.max_gyro_std_deg_s), quality);
   }
-  if (max_of(acc.std_dev()) > p.max_acc_std_g) {
-    return refuse<Vec3>("moving", fmt("acc std-dev %.4f g > %.4f", max_of(acc.std_dev()), p.max_acc_std_g), quality);
+  if (max_of(m.acc_lp_std_g) > p.max_acc_std_g) {
+    return refuse<Vec3>("moving", fmt("low-passed acc std-dev %.4f g > %.4f", max_of(m.acc_lp_std_g), p.max_acc_std_g), quality);
+  }
+  if (m.rotation_deg > p.max_rotation_deg) {
+    return refuse<Vec3>("moving", fmt("the hand turned %.2f deg > %.2f", m.rotation_deg, p.max_rotation_deg), quality);
   }
   const Vec3 b = gyr.mean;
   if (std::max({std::fabs(b.x), std::fabs(b.y), std::fabs(b.z)}) > p.max_bias_deg_s) {

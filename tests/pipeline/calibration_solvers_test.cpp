@@ -46,14 +46,19 @@ TEST(GyroBiasSolver, RefusesWithReason) {
   };
   auto rotating = still_window(300, {0, 0, 0}, 0.1, 0.003, 2);
   for (std::size_t i = 0; i < rotating.size(); ++i) rotating[i].gyr_deg_s.z += 20.0 * std::sin(0.05 * static_cast<double>(i));
-  auto shaken = still_window(300, {0, 0, 0}, 0.1, 0.003, 3);
-  for (std::size_t i = 0; i < shaken.size(); ++i) shaken[i].acc_g.x += 0.2 * std::sin(0.3 * static_cast<double>(i));
+  auto shaken = still_window(300, {0, 0, 0}, 0.1, 0.003, 3);  // 0.2 g at 0.8 Hz (100 Hz samples)
+  for (std::size_t i = 0; i < shaken.size(); ++i) shaken[i].acc_g.x += 0.2 * std::sin(0.05 * static_cast<double>(i));
+  // A slow sway over 20 s: 1 deg/s peak (below the std-dev limit) but the hand turns 6.4 deg.
+  auto swaying = still_window(2000, {0.5, 0, 0}, 0.1, 0.003, 7);
+  for (std::size_t i = 0; i < swaying.size(); ++i)
+    swaying[i].gyr_deg_s.z += std::sin(2.0 * g2u::kPi * 0.05 * 0.01 * static_cast<double>(i));
   auto with_nan = still_window(300, {0, 0, 0}, 0.1, 0.003, 4);
   with_nan[17].gyr_deg_s.y = std::nan("");
   const Case cases[] = {
       {"too few", still_window(50, {0, 0, 0}, 0.1, 0.003, 5), "too_few_samples"},
       {"gyro moving", rotating, "moving"},
       {"acc moving", shaken, "moving"},
+      {"slow sway", swaying, "moving"},
       {"nan", with_nan, "non_finite"},
       {"huge bias", still_window(300, {45, 0, 0}, 0.1, 0.003, 6), "bias_implausible"},
   };
@@ -62,6 +67,40 @@ TEST(GyroBiasSolver, RefusesWithReason) {
     EXPECT_FALSE(r.ok) << c.name;
     EXPECT_EQ(r.reason, c.reason) << c.name << ": " << r.detail;
     EXPECT_FALSE(r.detail.empty()) << c.name;
+  }
+}
+
+TEST(GyroBiasSolver, TremorIsNotMovement) {
+  // A resting hand: physiological tremor (0.2 deg at ~9 Hz per axis, 11 deg/s peak; raw std-dev
+  // ~8 deg/s) on top of the bias, and the acc wobbling with the tilt (0.2 deg: 0.0035 g). The bias
+  // is the window mean whatever the tremor.
+  struct Case {
+    double rate_hz;
+    double tremor_deg;
+    double freq_hz;
+  };
+  const Case cases[] = {{100.0, 0.2, 9.0}, {200.0, 0.2, 8.0}, {200.0, 0.05, 11.0}, {50.0, 0.15, 10.0}};
+  const Vec3 bias{-1.2, -1.4, -1.85};
+  for (const Case& c : cases) {
+    auto w = still_window(static_cast<std::size_t>(3.0 * c.rate_hz), bias, 0.1, 0.003, 9);
+    const double om = 2.0 * g2u::kPi * c.freq_hz, amp = c.tremor_deg * om;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      const double t = static_cast<double>(i) / c.rate_hz;
+      w[i].gyr_deg_s = w[i].gyr_deg_s + Vec3{amp * std::cos(om * t), amp * std::cos(1.07 * om * t + 1.0),
+                                             amp * std::cos(0.94 * om * t + 2.0)};
+      w[i].acc_g.x += c.tremor_deg * g2u::kDegToRad * std::sin(om * t);
+    }
+    g2u::GyroBiasParams p;
+    p.sample_rate_hz = c.rate_hz;
+    const auto r = g2u::solve_gyro_bias(w, p);
+    ASSERT_TRUE(r.ok) << c.rate_hz << " Hz " << c.tremor_deg << " deg: " << r.reason << ": " << r.detail;
+    // Incomplete tremor cycles leave at most (angle swing / window) per axis: 2 * tremor / 3 s.
+    EXPECT_LT(g2u::norm(r.value - bias), std::sqrt(3.0) * 2.0 * c.tremor_deg / 3.0 + 0.02) << c.rate_hz;
+    EXPECT_GT(r.quality, c.tremor_deg * om * 0.5) << c.rate_hz;  // quality reports the tremor
+    // The old rule (raw per-axis std-dev <= 1 deg/s) refuses every one of these windows.
+    g2u::GyroBiasParams raw = p;
+    raw.tremor_cutoff_hz = 0.0;
+    EXPECT_EQ(g2u::solve_gyro_bias(w, raw).reason, "moving") << c.rate_hz;
   }
 }
 

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "g2u/madgwick.hpp"
 #include "pipeline/synthetic_imu.hpp"
@@ -381,6 +382,128 @@ TEST(RobustEstimator, DeterministicAndReplayableFromSavedState) {
   d.reset();
   EXPECT_EQ(d.orientation(), Quat{});
   EXPECT_EQ(d.state().counters.updates, 0u);
+}
+
+TEST(RobustEstimator, RestIsDetectedThroughTremor) {
+  // A resting human hand: 0.2 deg of physiological tremor at ~9 Hz on every axis (11 deg/s peak,
+  // far above the 2 deg/s rest threshold on raw rates), and the bias a failed boot zero-offset
+  // leaves (per axis within the 2 deg/s clip, 2.6 deg/s in norm).
+  const Vec3 bias{-1.2, -1.4, -1.85};
+  SynthSpec sp;
+  sp.rate_hz = 200.0;
+  sp.duration_s = 10.0;
+  sp.q0 = from_euler({0.1, -0.05, 0.7});
+  sp.gyr_bias_deg_s = bias;
+  sp.omega_deg_s = [](double t) {
+    const double w = 2.0 * kPi * 9.0, a = 0.2 * w;
+    return Vec3{a * std::cos(w * t), a * std::cos(1.07 * w * t + 1.0), a * std::cos(0.94 * w * t + 2.0)};
+  };
+  const auto v = synthesize(sp);
+  RobustEstimator f;
+  RobustEstimatorParams raw;
+  raw.rest_tremor_cutoff_hz = 0.0;  // VQF's detector on raw rates
+  RobustEstimator g(raw);
+  double first_rest_s = -1.0;
+  for (const auto& s : v) {
+    f.update(s.s, 0.005);
+    g.update(s.s, 0.005);
+    if (first_rest_s < 0.0 && f.at_rest()) first_rest_s = s.t_s;
+  }
+  EXPECT_TRUE(f.at_rest());
+  EXPECT_GT(first_rest_s, 1.4);  // rest_min_time_s = 1.5 s of rest conditions first
+  EXPECT_LT(first_rest_s, 3.0);  // + the 0.5 s start of the rest low-pass
+  EXPECT_LT(norm(f.bias_deg_s() - bias), 0.05);
+  EXPECT_FALSE(g.at_rest());
+  EXPECT_GT(norm(g.bias_deg_s() - bias), 1.0);  // its z bias stays unobserved
+}
+
+TEST(RobustEstimator, HeadingIsAlignedFromTheFirstSampleWithoutALaterJump) {
+  // The first magnetometer sample aligns the heading at once; learning the reference (5 s) then
+  // changes nothing: no step between outputs, and no heading re-alignment is reported.
+  for (double yaw : {0.0, 2.0, -2.9}) {
+    SynthSpec sp;
+    sp.rate_hz = 100.0;
+    sp.duration_s = 12.0;
+    sp.q0 = from_euler({0.2, -0.1, yaw});
+    const auto v = synthesize(sp);
+    RobustEstimator f;
+    Quat prev = f.update(v[0].s, 0.01);
+    EXPECT_LT(heading_error_deg(prev, v[0].truth), 0.01) << yaw;
+    double max_step = 0.0;
+    for (std::size_t i = 1; i < v.size(); ++i) {
+      const Quat q = f.update(v[i].s, 0.01);
+      max_step = std::max(max_step, total_error_deg(q, prev));
+      EXPECT_EQ(f.heading_step_rad(), 0.0) << yaw << " at " << v[i].t_s;
+      prev = q;
+    }
+    EXPECT_LT(max_step, 0.01) << yaw;
+    EXPECT_EQ(f.mag_status(), MagStatus::ok) << yaw;
+    EXPECT_EQ(f.state().heading_alignments, 0u) << yaw;
+  }
+}
+
+TEST(RobustEstimator, LateOrChangedFieldIsAReportedHeadingStep) {
+  // 6-axis for the first 2 s (heading from the start: 0 while the sensor faces 1.5 rad), then the
+  // magnetometer: the heading frame turns by ~1.5 rad in one step, reported. A different field at
+  // 3.5 s, while the first reference is still being learned, restarts the alignment: a second step.
+  SynthSpec sp;
+  sp.rate_hz = 100.0;
+  sp.duration_s = 12.0;
+  sp.q0 = from_euler({0.0, 0.0, 1.5});
+  sp.mag_extra_uT = [](double t, Quat q) { return t > 3.5 ? rotate(conj(q), Vec3{30.0, 0.0, 0.0}) : Vec3{}; };
+  auto v = synthesize(sp);
+  for (auto& s : v) s.s.has_mag = s.t_s > 2.0;
+  RobustEstimator f;
+  std::vector<double> steps;
+  for (const auto& s : v) {
+    const Quat before = f.orientation();
+    const Quat q = f.update(s.s, 0.01);
+    if (f.heading_step_rad() != 0.0) {
+      steps.push_back(f.heading_step_rad());
+      // The step is exactly the turn of the earth frame between the two outputs.
+      EXPECT_LT(total_error_deg(q, from_axis_angle({0, 0, 1}, f.heading_step_rad()) * before), 1e-6);
+    }
+  }
+  ASSERT_EQ(steps.size(), 2u);
+  EXPECT_NEAR(steps[0], 1.5, 0.01);
+  // 30 uT east added to 20 uT north (norm +20 %: a different field) points atan(30 / 20) = 56 deg
+  // east of north; making it "north" turns the frame counter-clockwise by as much.
+  EXPECT_NEAR(steps[1], std::atan(30.0 / 20.0), 0.02);
+  EXPECT_EQ(f.state().heading_alignments, 2u);
+}
+
+TEST(RobustEstimator, VerticalBiasFromTheHeadingCorrectionInMotion) {
+  // A hand that keeps turning about the vertical (never at rest, level): the accelerometer
+  // cannot see a vertical bias, the heading loop alone leaves bias * tau_mag (13.5 deg) of error;
+  // its integral (mag_bias_time_s = 100 s) learns the bias and removes it.
+  SynthSpec sp;
+  sp.rate_hz = 100.0;
+  sp.duration_s = 400.0;
+  sp.gyr_bias_deg_s = {0.0, 0.0, 1.5};
+  sp.omega_deg_s = [](double t) { return Vec3{0.0, 0.0, 40.0 * std::sin(2.0 * kPi * 0.11 * t)}; };
+  const auto v = synthesize(sp);
+  RobustEstimator f;
+  RobustEstimatorParams p_off;
+  p_off.mag_bias_estimation = false;
+  RobustEstimator g(p_off);
+  double sq = 0.0, sq_off = 0.0;
+  int n = 0;
+  bool rested = false;
+  for (const auto& s : v) {
+    f.update(s.s, 0.01);
+    g.update(s.s, 0.01);
+    rested = rested || f.at_rest();
+    if (s.t_s > 300.0) {
+      sq += std::pow(heading_error_deg(f.orientation(), s.truth), 2);
+      sq_off += std::pow(heading_error_deg(g.orientation(), s.truth), 2);
+      ++n;
+    }
+  }
+  EXPECT_FALSE(rested);
+  EXPECT_NEAR(g.bias_deg_s().z, 0.0, 0.2);  // without it: unobserved
+  EXPECT_NEAR(f.bias_deg_s().z, 1.5, 0.25);
+  EXPECT_GT(std::sqrt(sq_off / n), 8.0);
+  EXPECT_LT(std::sqrt(sq / n), 0.25 * std::sqrt(sq_off / n));
 }
 
 TEST(RobustEstimator, JitteryTimeStepsAreFine) {
