@@ -10,6 +10,7 @@
 #include "app/cli.hpp"
 #include "app/clock.hpp"
 #include "app/commands.hpp"
+#include "app/worlds.hpp"
 #include "uav/drone_sim.hpp"
 #include "uav/mavlink_link.hpp"
 #include "uav/sim/world.hpp"
@@ -33,15 +34,6 @@ const char* kUsage =
     "  --loss P         drop each datagram, in and out, with probability P in [0, 1) (default 0)\n"
     "  --seed N         seed of the loss draws (default 1)\n";
 
-sim::World load_world(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (path.find('/') == std::string::npos && path.find(".json") == std::string::npos) {
-    path = std::string(G2U_DATA_DIR) + "/worlds/" + path + ".json";
-  }
-  sim::WorldLoad w = sim::load_world_file(path);
-  if (!w.world) throw std::runtime_error("world: " + w.error);
-  return *w.world;
-}
 
 /// SplitMix64: a seeded, platform-independent loss draw.
 class LossDraw {

@@ -10,6 +10,7 @@
 #include "app/clock.hpp"
 #include "app/commands.hpp"
 #include "app/files.hpp"
+#include "app/worlds.hpp"
 #include "app/haptic_json.hpp"
 #include "glove/glove_socket.hpp"
 #include "glove/scenario.hpp"
@@ -24,15 +25,6 @@ namespace g2u::app {
 
 namespace {
 
-sim::World load_world(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (path.find('/') == std::string::npos && path.find(".json") == std::string::npos) {
-    path = std::string(G2U_DATA_DIR) + "/worlds/" + path + ".json";
-  }
-  sim::WorldLoad w = sim::load_world_file(path);
-  if (!w.world) throw std::runtime_error("world: " + w.error);
-  return *w.world;
-}
 
 nlohmann::json sim_event_json(const sim::SimEvent& e) {
   return {{"event", sim::to_string(e.kind)}, {"name", e.name},

@@ -6,6 +6,7 @@
 #include "api/http_server.hpp"
 #include "api/snapshot_json.hpp"
 #include "app/engine.hpp"
+#include "app/route_util.hpp"
 
 namespace g2u::app {
 
@@ -15,28 +16,6 @@ using api::HttpRequest;
 using api::HttpResponse;
 using api::json_error;
 using nlohmann::json;
-
-HttpResponse ok(const json& body, int status = 200) {
-  HttpResponse r;
-  r.status = status;
-  r.body = body.dump();
-  return r;
-}
-
-/// Parses a JSON object body; an empty body is an empty object.
-std::optional<json> parse_body(const HttpRequest& req, HttpResponse& error) {
-  if (req.body.empty()) return json::object();
-  json j = json::parse(req.body, nullptr, false);
-  if (j.is_discarded()) {
-    error = json_error(400, "malformed_json", "the request body is not valid JSON");
-    return std::nullopt;
-  }
-  if (!j.is_object()) {
-    error = json_error(400, "wrong_type", "the request body must be a JSON object");
-    return std::nullopt;
-  }
-  return j;
-}
 
 /// Runs f on the loop; a loop that does not answer is a 503, not a hung request.
 template <class F>
@@ -53,7 +32,7 @@ HttpResponse action_route(Engine& engine, uav::Action action, double param) {
     if (auto refused = engine.uav_action(action, param)) {
       return json_error(409, refused->code, refused->message);
     }
-    return ok({{"action", uav::to_string(action)}, {"status", "requested"}}, 202);
+    return json_ok({{"action", uav::to_string(action)}, {"status", "requested"}}, 202);
   });
 }
 
@@ -69,7 +48,7 @@ void register_uav_routes(api::HttpServer& http, Engine& engine) {
   }
   http.route("POST", "/api/uav/takeoff", [&engine](const HttpRequest& req) {
     HttpResponse err;
-    auto body = parse_body(req, err);
+    auto body = json_object_body(req, err);
     if (!body) return err;
     double alt_m = engine.call([&engine] { return engine.config().takeoff_alt_m; });
     if (body->contains("alt_m")) {
@@ -86,11 +65,11 @@ void register_uav_routes(api::HttpServer& http, Engine& engine) {
 
 void register_config_routes(api::HttpServer& http, Engine& engine) {
   http.route("GET", "/api/config", [&engine](const HttpRequest&) {
-    return on_loop(engine, [&engine] { return ok(to_json(engine.config())); });
+    return on_loop(engine, [&engine] { return json_ok(to_json(engine.config())); });
   });
   http.route("PUT", "/api/config", [&engine](const HttpRequest& req) {
     HttpResponse err;
-    auto body = parse_body(req, err);
+    auto body = json_object_body(req, err);
     if (!body) return err;
     return on_loop(engine, [&engine, &body] {
       const ConfigErrors errors = engine.set_config(*body);
@@ -102,14 +81,14 @@ void register_config_routes(api::HttpServer& http, Engine& engine) {
         r.body = j.dump();
         return r;
       }
-      return ok(to_json(engine.config()));
+      return json_ok(to_json(engine.config()));
     });
   });
 }
 
 void register_calibration_routes(api::HttpServer& http, Engine& engine) {
   http.route("GET", "/api/calibration", [&engine](const HttpRequest&) {
-    return on_loop(engine, [&engine] { return ok(engine.wizard().to_json()); });
+    return on_loop(engine, [&engine] { return json_ok(engine.wizard().to_json()); });
   });
   http.route("POST", "/api/calibration/([a-z_]+)/start", [&engine](const HttpRequest& req) {
     const std::string step = req.params.at(0);
@@ -117,7 +96,7 @@ void register_calibration_routes(api::HttpServer& http, Engine& engine) {
       if (const auto refused = engine.start_calibration(step)) {
         return json_error(refused->status, refused->code, refused->message, "step");
       }
-      return ok(engine.wizard().to_json(), 202);
+      return json_ok(engine.wizard().to_json(), 202);
     });
   });
   http.route("POST", "/api/calibration/save", [&engine](const HttpRequest&) {
@@ -126,7 +105,7 @@ void register_calibration_routes(api::HttpServer& http, Engine& engine) {
         return json_error(409, "calibration_incomplete",
                           "finish every required step before saving: " + engine.wizard().missing_steps());
       }
-      return ok(engine.save_calibration());
+      return json_ok(engine.save_calibration());
     });
   });
 }
@@ -135,15 +114,15 @@ void register_calibration_routes(api::HttpServer& http, Engine& engine) {
 
 void register_routes(api::HttpServer& http, Engine& engine) {
   http.route("GET", "/api/info", [&engine](const HttpRequest&) {
-    return on_loop(engine, [&engine] { return ok(engine.info()); });
+    return on_loop(engine, [&engine] { return json_ok(engine.info()); });
   });
   http.route("GET", "/api/state", [&engine](const HttpRequest&) {
-    return on_loop(engine, [&engine] { return ok(api::to_json(engine.snapshot())); });
+    return on_loop(engine, [&engine] { return json_ok(api::to_json(engine.snapshot())); });
   });
   http.route("POST", "/api/pose/reset", [&engine](const HttpRequest&) {
     return on_loop(engine, [&engine] {
       engine.reset_pose();
-      return ok({{"status", "requested"}, {"message", "the next glove frame becomes the neutral pose"}}, 202);
+      return json_ok({{"status", "requested"}, {"message", "the next glove frame becomes the neutral pose"}}, 202);
     });
   });
   register_uav_routes(http, engine);

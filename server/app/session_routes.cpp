@@ -3,9 +3,12 @@
 
 #include <charconv>
 #include <sstream>
+#include <thread>
 
 #include "api/http_server.hpp"
 #include "app/engine.hpp"
+#include "app/route_util.hpp"
+#include "app/worlds.hpp"
 #include "storage/session_store.hpp"
 #include "uav/sim/world.hpp"
 
@@ -17,13 +20,6 @@ using api::HttpRequest;
 using api::HttpResponse;
 using api::json_error;
 using nlohmann::json;
-
-HttpResponse ok(const json& body, int status = 200) {
-  HttpResponse r;
-  r.status = status;
-  r.body = body.dump();
-  return r;
-}
 
 std::optional<std::int64_t> parse_id(const std::string& s) {
   std::int64_t v = 0;
@@ -60,11 +56,7 @@ json ned(Vec3 v) { return json::array({v.x, v.y, v.z}); }
 // graspable objects and the geofence. `name_or_path` is what --world was given (the session's
 // config snapshot), resolved as the engine does. An unreadable file gives {"name", "error"}.
 json world_json(const std::string& name_or_path) {
-  std::string path = name_or_path;
-  if (path.find('/') == std::string::npos && path.find(".json") == std::string::npos) {
-    path = std::string(G2U_DATA_DIR) + "/worlds/" + path + ".json";
-  }
-  const sim::WorldLoad load = sim::load_world_file(path);
+  const sim::WorldLoad load = sim::load_world_file(world_path(name_or_path));
   if (!load.world) return {{"name", name_or_path}, {"error", load.error}, {"obstacles", json::array()}};
   const sim::World& w = *load.world;
   json obstacles = json::array();
@@ -111,14 +103,17 @@ HttpResponse no_session(std::int64_t id) {
   return json_error(404, "not_found", "no session " + std::to_string(id), "id");
 }
 
+// What the session routes share; every route holds it, so it lives as long as the server.
 struct Context {
   Engine& engine;
-  storage::SessionStore* store;
+  std::unique_ptr<storage::SessionStore> owned_store;
+  storage::SessionStore* store = nullptr;  ///< null when the console does not record
 };
+using ContextPtr = std::shared_ptr<Context>;
 
 // Wraps a handler that needs a session id and the store.
 template <class F>
-api::HttpServer::Handler with_session(Context* ctx, F f) {
+api::HttpServer::Handler with_session(const ContextPtr& ctx, F f) {
   return [ctx, f](const HttpRequest& req) -> HttpResponse {
     if (ctx->store == nullptr) return json_error(404, "not_recording", "this console does not record sessions (--no-record)");
     const auto id = parse_id(req.params.at(0));
@@ -131,7 +126,7 @@ api::HttpServer::Handler with_session(Context* ctx, F f) {
   };
 }
 
-HttpResponse series(Context* ctx, const HttpRequest& req, std::int64_t id) {
+HttpResponse series(const ContextPtr& ctx, const HttpRequest& req, std::int64_t id) {
   std::string error;
   const auto from = parse_number(req, "from", error);
   const auto to = parse_number(req, "to", error);
@@ -151,10 +146,10 @@ HttpResponse series(Context* ctx, const HttpRequest& req, std::int64_t id) {
     return json_error(400, "unknown_series", e.what(), "names");
   }
   if (!r) return no_session(id);
-  return ok(*r);
+  return json_ok(*r);
 }
 
-HttpResponse export_csv(Context* ctx, const HttpRequest& req, std::int64_t id) {
+HttpResponse export_csv(const ContextPtr& ctx, const HttpRequest& req, std::int64_t id) {
   const std::string stream = req.query_value("stream").value_or("telemetry");
   std::ostringstream out;
   if (!ctx->store->export_csv(id, stream, out)) return no_session(id);
@@ -169,17 +164,19 @@ HttpResponse export_csv(Context* ctx, const HttpRequest& req, std::int64_t id) {
 }  // namespace
 
 void register_session_routes(api::HttpServer& http, Engine& engine) {
-  static std::unique_ptr<storage::SessionStore> store;
-  if (!engine.options().db_path.empty()) store = std::make_unique<storage::SessionStore>(engine.options().db_path);
-  auto* ctx = new Context{engine, store.get()};  // lives as long as the process (routes keep it)
+  auto ctx = std::make_shared<Context>(Context{engine, nullptr, nullptr});
+  if (!engine.options().db_path.empty()) {
+    ctx->owned_store = std::make_unique<storage::SessionStore>(engine.options().db_path);
+    ctx->store = ctx->owned_store.get();
+  }
 
   http.route("GET", "/api/sessions", [ctx](const HttpRequest&) {
-    if (ctx->store == nullptr) return ok(json::array());
-    return ok(ctx->store->list());
+    if (ctx->store == nullptr) return json_ok(json::array());
+    return json_ok(ctx->store->list());
   });
   http.route("GET", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest&, std::int64_t id) {
     auto s = ctx->store->get(id);
-    return s ? ok(detail_with_world(std::move(*s))) : no_session(id);
+    return s ? json_ok(detail_with_world(std::move(*s))) : no_session(id);
   }));
   http.route("PUT", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) {
     const json body = json::parse(req.body, nullptr, false);
@@ -191,15 +188,23 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
       return json_error(400, "out_of_range", "notes are limited to 10000 characters", "notes");
     }
     if (!ctx->store->set_notes(id, body["notes"].get<std::string>())) return no_session(id);
-    return ok(*ctx->store->get(id));
+    return json_ok(*ctx->store->get(id));
   }));
   http.route("DELETE", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest&, std::int64_t id) {
     const auto running = ctx->engine.call([ctx] { return ctx->engine.session_id(); });
     if (running && *running == id) {
       return json_error(409, "session_running", "session " + std::to_string(id) + " is being recorded: stop it first");
     }
-    if (!ctx->store->remove(id)) return no_session(id);
-    return ok({{"deleted", id}});
+    // A session the console has just stopped is closed by the writer thread within its flush
+    // interval: wait for that here (on this HTTP thread, never on the loop).
+    for (int attempt = 0; attempt < 40; ++attempt) {
+      if (ctx->store->remove(id)) return json_ok({{"deleted", id}});
+      const auto s = ctx->store->get(id);
+      if (!s) return no_session(id);
+      if (!s->value("live", false)) return json_error(500, "delete_failed", "session " + std::to_string(id) + " could not be deleted");
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    return json_error(409, "session_closing", "session " + std::to_string(id) + " is still being closed: try again");
   }));
   http.route("GET", "/api/sessions/(\\d+)/series", with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) {
     return series(ctx, req, id);
@@ -211,7 +216,7 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
     return ctx->engine.call([ctx] {
       const auto r = ctx->engine.start_session();
       if (!r.ok) return json_error(409, r.code, r.message);
-      return ok({{"session_id", *ctx->engine.session_id()}}, 201);
+      return json_ok({{"session_id", *ctx->engine.session_id()}}, 201);
     });
   });
   http.route("POST", "/api/sessions/(\\d+)/stop", [ctx](const HttpRequest& req) {
@@ -221,7 +226,7 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
       const auto running = ctx->engine.session_id();
       if (!running || *running != *id) return json_error(409, "not_running", "session " + std::to_string(*id) + " is not being recorded");
       ctx->engine.stop_session("stop");
-      return ok({{"stopped", *id}});
+      return json_ok({{"stopped", *id}});
     });
   });
 }

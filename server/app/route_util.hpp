@@ -1,0 +1,36 @@
+// Small helpers shared by the REST route files: JSON responses and request bodies.
+#pragma once
+
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "api/http_server.hpp"
+
+namespace g2u::app {
+
+/// A JSON response.
+inline api::HttpResponse json_ok(const nlohmann::json& body, int status = 200) {
+  api::HttpResponse r;
+  r.status = status;
+  r.body = body.dump();
+  return r;
+}
+
+/// The request body as a JSON object (an empty body is an empty object); on failure `error`
+/// holds the 400 to return.
+inline std::optional<nlohmann::json> json_object_body(const api::HttpRequest& req, api::HttpResponse& error) {
+  if (req.body.empty()) return nlohmann::json::object();
+  nlohmann::json j = nlohmann::json::parse(req.body, nullptr, false);
+  if (j.is_discarded()) {
+    error = api::json_error(400, "malformed_json", "the request body is not valid JSON");
+    return std::nullopt;
+  }
+  if (!j.is_object()) {
+    error = api::json_error(400, "wrong_type", "the request body must be a JSON object");
+    return std::nullopt;
+  }
+  return j;
+}
+
+}  // namespace g2u::app
