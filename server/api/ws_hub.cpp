@@ -47,6 +47,14 @@ struct WsHub::Impl {
     Server::connection_ptr con = server.get_con_from_hdl(hdl, ec);
     if (ec || !con) return;
     auto it = clients.find(hdl);
+    // Events are never skipped, but a client whose queue grows far past the limit is cut off, so
+    // memory stays bounded whatever it does.
+    if (con->get_buffered_amount() > 4 * options.max_buffered_bytes) {
+      if (it != clients.end()) clients.erase(it);
+      ++stats.clients_dropped;
+      con->terminate(ec);
+      return;
+    }
     if (droppable && con->get_buffered_amount() > options.max_buffered_bytes) {
       ++stats.messages_skipped;
       if (it != clients.end() && ++it->second >= options.max_skipped_in_a_row) {
@@ -72,7 +80,19 @@ WsHub::WsHub(asio::io_context& io, Options options, Authorizer authorize)
   s.init_asio(&impl_->io);
   s.set_reuse_addr(true);
   s.set_validate_handler([this](Hdl h) { return impl_->validate(h); });
-  s.set_open_handler([this](Hdl h) { impl_->clients.emplace(h, 0); });
+
+  s.set_open_handler([this](Hdl h) {
+    // Small kernel send buffers: a client that stops reading shows up in our own bounded queue
+    // within seconds instead of hiding megabytes of stale states in the kernel. (Set here: the
+    // socket-init handler runs before the socket is accepted.)
+    std::error_code ec;
+    Server::connection_ptr con = impl_->server.get_con_from_hdl(h, ec);
+    if (con) {
+      con->get_raw_socket().set_option(asio::socket_base::send_buffer_size(64 * 1024), ec);
+      con->get_raw_socket().set_option(asio::ip::tcp::no_delay(true), ec);
+    }
+    impl_->clients.emplace(h, 0);
+  });
   s.set_close_handler([this](Hdl h) { impl_->clients.erase(h); });
   s.set_fail_handler([this](Hdl h) { impl_->clients.erase(h); });
   s.set_http_handler([this](Hdl h) {

@@ -21,7 +21,7 @@ class WsHub {
     std::uint16_t port = 0;          ///< 0 = any free port (see port() after start)
     /// Per-client bytes allowed to wait in the send buffer; above it state messages are skipped
     /// for that client (counted), so a client that never reads cannot grow memory or delay others.
-    std::size_t max_buffered_bytes = 512 * 1024;
+    std::size_t max_buffered_bytes = 128 * 1024;
     /// A client that stays over the limit this many consecutive broadcasts is disconnected.
     int max_skipped_in_a_row = 90;
   };

@@ -198,23 +198,33 @@ export function rawHttp(port, { method = 'GET', path: route = '/', headers = {},
  * (the socket is paused): {socket, close()}.
  */
 export function stalledWsClient(wsPort, route = '/ws') {
+  // A python3 child: node cannot shrink a socket's receive buffer, and with the default (several
+  // MB on loopback) a client that never reads takes minutes to show. With 4 kB it shows in
+  // seconds, like a stuck browser tab over Wi-Fi.
+  const script = `
+import socket, sys, time
+s = socket.socket()
+s.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+s.connect(("127.0.0.1", ${wsPort}))
+s.sendall(b"GET ${route} HTTP/1.1\\r\\nHost: 127.0.0.1:${wsPort}\\r\\nUpgrade: websocket\\r\\nConnection: Upgrade\\r\\n"
+          b"Sec-WebSocket-Key: ZzJ1LXN5c3RlbS10ZXN0IQ==\\r\\nSec-WebSocket-Version: 13\\r\\n\\r\\n")
+head = b""
+while b"\\r\\n\\r\\n" not in head:
+    chunk = s.recv(1)
+    if not chunk: sys.exit(1)
+    head += chunk
+print(head.split(b"\\r\\n")[0].decode(), flush=True)
+while True: time.sleep(3600)
+`;
   return new Promise((resolve, reject) => {
-    const socket = net.connect({ host: '127.0.0.1', port: wsPort }, () => {
-      const key = Buffer.from('g2u-system-test!').toString('base64');
-      socket.write(`GET ${route} HTTP/1.1\r\nHost: 127.0.0.1:${wsPort}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n` +
-                   `Sec-WebSocket-Key: ${key}\r\nSec-WebSocket-Version: 13\r\n\r\n`);
+    const child = spawn('python3', ['-c', script], { stdio: ['ignore', 'pipe', 'inherit'] });
+    children.add(child);
+    child.stdout.once('data', (d) => {
+      const line = d.toString().trim();
+      if (!line.startsWith('HTTP/1.1 101')) reject(new Error(`handshake refused: ${line}`));
+      else resolve({ close: () => child.kill('SIGKILL') });
     });
-    let head = '';
-    const onData = (d) => {
-      head += d.toString('latin1');
-      if (!head.includes('\r\n\r\n')) return;
-      socket.off('data', onData);
-      socket.pause();  // never read again: the kernel buffers fill, then the console's
-      if (!head.startsWith('HTTP/1.1 101')) reject(new Error(`handshake refused: ${head.split('\r\n')[0]}`));
-      else resolve({ socket, close: () => socket.destroy() });
-    };
-    socket.on('data', onData);
-    socket.on('error', reject);
+    child.on('exit', (code) => reject(new Error(`stalled client exited (${code})`)));
   });
 }
 

@@ -88,8 +88,9 @@ test('events arrive as they happen: pose, uav, config, alarm glove_stale raised 
 });
 
 test('a client that never reads does not delay other clients or control; its skipped messages are counted', async () => {
-  // Flood the state stream: 3000 other gloves (valid frames, foreign ids) make each snapshot ~65 kB,
-  // ~2 MB/s per client, so a client that never reads fills the kernel buffers within seconds.
+  // Other gloves streaming too (valid frames, foreign ids): the console lists at most 16 of them,
+  // so a flood of ids cannot blow up the snapshot. The stalled client fills its small kernel
+  // buffers (the hub sets 64 kB send buffers) and then the hub's 128 kB queue within seconds.
   const udp = await udpSocket();
   let seq = 0;
   const flood = async () => {
@@ -108,7 +109,7 @@ test('a client that never reads does not delay other clients or control; its ski
     const skipped0 = initial.health.ws_messages_skipped;
     const from = Date.now();
     const controlMs = [];
-    while (Date.now() - from < 6000) {
+    while (Date.now() - from < 9000) {
       await flood();
       const t = Date.now();
       const r = await serve.post('/api/pose/reset');  // control path through the loop
@@ -118,7 +119,8 @@ test('a client that never reads does not delay other clients or control; its ski
     }
     const to = Date.now();
     const after = await serve.state();
-    assert.ok(after.glove.other_gloves.length >= 3000, `${after.glove.other_gloves.length} other gloves`);
+    assert.equal(after.glove.other_gloves.length, 16, 'the other gloves listed are capped');
+    assert.ok(after.glove.other_gloves_unlisted_frames > 0);
     assert.ok(after.health.ws_messages_skipped > skipped0,
       `ws_messages_skipped ${skipped0} -> ${after.health.ws_messages_skipped}: the stalled client was never skipped`);
     const r = rateOf(states(good), from, to);
