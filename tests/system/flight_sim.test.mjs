@@ -52,11 +52,9 @@ test('flight with --uav sim: tilt sign and magnitude, haptic hysteresis, gripper
   let ws;
   try {
     // Linear forward axis (expo 0) so a tilt gives a predictable speed; wider haptic hysteresis
-    // (0.6 m/s) so a hold between two thresholds shows it clearly. 6-axis wrist (no magnetometer):
-    // with it, the heading jumps when the first magnetic reference is accepted (5 s after start,
-    // see the todo test below), which would yaw the drone under a still hand.
+    // (0.6 m/s) so a hold between two thresholds shows it clearly. Default 9-axis wrist.
     const cfg = await serve.put('/api/config', {
-      mapping: { forward: { expo: 0 } }, haptics: { hysteresis_m_s: 0.6 }, wrist: { use_mag: false } });
+      mapping: { forward: { expo: 0 } }, haptics: { hysteresis_m_s: 0.6 } });
     assert.equal(cfg.status, 200, cfg.text);
     ws = await connectWs(serve.wsPort);
     glove = await startGloveSim(serve.glovePort, { script: writeScript(dir, 'flight', SCRIPT) });
@@ -167,15 +165,10 @@ test('flight with --uav sim: tilt sign and magnitude, haptic hysteresis, gripper
   }
 });
 
-// Known bug (reported, not fixed here: the wrist estimator is another stage's). With the default
-// 9-axis wrist, the robust estimator accepts its first magnetic reference 5 s after start
-// (mag_new_first_time_s) and the heading then jumps (~20 deg with the virtual glove's uncalibrated
-// hard iron). A Reset pose taken before that leaves a still hand reading as yaw left/right beyond
-// the deadzone: the drone yaws on its own and Finger Lock swallows the gestures. Marked todo so the
-// suite stays green while it is open; it runs and reports every time.
-test('a still hand after an early Reset pose commands no yaw once the magnetometer is in use', {
-  todo: 'heading jump when the robust estimator accepts its first magnetic reference (5 s after start)',
-}, async () => {
+// Regression: the robust estimator used to accept its first magnetic reference 5 s after start and
+// jump its heading (~20 deg), so a still hand after an early Reset pose read as yaw beyond the
+// deadzone. It now aligns the heading at once and the reference pose follows any later alignment.
+test('a still hand after an early Reset pose commands no yaw once the magnetometer is in use', async () => {
   const serve = await startServe(['--uav', 'sim', '--no-record']);
   let glove;
   try {

@@ -13,7 +13,7 @@ const hasAlarm = (st, code) => st.alarms.some((a) => a.code === code);
 
 test('mavlink failsafes: glove silence, autopilot loss and reconnection', { timeout: 180000 }, async () => {
   const dir = tempDir();
-  const { serve, drone, mavPort } = await startMavlinkConsole(['--no-record']);
+  const { serve, drone, mavPort } = await startMavlinkConsole();  // recorded: exact timing below
   let drone2 = null;
   let glove = null;
   try {
@@ -50,7 +50,21 @@ test('mavlink failsafes: glove silence, autopilot loss and reconnection', { time
     // seeing it also holds the HTTP polling delay on a loaded machine.
     const zeroMs = zeroAt - killedAt;
     console.log(`glove silence -> zero-velocity setpoint: seen ${zeroAgeMs} ms after the last glove frame, ${zeroMs} ms after the kill`);
-    assert.ok(zeroAgeMs <= 300, `zero velocity ${zeroAgeMs} ms after the last frame (> 300 ms)`);
+    // Exact figure from the console's own record (its clock, no polling delay): the last glove
+    // datagram received and the first zero-velocity command after it.
+    await sleep(600);  // the recorder commits every 200 ms
+    const sid = (await serve.state()).session_id;
+    const csv = async (stream) => (await serve.get(`/api/sessions/${sid}/export.csv?stream=${stream}`)).text
+      .trim().split('\n').slice(1).map((l) => l.split(','));
+    const frames = (await csv('inputs')).filter((r) => r[2] === 'glove_datagram').map((r) => Number(r[1]));
+    const lastFrameUs = Math.max(...frames);
+    const firstZero = (await csv('commands')).map((r) => ({ t: Number(r[1]), fwd: Number(r[3]), right: Number(r[4]) }))
+      .find((c) => c.t > lastFrameUs && c.fwd === 0 && c.right === 0);
+    assert.ok(firstZero, 'a zero-velocity command recorded after the last frame');
+    const exactMs = (firstZero.t - lastFrameUs) / 1000;
+    console.log(`glove silence -> first zero-velocity command (recorded): ${exactMs.toFixed(1)} ms`);
+    assert.ok(exactMs <= 300, `zero velocity ${exactMs} ms after the last frame (> 300 ms)`);
+    assert.ok(zeroAgeMs <= 400, `a snapshot showed zero velocity only ${zeroAgeMs} ms after the last frame`);
     assert.ok(zeroMs <= 600, `zero velocity seen ${zeroMs} ms after the kill`);
     // The setpoint stream keeps going (hover), and the drone's velocity decays.
     const hover = await waitFor('the drone hovering', async () => {

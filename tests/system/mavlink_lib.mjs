@@ -22,10 +22,6 @@ export function startDroneSim(port, extra = []) {
 export async function startMavlinkConsole(serveArgs = []) {
   const mavPort = await freeUdpPort();
   const serve = await startServe(['--uav', `mavlink:udp://127.0.0.1:${mavPort}`, ...serveArgs]);
-  // 6-axis wrist estimate: with the magnetometer a pure 15 deg pitch of glove-sim's hand reads as
-  // ~28 deg of yaw (an estimator/glove-model heading issue, reported), which would yaw the drone.
-  const cfg = await serve.put('/api/config', { wrist: { use_mag: false } });
-  if (cfg.status !== 200) throw new Error(`config: ${cfg.text}`);
   const drone = await startDroneSim(mavPort);
   await waitConnected(serve, drone);
   return { serve, drone, mavPort };

@@ -31,8 +31,7 @@ function run(args) {
 const replay = (id, db) => run([G2U, 'replay', String(id), '--db', db, '--quiet']);
 const sqlite = (db, sql) => run(['sqlite3', db, sql]);
 
-// 6-axis wrist: with the magnetometer the heading jumps once the first field reference is accepted
-// (flight_sim.test.mjs, todo test), which engages Finger Lock and would swallow the grip.
+// A recorded settings change mid-session (here: 6-axis wrist) must replay exactly too.
 async function sixAxis(serve) {
   const r = await serve.put('/api/config', { wrist: { use_mag: false } });
   assert.equal(r.status, 200, r.text);
