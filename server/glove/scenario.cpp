@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "common/text_position.hpp"
+
 #include "glove/det_rng.hpp"
 
 #ifndef G2U_SCENARIO_DIR
@@ -210,19 +212,6 @@ void parse_disturbances(const Schema& s, const json& root, ScenarioSpec& spec) {
   }
 }
 
-/// Line and column (1-based) of a byte offset.
-std::pair<std::size_t, std::size_t> line_col(const std::string& text, std::size_t byte) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < byte && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return {line, col};
-}
 
 std::string stem_of(const std::string& source) { return std::filesystem::path(source).stem().string(); }
 

@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "uav/sim/sim_math.hpp"
+
 namespace g2u::sim {
 namespace {
 
@@ -13,21 +15,7 @@ bool finite_sp(const VelocitySetpoint& s) {
          std::isfinite(s.yaw_rate_deg_s);
 }
 
-/// Scales the horizontal part of v down to at most max (z untouched).
-Vec3 limit_horizontal(Vec3 v, double max) {
-  const double n = std::hypot(v.x, v.y);
-  if (n > max && n > 0.0) {
-    v.x *= max / n;
-    v.y *= max / n;
-  }
-  return v;
-}
 
-double wrap_pi(double a) {
-  while (a > kPi) a -= 2.0 * kPi;
-  while (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
 
 double positive_or(double v, double def) { return (std::isfinite(v) && v > 0.0) ? v : def; }
 

@@ -2,24 +2,12 @@
 #include <cmath>
 
 #include "uav/sim/multicopter.hpp"
+#include "uav/sim/sim_math.hpp"
 
 namespace g2u::sim {
 namespace {
 
-Vec3 limit_horizontal(Vec3 v, double max) {
-  const double n = std::sqrt(v.x * v.x + v.y * v.y);  // not hypot: 10x slower, no overflow here
-  if (n > max && n > 0.0) {
-    v.x *= max / n;
-    v.y *= max / n;
-  }
-  return v;
-}
 
-double wrap_pi(double a) {
-  while (a > kPi) a -= 2.0 * kPi;
-  while (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
 
 }  // namespace
 

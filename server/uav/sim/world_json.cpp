@@ -10,6 +10,8 @@
 
 #include "uav/sim/world.hpp"
 
+#include "common/text_position.hpp"
+
 namespace g2u::sim {
 namespace {
 
@@ -238,19 +240,6 @@ World read_world(const json& j) {
   return w;
 }
 
-/// 1-based line and column of byte offset pos in text.
-std::pair<std::size_t, std::size_t> line_col(std::string_view text, std::size_t pos) {
-  std::size_t line = 1, col = 1;
-  for (std::size_t i = 0; i < pos && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      col = 1;
-    } else {
-      ++col;
-    }
-  }
-  return {line, col};
-}
 
 }  // namespace
 
