@@ -112,6 +112,10 @@ class Gestures {
 
   /// Raw level of a finger set: unknown when a finger of the mask is absent or the mask is empty.
   static ClosureLevel level_of(const HandPose& pose, unsigned mask, double open_closure, double close_closure);
+  /// The gesture being recognised right now, for the operator's display: "altitude_step" while a
+  /// flick is under way or waiting for a possible second one, "gripper_close" / "gripper_open"
+  /// while the fingers hold the other grip level but not yet long enough; nullptr otherwise.
+  const char* in_progress() const;
 
  private:
   void update_grip(const HandPose& pose, GestureEvents& out);

@@ -90,6 +90,8 @@ class Pipeline {
   /// Fingers this glove has reported at all (the dashboard shows only those).
   std::array<bool, kFingerCount> finger_layout() const { return finger_layout_; }
   bool gripper_closed() const { return gestures_.state().gripper_closed; }
+  /// The gesture being recognised (Gestures::in_progress), or nullptr.
+  const char* gesture_in_progress() const { return pose_.finger_lock ? nullptr : gestures_.in_progress(); }
   bool hold_latched() const { return hold_latched_; }
   SequenceStats sequence_stats() const;
   const WristEstimator& wrist() const { return wrist_; }

@@ -47,6 +47,7 @@ struct Snapshot {
   HandPose hand;
   std::array<bool, kFingerCount> finger_in_layout{};  ///< finger reported by this glove at all
   bool gripper_closed = false;
+  std::string gesture_in_progress;  ///< "" when none (see Gestures::in_progress)
   std::optional<std::pair<GestureKind, std::int64_t>> last_gesture;  ///< kind, t_ms
 
   FlightCommand command;

@@ -351,6 +351,7 @@ api::Snapshot Engine::snapshot() const {
   s.hand = core_.pipeline().pose();
   s.finger_in_layout = core_.pipeline().finger_layout();
   s.gripper_closed = core_.pipeline().gripper_closed();
+  if (const char* g = core_.pipeline().gesture_in_progress()) s.gesture_in_progress = g;
   s.last_gesture = last_gesture_;
   s.command = last_command_;
   s.uav_link = uav_ ? uav_->kind() : "";

@@ -149,4 +149,14 @@ void Gestures::flick_level_changed(ClosureLevel from, const DebouncedLevel& now,
   if (now.level == ClosureLevel::closed && s.flick_phase == Flick::in_flick) s.flick_reached_closed = true;
 }
 
+const char* Gestures::in_progress() const {
+  const GesturesState& st = state_;
+  if (st.flick_phase == GesturesState::Flick::in_flick || st.pending_first) return "altitude_step";
+  if (st.grip.candidate == ClosureLevel::closed && !st.gripper_closed) return "gripper_close";
+  if (st.grip.level == ClosureLevel::closed && !st.gripper_closed) return "gripper_close";
+  if (st.grip.candidate == ClosureLevel::open && st.gripper_closed) return "gripper_open";
+  if (st.grip.level == ClosureLevel::open && st.gripper_closed) return "gripper_open";
+  return nullptr;
+}
+
 }  // namespace g2u

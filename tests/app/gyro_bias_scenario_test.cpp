@@ -44,12 +44,16 @@ TEST(GyroBiasScenario, RestingHandPassesWithOrWithoutTremor) {
     const auto r = solve_gyro_bias(window, p);
     ASSERT_TRUE(r.ok) << c.scenario << ": " << r.reason << ": " << r.detail;
     EXPECT_TRUE(robust.at_rest()) << c.scenario;
-    if (c.constant_bias) EXPECT_LT(norm(r.value - robust.bias_deg_s()), 0.15) << c.scenario;
+    if (c.constant_bias) {
+      EXPECT_LT(norm(r.value - robust.bias_deg_s()), 0.15) << c.scenario;
+    }
     // Raw std-dev rule (the old one): refuses the trembling hands.
     GyroBiasParams raw = p;
     raw.tremor_cutoff_hz = 0.0;
     const auto old_rule = solve_gyro_bias(window, raw);
-    if (c.trembles) EXPECT_EQ(old_rule.reason, "moving") << c.scenario;
+    if (c.trembles) {
+      EXPECT_EQ(old_rule.reason, "moving") << c.scenario;
+    }
     std::printf("%-12s bias (%.2f %.2f %.2f) deg/s, quality %.2f, raw rule: %s\n", c.scenario, r.value.x,
                 r.value.y, r.value.z, r.quality, old_rule.ok ? "ok" : old_rule.reason.c_str());
   }

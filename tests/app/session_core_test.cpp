@@ -200,3 +200,39 @@ INSTANTIATE_TEST_SUITE_P(StillHands, SessionCoreHold,
 
 }  // namespace
 }  // namespace g2u::app
+
+namespace g2u::app {
+namespace {
+
+// What the dashboard shows as "recognising": each gesture is announced before it fires.
+std::vector<std::string> announced_before_events(const std::string& scenario, double seconds) {
+  const auto datagrams = test::scenario_datagrams(scenario, seconds);
+  SessionCore core(default_config());
+  FrameDecoder decoder;
+  GloveFrame frame;
+  std::vector<std::string> announced;
+  std::string last;
+  for (std::size_t i = 0; i < datagrams.size(); ++i) {
+    if (i == 100) core.on_operator({{"op", "reset_pose"}}, datagrams[i].now_us);
+    EXPECT_EQ(decoder.decode(datagrams[i].bytes, frame), RejectReason::none);
+    const auto step = core.on_frame(frame, datagrams[i].now_us);
+    const char* g = core.pipeline().gesture_in_progress();
+    if (g != nullptr) last = g;
+    if (!step.frame.gestures.empty()) {
+      announced.push_back(last);
+      last.clear();
+    }
+  }
+  return announced;
+}
+
+TEST(SessionCoreGestures, EachGestureIsShownAsRecognisedBeforeItFires) {
+  EXPECT_EQ(announced_before_events("grip", 21.0),
+            (std::vector<std::string>{"gripper_close", "gripper_open", "gripper_close", "gripper_open",
+                                      "gripper_close", "gripper_open"}));
+  EXPECT_EQ(announced_before_events("altitude-steps", 19.0),
+            (std::vector<std::string>{"altitude_step", "altitude_step", "altitude_step", "altitude_step"}));
+}
+
+}  // namespace
+}  // namespace g2u::app

@@ -354,7 +354,9 @@ TEST(SessionStore, SeriesRangeDownsamplingAndNulls) {
   ASSERT_FALSE((*j)["t_s"].empty());
   for (std::size_t i = 0; i < (*j)["t_s"].size(); ++i) {
     const auto& sr = (*j)["series"];
-    if (!sr["uav.altitude_m"][i].is_null()) EXPECT_EQ(sr["uav.pos_d_m"][i].get<double>(), -sr["uav.altitude_m"][i].get<double>());
+    if (!sr["uav.altitude_m"][i].is_null()) {
+      EXPECT_EQ(sr["uav.pos_d_m"][i].get<double>(), -sr["uav.altitude_m"][i].get<double>());
+    }
     EXPECT_EQ(sr["command.forward_m_s"][i], sr["cmd.forward_m_s"][i]);
   }
   EXPECT_THROW(store.series(id, {"no.such"}, std::nullopt, std::nullopt, 10), std::invalid_argument);
@@ -436,7 +438,9 @@ TEST(Retention, SizeLimitRemovesOldestFinishedNeverTheRunning) {
     ASSERT_LE(kept.size(), 3u);
     EXPECT_EQ(kept[0]["id"], running);
     EXPECT_EQ(kept[1]["id"], 4);  // the newest finished one survives; the oldest went first
-    if (kept.size() == 3) EXPECT_EQ(kept[2]["id"], 3);
+    if (kept.size() == 3) {
+      EXPECT_EQ(kept[2]["id"], 3);
+    }
     EXPECT_LT(query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size"), size_all);
     // Even a limit nothing can meet never touches the running session.
     RecorderOptions tiny;

@@ -35,8 +35,12 @@ TEST(WebAssets, EveryAssetReferencedByIndexIsEmbeddedWithItsType) {
     const auto* a = find_asset(path);
     ASSERT_NE(a, nullptr) << path;
     EXPECT_GT(a->data.size(), 0u) << path;
-    if (path.ends_with(".js")) EXPECT_EQ(a->content_type, "text/javascript; charset=utf-8");
-    if (path.ends_with(".css")) EXPECT_EQ(a->content_type, "text/css; charset=utf-8");
+    if (path.ends_with(".js")) {
+      EXPECT_EQ(a->content_type, "text/javascript; charset=utf-8");
+    }
+    if (path.ends_with(".css")) {
+      EXPECT_EQ(a->content_type, "text/css; charset=utf-8");
+    }
     ++found;
   }
   EXPECT_GE(found, 2) << "index.html should load a script and a stylesheet";
