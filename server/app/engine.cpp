@@ -202,6 +202,12 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
   const SessionCore::FrameStep step = core_.on_frame(frame, receive_us);
   const Pipeline::FrameOutput& out = step.frame;
   if (!out.used) return;
+  // Datagram arrival -> decoded and through every stage.
+  pipeline_latency_.add(static_cast<double>(monotonic_now_us() - receive_us));
+  // Control first, bookkeeping after: the setpoint leaves before events and records are made.
+  apply_command(*step.decision, receive_us);
+  glove_to_setpoint_.add(static_cast<double>(monotonic_now_us() - receive_us));
+
   ++frames_;
   last_frame_us_ = receive_us;
   if (std::isfinite(frame.bat_v)) {
@@ -213,9 +219,6 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
     last_gesture_ = std::make_pair(g.kind, t_ms(receive_us));
     broadcast_event("gesture", {{"gesture", api::to_string(g.kind)}}, receive_us);
   }
-  apply_command(*step.decision, receive_us);
-  const TimeUs done_us = monotonic_now_us();
-  pipeline_latency_.add(static_cast<double>(done_us - receive_us));
   // Estimates are for review plots: 100 Hz is plenty, and replay recomputes them at full rate.
   if (recorder_ && receive_us - last_estimate_us_ >= kEstimatePeriodUs) {
     last_estimate_us_ = receive_us;
@@ -227,7 +230,6 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
 
 void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
   uav_->set_setpoint(d.command, now_us);
-  glove_to_setpoint_.add(static_cast<double>(monotonic_now_us() - now_us));
   if (d.command.gripper != GripperAction::none) {
     const uav::Action a = d.command.gripper == GripperAction::close ? uav::Action::gripper_close
                                                                     : uav::Action::gripper_open;
