@@ -3,20 +3,17 @@ import assert from 'node:assert/strict';
 import net from 'node:net';
 import { after, before, test } from 'node:test';
 import WebSocket from 'ws';
-import { rawHttp, snapshotProblems, startGloveSim, startServe, waitFor } from './lib.mjs';
+import {
+  rawHttp, snapshotProblems, startConsoleWithGlove, startServe, stopConsoleWithGlove, waitFor,
+} from './lib.mjs';
 
 let serve;
 let glove;
 
-before(async () => {
-  serve = await startServe(['--uav', 'sim']);
-  glove = await startGloveSim(serve.glovePort, { scenario: 'still' });
-  await waitFor('glove frames', async () => (await serve.state()).glove.frames > 50);
-});
+before(async () => ({ serve, glove } = await startConsoleWithGlove()));
 
 after(async () => {
-  await glove?.stop();
-  const r = await serve?.stop('SIGTERM');
+  const r = await stopConsoleWithGlove(serve, glove);
   assert.equal(r?.code, 0, serve?.output());
 });
 

@@ -280,3 +280,17 @@ export function snapshotProblems(s) {
   }
   return problems;
 }
+
+/** `g2u serve --uav sim` fed by a `g2u glove-sim` (still hand), once frames arrive: {serve, glove}. */
+export async function startConsoleWithGlove(serveArgs = ['--uav', 'sim'], scenario = 'still') {
+  const serve = await startServe(serveArgs);
+  const glove = await startGloveSim(serve.glovePort, { scenario });
+  await waitFor('glove frames', async () => (await serve.state()).glove.frames > 50);
+  return { serve, glove };
+}
+
+/** Stops both; returns the console's exit result (0 expected after SIGTERM). */
+export async function stopConsoleWithGlove(serve, glove) {
+  await glove?.stop();
+  return serve?.stop('SIGTERM');
+}

@@ -2,20 +2,17 @@
 // that never reads, which must not delay the other clients or control.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
-import { connectWs, percentile, sleep, snapshotProblems, stalledWsClient, startGloveSim, startServe, udpSocket, waitFor } from './lib.mjs';
+import {
+  connectWs, percentile, sleep, snapshotProblems, stalledWsClient, startConsoleWithGlove, startGloveSim, stopConsoleWithGlove, udpSocket, waitFor,
+} from './lib.mjs';
 
 let serve;
 let glove;
 
-before(async () => {
-  serve = await startServe(['--uav', 'sim']);
-  glove = await startGloveSim(serve.glovePort, { scenario: 'still' });
-  await waitFor('glove frames', async () => (await serve.state()).glove.frames > 50);
-});
+before(async () => ({ serve, glove } = await startConsoleWithGlove()));
 
 after(async () => {
-  await glove?.stop();
-  const r = await serve?.stop('SIGTERM');
+  const r = await stopConsoleWithGlove(serve, glove);
   assert.equal(r?.code, 0, serve?.output());
 });
 
