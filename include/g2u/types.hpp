@@ -98,6 +98,14 @@ struct FlightIntent {
 /// Flight state as reported by the UAV link.
 enum class LandedState : std::uint8_t { unknown, on_ground, in_air, taking_off, landing };
 
+/// A message severity, 0 emergency .. 7 debug (RFC 5424 syslog levels, as MAVLink's MAV_SEVERITY):
+/// "emergency", "alert", "critical", "error", "warning", "notice", "info", "debug".
+inline const char* severity_name(int severity) {
+  constexpr const char* kNames[] = {"emergency", "alert",  "critical", "error",
+                                    "warning",   "notice", "info",     "debug"};
+  return severity >= 0 && severity < 8 ? kNames[severity] : "unknown";
+}
+
 /// Telemetry from the UAV, as received by the console.
 struct Telemetry {
   TimeUs now_us = 0;             ///< console time of reception

@@ -25,6 +25,20 @@ struct Alarm {
   std::int64_t since_ms = 0;
 };
 
+/// One line of the go/no-go checklist.
+struct PreflightView {
+  std::string id, label;
+  std::string state;  ///< ok, fail, unknown, na
+  std::string detail;
+};
+
+/// A text the autopilot sent (STATUSTEXT).
+struct AutopilotMessage {
+  std::int64_t t_ms = 0;
+  std::uint8_t severity = 6;  ///< MAV_SEVERITY
+  std::string text;
+};
+
 struct Snapshot {
   std::int64_t t_ms = 0;
   std::optional<std::int64_t> session_id;
@@ -55,6 +69,13 @@ struct Snapshot {
   // UAV.
   std::string uav_link;
   Telemetry telemetry;
+  std::string flight_phase = "ground";  ///< ground, taking_off, flying, landing
+  std::string takeoff_state = "none";   ///< none, requested, climbing, complete, failed
+  double takeoff_target_m = 0.0;
+  std::string takeoff_detail;
+  bool preflight_go = false;
+  std::vector<PreflightView> preflight;
+  std::vector<AutopilotMessage> autopilot_messages;  ///< the newest last
 
   // Haptics.
   HapticCue haptic;

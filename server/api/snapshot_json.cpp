@@ -96,7 +96,27 @@ json uav_json(const Snapshot& s) {
           {"yaw_deg", num(t.yaw_rad * kRadToDeg)},
           {"battery_v", num(t.battery_v)},
           {"battery_pct", num(t.battery_pct)},
-          {"gripper_closed", t.gripper_closed}};
+          {"gripper_closed", t.gripper_closed},
+          {"flight_phase", s.flight_phase},
+          {"takeoff",
+           {{"state", s.takeoff_state}, {"target_m", num(s.takeoff_target_m)}, {"detail", s.takeoff_detail}}}};
+}
+
+json preflight_json(const Snapshot& s) {
+  json items = json::array();
+  for (const PreflightView& i : s.preflight) {
+    items.push_back({{"id", i.id}, {"label", i.label}, {"state", i.state}, {"detail", i.detail}});
+  }
+  return {{"go", s.preflight_go}, {"items", items}};
+}
+
+json autopilot_messages_json(const Snapshot& s) {
+  json out = json::array();
+  for (const AutopilotMessage& m : s.autopilot_messages) {
+    out.push_back({{"t_ms", m.t_ms}, {"severity", m.severity}, {"severity_name", severity_name(m.severity)},
+                   {"text", m.text}});
+  }
+  return out;
 }
 
 }  // namespace
@@ -133,6 +153,8 @@ json to_json(const Snapshot& s) {
         {"pattern", to_string(s.haptic.pattern)},
         {"speed_thresholds_m_s", s.speed_thresholds_m_s}}},
       {"alarms", alarms},
+      {"preflight", preflight_json(s)},
+      {"autopilot_messages", autopilot_messages_json(s)},
       {"health",
        {{"pipeline_latency_us", percentiles(s.pipeline_latency_us)},
         {"glove_to_setpoint_us", percentiles(s.glove_to_setpoint_us)},

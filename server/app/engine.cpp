@@ -12,6 +12,7 @@
 #include "app/files.hpp"
 #include "app/worlds.hpp"
 #include "app/haptic_json.hpp"
+#include "g2u/math.hpp"
 #include "glove/glove_socket.hpp"
 #include "glove/scenario.hpp"
 #include "glove/virtual_glove.hpp"
@@ -37,6 +38,7 @@ constexpr auto kStatePeriod = std::chrono::microseconds(33'333);    // 30 Hz sta
 constexpr TimeUs kOtherGloveForgetUs = 5'000'000;
 constexpr std::size_t kMaxOtherGloves = 16;      // listed in the snapshot, the rest only counted
 constexpr TimeUs kEstimatePeriodUs = 10'000;  // estimates recorded at <= 100 Hz
+constexpr std::size_t kAutopilotMessages = 20;   // kept for the snapshot
 }  // namespace
 
 Engine::Engine(ServeOptions options, Config config)
@@ -63,6 +65,7 @@ void Engine::start() {
   glove_socket_->open(options_.glove_host, options_.glove_port);
 
   uav_ = make_uav_link();
+  uav_->set_event_handler([this](const uav::LinkEvent& e) { on_link_event(e); });
   uav_->start([this](const Telemetry& t) { on_telemetry(t); });
 
   api::WsHub::Options wo;
@@ -247,7 +250,9 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
     stale_action_taken_ = true;
     const bool land = config().pipeline.arbiter.stale_action == StaleAction::land;
     raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding", now_us);
-    if (core_.telemetry().armed && core_.telemetry().landed != LandedState::on_ground) {
+    // An autopilot's own takeoff ends in a hover and its landing goes on: neither is interrupted.
+    const std::string phase = uav_->vehicle_status().flight_phase;
+    if (core_.telemetry().armed && core_.telemetry().landed != LandedState::on_ground && phase == "flying") {
       uav_->request(land ? uav::Action::land : uav::Action::hold, 0.0, [](const uav::ActionResult&) {});
     }
   } else if (!d.alarms.stale_action_requested && stale_action_taken_) {
@@ -292,6 +297,33 @@ void Engine::on_telemetry(const Telemetry& t) {
   else clear_alarm("uav_link_lost", t.now_us);
   const HapticDecision h = core_.on_telemetry(t);
   if (h.send) send_haptic(h.cue, t.now_us);
+}
+
+void Engine::on_link_event(const uav::LinkEvent& e) {
+  const TimeUs now = monotonic_now_us();
+  using Kind = uav::LinkEvent::Kind;
+  switch (e.kind) {
+    case Kind::autopilot_text:
+      if (autopilot_messages_.size() >= kAutopilotMessages) autopilot_messages_.pop_front();
+      autopilot_messages_.push_back({t_ms(now), e.severity, e.text});
+      broadcast_event("autopilot", {{"severity", e.severity}, {"severity_name", severity_name(e.severity)}, {"text", e.text}},
+                      now);
+      return;
+    case Kind::takeoff_climbing:
+      broadcast_event("uav", {{"action", "takeoff"}, {"result", "climbing"}, {"message", e.text}}, now);
+      return;
+    case Kind::takeoff_complete:
+      clear_alarm("takeoff_failed", now);
+      broadcast_event("uav", {{"action", "takeoff"}, {"result", "complete"}, {"message", e.text}}, now);
+      return;
+    case Kind::takeoff_failed:
+      raise_alarm("takeoff_failed", e.text, now);
+      broadcast_event("uav", {{"action", "takeoff"}, {"result", "failed"}, {"message", e.text}}, now);
+      return;
+    case Kind::landed:
+      broadcast_event("uav", {{"action", "land"}, {"result", "landed"}, {"message", e.text}}, now);
+      return;
+  }
 }
 
 void Engine::send_haptic(const HapticCue& cue, TimeUs now_us) {
@@ -358,6 +390,17 @@ api::Snapshot Engine::snapshot() const {
   s.command = last_command_;
   s.uav_link = uav_ ? uav_->kind() : "";
   s.telemetry = core_.telemetry();
+  if (uav_) {
+    const uav::VehicleStatus v = uav_->vehicle_status();
+    s.flight_phase = v.flight_phase;
+    s.takeoff_state = v.takeoff_state;
+    s.takeoff_target_m = v.takeoff_target_m;
+    s.takeoff_detail = v.takeoff_detail;
+  }
+  const Preflight pf = preflight(now);
+  s.preflight_go = pf.go;
+  for (const PreflightItem& i : pf.items) s.preflight.push_back({i.id, i.label, uav::to_string(i.state), i.detail});
+  s.autopilot_messages.assign(autopilot_messages_.begin(), autopilot_messages_.end());
   s.haptic = haptic_;
   s.speed_thresholds_m_s = config().speed_thresholds();
   for (const auto& [code, a] : alarms_) s.alarms.push_back(a);
@@ -416,23 +459,53 @@ void Engine::reset_pose() {
   broadcast_event("pose", {{"action", "reset"}}, now);
 }
 
-std::optional<uav::ActionResult> Engine::uav_action(uav::Action action, double param) {
+bool Engine::glove_fresh(TimeUs now_us) const {
+  return last_frame_us_ != 0 &&
+         now_us - last_frame_us_ <= static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
+}
+
+Preflight Engine::preflight(TimeUs now_us) const {
+  PreflightInputs in;
+  in.glove_fresh = glove_fresh(now_us);
+  in.glove_rate_hz = core_.pipeline().sequence_stats().rate_hz;
+  const GloveCalibration& cal = config().pipeline.calibration;
+  in.glove_calibrated = cal.neutral.present || cal.fingers[0].calibrated ||
+                        norm(cal.imu[0].gyro_bias_deg_s) > 0.0 || norm(cal.imu[0].mag_hard_iron_uT) > 0.0;
+  in.reference_set = core_.pipeline().pose().reference_set;
+  const Telemetry& t = core_.telemetry();
+  in.link_ok = t.link_ok && uav_ != nullptr;
+  in.link_detail = uav_ ? uav_->health().detail : "";
+  in.armed = t.armed;
+  in.battery_pct = t.battery_pct;
+  if (uav_) in.vehicle = uav_->vehicle_status();
+  return assess_preflight(in);
+}
+
+std::optional<uav::ActionResult> Engine::uav_action(uav::Action action, double param,
+                                                    uav::UavLink::ActionDone answer) {
   const TimeUs now = monotonic_now_us();
   if (action == uav::Action::takeoff) {
-    const bool fresh = last_frame_us_ != 0 &&
-                       now - last_frame_us_ <= static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
-    const TakeoffCheck check =
-        takeoff_allowed(core_.pipeline().pose().reference_set, fresh, param, core_.telemetry(), now, config().pipeline.arbiter);
+    const TakeoffCheck check = takeoff_allowed(core_.pipeline().pose().reference_set, glove_fresh(now), param,
+                                               core_.telemetry(), now, config().pipeline.arbiter);
     if (!check.allowed) return uav::ActionResult{false, "takeoff_refused", check.message};
+    const Preflight pf = preflight(now);
+    if (const PreflightItem* f = pf.first_failure()) {
+      return uav::ActionResult{false, "takeoff_refused", "not ready: " + f->label + ": " + f->detail};
+    }
+    if (!core_.telemetry().armed) {
+      return uav::ActionResult{false, "takeoff_refused", "not ready: the vehicle is not armed (Arm first)"};
+    }
+    clear_alarm("takeoff_failed", now);
     operator_input({{"op", "takeoff"}, {"alt_m", param}}, now);
   }
   if (action == uav::Action::hold) {
     // Hold latches zero velocity until the hand returns to neutral: part of the replayed input.
     operator_input({{"op", "hold"}}, now);
   }
-  uav_->request(action, param, [this, action](const uav::ActionResult& r) {
+  uav_->request(action, param, [this, action, answer](const uav::ActionResult& r) {
     broadcast_event("uav", {{"action", uav::to_string(action)}, {"result", r.code}, {"message", r.message}},
                     monotonic_now_us());
+    if (answer) answer(r);
   });
   return std::nullopt;
 }

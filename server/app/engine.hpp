@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <future>
 #include <map>
@@ -25,6 +26,7 @@
 #include "app/calibration_wizard.hpp"
 #include "app/config.hpp"
 #include "app/latency_stats.hpp"
+#include "app/preflight.hpp"
 #include "app/session_core.hpp"
 #include "g2u/frame_decoder.hpp"
 #include "g2u/pipeline.hpp"
@@ -100,9 +102,11 @@ class Engine {
   api::Snapshot snapshot() const;
   void reset_pose();
   void set_http_port(std::uint16_t port) { http_port_ = port; }
-  /// Starts an action; the result arrives later as a "uav" event. Returns a refusal right away
-  /// when the console itself refuses (e.g. takeoff without a reference pose).
-  std::optional<uav::ActionResult> uav_action(uav::Action action, double param);
+  /// Starts an action. Returns a refusal right away when the console itself refuses (takeoff
+  /// without a reference pose, or not ready: the first failing preflight item); otherwise
+  /// `answer` is called on the loop with the vehicle's answer (also broadcast as a "uav" event).
+  std::optional<uav::ActionResult> uav_action(uav::Action action, double param,
+                                              uav::UavLink::ActionDone answer = {});
   const Config& config() const { return core_.config(); }
   /// Validated and applied; returns the field errors when refused (nothing applied then).
   ConfigErrors set_config(const nlohmann::json& j);
@@ -125,6 +129,10 @@ class Engine {
   void on_glove_datagram(std::string_view datagram, const asio::ip::udp::endpoint& from, TimeUs now_us);
   void on_frame(const GloveFrame& frame, TimeUs receive_us);
   void on_telemetry(const Telemetry& t);
+  void on_link_event(const uav::LinkEvent& e);
+  /// The go/no-go checklist now (app/preflight.hpp).
+  Preflight preflight(TimeUs now_us) const;
+  bool glove_fresh(TimeUs now_us) const;
   void control_tick();
   void state_tick();
   void apply_command(const Pipeline::Decision& d, TimeUs now_us);
@@ -178,6 +186,7 @@ class Engine {
   std::uint32_t haptic_seq_ = 0;
   std::optional<std::pair<GestureKind, std::int64_t>> last_gesture_;
   std::map<std::string, api::Alarm> alarms_;
+  std::deque<api::AutopilotMessage> autopilot_messages_;  ///< the last kAutopilotMessages
   LatencyStats pipeline_latency_;
   LatencyStats glove_to_setpoint_;
   bool stale_action_taken_ = false;

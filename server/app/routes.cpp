@@ -2,6 +2,9 @@
 #include "app/routes.hpp"
 
 #include <charconv>
+#include <chrono>
+#include <future>
+#include <memory>
 
 #include "api/http_server.hpp"
 #include "api/snapshot_json.hpp"
@@ -27,13 +30,34 @@ HttpResponse on_loop(Engine& engine, F&& f) {
   }
 }
 
+/// How long an action route waits for the vehicle's answer: a command's retries (2 s) and an
+/// IN_PROGRESS wait (10 s) fit.
+constexpr auto kActionAnswerWait = std::chrono::seconds(15);
+
+// The answer is the vehicle's: 200 accepted, 409 refused (the autopilot's reason in the message),
+// 504 when none came in time (the command may still finish: a "uav" event reports it).
 HttpResponse action_route(Engine& engine, uav::Action action, double param) {
-  return on_loop(engine, [&engine, action, param] {
-    if (auto refused = engine.uav_action(action, param)) {
-      return json_error(409, refused->code, refused->message);
-    }
-    return json_ok({{"action", uav::to_string(action)}, {"status", "requested"}}, 202);
-  });
+  auto promise = std::make_shared<std::promise<uav::ActionResult>>();
+  std::future<uav::ActionResult> answer = promise->get_future();
+  std::optional<uav::ActionResult> refused;
+  try {
+    refused = engine.call([&engine, action, param, promise] {
+      return engine.uav_action(action, param, [promise](const uav::ActionResult& r) { promise->set_value(r); });
+    });
+  } catch (const LoopTimeout& e) {
+    return json_error(503, "busy", e.what());
+  }
+  const std::string name = uav::to_string(action);
+  if (refused) return json_error(409, refused->code, refused->message);
+  if (answer.wait_for(kActionAnswerWait) != std::future_status::ready) {
+    return json_error(504, name + "_no_answer", name + ": no answer from the vehicle within 15 s");
+  }
+  const uav::ActionResult r = answer.get();
+  if (!r.ok) {
+    const bool failed = r.code == "timeout" || r.code == "link_lost";
+    return json_error(failed ? 504 : 409, name + (failed ? "_failed" : "_refused"), r.message);
+  }
+  return json_ok({{"action", name}, {"status", "accepted"}, {"result", r.code}, {"message", r.message}});
 }
 
 void register_uav_routes(api::HttpServer& http, Engine& engine) {

@@ -3,6 +3,7 @@
 
 #include <array>
 #include <charconv>
+#include <cstdio>
 #include <map>
 #include <stdexcept>
 
@@ -27,13 +28,80 @@ std::uint16_t parse_port(const std::string& s, const std::string& text) {
   return static_cast<std::uint16_t>(v);
 }
 
-ActionResult result_of(const mavlink::CommandResult& r) {
+ActionResult result_of(const mavlink::CommandResult& r, Action action) {
   ActionResult a;
   a.ok = r.outcome == mavlink::CommandOutcome::accepted;
   a.code = mavlink::to_string(r.outcome);
-  a.message = "MAV_CMD " + std::to_string(r.command) + ": " + a.code + " after " + std::to_string(r.attempts) +
-              " transmission(s)";
+  a.message = mavlink::describe(r, to_string(action));
+  const bool gripper = action == Action::gripper_close || action == Action::gripper_open;
+  if (gripper && (r.outcome == mavlink::CommandOutcome::unsupported ||
+                  r.outcome == mavlink::CommandOutcome::denied || r.outcome == mavlink::CommandOutcome::failed)) {
+    a.message += ": the vehicle has no gripper, or none is configured (MAV_CMD_DO_GRIPPER)";
+  }
   return a;
+}
+
+LinkEvent::Kind kind_of(mavlink::FlowEventKind k) {
+  switch (k) {
+    case mavlink::FlowEventKind::takeoff_climbing: return LinkEvent::Kind::takeoff_climbing;
+    case mavlink::FlowEventKind::takeoff_complete: return LinkEvent::Kind::takeoff_complete;
+    case mavlink::FlowEventKind::takeoff_failed: return LinkEvent::Kind::takeoff_failed;
+    case mavlink::FlowEventKind::landed: return LinkEvent::Kind::landed;
+  }
+  return LinkEvent::Kind::autopilot_text;
+}
+
+/// The readiness facts the vehicle reported, judged for the operator.
+VehicleStatus status_of(const mavlink::GcsProtocol& gcs) {
+  using namespace mavlink;
+  VehicleStatus v;
+  const FlightFlow& flow = gcs.flight();
+  v.flight_phase = to_string(flow.phase());
+  v.takeoff_state = to_string(flow.takeoff_state());
+  v.takeoff_target_m = flow.target_m();
+  v.takeoff_detail = flow.detail();
+  const VehicleReadiness& r = gcs.readiness();
+  const bool known_stack = gcs.autopilot() == kAutopilotPx4 || gcs.autopilot() == kAutopilotArdupilot;
+  std::string warning;  // the newest warning, usually the pre-arm failure
+  for (const AutopilotText& t : gcs.recent_texts()) {
+    if (t.severity <= kSeverityWarning) warning = t.text;
+  }
+  if (!gcs.link_ok()) {
+    v.prearm = v.estimator = v.home = v.gps = {Check::unknown, "no link"};
+    return v;
+  }
+  if (gcs.telemetry().armed) v.prearm = {Check::ok, "armed"};
+  else if (!r.prearm_ok) v.prearm = {Check::unknown, "not reported (SYS_STATUS)"};
+  else if (*r.prearm_ok) v.prearm = {Check::ok, "pre-arm checks pass"};
+  else v.prearm = {Check::fail, warning.empty() ? "pre-arm checks fail" : warning};
+  if (gcs.autopilot() != kAutopilotArdupilot) {
+    v.estimator = {Check::na, "part of the autopilot's pre-arm checks"};
+  } else if (!r.ekf_flags) {
+    v.estimator = {Check::unknown, "no EKF_STATUS_REPORT yet"};
+  } else {
+    constexpr std::uint16_t kNeed = ekf_flags::kAttitude | ekf_flags::kVelocityHoriz |
+                                    ekf_flags::kPosHorizAbs | ekf_flags::kPosVertAbs;
+    const bool ok = (*r.ekf_flags & kNeed) == kNeed && (*r.ekf_flags & ekf_flags::kConstPosMode) == 0;
+    v.estimator = {ok ? Check::ok : Check::fail, ok ? "EKF has a position" : "EKF has no position estimate yet"};
+  }
+  char b[64];
+  if (r.home_set) {
+    std::snprintf(b, sizeof b, "set, %.1f m AMSL", r.home_amsl_m);
+    v.home = {Check::ok, b};
+  } else {
+    v.home = {known_stack ? Check::fail : Check::unknown, "no home position yet"};
+  }
+  if (!r.gps_fix_type) {
+    v.gps = {Check::unknown, "no GPS_RAW_INT"};
+  } else if (*r.gps_fix_type == kGpsNoGps) {
+    v.gps = {Check::na, "no GPS on the vehicle"};
+  } else {
+    const bool fix = *r.gps_fix_type >= kGpsFix3d;
+    std::snprintf(b, sizeof b, "%s (fix type %d, %d satellites)", fix ? "3D fix" : "no 3D fix",
+                  *r.gps_fix_type, r.gps_satellites);
+    v.gps = {fix ? Check::ok : Check::fail, b};
+  }
+  return v;
 }
 
 class MavlinkLink final : public UavLink {
@@ -68,27 +136,36 @@ class MavlinkLink final : public UavLink {
     std::uint32_t ticket = 0;
     switch (action) {
       case Action::arm:
-        gcs_.engage_control(now);  // OFFBOARD / GUIDED: setpoints are already streaming
+        // OFFBOARD (once setpoints have streamed) / GUIDED first: ArduCopter takes off only in it.
+        gcs_.engage_control(now);
+        pump(now);
         ticket = gcs_.arm(now);
         break;
       case Action::disarm: ticket = gcs_.disarm(now); break;
-      case Action::takeoff: ticket = gcs_.takeoff(param, now); takeoff_pending_ = true; break;
+      case Action::takeoff: ticket = gcs_.takeoff(param, now); break;
       case Action::land: ticket = gcs_.land(now); break;
-      case Action::hold:
+      case Action::hold: {
         // Hold is zero velocity in the control mode: the pipeline latches it; re-engage the mode
-        // in case the autopilot left it.
+        // in case the autopilot left it. A takeoff runs on (it ends in a hover); a landing ends.
+        const bool taking_off = gcs_.flight().phase() == mavlink::FlightPhase::taking_off;
         gcs_.engage_control(now);
-        if (done) done({true, "accepted", "holding position (zero velocity setpoints)"});
+        if (done) {
+          done({true, "accepted",
+                taking_off ? "takeoff in progress: the vehicle hovers when it completes"
+                           : "holding position (zero velocity setpoints)"});
+        }
         pump(now);
         return;
+      }
       case Action::gripper_close: ticket = gcs_.set_gripper(true, now); break;
       case Action::gripper_open: ticket = gcs_.set_gripper(false, now); break;
     }
-    pending_[ticket] = std::move(done);
+    pending_[ticket] = {action, std::move(done)};
     pump(now);
   }
 
   Telemetry telemetry() const override { return telemetry_; }
+  VehicleStatus vehicle_status() const override { return status_of(gcs_); }
 
   LinkHealth health() const override {
     LinkHealth h;
@@ -172,15 +249,19 @@ class MavlinkLink final : public UavLink {
     mavlink::GcsOutput out = gcs_.poll(now_us);
     for (const auto& f : out.frames) send(f);
     note_setpoints(gcs_.counters().setpoints_sent - sent_before, now_us);
+    for (const mavlink::AutopilotText& t : out.texts) {
+      emit_event({LinkEvent::Kind::autopilot_text, t.severity, t.text});
+    }
+    for (const mavlink::FlowEvent& e : out.flow) {
+      emit_event({kind_of(e.kind), e.kind == mavlink::FlowEventKind::takeoff_failed ? std::uint8_t{4} : std::uint8_t{6},
+                  e.message});
+    }
     for (const mavlink::CommandResult& r : out.results) {
-      // A refused takeoff must not hand control back to OFFBOARD when the vehicle later flies.
-      if (r.command == mavlink::kCmdNavTakeoff && r.outcome != mavlink::CommandOutcome::accepted) {
-        takeoff_pending_ = false;
-      }
       auto it = pending_.find(r.ticket);
       if (it == pending_.end()) continue;
-      if (it->second) it->second(result_of(r));
+      auto [action, done] = std::move(it->second);
       pending_.erase(it);
+      if (done) done(result_of(r, action));
     }
     publish_telemetry(now_us);
     arm_timer();
@@ -193,12 +274,6 @@ class MavlinkLink final : public UavLink {
     const bool changed = t.link_ok != telemetry_.link_ok || gcs_.counters().frames_in != frames_seen_;
     frames_seen_ = gcs_.counters().frames_in;
     telemetry_ = t;
-    // After an autopilot takeoff the vehicle loiters in its own mode: hand control back to the
-    // glove (OFFBOARD / GUIDED) once it is in the air.
-    if (takeoff_pending_ && t.landed == LandedState::in_air) {
-      takeoff_pending_ = false;
-      gcs_.engage_control(now_us);
-    }
     if (changed && on_telemetry_) on_telemetry_(telemetry_);
   }
 
@@ -236,9 +311,8 @@ class MavlinkLink final : public UavLink {
   TelemetryHandler on_telemetry_;
   Telemetry telemetry_;
   std::uint64_t frames_seen_ = 0;
-  std::map<std::uint32_t, ActionDone> pending_;
+  std::map<std::uint32_t, std::pair<Action, ActionDone>> pending_;
   bool running_ = false;
-  bool takeoff_pending_ = false;
   TimeUs window_start_us_ = 0;
   std::uint64_t window_count_ = 0;
   double setpoint_rate_hz_ = 0.0;

@@ -2,6 +2,7 @@
 #include "uav/sim_link.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "app/clock.hpp"
 
@@ -56,6 +57,7 @@ void SimLink::tick() {
   for (const sim::SimEvent& e : model_.take_events()) {
     if (on_event_) on_event_(e);
   }
+  follow_phase();
   if (on_telemetry_) on_telemetry_(last_);
   // Drift-free schedule: from the previous deadline, skipping missed ones.
   next_ += period_;
@@ -64,6 +66,41 @@ void SimLink::tick() {
   timer_.async_wait([this](std::error_code ec) {
     if (!ec) tick();
   });
+}
+
+// The model runs its own takeoff and landing (like an autopilot); report how they end.
+void SimLink::follow_phase() {
+  const sim::Phase ph = model_.state().phase;
+  if (ph == last_phase_) return;
+  char b[96];
+  if (last_phase_ == sim::Phase::taking_off && ph == sim::Phase::in_air) {
+    takeoff_state_ = "complete";
+    std::snprintf(b, sizeof b, "takeoff complete at %.1f m (target %.1f m)", last_.altitude_m(), takeoff_target_m_);
+    emit_event({LinkEvent::Kind::takeoff_complete, 6, b});
+  } else if (last_phase_ == sim::Phase::taking_off && ph == sim::Phase::on_ground) {
+    takeoff_state_ = "failed";
+    emit_event({LinkEvent::Kind::takeoff_failed, 4, "takeoff failed: the vehicle is on the ground"});
+  } else if (last_phase_ == sim::Phase::landing && ph == sim::Phase::on_ground) {
+    emit_event({LinkEvent::Kind::landed, 6, "landed"});
+  }
+  last_phase_ = ph;
+}
+
+VehicleStatus SimLink::vehicle_status() const {
+  VehicleStatus v;
+  switch (model_.state().phase) {
+    case sim::Phase::on_ground: v.flight_phase = "ground"; break;
+    case sim::Phase::taking_off: v.flight_phase = "taking_off"; break;
+    case sim::Phase::in_air: v.flight_phase = "flying"; break;
+    case sim::Phase::landing: v.flight_phase = "landing"; break;
+  }
+  v.takeoff_state = model_.state().phase == sim::Phase::taking_off ? "climbing" : takeoff_state_;
+  v.takeoff_target_m = takeoff_target_m_;
+  v.prearm = {Check::ok, "simulator"};
+  v.estimator = {Check::na, "simulator: exact state"};
+  v.home = {Check::ok, "world origin"};
+  v.gps = {Check::na, "simulator: no GPS"};
+  return v;
 }
 
 void SimLink::set_setpoint(const FlightCommand& cmd, TimeUs now_us) {
@@ -90,7 +127,13 @@ void SimLink::request(Action action, double param, ActionDone done) {
   switch (action) {
     case Action::arm: r = model_.arm(); break;
     case Action::disarm: r = model_.disarm(false); break;
-    case Action::takeoff: r = model_.takeoff(param); break;
+    case Action::takeoff:
+      r = model_.takeoff(param);
+      if (r == sim::Result::accepted) {
+        takeoff_target_m_ = param;
+        takeoff_state_ = "climbing";
+      }
+      break;
     case Action::land: r = model_.land(); break;
     case Action::hold: r = model_.hold(); break;
     case Action::gripper_close: r = model_.gripper(GripperAction::close); break;

@@ -14,7 +14,7 @@ namespace g2u::uav {
 
 class SimLink final : public UavLink {
  public:
-  using EventHandler = std::function<void(const sim::SimEvent&)>;
+  using SimEventHandler = std::function<void(const sim::SimEvent&)>;
 
   /// telemetry_rate_hz: how often the model is stepped and telemetry reported (default 50 Hz).
   SimLink(asio::io_context& io, sim::MulticopterParams params, sim::World world,
@@ -27,13 +27,15 @@ class SimLink final : public UavLink {
   void request(Action action, double param, ActionDone done) override;
   Telemetry telemetry() const override;
   LinkHealth health() const override;
+  VehicleStatus vehicle_status() const override;
 
   /// Collisions, gates, grasps and battery warnings from the model.
-  void on_event(EventHandler handler) { on_event_ = std::move(handler); }
+  void on_event(SimEventHandler handler) { on_event_ = std::move(handler); }
   const sim::World& world() const { return model_.world(); }
 
  private:
   void tick();
+  void follow_phase();
 
   asio::steady_timer timer_;
   sim::Multicopter model_;
@@ -41,8 +43,11 @@ class SimLink final : public UavLink {
   std::chrono::steady_clock::time_point next_;
   std::chrono::steady_clock::time_point last_step_;
   TelemetryHandler on_telemetry_;
-  EventHandler on_event_;
+  SimEventHandler on_event_;
   Telemetry last_;
+  sim::Phase last_phase_ = sim::Phase::on_ground;
+  double takeoff_target_m_ = 0.0;
+  std::string takeoff_state_ = "none";
   std::uint64_t setpoints_ = 0;
   std::uint64_t telemetry_sent_ = 0;
   std::uint64_t denied_ = 0;

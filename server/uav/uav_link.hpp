@@ -45,10 +45,48 @@ struct LinkHealth {
   std::string detail;               ///< e.g. "PX4 sys 1 comp 1", "sim"
 };
 
+/// A readiness fact: passes, fails, not reported (does not block), or does not apply.
+enum class Check : std::uint8_t { ok, fail, unknown, na };
+inline const char* to_string(Check c) {
+  switch (c) {
+    case Check::ok: return "ok";
+    case Check::fail: return "fail";
+    case Check::unknown: return "unknown";
+    case Check::na: return "na";
+  }
+  return "unknown";
+}
+
+struct CheckItem {
+  Check state = Check::unknown;
+  std::string detail;  ///< for the operator: "3D fix, 10 satellites", "PreArm: Need Position Estimate"
+};
+
+/// What the vehicle says about its flight and its readiness (docs/mavlink.md, "Ready to fly?").
+struct VehicleStatus {
+  std::string flight_phase = "ground";  ///< ground, taking_off, flying, landing
+  std::string takeoff_state = "none";   ///< none, requested, climbing, complete, failed
+  double takeoff_target_m = 0.0;
+  std::string takeoff_detail;
+  CheckItem prearm;     ///< the autopilot's own pre-arm checks
+  CheckItem estimator;  ///< a position estimate (ArduPilot EKF)
+  CheckItem home;       ///< home position set
+  CheckItem gps;        ///< GNSS fix
+};
+
+/// Something the vehicle said or did, for the operator (recorded and streamed as events).
+struct LinkEvent {
+  enum class Kind : std::uint8_t { autopilot_text, takeoff_climbing, takeoff_complete, takeoff_failed, landed };
+  Kind kind = Kind::autopilot_text;
+  std::uint8_t severity = 6;  ///< MAV_SEVERITY for autopilot_text (0 emergency .. 7 debug)
+  std::string text;
+};
+
 class UavLink {
  public:
   using TelemetryHandler = std::function<void(const Telemetry&)>;
   using ActionDone = std::function<void(const ActionResult&)>;
+  using EventHandler = std::function<void(const LinkEvent&)>;
 
   virtual ~UavLink() = default;
   /// "sim" or "mavlink".
@@ -63,6 +101,17 @@ class UavLink {
   virtual void request(Action action, double param, ActionDone done) = 0;
   virtual Telemetry telemetry() const = 0;
   virtual LinkHealth health() const = 0;
+  virtual VehicleStatus vehicle_status() const = 0;
+  /// Where LinkEvents go (called on the loop).
+  void set_event_handler(EventHandler h) { on_link_event_ = std::move(h); }
+
+ protected:
+  void emit_event(LinkEvent e) const {
+    if (on_link_event_) on_link_event_(e);
+  }
+
+ private:
+  EventHandler on_link_event_;
 };
 
 }  // namespace g2u::uav

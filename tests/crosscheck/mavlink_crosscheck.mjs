@@ -9,7 +9,7 @@ import { execFileSync } from 'node:child_process'
 import { PassThrough } from 'node:stream'
 import {
   MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, MavLinkPacketSignature,
-  minimal, common,
+  minimal, common, ardupilotmega,
 } from 'node-mavlink'
 
 const tool = process.argv[2]
@@ -18,7 +18,7 @@ if (!tool) {
   process.exit(2)
 }
 
-const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY }
+const REGISTRY = { ...minimal.REGISTRY, ...common.REGISTRY, ...ardupilotmega.REGISTRY }
 const failures = []
 const fail = (what) => failures.push(what)
 
@@ -122,6 +122,18 @@ function autopilotMessages() {
     make(common.CommandAck, { command: 22, result: 5, progress: 40, resultParam2: 0, targetSystem: 0, targetComponent: 0 }),
     make(common.StatusText, { severity: 4, text: 'Preflight Fail: Accel Sensor 0 missing', id: 0, chunkSeq: 0 }),
     make(common.StatusText, { severity: 6, text: 'x'.repeat(50), id: 3, chunkSeq: 1 }),
+    make(common.GpsRawInt, {
+      timeUsec: 1234567890123n, lat: -353632621, lon: 1491652374, alt: 584070, eph: 121, epv: 200, vel: 3, cog: 35999,
+      fixType: 6, satellitesVisible: 10, altEllipsoid: -7, hAcc: 300, vAcc: 500, velAcc: 40, hdgAcc: 9, yaw: 1,
+    }),
+    make(ardupilotmega.EkfStatusReport, {
+      velocityVariance: 0.01, posHorizVariance: 0.02, posVertVariance: 0.03, compassVariance: 0.04,
+      terrainAltVariance: 0.5, flags: 0x037f, airspeedVariance: 0.25,
+    }),
+    make(common.HomePosition, {
+      latitude: -353632621, longitude: 1491652374, altitude: 584090, x: 0.5, y: -0.25, z: 0.125, q: [1, 0, 0, 0],
+      approachX: 1, approachY: 2, approachZ: 3, timeUsec: 42n,
+    }),
     make(common.VfrHud, { airspeed: 0.5, groundspeed: 1.58, alt: 498.25, climb: -0.35, heading: 271, throttle: 43 }),
     make(common.PositionTargetLocalNed, { timeBootMs: 1000, x: 0, y: 0, z: 0, vx: 1.5, vy: -0.5, vz: 0, afx: 0, afy: 0, afz: 0, yaw: 0, yawRate: 0.2, typeMask: 1479, coordinateFrame: 8 }),
   ]

@@ -6,111 +6,17 @@
 #include <cmath>
 #include <functional>
 
+#include "gcs_harness.hpp"
+
 #include "uav/mavlink/flight_modes.hpp"
 
 namespace g2u::mavlink {
 namespace {
 
-constexpr TimeUs kMs = 1000;
-constexpr TimeUs kS = 1'000'000;
-
-// A scripted vehicle (sysid 1, compid 1) around one GcsProtocol; records everything it sends.
-struct Harness {
-  explicit Harness(GcsParams p = {}) : gcs(std::move(p)) {}
-
-  GcsProtocol gcs;
-  Encoder vehicle{1, 1};
-  TimeUs t = 0;
-  struct Sent {
-    TimeUs t_us;
-    Message msg;
-  };
-  std::vector<Sent> sent;
-  std::vector<CommandResult> results;
-  std::vector<std::pair<TimeUs, GcsEvent>> events;
-
-  template <class M>
-  void vehicle_sends(const M& m) {
-    gcs.on_datagram(vehicle.encode(m), t);
-  }
-
-  void heartbeat(std::uint8_t autopilot, std::uint32_t custom_mode, bool armed = false) {
-    Heartbeat hb;
-    hb.type = kMavTypeQuadrotor;
-    hb.autopilot = autopilot;
-    hb.base_mode =
-        static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (armed ? kModeFlagSafetyArmed : 0));
-    hb.custom_mode = custom_mode;
-    hb.system_status = kStateStandby;
-    vehicle_sends(hb);
-  }
-
-  void ack(std::uint16_t command, std::uint8_t result) {
-    CommandAck a;
-    a.command = command;
-    a.result = result;
-    a.target_system = 255;
-    a.target_component = 190;
-    vehicle_sends(a);
-  }
-
-  void poll() {
-    GcsOutput out = gcs.poll(t);
-    Parser p;
-    for (const auto& bytes : out.frames) {
-      const auto frames = p.feed(bytes);
-      ASSERT_EQ(frames.size(), 1u);
-      EXPECT_EQ(frames[0].sysid, 255);
-      EXPECT_EQ(frames[0].compid, 190);
-      sent.push_back({t, *decode(frames[0])});
-    }
-    results.insert(results.end(), out.results.begin(), out.results.end());
-    for (const auto e : out.events) events.emplace_back(t, e);
-  }
-
-  template <class M>
-  std::vector<std::pair<TimeUs, M>> sent_of() const {
-    std::vector<std::pair<TimeUs, M>> v;
-    for (const auto& s : sent) {
-      if (const auto* m = std::get_if<M>(&s.msg)) v.emplace_back(s.t_us, *m);
-    }
-    return v;
-  }
-  std::vector<std::pair<TimeUs, CommandLong>> commands(std::uint16_t id) const {
-    std::vector<std::pair<TimeUs, CommandLong>> v;
-    for (const auto& [ts, c] : sent_of<CommandLong>()) {
-      if (c.command == id) v.emplace_back(ts, c);
-    }
-    return v;
-  }
-  int event_count(GcsEvent e) const {
-    int n = 0;
-    for (const auto& [ts, x] : events) n += (x == e);
-    return n;
-  }
-  // Advances to `end` in steps of dt, polling each step; `each` runs before every poll.
-  template <class F>
-  void run_until(TimeUs end, TimeUs dt, F&& each) {
-    while (t + dt <= end) {
-      t += dt;
-      each();
-      poll();
-    }
-  }
-  void run_until(TimeUs end, TimeUs dt) {
-    run_until(end, dt, [] {});
-  }
-};
-
-FlightCommand velocity(double fwd, double right, double down, double yaw_deg_s) {
-  FlightCommand c;
-  c.forward_m_s = fwd;
-  c.right_m_s = right;
-  c.down_m_s = down;
-  c.yaw_rate_deg_s = yaw_deg_s;
-  c.motion_enabled = true;
-  return c;
-}
+using gcs_test::Harness;
+using gcs_test::kMs;
+using gcs_test::kS;
+using gcs_test::velocity;
 
 TEST(GcsProtocol, HeartbeatAtOneHertzAndNoSetpointWithoutVehicle) {
   Harness h;
@@ -292,7 +198,8 @@ TEST(GcsProtocol, CommandParameters) {
     GcsParams p;
     p.intervals.clear();
     Harness h(p);
-    h.heartbeat(r.autopilot, 0);
+    // ArduCopter in GUIDED already: a takeoff goes out without a mode change before it.
+    h.heartbeat(r.autopilot, r.autopilot == kAutopilotArdupilot ? kCopterGuided : 0);
     GlobalPositionInt gp;
     gp.alt_mm = 498'000;          // AMSL
     gp.relative_alt_mm = 10'000;  // home is at 488 m AMSL
@@ -431,7 +338,8 @@ TEST(GcsProtocol, LinkLossAndReconnection) {
       h.ack(kCmdSetMessageInterval, kResultAccepted);
     if (h.t % kS == 0) h.heartbeat(kAutopilotPx4, 0, true);
   });
-  EXPECT_EQ(h.commands(kCmdSetMessageInterval).size(), 5u);
+  const std::size_t n_intervals = GcsParams{}.intervals.size();
+  EXPECT_EQ(h.commands(kCmdSetMessageInterval).size(), n_intervals);
   h.gcs.arm(h.t);                            // never acked
   h.run_until(4 * kS + 10 * kMs, 10 * kMs);  // no heartbeat after 1 s
   ASSERT_EQ(h.event_count(GcsEvent::link_lost), 1);
@@ -451,7 +359,7 @@ TEST(GcsProtocol, LinkLossAndReconnection) {
   h.poll();
   EXPECT_TRUE(h.gcs.link_ok());
   EXPECT_EQ(h.event_count(GcsEvent::link_up), 2);
-  EXPECT_EQ(h.commands(kCmdSetMessageInterval).size(), 6u);
+  EXPECT_EQ(h.commands(kCmdSetMessageInterval).size(), n_intervals + 1);
   EXPECT_FALSE(h.gcs.telemetry().armed);
   EXPECT_EQ(h.gcs.counters().link_losses, 1u);
 }

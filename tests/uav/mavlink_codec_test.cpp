@@ -97,12 +97,13 @@ TEST(MavlinkEncoder, SeqWrapsAndMsgidIs24BitLittleEndian) {
 }
 
 TEST(MavlinkTable, KnownMessagesMatchReference) {
-  // id, len v1, len v2, CRC_EXTRA as in REFERENCE.md's table.
+  // id, len v1, len v2, CRC_EXTRA as in docs/mavlink.md's table (the MAVLink XML definitions;
+  // the node-mavlink cross-check compares them with an independent implementation).
   const std::tuple<std::uint32_t, int, int, int> rows[] = {
       {0, 9, 9, 50},     {1, 31, 43, 124},  {30, 28, 28, 39},  {32, 28, 28, 185},
-      {33, 28, 28, 104}, {69, 11, 30, 243}, {74, 20, 20, 20},  {76, 33, 33, 152},
+      {24, 30, 52, 24},  {33, 28, 28, 104}, {69, 11, 30, 243}, {74, 20, 20, 20},  {76, 33, 33, 152},
       {77, 3, 10, 143},  {84, 53, 53, 143}, {85, 51, 51, 140}, {147, 36, 54, 154},
-      {245, 2, 2, 130},  {253, 51, 54, 83}};
+      {193, 22, 26, 71}, {242, 52, 60, 104}, {245, 2, 2, 130},  {253, 51, 54, 83}};
   EXPECT_EQ(known_messages().size(), std::size(rows));
   for (const auto& [id, v1, v2, extra] : rows) {
     const MessageInfo* m = find_message_info(id);
@@ -223,6 +224,44 @@ BatteryStatus sample(BatteryStatus) {
   return m;
 }
 ExtendedSysState sample(ExtendedSysState) { return {0, kLandedInAir}; }
+GpsRawInt sample(GpsRawInt) {
+  GpsRawInt m;
+  m.time_usec = 1234567890123ull;
+  m.lat_degE7 = -353632621;
+  m.lon_degE7 = 1491652374;
+  m.alt_mm = 584070;
+  m.eph = 121;
+  m.epv = 200;
+  m.vel_cm_s = 3;
+  m.cog_cdeg = 35999;
+  m.fix_type = 6;
+  m.satellites_visible = 10;
+  m.alt_ellipsoid_mm = -7;
+  m.h_acc_mm = 300;
+  m.v_acc_mm = 500;
+  m.vel_acc_mm_s = 40;
+  m.hdg_acc_degE5 = 9;
+  m.yaw_cdeg = 1;
+  return m;
+}
+EkfStatusReport sample(EkfStatusReport) {
+  return {0.01f, 0.02f, 0.03f, 0.04f, 0.5f, 0x037F, 0.25f};
+}
+HomePosition sample(HomePosition) {
+  HomePosition m;
+  m.latitude_degE7 = -353632621;
+  m.longitude_degE7 = 1491652374;
+  m.altitude_mm = 584090;
+  m.x_m = 0.5f;
+  m.y_m = -0.25f;
+  m.z_m = 0.125f;
+  m.q = {0.5f, 0.5f, -0.5f, 0.5f};
+  m.approach_x_m = 1;
+  m.approach_y_m = 2;
+  m.approach_z_m = 3;
+  m.time_usec = 42;
+  return m;
+}
 Statustext sample(Statustext) {
   Statustext m;
   m.severity = 4;
@@ -235,9 +274,10 @@ Statustext sample(Statustext) {
 template <class M>
 class MavlinkRoundTrip : public ::testing::Test {};
 using AllMessages =
-    ::testing::Types<Heartbeat, SysStatus, Attitude, LocalPositionNed, GlobalPositionInt,
-                     ManualControl, VfrHud, CommandLong, CommandAck, SetPositionTargetLocalNed,
-                     PositionTargetLocalNed, BatteryStatus, ExtendedSysState, Statustext>;
+    ::testing::Types<Heartbeat, SysStatus, GpsRawInt, Attitude, LocalPositionNed,
+                     GlobalPositionInt, ManualControl, VfrHud, CommandLong, CommandAck,
+                     SetPositionTargetLocalNed, PositionTargetLocalNed, BatteryStatus,
+                     EkfStatusReport, HomePosition, ExtendedSysState, Statustext>;
 TYPED_TEST_SUITE(MavlinkRoundTrip, AllMessages);
 
 TYPED_TEST(MavlinkRoundTrip, EncodeParseDecodeIsExact) {

@@ -171,9 +171,10 @@ class Parser {
 
 /// Every message type of messages.hpp.
 using Message =
-    std::variant<Heartbeat, SysStatus, Attitude, LocalPositionNed, GlobalPositionInt, ManualControl,
-                 VfrHud, CommandLong, CommandAck, SetPositionTargetLocalNed, PositionTargetLocalNed,
-                 BatteryStatus, ExtendedSysState, Statustext>;
+    std::variant<Heartbeat, SysStatus, GpsRawInt, Attitude, LocalPositionNed, GlobalPositionInt,
+                 ManualControl, VfrHud, CommandLong, CommandAck, SetPositionTargetLocalNed,
+                 PositionTargetLocalNed, BatteryStatus, EkfStatusReport, HomePosition,
+                 ExtendedSysState, Statustext>;
 
 /// The typed message in f, or nullopt when f.msgid is not one of ours.
 std::optional<Message> decode(const Frame& f);

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <string>
 #include <vector>
 
 #include "g2u/types.hpp"
@@ -35,6 +36,7 @@ struct CommandResult {
   std::uint8_t mav_result = 255;  ///< the ACK's MAV_RESULT; 255 when none arrived
   int attempts = 0;               ///< transmissions (confirmation 0..attempts-1)
   TimeUs latency_us = 0;          ///< first transmission to completion; 0 when never sent
+  std::string reason;  ///< refused: the autopilot's warnings sent with it (GcsProtocol), "; "-joined
 };
 
 struct CommandQueueParams {

@@ -25,7 +25,40 @@ LandedState landed_of(std::uint8_t s) {
 }
 
 float clamp_to(double v, double limit) { return static_cast<float>(std::clamp(v, -limit, limit)); }
+/// The SET_MESSAGE_INTERVAL lane holds every start-up request at once.
+CommandQueueParams interval_lane_params(const GcsParams& p) {
+  CommandQueueParams q = p.commands;
+  q.max_queued = std::max(q.max_queued, p.intervals.size() + 4);
+  return q;
+}
 }  // namespace
+
+const char* mav_result_name(std::uint8_t r) {
+  static const char* const kNames[] = {"MAV_RESULT_ACCEPTED",      "MAV_RESULT_TEMPORARILY_REJECTED",
+                                       "MAV_RESULT_DENIED",        "MAV_RESULT_UNSUPPORTED",
+                                       "MAV_RESULT_FAILED",        "MAV_RESULT_IN_PROGRESS",
+                                       "MAV_RESULT_CANCELLED",     "MAV_RESULT_COMMAND_LONG_ONLY",
+                                       "MAV_RESULT_COMMAND_INT_ONLY",
+                                       "MAV_RESULT_COMMAND_UNSUPPORTED_MAV_FRAME"};
+  if (r == 255) return "no ACK";
+  return r < std::size(kNames) ? kNames[r] : "MAV_RESULT_UNKNOWN";
+}
+
+std::string describe(const CommandResult& r, const std::string& action) {
+  switch (r.outcome) {
+    case CommandOutcome::accepted: return action + " accepted";
+    case CommandOutcome::timeout:
+      return action + " timed out: no answer from the vehicle after " + std::to_string(r.attempts) +
+             " transmission(s)";
+    case CommandOutcome::no_link: return action + " refused: no link to the vehicle";
+    case CommandOutcome::link_lost: return action + " failed: the link to the vehicle was lost";
+    case CommandOutcome::queue_full: return action + " refused: too many commands pending";
+    case CommandOutcome::invalid: return action + " refused: parameter out of range";
+    default: break;
+  }
+  std::string why = r.reason.empty() ? "the autopilot gave no reason" : r.reason;
+  return action + " refused: " + why + " (" + mav_result_name(r.mav_result) + ")";
+}
 
 const char* to_string(GcsEvent e) {
   switch (e) {
@@ -44,7 +77,7 @@ GcsProtocol::GcsProtocol(GcsParams p)
     : params_(std::move(p)),
       encoder_(params_.sysid, params_.compid),
       commands_(params_.commands),
-      interval_commands_(params_.commands) {
+      interval_commands_(interval_lane_params(params_)) {
   setpoint_.coordinate_frame = kFrameBodyNed;
   setpoint_.type_mask = type_mask::kVelocityYawRate;
 }
@@ -97,6 +130,10 @@ void GcsProtocol::on_frame(const Frame& f, TimeUs now_us) {
     if (!for_us || !queue_for(ack->command).on_ack(*ack, now_us)) ++counters_.ignored_frames;
     return;
   }
+  if (const auto* st = std::get_if<Statustext>(&*msg)) {
+    assembler_.add(*st, now_us, new_texts_);  // any component of the vehicle may speak
+    return;
+  }
   if (f.compid != vehicle_compid_) {
     ++counters_.ignored_frames;
     return;
@@ -137,6 +174,9 @@ void GcsProtocol::on_connected(TimeUs now_us) {
   link_ok_ = true;
   telemetry_ = Telemetry{};
   home_known_ = false;
+  readiness_ = VehicleReadiness{};
+  global_height_known_ = false;
+  flow_.reset();
   pending_events_.push_back(GcsEvent::link_up);
   // Greet the vehicle at once: PX4 refuses to arm until it has heard a GCS heartbeat.
   next_heartbeat_us_ = now_us;
@@ -157,6 +197,9 @@ void GcsProtocol::on_telemetry(const Message& m) {
   } else if (const auto* es = std::get_if<ExtendedSysState>(&m)) {
     t.landed = landed_of(es->landed_state);
   } else if (const auto* ss = std::get_if<SysStatus>(&m)) {
+    if ((ss->sensors_present & kSensorPrearmCheck) != 0) {
+      readiness_.prearm_ok = (ss->sensors_health & kSensorPrearmCheck) != 0;
+    }
     if (ss->voltage_battery_mV != 0xFFFF) t.battery_v = ss->voltage_battery_mV / 1000.0;
     if (ss->battery_remaining_pct >= 0) t.battery_pct = ss->battery_remaining_pct;
   } else if (const auto* bs = std::get_if<BatteryStatus>(&m)) {
@@ -168,6 +211,16 @@ void GcsProtocol::on_telemetry(const Message& m) {
   } else if (const auto* gp = std::get_if<GlobalPositionInt>(&m)) {
     home_amsl_mm_ = gp->alt_mm - gp->relative_alt_mm;
     home_known_ = true;
+    global_height_m_ = gp->relative_alt_mm / 1000.0;
+    global_height_known_ = true;
+  } else if (const auto* hp = std::get_if<HomePosition>(&m)) {
+    readiness_.home_set = true;
+    readiness_.home_amsl_m = hp->altitude_mm / 1000.0;
+  } else if (const auto* gps = std::get_if<GpsRawInt>(&m)) {
+    readiness_.gps_fix_type = gps->fix_type;
+    readiness_.gps_satellites = gps->satellites_visible == 255 ? -1 : gps->satellites_visible;
+  } else if (const auto* ekf = std::get_if<EkfStatusReport>(&m)) {
+    readiness_.ekf_flags = ekf->flags;
   }
 }
 
@@ -242,15 +295,32 @@ std::uint32_t GcsProtocol::takeoff(double alt_m, TimeUs now_us) {
   if (!std::isfinite(alt_m) || alt_m <= 0.0 || alt_m > 1000.0) {
     return commands_.refuse(kCmdNavTakeoff, CommandOutcome::invalid);
   }
+  std::uint32_t ticket = 0;
   if (autopilot_ == kAutopilotPx4) {
-    const float amsl_m = home_known_ ? static_cast<float>(home_amsl_mm_ / 1000.0 + alt_m) : kNaN;
-    return submit(kCmdNavTakeoff, {0, 0, 0, kNaN, kNaN, kNaN, amsl_m}, now_us);
+    // An OFFBOARD switch during AUTO.TAKEOFF would end the takeoff: engaged after it instead.
+    if (mode_.ticket == 0) mode_ = ModeState{};
+    const double home_m = readiness_.home_set ? readiness_.home_amsl_m : home_amsl_mm_ / 1000.0;
+    const bool home = readiness_.home_set || home_known_;
+    const float amsl_m = home ? static_cast<float>(home_m + alt_m) : kNaN;
+    ticket = submit(kCmdNavTakeoff, {0, 0, 0, kNaN, kNaN, kNaN, amsl_m}, now_us);
+  } else {
+    // ArduCopter takes off only in GUIDED: ask for it first (commands go out in order).
+    if (autopilot_ == kAutopilotArdupilot && link_ok_ && !in_control_mode(autopilot_, custom_mode_)) {
+      submit(kCmdDoSetMode, {1, static_cast<float>(control_mode_for(autopilot_)), 0, 0, 0, 0, 0}, now_us);
+    }
+    ticket = submit(kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(alt_m)}, now_us);
   }
-  return submit(kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(alt_m)}, now_us);
+  takeoff_ticket_ = ticket;
+  px4_takeoff_mode_seen_ = false;
+  flow_.takeoff_requested(alt_m, facts(), now_us);
+  return ticket;
 }
 
 std::uint32_t GcsProtocol::land(TimeUs now_us) {
-  return submit(kCmdNavLand, {0, 0, 0, 0, 0, 0, 0}, now_us);
+  if (mode_.ticket == 0) mode_ = ModeState{};  // nothing may take it out of its landing
+  const std::uint32_t ticket = submit(kCmdNavLand, {0, 0, 0, 0, 0, 0, 0}, now_us);
+  if (link_ok_) flow_.land_requested(now_us);
+  return ticket;
 }
 
 std::uint32_t GcsProtocol::set_gripper(bool grab, TimeUs now_us) {
@@ -273,6 +343,14 @@ std::uint32_t GcsProtocol::send_command(std::uint16_t command, const std::array<
 
 void GcsProtocol::engage_control(TimeUs now_us) {
   accept_time(now_us);
+  // During a takeoff the mode is engaged when it completes (step_flow); during a landing the
+  // operator's Hold ends the landing.
+  if (flow_.phase() == FlightPhase::taking_off) return;
+  if (flow_.phase() == FlightPhase::landing) flow_.landing_aborted();
+  request_control_mode();
+}
+
+void GcsProtocol::request_control_mode() {
   mode_ = ModeState{};
   mode_.state = ModeRequest::sending;
 }
@@ -285,8 +363,10 @@ GcsOutput GcsProtocol::poll(TimeUs now_us) {
   now_us = accept_time(now_us);
   GcsOutput out;
   step_link(now_us, out);
+  step_texts(now_us, out);
   step_mode(now_us, out);
   step_commands(now_us, out);
+  step_flow(now_us, out);
   step_heartbeat(now_us, out);
   step_setpoint(now_us, out);
   out.events.insert(out.events.begin(), pending_events_.begin(), pending_events_.end());
@@ -303,6 +383,7 @@ void GcsProtocol::step_link(TimeUs now_us, GcsOutput& out) {
   commands_.fail_all(CommandOutcome::link_lost, now_us);
   interval_commands_.fail_all(CommandOutcome::link_lost, now_us);
   if (mode_.state != ModeRequest::idle) mode_ = ModeState{};
+  flow_.reset();
 }
 
 void GcsProtocol::step_mode(TimeUs now_us, GcsOutput& out) {
@@ -338,12 +419,14 @@ void GcsProtocol::step_mode(TimeUs now_us, GcsOutput& out) {
 
 void GcsProtocol::step_commands(TimeUs now_us, GcsOutput& out) {
   std::vector<CommandLong> to_send;
-  commands_.poll(now_us, to_send, out.results);
-  interval_commands_.poll(now_us, to_send, out.results);
+  std::vector<CommandResult> fresh;
+  commands_.poll(now_us, to_send, fresh);
+  interval_commands_.poll(now_us, to_send, fresh);
   for (const CommandLong& c : to_send) {
     out.frames.push_back(encoder_.encode(c));
     ++counters_.commands_sent;
   }
+  release_results(std::move(fresh), now_us, out);
   for (const CommandResult& r : out.results) note_result(r, now_us);
 }
 
@@ -354,6 +437,12 @@ void GcsProtocol::note_result(const CommandResult& r, TimeUs now_us) {
   }
   if (r.ticket == gripper_ticket_ && r.outcome == CommandOutcome::accepted) {
     telemetry_.gripper_closed = gripper_grab_requested_;
+  }
+  if (r.ticket == takeoff_ticket_ && takeoff_ticket_ != 0) {
+    takeoff_ticket_ = 0;
+    std::vector<FlowEvent> events;
+    flow_.takeoff_answered(r.outcome == CommandOutcome::accepted, describe(r, "takeoff"), now_us, events);
+    for (FlowEvent& e : events) pending_flow_.push_back(std::move(e));
   }
 }
 
@@ -367,6 +456,15 @@ void GcsProtocol::step_heartbeat(TimeUs now_us, GcsOutput& out) {
   ++counters_.heartbeats_sent;
   next_heartbeat_us_ += params_.heartbeat_period_us;
   if (next_heartbeat_us_ <= now_us) next_heartbeat_us_ = now_us + params_.heartbeat_period_us;
+}
+
+bool GcsProtocol::setpoints_reach_vehicle() const {
+  if (!streaming_ || !vehicle_known()) return false;
+  const FlightPhase ph = flow_.phase();
+  // ArduCopter GUIDED: a velocity target replaces the takeoff target (and a landing is LAND mode,
+  // where a setpoint has no use): nothing is sent until the takeoff has completed.
+  return !(autopilot_ == kAutopilotArdupilot &&
+           (ph == FlightPhase::taking_off || ph == FlightPhase::landing));
 }
 
 void GcsProtocol::step_setpoint(TimeUs now_us, GcsOutput& out) {
@@ -383,6 +481,7 @@ void GcsProtocol::step_setpoint(TimeUs now_us, GcsOutput& out) {
     setpoint_changed_ = true;
     out.events.push_back(GcsEvent::setpoint_stale);
   }
+  if (!setpoints_reach_vehicle()) return;
   if (!setpoint_changed_ && now_us - last_setpoint_sent_us_ < params_.setpoint_period_us) return;
   setpoint_.time_boot_ms = boot_ms(now_us);
   setpoint_.target_system = vehicle_sysid_;
@@ -399,8 +498,13 @@ TimeUs GcsProtocol::next_deadline_us() const {
   TimeUs t = std::min(
       {next_heartbeat_us_, commands_.next_deadline_us(), interval_commands_.next_deadline_us()});
   if (link_ok_) t = std::min(t, last_heartbeat_us_ + params_.link_timeout_us + 1);
-  if (streaming_ && vehicle_known()) {
+  t = std::min({t, assembler_.next_deadline_us(), flow_.next_deadline_us()});
+  for (const Held& h : held_) t = std::min(t, h.acked_us + params_.refusal_reason_wait_us);
+  if (!new_texts_.empty() || !pending_flow_.empty()) return kNow;
+  if (setpoints_reach_vehicle()) {
     t = std::min(t, setpoint_changed_ ? kNow : last_setpoint_sent_us_ + params_.setpoint_period_us);
+  }
+  if (streaming_ && vehicle_known()) {
     t = std::min(
         t, last_setpoint_input_us_ +
                (stale_reported_ ? params_.setpoint_abandon_us : params_.setpoint_stale_us) + 1);

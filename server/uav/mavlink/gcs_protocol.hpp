@@ -17,15 +17,27 @@
 // - Link: the vehicle is the first HEARTBEAT from a non-GCS autopilot (or target_sysid); no
 //   HEARTBEAT for link_timeout_us = link lost (pending commands fail, mode request dropped);
 //   HEARTBEATs again = reconnected (telemetry reset, message intervals re-requested).
+// - Flight phases (FlightFlow): a takeoff runs until it has completed before the glove flies
+//   (ArduCopter: no setpoints during takeoff or landing, they would replace its target; PX4:
+//   OFFBOARD only after AUTO.TAKEOFF); a takeoff that does not climb is reported failed.
+// - The autopilot's words: STATUSTEXT joined from its chunks (GcsOutput::texts); a refused
+//   command carries the warnings the autopilot gave with it (CommandResult::reason).
+// - Readiness facts: SYS_STATUS pre-arm bit, EKF_STATUS_REPORT, HOME_POSITION, GPS_RAW_INT.
+// docs/mavlink.md describes every rule.
 #pragma once
 
 #include <cstdint>
+#include <deque>
+#include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "g2u/types.hpp"
 #include "uav/mavlink/codec.hpp"
 #include "uav/mavlink/command_queue.hpp"
+#include "uav/mavlink/flight_flow.hpp"
+#include "uav/mavlink/statustext.hpp"
 
 namespace g2u::mavlink {
 
@@ -50,9 +62,27 @@ struct GcsParams {
   int mode_max_attempts = 5;               ///< DO_SET_MODE sends before giving up
   double max_speed_m_s = 15.0;        ///< last-resort clamp per axis (the arbiter limits first)
   double max_yaw_rate_deg_s = 180.0;  ///< last-resort clamp
+  /// A refused command waits this long for the autopilot's STATUSTEXT that says why (it may come
+  /// just after the COMMAND_ACK); 0.3 s.
+  TimeUs refusal_reason_wait_us = 300'000;
   std::vector<MessageInterval> intervals = {
-      {30, 50'000}, {32, 50'000}, {245, 1'000'000}, {147, 1'000'000}, {1, 1'000'000}};
+      {Attitude::kId, 50'000},          {LocalPositionNed::kId, 50'000},
+      {GlobalPositionInt::kId, 200'000}, {ExtendedSysState::kId, 1'000'000},
+      {BatteryStatus::kId, 1'000'000},  {SysStatus::kId, 1'000'000},
+      {GpsRawInt::kId, 1'000'000},      {HomePosition::kId, 1'000'000},
+      {EkfStatusReport::kId, 1'000'000}};
   CommandQueueParams commands;
+  FlightFlowParams flow;
+};
+
+/// What the vehicle has said about being ready to fly (nullopt / false: not reported yet).
+struct VehicleReadiness {
+  std::optional<bool> prearm_ok;           ///< SYS_STATUS pre-arm check bit: health when present
+  std::optional<std::uint16_t> ekf_flags;  ///< EKF_STATUS_REPORT.flags (ArduPilot)
+  bool home_set = false;                   ///< HOME_POSITION received
+  double home_amsl_m = 0.0;                ///< home altitude above mean sea level (when home_set)
+  std::optional<std::uint8_t> gps_fix_type;  ///< GPS_RAW_INT.fix_type
+  int gps_satellites = -1;                 ///< -1 unknown
 };
 
 enum class GcsEvent : std::uint8_t {
@@ -70,7 +100,15 @@ struct GcsOutput {
   std::vector<std::vector<std::uint8_t>> frames;  ///< to send, in this order
   std::vector<CommandResult> results;             ///< commands finished since the last poll
   std::vector<GcsEvent> events;
+  std::vector<AutopilotText> texts;               ///< STATUSTEXT, joined, in arrival order
+  std::vector<FlowEvent> flow;                    ///< takeoff complete/failed, landed
 };
+
+/// "MAV_RESULT_FAILED" etc.; "no ACK" (255) when none arrived.
+const char* mav_result_name(std::uint8_t mav_result);
+/// For the operator: "arm refused: PreArm: Need Position Estimate (MAV_RESULT_FAILED)",
+/// "arm accepted", "takeoff timed out: no answer after 4 transmission(s)".
+std::string describe(const CommandResult& r, const std::string& action);
 
 /// State of the control-mode request (engage_control()).
 enum class ModeRequest : std::uint8_t { idle, waiting_for_stream, sending, confirmed, failed };
@@ -104,9 +142,12 @@ class GcsProtocol {
 
   std::uint32_t arm(TimeUs now_us);
   std::uint32_t disarm(TimeUs now_us, bool force = false);  ///< force: p2 = 21196
-  /// Takeoff to alt_m above home. ArduPilot: p7 = alt_m (relative). PX4 wants AMSL: p7 = home
-  /// AMSL + alt_m from GLOBAL_POSITION_INT when known, else NaN (PX4's default altitude).
+  /// Takeoff to alt_m above home. ArduPilot: GUIDED first when not in it, p7 = alt_m (relative).
+  /// PX4 wants AMSL: p7 = home AMSL + alt_m (HOME_POSITION, else GLOBAL_POSITION_INT) when known,
+  /// else NaN (PX4's default altitude); a pending OFFBOARD request is dropped (it would end the
+  /// takeoff). The flight flow then runs the takeoff until it completes or fails.
   std::uint32_t takeoff(double alt_m, TimeUs now_us);
+  /// Lands; the mode request is dropped so nothing takes the vehicle out of its landing.
   std::uint32_t land(TimeUs now_us);
   std::uint32_t set_gripper(bool grab,
                             TimeUs now_us);  ///< DO_GRIPPER p1 = 1, p2 = 1 grab / 0 release
@@ -115,7 +156,8 @@ class GcsProtocol {
   std::uint32_t send_command(std::uint16_t command, const std::array<float, 7>& params,
                              TimeUs now_us);
 
-  /// Requests the autopilot's setpoint-following mode (PX4 OFFBOARD, ArduCopter GUIDED).
+  /// Requests the autopilot's setpoint-following mode (PX4 OFFBOARD, ArduCopter GUIDED). During a
+  /// takeoff it waits for the takeoff to complete; during a landing it ends the landing (Hold).
   void engage_control(TimeUs now_us);
   /// Drops the mode request (does not change the vehicle's mode).
   void cancel_control();
@@ -136,6 +178,16 @@ class GcsProtocol {
   std::uint32_t custom_mode() const { return custom_mode_; }
   ModeRequest mode_request() const { return mode_.state; }
   bool streaming() const { return streaming_; }
+  /// Setpoints are streaming and reach the vehicle (not withheld during an ArduCopter takeoff or
+  /// landing).
+  bool setpoints_reach_vehicle() const;
+  const FlightFlow& flight() const { return flow_; }
+  const VehicleReadiness& readiness() const { return readiness_; }
+  /// Height above home from GLOBAL_POSITION_INT (else -LOCAL_POSITION_NED z); NaN unknown.
+  double height_m() const;
+  /// The last texts the autopilot sent (at most kRecentTexts), oldest first.
+  static constexpr std::size_t kRecentTexts = 20;
+  const std::deque<AutopilotText>& recent_texts() const { return recent_texts_; }
   const GcsCounters& counters() const { return counters_; }
   const Parser& parser() const { return parser_; }
   const GcsParams& params() const { return params_; }
@@ -160,6 +212,12 @@ class GcsProtocol {
   void step_mode(TimeUs now_us, GcsOutput& out);
   void step_commands(TimeUs now_us, GcsOutput& out);
   void note_result(const CommandResult& r, TimeUs now_us);
+  void step_texts(TimeUs now_us, GcsOutput& out);
+  void release_results(std::vector<CommandResult> fresh, TimeUs now_us, GcsOutput& out);
+  void step_flow(TimeUs now_us, GcsOutput& out);
+  FlightFacts facts() const;
+  std::string warnings_since(TimeUs since_us) const;
+  void request_control_mode();
   std::uint32_t boot_ms(TimeUs now_us) const;
 
   GcsParams params_;
@@ -198,6 +256,22 @@ class GcsProtocol {
   ModeState mode_;
   std::uint32_t gripper_ticket_ = 0;
   bool gripper_grab_requested_ = false;
+
+  StatustextAssembler assembler_;
+  std::vector<AutopilotText> new_texts_;     ///< joined since the last poll
+  std::deque<AutopilotText> recent_texts_;   ///< for refusal reasons and the dashboard
+  struct Held {
+    CommandResult result;
+    TimeUs acked_us = 0;
+  };
+  std::vector<Held> held_;                   ///< refused results waiting for their reason
+  std::vector<FlowEvent> pending_flow_;      ///< flow events made outside poll()
+  FlightFlow flow_;
+  std::uint32_t takeoff_ticket_ = 0;
+  bool px4_takeoff_mode_seen_ = false;
+  VehicleReadiness readiness_;
+  double global_height_m_ = 0.0;
+  bool global_height_known_ = false;
 };
 
 }  // namespace g2u::mavlink

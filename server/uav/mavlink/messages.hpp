@@ -4,7 +4,7 @@
 // with the v2 extension fields) and two functions: encode() writes the full kMaxLen payload (the
 // codec truncates trailing zeros), decode() reads a zero-filled kMaxLen payload. Field offsets
 // follow
-// ../shared/REFERENCE.md (sorted by type size, extensions last). Float fields stay `float` as on
+// the MAVLink XML definitions (sorted by type size, extensions last; docs/mavlink.md). Float fields stay `float` as on
 // the wire so a round trip is exact. Sentinels ("unknown") are the ones the MAVLink spec defines.
 #pragma once
 
@@ -33,7 +33,7 @@ inline constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyNed = 8;
 /// MAV_CMD values (COMMAND_LONG.command).
 inline constexpr std::uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176,
                                kCmdDoGripper = 211, kCmdComponentArmDisarm = 400,
-                               kCmdSetMessageInterval = 511;
+                               kCmdSetMessageInterval = 511, kCmdRequestMessage = 512;
 /// MAV_RESULT values (COMMAND_ACK.result).
 inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1,
                               kResultDenied = 2, kResultUnsupported = 3, kResultFailed = 4,
@@ -41,6 +41,23 @@ inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 
 /// MAV_LANDED_STATE values (EXTENDED_SYS_STATE.landed_state).
 inline constexpr std::uint8_t kLandedUndefined = 0, kLandedOnGround = 1, kLandedInAir = 2,
                               kLandedTakeoff = 3, kLandedLanding = 4;
+
+/// MAV_SEVERITY values (STATUSTEXT.severity): 0 emergency .. 7 debug.
+inline constexpr std::uint8_t kSeverityEmergency = 0, kSeverityAlert = 1, kSeverityCritical = 2,
+                              kSeverityError = 3, kSeverityWarning = 4, kSeverityNotice = 5,
+                              kSeverityInfo = 6, kSeverityDebug = 7;
+/// MAV_SYS_STATUS_SENSOR bit: the autopilot's pre-arm checks (health bit set = they pass).
+inline constexpr std::uint32_t kSensorPrearmCheck = 0x10000000u;
+/// GPS_FIX_TYPE values (GPS_RAW_INT.fix_type).
+inline constexpr std::uint8_t kGpsNoGps = 0, kGpsNoFix = 1, kGpsFix2d = 2, kGpsFix3d = 3;
+/// ESTIMATOR_STATUS_FLAGS bits (ArduPilot EKF_STATUS_REPORT.flags).
+namespace ekf_flags {
+inline constexpr std::uint16_t kAttitude = 1, kVelocityHoriz = 2, kVelocityVert = 4,
+                               kPosHorizRel = 8, kPosHorizAbs = 16, kPosVertAbs = 32,
+                               kPosVertAgl = 64, kConstPosMode = 128, kPredPosHorizRel = 256,
+                               kPredPosHorizAbs = 512, kUninitialized = 1024,
+                               kGpsGlitching = 32768;
+}  // namespace ekf_flags
 
 /// POSITION_TARGET_TYPEMASK bits: a set bit means "ignore this field".
 namespace type_mask {
@@ -352,6 +369,69 @@ struct Statustext {
   void encode(std::span<std::uint8_t, kMaxLen> out) const;
   static Statustext decode(std::span<const std::uint8_t, kMaxLen> in);
   bool operator==(const Statustext&) const = default;
+};
+
+/// GPS_RAW_INT (24): the raw GNSS fix (not the fused position).
+struct GpsRawInt {
+  static constexpr std::uint32_t kId = 24;
+  static constexpr std::uint8_t kCrcExtra = 24;
+  static constexpr std::size_t kMinLen = 30, kMaxLen = 52;
+  static constexpr const char* kName = "GPS_RAW_INT";
+
+  std::uint64_t time_usec = 0;
+  std::int32_t lat_degE7 = 0, lon_degE7 = 0;
+  std::int32_t alt_mm = 0;             ///< MSL
+  std::uint16_t eph = 0xFFFF, epv = 0xFFFF;  ///< dilution x100, UINT16_MAX = unknown
+  std::uint16_t vel_cm_s = 0xFFFF;     ///< ground speed, UINT16_MAX = unknown
+  std::uint16_t cog_cdeg = 0xFFFF;     ///< course over ground, UINT16_MAX = unknown
+  std::uint8_t fix_type = 0;           ///< GPS_FIX_TYPE: 0 no GPS, 1 no fix, 2 2D, 3 3D, 4+ better
+  std::uint8_t satellites_visible = 255;  ///< 255 = unknown
+  // v2 extensions:
+  std::int32_t alt_ellipsoid_mm = 0;
+  std::uint32_t h_acc_mm = 0, v_acc_mm = 0, vel_acc_mm_s = 0, hdg_acc_degE5 = 0;
+  std::uint16_t yaw_cdeg = 0;
+
+  void encode(std::span<std::uint8_t, kMaxLen> out) const;
+  static GpsRawInt decode(std::span<const std::uint8_t, kMaxLen> in);
+  bool operator==(const GpsRawInt&) const = default;
+};
+
+/// EKF_STATUS_REPORT (193, ArduPilot dialect): which solutions the EKF has (ekf_flags bits).
+struct EkfStatusReport {
+  static constexpr std::uint32_t kId = 193;
+  static constexpr std::uint8_t kCrcExtra = 71;
+  static constexpr std::size_t kMinLen = 22, kMaxLen = 26;
+  static constexpr const char* kName = "EKF_STATUS_REPORT";
+
+  float velocity_variance = 0, pos_horiz_variance = 0, pos_vert_variance = 0;
+  float compass_variance = 0, terrain_alt_variance = 0;
+  std::uint16_t flags = 0;  ///< ekf_flags bits
+  // v2 extensions:
+  float airspeed_variance = 0;
+
+  void encode(std::span<std::uint8_t, kMaxLen> out) const;
+  static EkfStatusReport decode(std::span<const std::uint8_t, kMaxLen> in);
+  bool operator==(const EkfStatusReport&) const = default;
+};
+
+/// HOME_POSITION (242): where the vehicle will return to; its presence means home is set.
+struct HomePosition {
+  static constexpr std::uint32_t kId = 242;
+  static constexpr std::uint8_t kCrcExtra = 104;
+  static constexpr std::size_t kMinLen = 52, kMaxLen = 60;
+  static constexpr const char* kName = "HOME_POSITION";
+
+  std::int32_t latitude_degE7 = 0, longitude_degE7 = 0;
+  std::int32_t altitude_mm = 0;  ///< MSL
+  float x_m = 0, y_m = 0, z_m = 0;  ///< local NED position of home
+  std::array<float, 4> q{1, 0, 0, 0};
+  float approach_x_m = 0, approach_y_m = 0, approach_z_m = 0;
+  // v2 extensions:
+  std::uint64_t time_usec = 0;
+
+  void encode(std::span<std::uint8_t, kMaxLen> out) const;
+  static HomePosition decode(std::span<const std::uint8_t, kMaxLen> in);
+  bool operator==(const HomePosition&) const = default;
 };
 
 }  // namespace g2u::mavlink

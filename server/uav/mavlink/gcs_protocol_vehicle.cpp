@@ -1,0 +1,101 @@
+// GcsProtocol, the vehicle's side of a flight: its words (STATUSTEXT and refusal reasons), the
+// flight phases (takeoff until complete, landing) and the facts they are judged from.
+#include <cmath>
+#include <limits>
+
+#include "uav/mavlink/flight_modes.hpp"
+#include "uav/mavlink/gcs_protocol.hpp"
+
+namespace g2u::mavlink {
+namespace {
+
+bool refused_by_vehicle(CommandOutcome o) {
+  return o == CommandOutcome::temporarily_rejected || o == CommandOutcome::denied ||
+         o == CommandOutcome::unsupported || o == CommandOutcome::failed;
+}
+
+}  // namespace
+
+double GcsProtocol::height_m() const {
+  if (global_height_known_) return global_height_m_;
+  if (!link_ok_ || telemetry_.now_us == 0) return std::numeric_limits<double>::quiet_NaN();
+  return telemetry_.altitude_m();
+}
+
+FlightFacts GcsProtocol::facts() const {
+  FlightFacts f;
+  f.link_ok = link_ok_;
+  f.armed = telemetry_.armed;
+  f.landed = telemetry_.landed;
+  f.height_m = height_m();
+  f.autopilot_takeoff_done = autopilot_ == kAutopilotPx4 && px4_takeoff_mode_seen_ &&
+                             telemetry_.mode == "AUTO.LOITER" && telemetry_.landed == LandedState::in_air;
+  return f;
+}
+
+void GcsProtocol::step_texts(TimeUs now_us, GcsOutput& out) {
+  assembler_.poll(now_us, new_texts_);
+  for (AutopilotText& t : new_texts_) {
+    if (recent_texts_.size() >= kRecentTexts) recent_texts_.pop_front();
+    recent_texts_.push_back(t);
+    out.texts.push_back(std::move(t));
+  }
+  new_texts_.clear();
+}
+
+std::string GcsProtocol::warnings_since(TimeUs since_us) const {
+  std::string why;
+  for (const AutopilotText& t : recent_texts_) {
+    if (t.now_us < since_us || t.severity > kSeverityWarning) continue;
+    if (why.find(t.text) != std::string::npos) continue;  // repeated pre-arm messages
+    if (!why.empty()) why += "; ";
+    why += t.text;
+  }
+  return why;
+}
+
+// A refused command is held until the autopilot's warning arrives (ArduPilot and PX4 send the
+// reason as STATUSTEXT just before or just after the COMMAND_ACK) or refusal_reason_wait_us.
+void GcsProtocol::release_results(std::vector<CommandResult> fresh, TimeUs now_us, GcsOutput& out) {
+  for (CommandResult& r : fresh) {
+    if (refused_by_vehicle(r.outcome)) {
+      held_.push_back({std::move(r), now_us});
+    } else {
+      out.results.push_back(std::move(r));
+    }
+  }
+  for (auto it = held_.begin(); it != held_.end();) {
+    // Texts from half a second before the first transmission: a pre-arm failure is often
+    // reported just before the refusal.
+    const TimeUs since = it->acked_us - it->result.latency_us - 500'000;
+    const bool explained = !warnings_since(since).empty();
+    if (explained || now_us - it->acked_us >= params_.refusal_reason_wait_us) {
+      it->result.reason = warnings_since(since);
+      out.results.push_back(std::move(it->result));
+      it = held_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+void GcsProtocol::step_flow(TimeUs now_us, GcsOutput& out) {
+  if (flow_.phase() == FlightPhase::taking_off && telemetry_.mode == "AUTO.TAKEOFF") {
+    px4_takeoff_mode_seen_ = true;
+  }
+  const FlightPhase before = flow_.phase();
+  std::vector<FlowEvent> events;
+  events.swap(pending_flow_);
+  flow_.update(facts(), now_us, events);
+  for (FlowEvent& e : events) {
+    if (e.kind == FlowEventKind::takeoff_failed) {
+      const std::string why = warnings_since(now_us - params_.flow.climb_timeout_us);
+      if (!why.empty() && e.message.find(why) == std::string::npos) e.message += " (autopilot: " + why + ")";
+    }
+    out.flow.push_back(std::move(e));
+  }
+  // The takeoff is over (complete, or failed in the air): the glove flies from here.
+  if (before == FlightPhase::taking_off && flow_.phase() == FlightPhase::flying) request_control_mode();
+}
+
+}  // namespace g2u::mavlink
