@@ -10,11 +10,11 @@ namespace g2u::uav {
 
 namespace {
 
-ActionResult result_of(sim::Result r) {
+ActionResult result_of(sim::Result r, Action a) {
   ActionResult out;
   out.ok = r == sim::Result::accepted;
   out.code = out.ok ? "accepted" : "denied";
-  out.message = sim::to_string(r);
+  out.message = std::string(to_string(a)) + (out.ok ? " accepted" : std::string(" refused: ") + sim::to_string(r));
   return out;
 }
 
@@ -139,7 +139,7 @@ void SimLink::request(Action action, double param, ActionDone done) {
     case Action::gripper_close: r = model_.gripper(GripperAction::close); break;
     case Action::gripper_open: r = model_.gripper(GripperAction::open); break;
   }
-  if (done) done(result_of(r));
+  if (done) done(result_of(r, action));
 }
 
 Telemetry SimLink::telemetry() const { return last_; }

@@ -76,12 +76,12 @@ test('POST /api/pose/reset, arm, takeoff, hold, gripper close/open, land, disarm
   await waitFor('reference pose set', async () => (await serve.state()).hand.reference_set);
 
   const arm = await serve.post('/api/uav/arm');
-  assert.equal(arm.status, 202, arm.text);
-  assert.deepEqual(arm.json, { action: 'arm', status: 'requested' });
+  assert.equal(arm.status, 200, arm.text);
+  assert.deepEqual(arm.json, { action: 'arm', status: 'accepted', result: 'accepted', message: 'arm accepted' });
   await waitFor('armed', async () => (await serve.state()).uav.armed);
 
   const takeoff = await serve.post('/api/uav/takeoff', { alt_m: 2 });
-  assert.equal(takeoff.status, 202, takeoff.text);
+  assert.equal(takeoff.status, 200, takeoff.text);
   await waitFor('in the air near 2 m', async () => {
     const s = await serve.state();
     return s.uav.landed === 'in_air' && s.uav.altitude_m > 1.5 && s;
@@ -90,15 +90,15 @@ test('POST /api/pose/reset, arm, takeoff, hold, gripper close/open, land, disarm
   assertError(again, 409, 'takeoff_refused');
   assert.match(again.json.error.message, /already flying/);
 
-  assert.equal((await serve.post('/api/uav/hold')).status, 202);
-  assert.equal((await serve.post('/api/uav/gripper/close')).status, 202);
+  assert.equal((await serve.post('/api/uav/hold')).status, 200);
+  assert.equal((await serve.post('/api/uav/gripper/close')).status, 200);
   await waitFor('gripper closed', async () => (await serve.state()).uav.gripper_closed === true);
-  assert.equal((await serve.post('/api/uav/gripper/open')).status, 202);
+  assert.equal((await serve.post('/api/uav/gripper/open')).status, 200);
   await waitFor('gripper open', async () => (await serve.state()).uav.gripper_closed === false);
 
-  assert.equal((await serve.post('/api/uav/land')).status, 202);
+  assert.equal((await serve.post('/api/uav/land')).status, 200);
   await waitFor('landed', async () => (await serve.state()).uav.landed === 'on_ground', 15000);
-  assert.equal((await serve.post('/api/uav/disarm')).status, 202);
+  assert.equal((await serve.post('/api/uav/disarm')).status, 200);
   await waitFor('disarmed', async () => (await serve.state()).uav.armed === false);
 });
 

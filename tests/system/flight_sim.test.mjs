@@ -68,10 +68,10 @@ test('flight with --uav sim: tilt sign and magnitude, haptic hysteresis, gripper
     await waitFor('glove frames', async () => (await serve.state()).glove.frames > 20, 3000);
     assert.equal((await serve.post('/api/pose/reset')).status, 202);
     await waitFor('reference pose', async () => (await serve.state()).hand.reference_set, 2000);
-    assert.equal((await serve.post('/api/uav/arm')).status, 202);
+    assert.equal((await serve.post('/api/uav/arm')).status, 200);
     await waitFor('armed', async () => (await serve.state()).uav.armed, 2000);
     const takeoff = await serve.post('/api/uav/takeoff', { alt_m: 1.5 });
-    assert.equal(takeoff.status, 202, takeoff.text);
+    assert.equal(takeoff.status, 200, takeoff.text);
     await waitFor('in the air', async () => (await serve.state()).uav.landed === 'in_air', 6000);
     assert.ok(gt() < 6.3, `takeoff took until glove t=${gt().toFixed(1)} s, after the script's first tilt`);
     const hover = await serve.state();
@@ -155,7 +155,7 @@ test('flight with --uav sim: tilt sign and magnitude, haptic hysteresis, gripper
     // (3.2 m/s, level 2 held), the yaw and the grip at rest, the final forward tilt (2.4 m/s: 1).
     assert.deepEqual(played.slice(0, 8), [1, 2, 3, 2, 1, 0, 1, 2], `glove-sim played levels ${played} \n${glove.output()}`);
 
-    assert.equal((await serve.post('/api/uav/land')).status, 202);
+    assert.equal((await serve.post('/api/uav/land')).status, 200);
     await waitFor('landed', async () => (await serve.state()).uav.landed === 'on_ground', 8000);
   } finally {
     ws?.close();

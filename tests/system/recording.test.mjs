@@ -40,15 +40,15 @@ async function sixAxis(serve) {
 async function takeOff(serve) {
   assert.equal((await serve.post('/api/pose/reset')).status, 202);
   await waitFor('reference pose', async () => (await serve.state()).hand.reference_set, 2000);
-  assert.equal((await serve.post('/api/uav/arm')).status, 202);
+  assert.equal((await serve.post('/api/uav/arm')).status, 200);
   await waitFor('armed', async () => (await serve.state()).uav.armed, 2000);
   const r = await serve.post('/api/uav/takeoff', { alt_m: 1.5 });
-  assert.equal(r.status, 202, r.text);
+  assert.equal(r.status, 200, r.text);
   await waitFor('in the air', async () => (await serve.state()).uav.landed === 'in_air', 8000);
 }
 
 async function land(serve) {
-  assert.equal((await serve.post('/api/uav/land')).status, 202);
+  assert.equal((await serve.post('/api/uav/land')).status, 200);
   await waitFor('landed', async () => (await serve.state()).uav.landed === 'on_ground', 10000);
 }
 
@@ -92,7 +92,7 @@ test('sessions from the virtual glove with the sim replay identically, with oper
     await takeOff(serve);
     await waitFor('moving', async () => (await serve.state()).command.motion_enabled &&
       Math.abs((await serve.state()).command.forward_m_s) + Math.abs((await serve.state()).command.right_m_s) > 0.5, 14000);
-    assert.equal((await serve.post('/api/uav/hold')).status, 202);
+    assert.equal((await serve.post('/api/uav/hold')).status, 200);
     const put = await serve.put('/api/config', { mapping: { max_speed_m_s: 2 }, haptics: { speed_thresholds_m_s: [1, 1.5, 1.8] } });
     assert.equal(put.status, 200, put.text);
     await sleep(1500);

@@ -58,10 +58,10 @@ test('events arrive as they happen: pose, uav, config, alarm glove_stale raised 
     assert.equal(typeof pose.t_ms, 'number');
     assert.ok(Date.now() - sent < 1000);
 
-    assert.equal((await serve.post('/api/uav/arm')).status, 202);
+    assert.equal((await serve.post('/api/uav/arm')).status, 200);
     const uav = await waitFor('uav event', () => events('uav').find((e) => e.action === 'arm'), 2000);
     assert.equal(uav.result, 'accepted', JSON.stringify(uav));
-    assert.equal((await serve.post('/api/uav/disarm')).status, 202);
+    assert.equal((await serve.post('/api/uav/disarm')).status, 200);
     await waitFor('disarm event', () => events('uav').find((e) => e.action === 'disarm'), 2000);
 
     assert.equal((await serve.put('/api/config', { haptics: { min_on_ms: 400 } })).status, 200);
