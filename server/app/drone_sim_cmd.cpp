@@ -1,4 +1,5 @@
-// g2u drone-sim: the simulated multicopter behind the PX4-like facade, speaking MAVLink v2 over UDP.
+// g2u drone-sim: the simulated multicopter behind a PX4-like or ArduCopter-like autopilot facade,
+// speaking MAVLink v2 over UDP.
 #include <asio.hpp>
 #include <cmath>
 #include <csignal>
@@ -20,9 +21,9 @@ namespace {
 
 const char* kUsage =
     "usage: g2u drone-sim --mavlink udp://[HOST]:PORT|udpout://HOST:PORT [options]\n\n"
-    "A simulated quadrotor behind a PX4-like autopilot (sysid 1, compid 1, MAV_AUTOPILOT_PX4) speaking\n"
-    "MAVLink v2, for testing `g2u serve --uav mavlink:...` like PX4 SITL. State changes (armed, mode,\n"
-    "landed, gripper, acks, STATUSTEXT) are printed on stdout.\n\n"
+    "A simulated quadrotor behind a PX4-like or ArduCopter-like autopilot (sysid 1, compid 1) speaking\n"
+    "MAVLink v2, for testing `g2u serve --uav mavlink:...` like PX4 or ArduCopter SITL. State changes\n"
+    "(armed, mode, landed, gripper, acks, STATUSTEXT) are printed on stdout.\n\n"
     "  --mavlink URL    udp://[HOST]:PORT listens (port 0: any free port) and replies to the last sender;\n"
     "                   udpout://HOST:PORT sends to the ground station (e.g. g2u serve --uav\n"
     "                   mavlink:udp://:14540 with --mavlink udpout://127.0.0.1:14540)\n"
@@ -31,6 +32,15 @@ const char* kUsage =
     "  --rate HZ        ATTITUDE and LOCAL_POSITION_NED rate until SET_MESSAGE_INTERVAL, (0, 1000]\n"
     "                   (default 50)\n"
     "  --home-amsl M    home altitude above mean sea level, m (default 34)\n"
+    "  --autopilot px4|ardupilot\n"
+    "                   the autopilot to behave like: PX4 (MAV_AUTOPILOT_PX4, OFFBOARD, takeoff\n"
+    "                   altitude AMSL) or ArduCopter (MAV_AUTOPILOT_ARDUPILOTMEGA, GUIDED, takeoff\n"
+    "                   altitude above home, EKF_STATUS_REPORT) (default px4)\n"
+    "  --ready-after S  seconds after start before arming is possible (PX4: preflight checks\n"
+    "                   failing; ArduCopter: no EKF position, no home, no GPS fix), [0, 600]\n"
+    "                   (default 0 for px4, 8 for ardupilot)\n"
+    "  --gripper yes|no whether a gripper is configured (DO_GRIPPER) (default yes for px4, no for\n"
+    "                   ardupilot, as SITL)\n"
     "  --loss P         drop each datagram, in and out, with probability P in [0, 1) (default 0)\n"
     "  --seed N         seed of the loss draws (default 1)\n";
 
@@ -66,8 +76,9 @@ class DroneSimShell {
       if (ec) throw std::runtime_error("bad listen address '" + ep_.host + "'");
       socket_.bind({addr, ep_.port}, ec);
       if (ec) throw std::runtime_error("cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) + ": " + ec.message());
-      std::printf("drone-sim: listening udp://%s:%u sysid=%u autopilot=PX4\n", ep_.host.c_str(),
-                  static_cast<unsigned>(socket_.local_endpoint().port()), static_cast<unsigned>(sim_.params().sysid));
+      std::printf("drone-sim: listening udp://%s:%u sysid=%u autopilot=%s\n", ep_.host.c_str(),
+                  static_cast<unsigned>(socket_.local_endpoint().port()), static_cast<unsigned>(sim_.params().sysid),
+                  autopilot_name());
     } else {
       asio::ip::udp::resolver resolver(io_);
       const auto results = resolver.resolve(asio::ip::udp::v4(), ep_.host, std::to_string(ep_.port), ec);
@@ -75,9 +86,9 @@ class DroneSimShell {
       peer_ = *results.begin();
       socket_.bind({asio::ip::address_v4::any(), 0}, ec);
       if (ec) throw std::runtime_error("cannot open a UDP socket: " + ec.message());
-      std::printf("drone-sim: sending udpout://%s:%u from port %u sysid=%u autopilot=PX4\n", ep_.host.c_str(),
+      std::printf("drone-sim: sending udpout://%s:%u from port %u sysid=%u autopilot=%s\n", ep_.host.c_str(),
                   static_cast<unsigned>(ep_.port), static_cast<unsigned>(socket_.local_endpoint().port()),
-                  static_cast<unsigned>(sim_.params().sysid));
+                  static_cast<unsigned>(sim_.params().sysid), autopilot_name());
     }
     std::fflush(stdout);
     signals_.async_wait([this](std::error_code e, int) {
@@ -109,6 +120,8 @@ class DroneSimShell {
   }
 
  private:
+  const char* autopilot_name() const { return sim_.px4() ? "PX4" : "ArduPilot"; }
+
   void read() {
     socket_.async_receive_from(asio::buffer(rx_), from_, [this](std::error_code ec, std::size_t n) {
       if (stopped_ || ec == asio::error::operation_aborted) return;
@@ -177,10 +190,20 @@ uav::MavlinkEndpoint parse_endpoint(const std::string& url) {
   return ep;
 }
 
+/// --NAME yes|no, or fallback when absent.
+bool yes_no(const Cli& cli, const std::string& name, bool fallback) {
+  const auto v = cli.get(name);
+  if (!v) return fallback;
+  if (*v == "yes") return true;
+  if (*v == "no") return false;
+  throw UsageError(name + ": expected yes or no, got '" + *v + "'");
+}
+
 }  // namespace
 
 int run_drone_sim(const Args& args) {
-  const Cli cli(args, {"--mavlink", "--world", "--sysid", "--rate", "--loss", "--seed", "--home-amsl"}, {});
+  const Cli cli(args, {"--mavlink", "--world", "--sysid", "--rate", "--loss", "--seed", "--home-amsl", "--autopilot",
+                       "--ready-after", "--gripper"}, {});
   if (cli.help()) {
     std::printf("%s", kUsage);
     return kExitOk;
@@ -206,8 +229,27 @@ int run_drone_sim(const Args& args) {
   const double loss = cli.number("--loss", 0.0, 1.0).value_or(0.0);
   if (loss >= 1.0) throw UsageError("--loss: expected a probability in [0, 1)");
   const auto seed = static_cast<std::uint64_t>(cli.number("--seed", 0, 9007199254740992.0).value_or(1));
+  const std::string autopilot = cli.get_or("--autopilot", "px4");
+  if (autopilot != "px4" && autopilot != "ardupilot") {
+    throw UsageError("--autopilot: expected px4 or ardupilot, got '" + autopilot + "'");
+  }
+  const bool px4 = autopilot == "px4";
+  const double ready_after = cli.number("--ready-after", 0.0, 600.0).value_or(px4 ? 0.0 : 8.0);
+  const bool gripper = yes_no(cli, "--gripper", px4);
 
-  sim::Px4Facade facade(sim::Px4FacadeParams{}, sim::Multicopter(sim::MulticopterParams{}, load_world(cli.get_or("--world", "empty"))));
+  sim::Multicopter vehicle(sim::MulticopterParams{}, load_world(cli.get_or("--world", "empty")));
+  std::unique_ptr<sim::AutopilotFacade> facade;
+  if (px4) {
+    sim::Px4FacadeParams fp;
+    fp.ready_after_s = ready_after;
+    fp.gripper_count = gripper ? 1 : 0;
+    facade = std::make_unique<sim::Px4Facade>(fp, std::move(vehicle));
+  } else {
+    sim::ArduCopterParams ap;
+    ap.ekf_ready_s = ready_after;
+    ap.gripper = gripper;
+    facade = std::make_unique<sim::ArduCopterFacade>(ap, std::move(vehicle));
+  }
   asio::io_context io;
   DroneSimShell shell(io, uav::DroneSim(p, std::move(facade)), ep, LossDraw(loss, seed));
   shell.start();

@@ -1,9 +1,12 @@
-// drone-sim's MAVLink autopilot endpoint: GCS frames into the PX4-like facade, telemetry streams out.
+// drone-sim's MAVLink autopilot endpoint: GCS frames into the autopilot facade, telemetry streams out.
 #include "uav/drone_sim.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string_view>
+#include <tuple>
+#include <utility>
 
 namespace g2u::uav {
 namespace {
@@ -31,17 +34,39 @@ std::int16_t cm_s(double v_m_s) {
   return static_cast<std::int16_t>(std::clamp(std::lround(v_m_s * 100.0), -32767L, 32767L));
 }
 
+/// A local NED position (origin at home_lat/lon) as latitude/longitude degE7.
+std::pair<std::int32_t, std::int32_t> to_degE7(const DroneSimParams& p, Vec3 ned_m) {
+  const double lat = p.home_lat_deg + ned_m.x / kEarthRadiusM * 180.0 / kPi;
+  const double lon = p.home_lon_deg + ned_m.y / (kEarthRadiusM * std::cos(p.home_lat_deg * kPi / 180.0)) * 180.0 / kPi;
+  return {static_cast<std::int32_t>(std::llround(lat * 1e7)), static_cast<std::int32_t>(std::llround(lon * 1e7))};
+}
+
+std::int32_t amsl_mm(const DroneSimParams& p, double altitude_m) {
+  return static_cast<std::int32_t>(std::llround((p.home_amsl_m + altitude_m) * 1000.0));
+}
+
 }  // namespace
 
 DroneSim::DroneSim(const DroneSimParams& p, sim::Px4Facade facade)
+    : DroneSim(p, std::make_unique<sim::Px4Facade>(std::move(facade))) {}
+
+DroneSim::DroneSim(const DroneSimParams& p, sim::ArduCopterFacade facade)
+    : DroneSim(p, std::make_unique<sim::ArduCopterFacade>(std::move(facade))) {}
+
+DroneSim::DroneSim(const DroneSimParams& p, std::unique_ptr<sim::AutopilotFacade> facade)
     : p_(p), facade_(std::move(facade)), encoder_(p.sysid, p.compid) {
+  px4_ = facade_->status().autopilot == kAutopilotPx4;
+  const TimeUs ready_period = period_us(p_.readiness_rate_hz);
   streams_ = {{Heartbeat::kId, p_.heartbeat_period_us},
               {Attitude::kId, period_us(p_.telemetry_rate_hz)},
               {LocalPositionNed::kId, period_us(p_.telemetry_rate_hz)},
               {GlobalPositionInt::kId, period_us(p_.global_rate_hz)},
               {SysStatus::kId, period_us(p_.status_rate_hz)},
               {BatteryStatus::kId, period_us(p_.status_rate_hz)},
-              {ExtendedSysState::kId, period_us(p_.status_rate_hz)}};
+              {ExtendedSysState::kId, period_us(p_.status_rate_hz)},
+              {GpsRawInt::kId, ready_period},
+              {HomePosition::kId, ready_period}};
+  if (!px4_) streams_.push_back({EkfStatusReport::kId, ready_period});  // ArduPilot dialect only
 }
 
 float DroneSim::takeoff_p7_to_relative(float p7_amsl_m, double home_amsl_m) {
@@ -59,6 +84,7 @@ void DroneSim::on_datagram(std::span<const std::uint8_t> bytes, TimeUs now_us, D
   if (!started_) poll(now_us, out);
   ++counters_.datagrams_in;
   for (const Frame& f : parser_.feed_datagram(bytes)) on_frame(f, now_us, out);
+  send_notices(now_us, out);  // a refusal's STATUSTEXT follows its COMMAND_ACK at once
   report_changes(now_us, out);
 }
 
@@ -76,7 +102,7 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
     ++counters_.gcs_heartbeats;
     gcs_sysid_ = f.sysid;
     gcs_compid_ = f.compid;
-    facade_.on_heartbeat(now_us);
+    facade_->on_heartbeat(now_us);
     return;
   }
   if (const auto c = decode_as<CommandLong>(f)) {
@@ -95,7 +121,7 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
     ++counters_.setpoints;
     const sim::VelocityTarget vt{sp->coordinate_frame, sp->type_mask, sp->vx_m_s, sp->vy_m_s, sp->vz_m_s,
                                  sp->yaw_rate_rad_s};
-    if (facade_.on_setpoint(vt, now_us) != sim::SetpointResult::accepted) ++counters_.setpoints_rejected;
+    if (facade_->on_setpoint(vt, now_us) != sim::SetpointResult::accepted) ++counters_.setpoints_rejected;
     return;
   }
   ++counters_.ignored;
@@ -104,8 +130,13 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
 void DroneSim::on_command(const Frame& f, const CommandLong& c, TimeUs now_us, DroneSimOutput& out) {
   ++counters_.commands;
   sim::CommandLong in{c.command, c.param};
-  if (c.command == sim::kCmdNavTakeoff) in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
-  const sim::CommandAck ack = facade_.on_command(in, now_us);
+  if (c.command == sim::kCmdNavTakeoff && px4_) in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
+  const bool requested = c.command == sim::kCmdRequestMessage;
+  const auto requested_id = static_cast<std::uint32_t>(std::isfinite(c.param[0]) && c.param[0] >= 0 ? c.param[0] : 0);
+  // A message we never send cannot be requested (ArduPilot: FAILED); the facade decides the rest.
+  const sim::CommandAck ack = requested && !can_emit(requested_id)
+                                  ? sim::CommandAck{c.command, sim::MavResult::failed}
+                                  : facade_->on_command(in, now_us);
   CommandAck m;
   m.command = ack.command;
   m.result = static_cast<std::uint8_t>(ack.result);
@@ -122,12 +153,13 @@ void DroneSim::on_command(const Frame& f, const CommandLong& c, TimeUs now_us, D
       }
     }
   }
+  if (requested && ack.result == sim::MavResult::accepted) emit(requested_id, now_us, out);  // once, now
 }
 
 // ---- output ------------------------------------------------------------------------------------
 
 TimeUs DroneSim::period_of(const Stream& s) const {
-  const std::int32_t requested = facade_.message_interval_us(s.msgid);
+  const std::int32_t requested = facade_->message_interval_us(s.msgid);
   if (requested < 0) return -1;
   if (requested == 0) return s.default_period_us;
   return std::max<TimeUs>(requested, 1000);  // at most 1 kHz
@@ -139,7 +171,7 @@ void DroneSim::poll(TimeUs now_us, DroneSimOutput& out) {
     start_us_ = now_us;
     for (Stream& s : streams_) s.next_us = now_us;
   }
-  facade_.update(now_us);
+  facade_->update(now_us);
   last_update_us_ = now_us;
   for (Stream& s : streams_) {
     const TimeUs per = period_of(s);
@@ -148,14 +180,39 @@ void DroneSim::poll(TimeUs now_us, DroneSimOutput& out) {
     // Keep the cadence; after a long pause start again from now rather than bursting.
     s.next_us = now_us - s.next_us > per ? now_us + per : s.next_us + per;
   }
-  for (const sim::Px4Notice& n : facade_.take_notices()) {
+  send_notices(now_us, out);
+  report_changes(now_us, out);
+}
+
+std::vector<Statustext> DroneSim::statustext_chunks(const sim::AutopilotNotice& n, bool chunked, std::uint16_t id) {
+  constexpr std::size_t kChunk = std::tuple_size_v<decltype(Statustext::text)>;  // 50
+  std::vector<Statustext> out;
+  if (!chunked || n.text.size() <= kChunk) {
     Statustext st;
     st.severity = n.severity;
-    st.set_text(n.text);
-    send(st, out);
+    st.set_text(n.text);  // ArduPilot: cut at 50 characters
+    out.push_back(st);
+    return out;
+  }
+  for (std::size_t off = 0, seq = 0;; off += kChunk, ++seq) {
+    Statustext st;
+    st.severity = n.severity;
+    st.id = id;
+    st.chunk_seq = static_cast<std::uint8_t>(seq);
+    st.set_text(std::string_view(n.text).substr(off, kChunk));
+    out.push_back(st);
+    if (n.text.size() - off < kChunk) break;  // shorter than a chunk: NUL-terminated, the last
+  }
+  return out;
+}
+
+void DroneSim::send_notices(TimeUs now_us, DroneSimOutput& out) {
+  for (const sim::AutopilotNotice& n : facade_->take_notices()) {
+    const auto chunks = statustext_chunks(n, px4_, next_text_id_);
+    if (chunks.size() > 1 && ++next_text_id_ == 0) next_text_id_ = 1;
+    for (const Statustext& st : chunks) send(st, out);
     out.notes.push_back({now_us, "statustext " + n.text});
   }
-  report_changes(now_us, out);
 }
 
 TimeUs DroneSim::next_deadline_us() const {
@@ -166,10 +223,18 @@ TimeUs DroneSim::next_deadline_us() const {
   return next;
 }
 
+bool DroneSim::can_emit(std::uint32_t msgid) const {
+  return std::any_of(streams_.begin(), streams_.end(), [msgid](const Stream& s) { return s.msgid == msgid; });
+}
+
 void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
-  const sim::Px4Status st = facade_.status();
-  const Telemetry t = facade_.telemetry();
-  const sim::MulticopterState& vs = facade_.vehicle().state();
+  if (msgid == GpsRawInt::kId || msgid == HomePosition::kId || msgid == EkfStatusReport::kId) {
+    emit_readiness(msgid, now_us, out);
+    return;
+  }
+  const sim::AutopilotStatus st = facade_->status();
+  const Telemetry t = facade_->telemetry();
+  const sim::MulticopterState& vs = facade_->vehicle().state();
   const std::uint32_t ms = boot_ms(now_us);
   switch (msgid) {
     case Heartbeat::kId: {
@@ -207,12 +272,9 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
     case GlobalPositionInt::kId: {
       GlobalPositionInt g;
       g.time_boot_ms = ms;
-      const double lat = p_.home_lat_deg + t.pos_ned_m.x / kEarthRadiusM * 180.0 / kPi;
-      const double lon = p_.home_lon_deg + t.pos_ned_m.y / (kEarthRadiusM * std::cos(p_.home_lat_deg * kPi / 180.0)) * 180.0 / kPi;
-      g.lat_degE7 = static_cast<std::int32_t>(std::llround(lat * 1e7));
-      g.lon_degE7 = static_cast<std::int32_t>(std::llround(lon * 1e7));
+      std::tie(g.lat_degE7, g.lon_degE7) = to_degE7(p_, t.pos_ned_m);
       g.relative_alt_mm = static_cast<std::int32_t>(std::llround(t.altitude_m() * 1000.0));
-      g.alt_mm = static_cast<std::int32_t>(std::llround((p_.home_amsl_m + t.altitude_m()) * 1000.0));
+      g.alt_mm = amsl_mm(p_, t.altitude_m());
       g.vx_cm_s = cm_s(t.vel_ned_m_s.x);
       g.vy_cm_s = cm_s(t.vel_ned_m_s.y);
       g.vz_cm_s = cm_s(t.vel_ned_m_s.z);
@@ -224,8 +286,10 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
     }
     case SysStatus::kId: {
       SysStatus s;
-      constexpr std::uint32_t kSensors = 1 | 2 | 4 | 8 | 32;  // gyro, accel, mag, baro, GPS
-      s.sensors_present = s.sensors_enabled = s.sensors_health = kSensors;
+      constexpr std::uint32_t kGps = 32, kSensors = 1 | 2 | 4 | 8 | kGps;  // gyro, accel, mag, baro, GPS
+      s.sensors_present = s.sensors_enabled = kSensors | kSensorPrearmCheck;
+      s.sensors_health = (kSensors & ~kGps) | (st.gps_fix_type >= kGpsFix3d ? kGps : 0) |
+                         (st.prearm_ok ? kSensorPrearmCheck : 0);
       s.load_permille = 250;
       s.voltage_battery_mV = static_cast<std::uint16_t>(std::clamp(std::lround(t.battery_v * 1000.0), 0L, 65534L));
       s.current_battery_cA = static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
@@ -235,7 +299,7 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
     }
     case BatteryStatus::kId: {
       BatteryStatus b;
-      const int cells = std::clamp(facade_.vehicle().params().battery.cells, 1, 10);
+      const int cells = std::clamp(facade_->vehicle().params().battery.cells, 1, 10);
       b.voltages_mV.fill(BatteryStatus::kCellUnused);
       const long cell_mv = std::clamp(std::lround(t.battery_v * 1000.0 / cells), 0L, 65534L);
       for (int i = 0; i < cells; ++i) b.voltages_mV[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cell_mv);
@@ -257,11 +321,57 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
   }
 }
 
+void DroneSim::emit_readiness(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
+  const sim::AutopilotStatus st = facade_->status();
+  const Telemetry t = facade_->telemetry();
+  const auto boot_us = static_cast<std::uint64_t>(now_us - start_us_);
+  if (msgid == GpsRawInt::kId) {
+    GpsRawInt g;
+    g.time_usec = boot_us;
+    g.fix_type = st.gps_fix_type;
+    g.satellites_visible = st.gps_satellites;
+    if (st.gps_fix_type >= kGpsFix3d) {
+      std::tie(g.lat_degE7, g.lon_degE7) = to_degE7(p_, t.pos_ned_m);
+      g.alt_mm = amsl_mm(p_, t.altitude_m());
+      g.eph = 121;  // HDOP 1.21, VDOP 2.00 (x100): a good simulated fix
+      g.epv = 200;
+      const double speed = std::hypot(t.vel_ned_m_s.x, t.vel_ned_m_s.y);
+      g.vel_cm_s = static_cast<std::uint16_t>(std::clamp(std::lround(speed * 100.0), 0L, 65534L));
+      double cog = std::atan2(t.vel_ned_m_s.y, t.vel_ned_m_s.x) * 180.0 / kPi;
+      if (cog < 0) cog += 360.0;
+      g.cog_cdeg = static_cast<std::uint16_t>(std::lround(cog * 100.0) % 36000);
+      g.h_acc_mm = 300;
+      g.v_acc_mm = 500;
+    }
+    send(g, out);
+  } else if (msgid == HomePosition::kId) {
+    if (!st.home_set) return;  // its presence means home is set
+    HomePosition h;
+    std::tie(h.latitude_degE7, h.longitude_degE7) = to_degE7(p_, st.home_ned_m);
+    h.altitude_mm = amsl_mm(p_, -st.home_ned_m.z);
+    h.x_m = static_cast<float>(st.home_ned_m.x);
+    h.y_m = static_cast<float>(st.home_ned_m.y);
+    h.z_m = static_cast<float>(st.home_ned_m.z);
+    h.time_usec = boot_us;
+    send(h, out);
+  } else if (msgid == EkfStatusReport::kId) {
+    EkfStatusReport e;
+    e.flags = st.ekf_flags;
+    // Normalised innovation test ratios (< 0.5 good, > 1 failing), as ArduPilot reports them.
+    const bool pos = (st.ekf_flags & ekf_flags::kPosHorizAbs) != 0;
+    e.velocity_variance = pos ? 0.02f : 0.3f;
+    e.pos_horiz_variance = pos ? 0.01f : 0.0f;
+    e.pos_vert_variance = 0.01f;
+    e.compass_variance = 0.02f;
+    send(e, out);
+  }
+}
+
 void DroneSim::report_changes(TimeUs now_us, DroneSimOutput& out) {
-  const sim::Px4Status st = facade_.status();
-  const bool gripper = facade_.vehicle().state().gripper_closed;
+  const sim::AutopilotStatus st = facade_->status();
+  const bool gripper = facade_->vehicle().state().gripper_closed;
   if (!reported_ || st.armed != last_status_.armed) out.notes.push_back({now_us, st.armed ? "armed" : "disarmed"});
-  if (!reported_ || st.mode != last_status_.mode) out.notes.push_back({now_us, std::string("mode ") + sim::to_string(st.mode)});
+  if (!reported_ || st.mode_name != last_status_.mode_name) out.notes.push_back({now_us, "mode " + st.mode_name});
   if (!reported_ || st.landed_state != last_status_.landed_state) {
     out.notes.push_back({now_us, std::string("landed ") + landed_name(st.landed_state)});
   }

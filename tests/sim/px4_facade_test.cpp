@@ -147,7 +147,7 @@ TEST(Px4Facade, RejectedSetpointsDoNotFeedTheStream) {
     g.setpoint_hz = 20;
     g.run(2.0);
     EXPECT_EQ(f.on_setpoint(b.sp, g.t_us), b.expected);
-    EXPECT_FALSE(f.status().offboard_stream_ok);
+    EXPECT_FALSE(f.px4_status().offboard_stream_ok);
     EXPECT_EQ(g.send(mode_cmd(kPx4MainOffboard)), MavResult::temporarily_rejected);
     EXPECT_EQ(f.counters().setpoints_rejected, f.counters().setpoints);
   }
@@ -310,6 +310,33 @@ TEST(Px4Facade, ForceDisarmInTheAirCutsTheMotors) {
   g.run(2.0);
   EXPECT_EQ(f.status().landed_state, 1);
   EXPECT_EQ(f.telemetry().altitude_m(), 0.0);
+}
+
+TEST(Px4Facade, PreflightChecksFailUntilReadyAfter) {
+  Px4FacadeParams p;
+  p.ready_after_s = 5.0;
+  Px4Facade f(p);
+  Gcs g{f};
+  g.run(2.0);
+  AutopilotStatus st = f.status();
+  EXPECT_FALSE(st.prearm_ok);
+  EXPECT_FALSE(st.home_set);
+  EXPECT_EQ(st.gps_fix_type, mavlink::kGpsNoFix);
+  EXPECT_EQ(g.send(arm_cmd(true)), MavResult::denied);
+  const auto notes = f.take_notices();
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_EQ(notes[0].text, "Preflight Fail: vertical velocity unstable");
+  EXPECT_EQ(notes[1].text, "Arming denied: Resolve system health failures first");  // 51: not cut
+  EXPECT_EQ(notes[1].severity, mavlink::kSeverityCritical);
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {242.0f})), MavResult::failed);  // no home yet
+  g.run(3.1);
+  st = f.status();
+  EXPECT_TRUE(st.prearm_ok);
+  EXPECT_TRUE(st.home_set);
+  EXPECT_EQ(st.gps_fix_type, mavlink::kGpsFix3d);
+  EXPECT_EQ(st.mode_name, "AUTO.LOITER");
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {242.0f})), MavResult::accepted);
+  EXPECT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
 }
 
 TEST(Px4Facade, TimeGoingBackwardsIsIgnoredAndCounted) {

@@ -1,13 +1,13 @@
 // PX4-like autopilot facade: command handling with MAV_RESULT codes, offboard stream rules, failsafes.
 #include "uav/sim/px4_facade.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace g2u::sim {
 namespace {
 
-constexpr double kUsToS = 1e-6;
-constexpr TimeUs kMaxChunkUs = 500'000;  // below the vehicle's max_dt_s: no clamping
+constexpr std::size_t kMaxNoticeChars = 127;  // PX4's mavlink_log text; drone-sim chunks it
 
 bool airborne(Phase p) { return p != Phase::on_ground; }
 
@@ -20,31 +20,7 @@ MavResult to_mav(Result r) {
   }
 }
 
-TimeUs seconds_to_us(double s) { return static_cast<TimeUs>(std::llround(s * 1e6)); }
-
 }  // namespace
-
-const char* to_string(MavResult r) {
-  switch (r) {
-    case MavResult::accepted: return "accepted";
-    case MavResult::temporarily_rejected: return "temporarily_rejected";
-    case MavResult::denied: return "denied";
-    case MavResult::unsupported: return "unsupported";
-    case MavResult::failed: return "failed";
-    case MavResult::in_progress: return "in_progress";
-  }
-  return "unknown";
-}
-
-const char* to_string(SetpointResult r) {
-  switch (r) {
-    case SetpointResult::accepted: return "accepted";
-    case SetpointResult::rejected_frame: return "rejected_frame";
-    case SetpointResult::rejected_mask: return "rejected_mask";
-    case SetpointResult::rejected_value: return "rejected_value";
-  }
-  return "unknown";
-}
 
 const char* to_string(FlightMode m) {
   switch (m) {
@@ -67,16 +43,16 @@ std::uint32_t custom_mode_of(FlightMode m) {
 }
 
 Px4Facade::Px4Facade(const Px4FacadeParams& p, Multicopter vehicle)
-    : p_(p), vehicle_(std::move(vehicle)) {}
+    : p_(p), vehicle_(std::move(vehicle)), home_ned_m_(vehicle_.state().pos_ned_m) {}
 
 void Px4Facade::notice(std::uint8_t severity, std::string text) {
-  if (text.size() > 50) text.resize(50);
+  if (text.size() > kMaxNoticeChars) text.resize(kMaxNoticeChars);
   if (notices_.size() >= 64) notices_.erase(notices_.begin());
   notices_.push_back({now_us_, severity, std::move(text)});
 }
 
-std::vector<Px4Notice> Px4Facade::take_notices() {
-  std::vector<Px4Notice> out;
+std::vector<AutopilotNotice> Px4Facade::take_notices() {
+  std::vector<AutopilotNotice> out;
   out.swap(notices_);
   return out;
 }
@@ -86,32 +62,26 @@ std::vector<Px4Notice> Px4Facade::take_notices() {
 void Px4Facade::advance(TimeUs now_us) {
   if (!started_) {
     started_ = true;
-    now_us_ = now_us;
+    epoch_us_ = now_us_ = now_us;
     return;
   }
-  if (now_us < now_us_) {
+  if (!advance_vehicle(vehicle_, now_us_, now_us)) {
     ++counters_.late_inputs;  // keep our time: the vehicle never runs backwards
     return;
   }
-  for (TimeUs left = now_us - now_us_; left > 0;) {
-    const TimeUs chunk = left < kMaxChunkUs ? left : kMaxChunkUs;
-    vehicle_.step(static_cast<double>(chunk) * kUsToS);
-    left -= chunk;
-  }
-  now_us_ = now_us;
   follow_vehicle_phase();
 
   if (mode_ == FlightMode::offboard &&
       (!have_setpoint_ || now_us_ - last_setpoint_us_ > seconds_to_us(p_.offboard_loss_s))) {
     ++counters_.offboard_losses;
-    notice(4, "Offboard lost: failsafe");
+    notice(mavlink::kSeverityWarning, "Offboard lost: failsafe");
     apply_failsafe(p_.offboard_loss_action == FailsafeAction::land ? FailsafeAction::land
                                                                    : FailsafeAction::hold);
   }
   if (heard_gcs_ && !gcs_lost_ && now_us_ - last_heartbeat_us_ > seconds_to_us(p_.gcs_loss_s)) {
     gcs_lost_ = true;
     ++counters_.gcs_losses;
-    notice(4, "GCS connection lost: failsafe");
+    notice(mavlink::kSeverityWarning, "GCS connection lost: failsafe");
     if (p_.gcs_loss_action != FailsafeAction::none) apply_failsafe(p_.gcs_loss_action);
   }
 }
@@ -138,6 +108,8 @@ bool Px4Facade::gcs_ok() const {
   return heard_gcs_ && now_us_ - last_heartbeat_us_ <= seconds_to_us(p_.gcs_loss_s);
 }
 
+bool Px4Facade::ready() const { return now_us_ - epoch_us_ >= seconds_to_us(p_.ready_after_s); }
+
 bool Px4Facade::stream_ok() const {
   return have_setpoint_ && now_us_ - last_setpoint_us_ <= seconds_to_us(p_.offboard_max_gap_s) &&
          now_us_ - stream_start_us_ >= seconds_to_us(p_.offboard_warmup_s);
@@ -150,7 +122,7 @@ void Px4Facade::update(TimeUs now_us) { advance(now_us); }
 void Px4Facade::on_heartbeat(TimeUs now_us) {
   advance(now_us);
   ++counters_.heartbeats;
-  if (gcs_lost_) notice(6, "GCS connection regained");
+  if (gcs_lost_) notice(mavlink::kSeverityInfo, "GCS connection regained");
   gcs_lost_ = false;
   heard_gcs_ = true;
   last_heartbeat_us_ = now_us_;
@@ -201,25 +173,16 @@ CommandAck Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
     case kCmdNavLand: r = handle_land(); break;
     case kCmdDoSetMode: r = handle_set_mode(c); break;
     case kCmdDoGripper: r = handle_gripper(c); break;
-    case kCmdSetMessageInterval: {
-      const float id = c.param[0], us = c.param[1];
-      if (!std::isfinite(id) || !std::isfinite(us) || id < 0 || us < -1) {
-        r = MavResult::denied;
-        break;
-      }
-      const auto msg = static_cast<std::uint32_t>(id);
-      const auto interval = static_cast<std::int32_t>(us);
-      bool found = false;
-      for (auto& e : intervals_) {
-        if (e.first == msg) {
-          e.second = interval;
-          found = true;
-        }
-      }
-      if (!found) intervals_.emplace_back(msg, interval);
-      r = MavResult::accepted;
+    case kCmdSetMessageInterval:
+      r = intervals_.set(c.param[0], c.param[1]) ? MavResult::accepted : MavResult::denied;
       break;
-    }
+    case kCmdRequestMessage:  // drone-sim sends the message when accepted
+      if (!std::isfinite(c.param[0]) || c.param[0] < 0) {
+        r = MavResult::denied;
+      } else {
+        r = c.param[0] == mavlink::HomePosition::kId && !ready() ? MavResult::failed : MavResult::accepted;
+      }
+      break;
     default: break;
   }
   return {c.command, r};
@@ -230,22 +193,29 @@ MavResult Px4Facade::handle_arm(const CommandLong& c) {
   const bool force = c.param[1] == kArmForceMagic;
   if (action == 0.0f) {
     const Result r = vehicle_.disarm(force);
-    if (r != Result::accepted) notice(4, "Disarming denied: not landed");
+    if (r != Result::accepted) notice(mavlink::kSeverityWarning, "Disarming denied: not landed");
     return to_mav(r);
   }
   if (action != 1.0f) return MavResult::denied;
   if (vehicle_.state().armed) return MavResult::accepted;
+  // PX4 reports each health failure, then one summary line (51 characters: two STATUSTEXT chunks).
+  constexpr const char* kDenied = "Arming denied: Resolve system health failures first";
+  if (!force && !ready()) {
+    notice(mavlink::kSeverityCritical, "Preflight Fail: vertical velocity unstable");
+    notice(mavlink::kSeverityCritical, kDenied);
+    return MavResult::denied;
+  }
   if (!force && p_.require_gcs_for_arming && !gcs_ok()) {
-    notice(4, "Arming denied: no GCS connection");
+    notice(mavlink::kSeverityCritical, kDenied);
     return MavResult::temporarily_rejected;
   }
   if (!force && mode_ == FlightMode::offboard && !stream_ok()) {
-    notice(4, "Arming denied: offboard signal lost");
+    notice(mavlink::kSeverityWarning, "Arming denied: offboard signal lost");
     return MavResult::temporarily_rejected;
   }
   const Result r = vehicle_.arm();
-  if (r == Result::denied_battery_low) notice(4, "Arming denied: battery critical");
-  if (r == Result::denied_in_air) notice(4, "Arming denied: not landed");
+  if (r == Result::denied_battery_low) notice(mavlink::kSeverityWarning, "Arming denied: battery critical");
+  if (r == Result::denied_in_air) notice(mavlink::kSeverityWarning, "Arming denied: not landed");
   if (r == Result::accepted && mode_ == FlightMode::offboard) vehicle_.set_velocity(setpoint_);
   return r == Result::accepted ? MavResult::accepted : MavResult::temporarily_rejected;
 }
@@ -265,7 +235,7 @@ MavResult Px4Facade::handle_land() {
 
 MavResult Px4Facade::enter_offboard() {
   if (!stream_ok()) {
-    notice(4, "Offboard not available: no setpoints");
+    notice(mavlink::kSeverityWarning, "Offboard not available: no setpoints");
     return MavResult::temporarily_rejected;
   }
   const Phase ph = vehicle_.state().phase;
@@ -301,7 +271,7 @@ MavResult Px4Facade::handle_set_mode(const CommandLong& c) {
   }
   if (main == kPx4MainAuto) return MavResult::unsupported;  // missions, RTL...: not simulated
   if (main >= kPx4MainManual && main <= kPx4MainRattitude) {
-    notice(4, "Mode denied: no manual control");  // RC modes without RC
+    notice(mavlink::kSeverityWarning, "Mode denied: no manual control");  // RC modes without RC
     return MavResult::temporarily_rejected;
   }
   return MavResult::denied;
@@ -318,7 +288,7 @@ MavResult Px4Facade::handle_gripper(const CommandLong& c) {
 
 // ---- outputs -----------------------------------------------------------------------------------
 
-Px4Status Px4Facade::status() const {
+Px4Status Px4Facade::px4_status() const {
   Px4Status st;
   const MulticopterState& s = vehicle_.state();
   st.armed = s.armed;
@@ -332,8 +302,16 @@ Px4Status Px4Facade::status() const {
     case Phase::taking_off: st.landed_state = 3; break;
     case Phase::landing: st.landed_state = 4; break;
   }
+  st.mode_name = to_string(mode_);
   st.gcs_link_ok = gcs_ok();
   st.offboard_stream_ok = stream_ok();
+  const bool battery_ok = vehicle_.telemetry().battery_pct >= vehicle_.params().battery_critical_pct;
+  st.prearm_ok = ready() && (!p_.require_gcs_for_arming || gcs_ok()) && battery_ok;
+  st.ekf_flags = ready() ? kEkfFlagsReady : kEkfFlagsNoPosition;
+  st.home_set = ready();
+  st.home_ned_m = home_ned_m_;
+  st.gps_fix_type = ready() ? mavlink::kGpsFix3d : mavlink::kGpsNoFix;
+  st.gps_satellites = static_cast<std::uint8_t>(ready() ? std::clamp(p_.gps_satellites, 0, 254) : 0);
   st.now_us = now_us_;
   return st;
 }
@@ -343,13 +321,6 @@ Telemetry Px4Facade::telemetry() const {
   t.now_us = now_us_;
   t.mode = to_string(mode_);
   return t;
-}
-
-std::int32_t Px4Facade::message_interval_us(std::uint32_t msg_id) const {
-  for (const auto& e : intervals_) {
-    if (e.first == msg_id) return e.second;
-  }
-  return 0;
 }
 
 }  // namespace g2u::sim
