@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { DASH, fmt, fmt_deg, fmt_duration, fmt_signed, label_from_name, unit_from_name } from './format';
+import { DASH, fmt, fmt_clock_ms, fmt_deg, fmt_duration, fmt_signed, label_from_name, unit_from_name } from './format';
 
 describe('format', () => {
   it.each([
@@ -28,6 +28,17 @@ describe('format', () => {
     [-1, DASH],
   ])('duration %s = %s', (s, out) => {
     expect(fmt_duration(s)).toBe(out);
+  });
+  it.each([
+    [0, '00:00'],
+    [12345, '00:12'],
+    [59999, '00:59'],
+    [60000, '01:00'],
+    [4503000, '75:03'],
+    [-5, DASH],
+    [NaN, DASH],
+  ])('console clock %s ms = %s', (t, out) => {
+    expect(fmt_clock_ms(t)).toBe(out);
   });
   it.each([
     ['speed_thresholds_m_s', 'm/s', 'speed thresholds'],

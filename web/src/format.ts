@@ -39,6 +39,13 @@ export function fmt_duration(s: unknown): string {
   return h > 0 ? `${h}:${String(m).padStart(2, '0')}:${ss}` : `${m}:${ss}`;
 }
 
+/** Console time (ms since the console started) as "mm:ss"; minutes go on past 59 ("75:03"). */
+export function fmt_clock_ms(t_ms: unknown): string {
+  if (!finite(t_ms) || t_ms < 0) return DASH;
+  const total = Math.floor(t_ms / 1000);
+  return `${String(Math.floor(total / 60)).padStart(2, '0')}:${String(total % 60).padStart(2, '0')}`;
+}
+
 /** Unix ms as local "YYYY-MM-DD HH:MM:SS". */
 export function fmt_datetime(ms: unknown): string {
   if (!finite(ms)) return DASH;

@@ -16,6 +16,48 @@ export interface Alarm {
   since_ms?: number;
 }
 
+/** uav.flight_phase: where the vehicle is in its flight (absent from older consoles). */
+export type FlightPhase = 'ground' | 'taking_off' | 'flying' | 'landing';
+
+export type TakeoffState = 'none' | 'requested' | 'climbing' | 'complete' | 'failed';
+
+/** uav.takeoff: the last takeoff's progress. */
+export interface TakeoffProgress {
+  state: TakeoffState;
+  target_m?: number | null;
+  detail?: string | null; // e.g. "climbing: 1.2 of 2.0 m"
+}
+
+export type PreflightItemState = 'ok' | 'fail' | 'unknown' | 'na';
+
+export interface PreflightItem {
+  id: string; // glove_fresh, glove_calibrated, reference_set, uav_link, prearm, estimator, home, gps, battery, armed
+  label: string;
+  state: PreflightItemState;
+  detail?: string | null;
+}
+
+/** The go/no-go checklist: go when every item is ok or na (unknown does not block). */
+export interface Preflight {
+  go: boolean;
+  items: PreflightItem[];
+}
+
+/** A STATUSTEXT from the autopilot (snapshot autopilot_messages, event kind "autopilot"). */
+export interface AutopilotMessage {
+  t_ms: number; // console time
+  severity: number; // MAV_SEVERITY: 0 emergency .. 7 debug
+  severity_name?: string;
+  text: string;
+}
+
+/** The answer of POST /api/uav/... (200 accepted from consoles that wait, 202 requested from older ones). */
+export interface ActionAnswer {
+  action?: string;
+  status?: string; // "accepted" | "requested"
+  message?: string;
+}
+
 export interface StateSnapshot {
   type: 'state';
   t_ms: number;
@@ -76,6 +118,8 @@ export interface StateSnapshot {
     battery_v: number | null;
     battery_pct: number | null;
     gripper_closed: boolean;
+    flight_phase?: FlightPhase;
+    takeoff?: TakeoffProgress | null;
   };
   haptic: {
     level: number;
@@ -85,6 +129,8 @@ export interface StateSnapshot {
   };
   alarms: Alarm[];
   health?: Record<string, unknown>;
+  preflight?: Preflight | null; // absent from older consoles
+  autopilot_messages?: AutopilotMessage[]; // the last 20, oldest first
 }
 
 export interface EventMessage {

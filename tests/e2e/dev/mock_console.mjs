@@ -1,14 +1,24 @@
 // DEV MOCK ONLY: a stand-in for `g2u serve` to develop the dashboard pages before the real server
 // exists. Speaks the shapes the real console serves (docs/api.md "What the dashboard reads": bare
 // sessions array, store series names, calibration steps with required/quality_unit/reason/detail,
-// config 422) with a made-up tilting hand. The real server is the contract: when the two differ,
-// fix this file. Never used by the real end-to-end test (tests/e2e/dashboard_e2e.mjs).
+// config 422) with a made-up tilting hand, and a mock autopilot: its STATUSTEXT log
+// (autopilot_messages, `autopilot` events), the preflight checklist, actions answered after the
+// vehicle's answer (200 accepted, 409 arm_refused, 422 takeoff_refused) and a takeoff with
+// progress (uav.flight_phase, uav.takeoff). Its script: the autopilot boots with a pre-arm warning
+// and is not ready (NO-GO); the first Arm is refused with the autopilot's reason; 3 s later the
+// estimator, home and pre-arm checks pass, and with a reference pose it is GO (not armed is
+// `unknown`, which does not block, as in server/app/preflight.cpp); Takeoff needs Arm as well.
+// The real server is the contract: when the two differ, fix this file. Never used by the real
+// end-to-end test (tests/e2e/dashboard_e2e.mjs); start a fresh mock for each dev run of it.
+// MOCK_OLD_CONSOLE=1: a console from before the checklist (no preflight, flight phase or autopilot
+// messages; actions answered 202 at once, the arm never refused), for the page's fallbacks.
 // Usage: node tests/e2e/dev/mock_console.mjs [--port 8080] [--web-root web/dist]
 import { createServer } from 'node:http';
 import { createHash } from 'node:crypto';
 import { readFile } from 'node:fs/promises';
 import { extname, join, normalize } from 'node:path';
 
+const OLD = !!process.env.MOCK_OLD_CONSOLE;
 const arg = (name, def) => { const i = process.argv.indexOf(name); return i > 0 ? process.argv[i + 1] : def; };
 const PORT = Number(arg('--port', 8080));
 const ROOT = arg('--web-root', new URL('../../../web/dist', import.meta.url).pathname);
@@ -17,6 +27,15 @@ const clients = new Set();
 let ref = [0, 0, 0]; // reference angle offsets (fwd, right, yaw) after Reset pose
 let hold_until = 0;
 let armed = false;
+let ref_set = false; // until the first Reset pose
+// the mock vehicle, moved by tick(): altitude, position, flight phase, takeoff progress
+const veh = { alt_m: 0, pos: [0, 0, 0], phase: 'ground', takeoff: { state: 'none', target_m: 0, detail: '' } };
+let ap_ready_at = Infinity; // console ms from which the autopilot's checks pass (3 s after the first refused arm)
+let ap_ready_said = false;
+const SEVERITY = ['emergency', 'alert', 'critical', 'error', 'warning', 'notice', 'info', 'debug'];
+const ap_messages = []; // the last 20, as the snapshot carries them
+const now_ms = () => Date.now() - t0;
+const ap_ready = () => now_ms() >= ap_ready_at;
 const config = {
   mapping: { forward: { gain_m_s_per_deg: 0.08, deadzone_deg: 5, expo: 0.3 }, lateral: { gain_m_s_per_deg: 0.08, deadzone_deg: 5 },
     yaw: { gain_deg_s_per_deg: 1.5, deadzone_deg: 8 } },
@@ -47,27 +66,96 @@ function hand(t) {
   return { fwd, right, yaw, q: mul(mul(qz, qy), qx) };
 }
 
-function state() {
-  const t = (Date.now() - t0) / 1000;
-  const h = hand(t);
+// A STATUSTEXT from the mock autopilot: into the snapshot's list and out as an `autopilot` event.
+function ap_say(severity, text) {
+  if (OLD) return;
+  const m = { t_ms: now_ms(), severity, severity_name: SEVERITY[severity], text };
+  ap_messages.push(m);
+  if (ap_messages.length > 20) ap_messages.shift();
+  broadcast({ type: 'event', kind: 'autopilot', ...m });
+}
+setTimeout(() => ap_say(6, 'mock PX4 v1.14 ready for GCS'), 300);
+setTimeout(() => ap_say(4, 'PreArm: Need Position Estimate'), 800);
+
+function preflight() {
+  const ready = ap_ready();
+  const item = (id, label, state, detail) => ({ id, label, state, detail });
+  const items = [
+    item('glove_fresh', 'Glove streaming', 'ok', '199.8 Hz'),
+    item('glove_calibrated', 'Glove calibrated', 'ok', 'operator profile loaded'),
+    item('reference_set', 'Reference pose set', ref_set ? 'ok' : 'fail', ref_set ? 'set' : 'press Reset pose with the hand in its neutral pose'),
+    item('uav_link', 'UAV link', 'ok', 'PX4 sys 1 comp 1'),
+    item('prearm', 'Autopilot pre-arm checks', ready ? 'ok' : 'fail', ready ? 'passed' : 'PreArm: Need Position Estimate'),
+    item('estimator', 'Position estimate', ready ? 'ok' : 'unknown', ready ? 'local position valid' : 'not reported yet'),
+    item('home', 'Home position', ready ? 'ok' : 'fail', ready ? 'set' : 'no home position yet'),
+    item('gps', 'GPS fix', 'na', 'indoor flight: no GPS'),
+    item('battery', 'Battery', 'ok', '88 %'),
+    item('armed', 'Armed', armed ? 'ok' : 'unknown', armed ? 'armed' : 'not armed: Arm before Takeoff'),
+  ];
+  return { go: items.every((i) => i.state !== 'fail'), items };
+}
+
+function command() {
+  const h = hand((Date.now() - t0) / 1000);
   const held = Date.now() < hold_until;
   const vf = held ? 0 : Math.max(-3, Math.min(3, h.fwd * 0.12)), vr = held ? 0 : h.right * 0.08;
+  return { h, held, vf, vr };
+}
+
+// 30 Hz: the takeoff climbs at 0.6 m/s, the landing descends, the hand flies the vehicle in the air.
+const TICK_S = 0.033;
+function tick() {
+  if (ap_ready() && !ap_ready_said) { ap_ready_said = true; ap_say(6, 'EKF: position estimate ok'); ap_say(5, 'home position set'); }
+  const { vf, vr } = command();
+  if (veh.phase === 'taking_off') {
+    const tk = veh.takeoff;
+    veh.alt_m = Math.min(tk.target_m, veh.alt_m + 0.6 * TICK_S);
+    tk.state = 'climbing';
+    tk.detail = `climbing: ${veh.alt_m.toFixed(1)} of ${tk.target_m.toFixed(1)} m`;
+    if (veh.alt_m >= tk.target_m) {
+      veh.phase = 'flying'; tk.state = 'complete'; tk.detail = `at ${tk.target_m.toFixed(1)} m`;
+      if (!OLD) broadcast({ type: 'event', kind: 'uav', t_ms: now_ms(), action: 'takeoff', result: 'complete', message: `reached ${tk.target_m.toFixed(1)} m` });
+    }
+  } else if (veh.phase === 'landing') {
+    veh.alt_m = Math.max(0, veh.alt_m - 0.5 * TICK_S);
+    if (veh.alt_m === 0) {
+      veh.phase = 'ground'; armed = false; ap_say(6, 'Landing detected');
+      if (!OLD) broadcast({ type: 'event', kind: 'uav', t_ms: now_ms(), action: 'land', result: 'landed', message: 'landed' });
+    }
+  } else if (veh.phase === 'flying') {
+    veh.pos[0] += vf * TICK_S; veh.pos[1] += vr * TICK_S; // heading 0: forward = north
+  }
+}
+setInterval(tick, TICK_S * 1000);
+
+function state() {
+  const s = new_state();
+  if (OLD) { delete s.uav.flight_phase; delete s.uav.takeoff; }
+  return s;
+}
+
+function new_state() {
+  const t = (Date.now() - t0) / 1000;
+  const { h, held, vf, vr } = command();
   const spd = Math.hypot(vf, vr);
   const level = [1.5, 2.5, 3.5].filter((x) => spd >= x).length;
   const flex = 40 + 40 * Math.sin(t * 0.5);
   return {
     type: 'state', t_ms: Date.now() - t0, session_id: 4,
     glove: { id: 'G2U-01', connected: true, stale: false, last_frame_age_ms: 4, rate_hz: 199.8, loss_pct: 0.1, battery_v: 3.92, frames: Math.round(t * 200), rejected: { malformed_json: 0, out_of_range: 1 }, other_gloves: [] },
-    hand: { reference_set: true, q: h.q, q_rel: h.q, roll_deg: h.right, pitch_deg: -h.fwd, yaw_deg: 90 + h.yaw, tilt_forward_deg: h.fwd, tilt_right_deg: h.right, yaw_left_deg: h.yaw,
+    hand: { reference_set: ref_set, q: h.q, q_rel: h.q, roll_deg: h.right, pitch_deg: -h.fwd, yaw_deg: 90 + h.yaw, tilt_forward_deg: h.fwd, tilt_right_deg: h.right, yaw_left_deg: h.yaw,
       rate_deg_s: [15 * 0.9 * Math.cos(t * 0.9), 25 * 0.6 * Math.cos(t * 0.6), 6 * Math.cos(t * 0.3)], quasi_static: false, finger_lock: t % 20 > 15,
       fingers: { thumb: { present: true, flex_deg: flex * 0.5, closure: flex / 160 }, index: { present: true, flex_deg: flex, closure: flex / 80 }, middle: { present: true, flex_deg: flex * 0.9, closure: flex / 90 } } },
     gesture: { gripper: 'open', last: { kind: 'altitude_up', t_ms: 2000 }, recognising: null },
     command: { forward_m_s: vf, right_m_s: vr, down_m_s: 0, yaw_rate_deg_s: -h.yaw * 1.5, altitude_target_m: 1.5, motion_enabled: !held },
-    uav: { link: 'sim', link_ok: true, armed, mode: held ? 'HOLD' : 'SIM', landed: armed ? 'in_air' : 'on_ground', altitude_m: armed ? 1.5 : 0, ground_speed_m_s: spd,
-      pos_ned_m: [0, 0, 0], vel_ned_m_s: [vf, vr, 0], roll_deg: 0, pitch_deg: 0, yaw_deg: 0, battery_v: 16.2, battery_pct: 88, gripper_closed: false },
+    uav: { link: 'mavlink', link_ok: true, armed, mode: held ? 'HOLD' : veh.phase === 'taking_off' ? 'AUTO.TAKEOFF' : veh.phase === 'landing' ? 'AUTO.LAND' : 'OFFBOARD',
+      landed: veh.alt_m > 0.05 ? 'in_air' : 'on_ground', altitude_m: veh.alt_m, ground_speed_m_s: veh.phase === 'flying' ? spd : 0,
+      pos_ned_m: [veh.pos[0], veh.pos[1], -veh.alt_m], vel_ned_m_s: veh.phase === 'flying' ? [vf, vr, 0] : [0, 0, 0], roll_deg: 0, pitch_deg: 0, yaw_deg: 0,
+      battery_v: 16.2, battery_pct: 88, gripper_closed: false, flight_phase: veh.phase, takeoff: { ...veh.takeoff } },
     haptic: { level, intensity: level / 3, pattern: level ? 'pulse' : 'off', speed_thresholds_m_s: [1.5, 2.5, 3.5] },
     alarms: process.env.MOCK_ALARM ? [{ code: 'uav_link_lost', message: 'no telemetry for 1.2 s', since_ms: 1000 }] : [],
     health: { setpoint_rate_hz: 50, ws_clients: clients.size },
+    ...(OLD ? {} : { preflight: preflight(), autopilot_messages: ap_messages.slice() }),
   };
 }
 
@@ -117,12 +205,53 @@ function run_step(s) {
 async function api(req, res, url) {
   const p = url.pathname, m = req.method;
   if (m === 'GET' && p === '/api/state') return json(res, 200, state());
-  if (m === 'GET' && p === '/api/info') return json(res, 200, { version: 'mock', mock: true });
-  if (m === 'POST' && p === '/api/pose/reset') { const h = hand((Date.now() - t0) / 1000); ref = [ref[0] + h.fwd, ref[1] + h.right, ref[2] + h.yaw]; return json(res, 200, { ok: true }); }
-  if (m === 'POST' && p === '/api/uav/hold') { hold_until = Date.now() + 3000; return json(res, 200, { ok: true }); }
-  if (m === 'POST' && p === '/api/uav/arm') { armed = true; return json(res, 200, { ok: true }); }
-  if (m === 'POST' && p === '/api/uav/disarm') { armed = false; return json(res, 200, { ok: true }); }
-  if (m === 'POST' && /^\/api\/uav\/(takeoff|land)$/.test(p)) return json(res, 200, { ok: true });
+  if (m === 'GET' && p === '/api/info') return json(res, 200, { version: 'mock', mock: true, mock_old_console: OLD });
+  if (m === 'POST' && p === '/api/pose/reset') {
+    const h = hand((Date.now() - t0) / 1000); ref = [ref[0] + h.fwd, ref[1] + h.right, ref[2] + h.yaw]; ref_set = true;
+    return json(res, 202, { status: 'requested', message: 'reference pose reset requested' });
+  }
+  // the actions answer once the vehicle did (a short delay, like a COMMAND_ACK round trip)
+  const uav = p.match(/^\/api\/uav\/(arm|disarm|takeoff|land|hold|gripper\/close|gripper\/open)$/);
+  if (m === 'POST' && uav) {
+    const action = uav[1].replace('/', '_');
+    const b = await body_of(req);
+    if (OLD) { // answered at once; what the vehicle did follows as a `uav` event
+      if (action === 'arm') armed = true;
+      else if (action === 'disarm') { armed = false; veh.alt_m = 0; veh.phase = 'ground'; }
+      else if (action === 'takeoff' && veh.phase === 'ground') { veh.phase = 'taking_off'; veh.takeoff = { state: 'requested', target_m: b?.alt_m ?? 1.5, detail: '' }; }
+      else if (action === 'land' && veh.phase !== 'ground') veh.phase = 'landing';
+      else if (action === 'hold') hold_until = Date.now() + 3000;
+      setTimeout(() => broadcast({ type: 'event', kind: 'uav', t_ms: now_ms(), action, result: 'accepted', message: '' }), 100);
+      return json(res, 202, { action, status: 'requested' });
+    }
+    await new Promise((r) => setTimeout(r, 300));
+    const accepted = (message) => { broadcast({ type: 'event', kind: 'uav', t_ms: now_ms(), action, result: 'accepted', message }); json(res, 200, { action, status: 'accepted', message }); };
+    if (action === 'arm') {
+      if (!ap_ready()) {
+        ap_say(2, 'PreArm: Need Position Estimate');
+        broadcast({ type: 'event', kind: 'uav', t_ms: now_ms(), action, result: 'failed', message: 'PreArm: Need Position Estimate (MAV_RESULT_FAILED)' });
+        if (ap_ready_at === Infinity) ap_ready_at = now_ms() + 3000;
+        return err(res, 409, 'arm_refused', 'arm refused: PreArm: Need Position Estimate (MAV_RESULT_FAILED)');
+      }
+      armed = true; ap_say(6, 'Armed by external command'); return accepted('armed');
+    }
+    if (action === 'disarm') { armed = false; veh.alt_m = 0; veh.phase = 'ground'; ap_say(6, 'Disarmed by external command'); return accepted('disarmed'); }
+    if (action === 'takeoff') {
+      const alt_m = b?.alt_m ?? 1.5;
+      if (typeof alt_m !== 'number' || alt_m < 0.5 || alt_m > 50) return err(res, 400, 'out_of_range', 'alt_m must be in 0.5..50 m', 'alt_m');
+      if (veh.phase !== 'ground') return err(res, 422, 'takeoff_refused', 'already flying');
+      const f = preflight().items.find((i) => i.state === 'fail');
+      if (f) return err(res, 422, 'takeoff_refused', `not ready: ${f.label}: ${f.detail}`);
+      if (!armed) return err(res, 422, 'takeoff_refused', 'not ready: the vehicle is not armed (Arm first)');
+      veh.phase = 'taking_off'; veh.takeoff = { state: 'requested', target_m: alt_m, detail: `takeoff to ${alt_m.toFixed(1)} m requested` };
+      ap_say(6, 'Takeoff detected');
+      broadcast({ type: 'event', kind: 'uav', t_ms: now_ms(), action: 'takeoff', result: 'climbing', message: `climbing to ${alt_m.toFixed(1)} m` });
+      return accepted(`climbing to ${alt_m.toFixed(1)} m`);
+    }
+    if (action === 'land') { if (veh.phase !== 'ground') veh.phase = 'landing'; return accepted('landing'); }
+    if (action === 'hold') { hold_until = Date.now() + 3000; return accepted('holding'); }
+    return accepted(action);
+  }
   if (m === 'GET' && p === '/api/config') return json(res, 200, config);
   if (m === 'PUT' && p === '/api/config') {
     const b = await body_of(req);
@@ -152,7 +281,8 @@ async function api(req, res, url) {
     if (mm[2] === '/series') return json(res, 200, series(id, (url.searchParams.get('names') || '').split(',').filter(Boolean), Number(url.searchParams.get('max_points'))));
     if (mm[2] === '/export.csv') { res.writeHead(200, { 'Content-Type': 'text/csv' }); return res.end('t_s,x\n0,0\n'); }
     if (m === 'GET') return json(res, 200, { ...s, series_names: SERIES_NAMES, events: [{ t_s: 12, kind: 'gesture', gesture: 'gripper_close' }, { t_s: 30, kind: 'haptic', level: 2, intensity: 0.7 }, { t_s: 33, kind: 'haptic', level: 0 }],
-      world: { name: 'courtyard', obstacles: [{ kind: 'box', center_ned_m: [4, -3, -1], size_m: [2, 1, 2] }, { kind: 'cylinder', center_ned_m: [-3, 4, -1.5], radius_m: 0.6, height_m: 3 }] } });
+      world: { name: 'warehouse', obstacles: [{ kind: 'box', center_ned_m: [4, -3, -1], size_m: [2, 1, 2] }, { kind: 'cylinder', center_ned_m: [-3, 4, -1.5], radius_m: 0.6, height_m: 3 }],
+        gates: [{ name: 'gate_1', center_ned_m: [6, 2, -1.3], heading_deg: 0, width_m: 2.8, height_m: 2.6 }] } });
     if (m === 'PUT') { const b = await body_of(req); s.notes = String(b?.notes ?? ''); return json(res, 200, s); }
     if (m === 'DELETE') { sessions.splice(sessions.indexOf(s), 1); return json(res, 200, { deleted: id }); }
   }

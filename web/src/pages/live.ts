@@ -1,10 +1,14 @@
 // Live view: 3D hand, angles, fingers, gestures, command, UAV, speed gauge and haptic alert,
-// glove health, controls, and 20 s plots. Renders once per animation frame from the newest state.
+// glove health, controls with the flight phase and the go/no-go checklist, the autopilot's
+// messages, and 20 s plots. Renders once per animation frame from the newest state.
+import { action_key, answer_outcome, error_outcome, RecentRefusals, uav_event_outcome, type ActionOutcome } from '../action_answer';
 import { api, ApiError } from '../api';
+import { AutopilotLog, severity_class, severity_label } from '../autopilot_log';
 import { confirm_dialog, el, set_text, toast, toggle_class, typing_or_modal } from '../dom';
-import { fmt, fmt_deg, fmt_signed } from '../format';
+import { fmt, fmt_clock_ms, fmt_deg, fmt_signed } from '../format';
 import { ned_to_body_velocity } from '../kinematics';
 import type { Page } from '../page';
+import { ITEM_LOOK, item_text, phase_line, preflight_summary, takeoff_gate } from '../preflight_model';
 import { RingSeries } from '../ring_buffer';
 import type { StateStore } from '../state_store';
 import type { EventMessage, StateSnapshot } from '../types';
@@ -31,6 +35,11 @@ export class LivePage implements Page {
   private v = new Map<string, HTMLElement>();
   private key_handler = (ev: KeyboardEvent) => this.on_key(ev);
   private last_gesture = '–';
+  private log = new AutopilotLog();
+  private log_drawn = -1;
+  private checklist_ids = '';
+  private refusals = new RecentRefusals();
+  private pending = new Set<string>(); // actions waiting for the console's answer
 
   constructor(private store: StateStore) {}
 
@@ -44,13 +53,13 @@ export class LivePage implements Page {
       { label: 'yaw left °', color: '#6a1b9a', scale: 'left' },
       { label: 'UAV fwd m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
       { label: 'UAV right m/s', color: '#ef6c00', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angles vs UAV velocity (last 20 s, t in s)', left_unit: '°', right_unit: 'm/s', height: 125, left_min_span: 10, x_label: '', legend_values: false });
+    ], { title: 'Hand angles vs UAV velocity (last 20 s, t in s)', left_unit: '°', right_unit: 'm/s', height: 110, left_min_span: 10, x_label: '', legend_values: false });
     this.rate_plot = new TimePlot(this.q('.plot-rates'), [
       { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
       { label: 'ωy °/s', color: '#2e7d32', scale: 'left' },
       { label: 'ωz °/s', color: '#6a1b9a', scale: 'left' },
       { label: 'ground speed m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angular rate vs UAV speed (last 20 s, t in s)', left_unit: '°/s', right_unit: 'm/s', height: 125, left_min_span: 10, x_label: '', legend_values: false });
+    ], { title: 'Hand angular rate vs UAV speed (last 20 s, t in s)', left_unit: '°/s', right_unit: 'm/s', height: 110, left_min_span: 10, x_label: '', legend_values: false });
     window.addEventListener('keydown', this.key_handler);
     const s = this.store.state();
     if (s) this.render(s);
@@ -90,12 +99,16 @@ export class LivePage implements Page {
       );
     }
     const left = el('section', { class: 'panel' },
-      el('h3', {}, 'Hand (relative to the reference pose)'),
+      el('h3', {}, 'Hand (vs the reference pose)'),
       el('div', { class: 'hand3d', 'data-testid': 'hand3d' }),
       el('div', { class: 'angles' },
         angle('tilt forward', 'tilt-forward'), angle('tilt right', 'tilt-right'), angle('yaw left', 'yaw-left')),
-      el('div', { class: 'muted', style: 'text-align:center;font-size:13px' }, 'absolute roll / pitch / yaw (ENU): ', this.val('abs-angles')),
+      el('div', { class: 'muted abs-angles' }, 'absolute roll / pitch / yaw (ENU): ', this.val('abs-angles')),
       fingers);
+    const log = el('section', { class: 'panel aplog' },
+      el('h3', {}, 'Autopilot messages ', el('span', { class: 'muted h3-note' }, 'newest first')),
+      el('div', { class: 'aplog-lines', 'data-testid': 'autopilot-log' }, el('div', { class: 'muted aplog-empty' }, 'no message from the autopilot')));
+    const left_col = el('div', { class: 'live-left' }, left, log);
 
     const gauge_panel = el('section', { class: 'panel gauge-panel wide', 'data-testid': 'gauge-panel' },
       el('div', { class: 'haptic-alert', 'data-testid': 'haptic-alert', hidden: true }),
@@ -106,7 +119,7 @@ export class LivePage implements Page {
           this.row('forward', 'cmd-forward'), this.row('right', 'cmd-right'), this.row('down', 'cmd-down'),
           this.row('yaw rate', 'cmd-yaw'), this.row('alt target', 'cmd-alt'), this.row('motion', 'cmd-motion'))));
     const gesture = el('section', { class: 'panel' }, el('h3', {}, 'Gestures'),
-      el('table', { class: 'kv' }, this.row('gripper', 'gripper'), this.row('last gesture', 'last-gesture'),
+      el('table', { class: 'kv fixed' }, this.row('gripper', 'gripper'), this.row('last gesture', 'last-gesture'),
         this.row('recognising', 'recognising'), this.row('Finger Lock', 'finger-lock'), this.row('reference pose', 'reference-set'),
         this.row('hand still', 'quasi-static')));
     const mid = el('div', { class: 'mid' }, gauge_panel, command, gesture);
@@ -117,26 +130,32 @@ export class LivePage implements Page {
       el('div', { class: 'controls' },
         b('Arm', 'btn-arm', 'danger', () => this.arm()),
         b('Disarm', 'btn-disarm', '', () => this.disarm()),
-        b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land'))),
+        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), alt, el('span', {}, 'm')),
       el('div', { class: 'controls', style: 'margin-top:6px' },
-        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), el('span', {}, 'to'), alt, el('span', {}, 'm')),
-      el('div', { class: 'controls', style: 'margin-top:6px' },
+        b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land')),
         b('Hold (space)', 'btn-hold', '', () => this.post('/api/uav/hold', 'Hold')),
-        b('Reset pose (R)', 'btn-reset-pose', '', () => this.post('/api/pose/reset', 'Reset pose'))));
-    const uav = el('section', { class: 'panel' }, el('h3', {}, 'UAV'),
-      el('table', { class: 'kv' }, this.row('link', 'uav-link'), this.row('armed', 'uav-armed'), this.row('mode', 'uav-mode'),
-        this.row('state', 'uav-landed'), this.row('altitude', 'uav-alt'), this.row('ground speed', 'uav-speed'),
-        this.row('battery', 'uav-battery'), this.row('gripper', 'uav-gripper')));
+        b('Reset pose (R)', 'btn-reset-pose', '', () => this.post('/api/pose/reset', 'Reset pose'))),
+      el('div', { class: 'phase', 'data-testid': 'flight-phase' },
+        el('div', { class: 'phase-bar', hidden: true }),
+        el('span', { class: 'muted' }, 'phase '), this.val('phase'), el('span', { class: 'phase-detail', 'data-testid': 'takeoff-detail' })),
+      el('div', { class: 'action-result muted', 'data-testid': 'action-result' }, 'no action yet'));
+    const preflight = el('section', { class: 'panel preflight', 'data-testid': 'preflight' },
+      el('h3', {}, 'Preflight ', el('span', { class: 'go-chip', 'data-testid': 'preflight-go' }, '–')),
+      el('ul', { class: 'checklist', 'data-testid': 'preflight-items' }, el('li', { class: 'muted empty' }, 'the console sends no checklist')));
     const cell = (label: string, id: string) => el('div', { class: 'cell' }, el('span', {}, label), this.val(id));
+    const uav = el('section', { class: 'panel uav' }, el('h3', {}, 'UAV'),
+      el('div', { class: 'cells two' }, cell('link', 'uav-link'), cell('armed', 'uav-armed'), cell('mode', 'uav-mode'),
+        cell('state', 'uav-landed'), cell('altitude', 'uav-alt'), cell('speed', 'uav-speed'),
+        cell('battery', 'uav-battery'), cell('gripper', 'uav-gripper')));
     const glove = el('section', { class: 'panel wide' }, el('h3', {}, 'Glove'),
       el('div', { class: 'cells' }, cell('glove', 'glove-id'), cell('rate', 'glove-rate'), cell('loss', 'glove-loss'),
         cell('last frame', 'glove-age'), cell('battery', 'glove-battery'), cell('rejected', 'glove-rejected')));
     mid.append(glove);
-    const right = el('div', { style: 'display:grid;gap:10px;align-content:start' }, controls, uav);
+    const right = el('div', { class: 'live-right' }, controls, preflight, uav);
 
     return el('div', {},
       el('div', { class: 'stale-note', 'data-testid': 'stale-note', hidden: true }, 'Data stale: the values below are not live.'),
-      el('div', { class: 'live', 'data-testid': 'live' }, left, mid, right),
+      el('div', { class: 'live', 'data-testid': 'live' }, left_col, mid, right),
       el('div', { class: 'plots' }, el('div', { class: 'panel plot-angles' }), el('div', { class: 'panel plot-rates' })));
   }
 
@@ -147,6 +166,7 @@ export class LivePage implements Page {
       this.push_plot(state);
       this.render(state);
     }
+    this.render_log();
     if (now_ms - this.last_plot_ms >= PLOT_INTERVAL_MS && this.buf.length > 0) {
       this.last_plot_ms = now_ms;
       const t_end = this.buf.last_t();
@@ -158,10 +178,18 @@ export class LivePage implements Page {
   }
 
   on_events(events: EventMessage[]): void {
+    const now = performance.now();
+    const autopilot: EventMessage[] = [];
     for (const e of events) {
       if (e.kind === 'gesture') this.last_gesture = String(e.gesture ?? '?');
-      if (e.kind === 'uav' && e.result && e.result !== 'accepted') toast(`UAV ${e.action}: ${e.result}${e.message ? ` — ${e.message}` : ''}`, true);
+      if (e.kind === 'autopilot') autopilot.push(e);
+      if (e.kind === 'uav') {
+        const out = uav_event_outcome(e);
+        // a refusal the console's answer already showed keeps the answer's words
+        if (out && !this.refusals.covers(e, now)) this.tell(out);
+      }
     }
+    if (autopilot.length) this.log.add(autopilot);
   }
 
   private push_plot(s: StateSnapshot): void {
@@ -209,6 +237,8 @@ export class LivePage implements Page {
       const last = g.last?.kind ?? this.last_gesture;
       const t = g.last?.t_ms !== undefined && Number.isFinite(g.last.t_ms) ? ` (${fmt((s.t_ms - g.last.t_ms) / 1000, 1)} s ago)` : '';
       this.set('last-gesture', `${last}${t}`);
+      const lg = this.v.get('last-gesture');
+      if (lg && lg.title !== lg.textContent) lg.title = lg.textContent ?? ''; // the cell may cut it short
       this.set('recognising', g.recognising ? String(g.recognising) : '–');
     }
     const c = s.command;
@@ -231,7 +261,11 @@ export class LivePage implements Page {
       this.set('uav-speed', fmt(u.ground_speed_m_s, 2, 'm/s'));
       this.set('uav-battery', `${fmt(u.battery_v, 2, 'V')}  ${fmt(u.battery_pct, 0, '%')}`);
       this.set('uav-gripper', u.gripper_closed ? 'closed' : 'open');
+      this.render_phase(u);
     }
+    this.render_preflight(s);
+    this.log.sync_clock(s.t_ms);
+    if (Array.isArray(s.autopilot_messages)) this.log.add(s.autopilot_messages);
     const hp = s.haptic;
     if (hp) {
       this.gauge.update(u?.ground_speed_m_s ?? NaN, hp.speed_thresholds_m_s, hp.level ?? 0);
@@ -253,7 +287,92 @@ export class LivePage implements Page {
       const rej = Object.entries(gl.rejected ?? {}).filter(([, n]) => n > 0);
       const total = rej.reduce((a, [, n]) => a + n, 0);
       this.set('glove-rejected', total ? `${total} (${rej.map(([k, n]) => `${k} ${n}`).join(', ')})` : '0');
+      const rej_el = this.v.get('glove-rejected');
+      if (rej_el && rej_el.title !== rej_el.textContent) rej_el.title = rej_el.textContent ?? ''; // the cell cuts it short
     }
+  }
+
+  private render_phase(u: StateSnapshot['uav']): void {
+    const p = phase_line(u);
+    this.set('phase', p.phase, p.cls);
+    set_text(this.q('[data-testid=takeoff-detail]'), p.detail ? ` · ${p.detail}` : '');
+    const bar = this.q('.phase-bar');
+    const show = p.progress !== null;
+    if (bar.hidden === show) bar.hidden = !show;
+    const width = `${Math.round((p.progress ?? 0) * 100)}%`;
+    if (show && bar.style.width !== width) bar.style.width = width;
+  }
+
+  private render_preflight(s: StateSnapshot): void {
+    const p = preflight_summary(s.preflight);
+    const chip = this.q('[data-testid=preflight-go]');
+    set_text(chip, p.headline);
+    for (const c of ['go', 'nogo']) toggle_class(chip, c, p.known && (c === 'go') === p.go);
+    chip.title = p.first_failing ? `first failing: ${item_text(p.first_failing)}` : '';
+    const list = this.q('[data-testid=preflight-items]');
+    const ids = p.items.map((i) => i.id).join(',');
+    if (p.known && ids !== this.checklist_ids) {
+      this.checklist_ids = ids;
+      list.replaceChildren(...p.items.map((i) => el('li', { 'data-item': i.id },
+        el('span', { class: 'icon' }), el('span', { class: 'label' }, i.label), el('span', { class: 'detail' }))));
+    }
+    p.items.forEach((i, n) => {
+      const li = list.children[n] as HTMLElement | undefined;
+      if (!li) return;
+      const look = ITEM_LOOK[i.state];
+      if (li.dataset.state !== i.state) {
+        li.dataset.state = i.state;
+        li.className = look.cls;
+      }
+      set_text(li.children[0], look.icon);
+      set_text(li.children[1], i.label);
+      set_text(li.children[2], i.detail || look.text);
+      const tip = `${look.text}: ${item_text(i)}`;
+      if (li.title !== tip) li.title = tip;
+    });
+    const gate = takeoff_gate(s);
+    const btn = this.q('[data-testid=btn-takeoff]') as HTMLButtonElement;
+    const disabled = !gate.enabled || this.pending.has('takeoff');
+    if (btn.disabled !== disabled) btn.disabled = disabled;
+    if (btn.title !== gate.reason) btn.title = gate.reason;
+    // Arm waits for its answer (one dialog at a time); Disarm, Land and Hold never wait
+    const arm = this.q('[data-testid=btn-arm]') as HTMLButtonElement;
+    if (arm.disabled !== this.pending.has('arm')) arm.disabled = this.pending.has('arm');
+  }
+
+  /** The log, newest first; redrawn only when it changed. */
+  private render_log(): void {
+    if (this.log.version === this.log_drawn) return;
+    this.log_drawn = this.log.version;
+    const box = this.q('[data-testid=autopilot-log]');
+    const items = this.log.items();
+    if (!items.length) {
+      box.replaceChildren(el('div', { class: 'muted aplog-empty' }, 'no message from the autopilot'));
+      return;
+    }
+    const lines = [];
+    for (let i = items.length - 1; i >= 0; i--) {
+      const m = items[i];
+      const cls = severity_class(m.severity);
+      lines.push(el('div', { class: `aplog-line ${cls}`.trim(), 'data-severity': m.severity, title: m.severity_name ?? '' },
+        el('span', { class: 't' }, fmt_clock_ms(m.t_ms)), el('span', { class: 'sev' }, severity_label(m)), el('span', { class: 'text' }, m.text)));
+    }
+    box.replaceChildren(...lines);
+  }
+
+  /** An action's outcome: the toast, and the line under the buttons until the next action (the
+   * toast also when the answer comes after the operator went to another page). */
+  private tell(out: ActionOutcome): void {
+    toast(out.text, out.error);
+    this.action_line(out.text, out.error ? 'bad' : '');
+  }
+
+  private action_line(text: string, cls: string): void {
+    const line = this.root.querySelector('[data-testid=action-result]') as HTMLElement | null;
+    if (!line) return;
+    set_text(line, text);
+    line.title = text; // one line on the page: the whole answer on hover (and in the toast)
+    line.className = `action-result ${cls}`.trim();
   }
 
   private on_key(ev: KeyboardEvent): void {
@@ -267,12 +386,21 @@ export class LivePage implements Page {
     }
   }
 
+  /** POSTs an action. A console that waits for the vehicle answers 200 accepted or 409/422 with
+   * the refusal (up to ~12 s later); an older one 202 at once, its answer follows as an event. */
   private async post(path: string, what: string, body?: unknown): Promise<void> {
+    const key = action_key(path);
+    this.pending.add(key);
+    this.action_line(`${what}: waiting for the answer…`, 'muted');
     try {
-      await api('POST', path, body ?? {});
-      toast(`${what}: sent`);
+      const answer = await api('POST', path, body ?? {});
+      this.tell(answer_outcome(what, answer));
     } catch (e) {
-      toast(`${what} failed: ${e instanceof ApiError ? e.message : String(e)}`, true);
+      const err = e instanceof ApiError ? e : new ApiError(0, 'error', String(e));
+      if (err.status === 409 || err.status === 422) this.refusals.note(key, performance.now());
+      this.tell(error_outcome(what, err));
+    } finally {
+      this.pending.delete(key);
     }
   }
 
@@ -287,6 +415,11 @@ export class LivePage implements Page {
   }
 
   private async takeoff(alt_text: string): Promise<void> {
+    const gate = takeoff_gate(this.store.state());
+    if (!gate.enabled) {
+      toast(`Takeoff: ${gate.reason}`, true);
+      return;
+    }
     const alt_m = Number(alt_text);
     if (!Number.isFinite(alt_m) || alt_m <= 0) {
       toast('Takeoff: enter an altitude in metres', true);
