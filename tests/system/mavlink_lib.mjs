@@ -18,11 +18,14 @@ export function startDroneSim(port, extra = []) {
   return start(['drone-sim', '--mavlink', `udpout://127.0.0.1:${port}`, ...extra], { ready: /^drone-sim: sending / });
 }
 
-/** `g2u serve --uav mavlink:udp://127.0.0.1:PORT` on a free port, with drone-sim connected. */
-export async function startMavlinkConsole(serveArgs = []) {
+/**
+ * `g2u serve --uav mavlink:udp://127.0.0.1:PORT` on a free port, with drone-sim connected
+ * (droneArgs: e.g. ['--autopilot', 'ardupilot']).
+ */
+export async function startMavlinkConsole(serveArgs = [], { droneArgs = [] } = {}) {
   const mavPort = await freeUdpPort();
   const serve = await startServe(['--uav', `mavlink:udp://127.0.0.1:${mavPort}`, ...serveArgs]);
-  const drone = await startDroneSim(mavPort);
+  const drone = await startDroneSim(mavPort, droneArgs);
   await waitConnected(serve, drone);
   return { serve, drone, mavPort };
 }

@@ -171,6 +171,9 @@ TEST(GcsFlight, RefusedArmCarriesTheAutopilotsReasonSentBeforeTheAck) {
   h.vehicle_sends(text(kSeverityInfo, "EKF3 IMU0 initialised"));  // not a warning: not a reason
   h.ack(kCmdComponentArmDisarm, kResultFailed);
   h.poll();
+  EXPECT_TRUE(h.results.empty()) << "held for more of the reason";
+  h.t += 300 * kMs;
+  h.poll();
   ASSERT_EQ(h.results.size(), 1u);
   EXPECT_EQ(h.results[0].ticket, ticket);
   EXPECT_EQ(h.results[0].reason, "PreArm: Need Position Estimate");
@@ -195,8 +198,36 @@ TEST(GcsFlight, RefusedArmWaitsForAChunkedReasonAfterTheAck) {
   h.vehicle_sends(text(kSeverityCritical, std::string_view(why).substr(0, 50), 77, 0));
   h.vehicle_sends(text(kSeverityCritical, std::string_view(why).substr(50), 77, 1));
   h.poll();
+  EXPECT_TRUE(h.results.empty()) << "more may come until 300 ms after the ACK";
+  h.t += 250 * kMs;
+  h.poll();
   ASSERT_EQ(h.results.size(), 1u);
   EXPECT_EQ(h.results[0].reason, "Preflight Fail: vertical velocity unstable; " + why);
+}
+
+// The mode change's refusal text arrives after the arm went out (the queue sends the arm on the
+// mode's ACK): the texts that name the subject of each command are its reason.
+TEST(GcsFlight, AnEarlierCommandsRefusalIsNotThisOnesReason) {
+  Harness h;
+  h.heartbeat(kAutopilotArdupilot, 0);
+  h.poll();
+  h.gcs.send_command(kCmdDoSetMode, {1, 4, 0, 0, 0, 0, 0}, h.t);
+  h.gcs.arm(h.t);
+  h.poll();  // DO_SET_MODE goes out; the arm waits for its answer
+  h.t += 10 * kMs;
+  h.ack(kCmdDoSetMode, kResultFailed);
+  h.poll();  // the arm goes out now
+  h.vehicle_sends(text(kSeverityWarning, "Mode change to GUIDED failed: requires position"));
+  h.t += 10 * kMs;
+  h.ack(kCmdComponentArmDisarm, kResultFailed);
+  h.vehicle_sends(text(kSeverityCritical, "PreArm: Need Position Estimate"));
+  h.poll();
+  h.t += 300 * kMs;
+  h.poll();
+  ASSERT_EQ(h.results.size(), 2u);
+  EXPECT_EQ(h.results[0].reason, "Mode change to GUIDED failed: requires position");
+  EXPECT_EQ(h.results[1].command, kCmdComponentArmDisarm);
+  EXPECT_EQ(h.results[1].reason, "PreArm: Need Position Estimate");
 }
 
 TEST(GcsFlight, RefusalWithoutAReasonIsReleasedAfterTheWait) {

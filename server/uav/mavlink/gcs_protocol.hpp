@@ -62,8 +62,8 @@ struct GcsParams {
   int mode_max_attempts = 5;               ///< DO_SET_MODE sends before giving up
   double max_speed_m_s = 15.0;        ///< last-resort clamp per axis (the arbiter limits first)
   double max_yaw_rate_deg_s = 180.0;  ///< last-resort clamp
-  /// A refused command waits this long for the autopilot's STATUSTEXT that says why (it may come
-  /// just after the COMMAND_ACK); 0.3 s.
+  /// A refused command waits this long after its ACK for the autopilot's STATUSTEXTs that say why
+  /// (they may come after the COMMAND_ACK); 0.3 s.
   TimeUs refusal_reason_wait_us = 300'000;
   std::vector<MessageInterval> intervals = {
       {Attitude::kId, 50'000},          {LocalPositionNed::kId, 50'000},
@@ -216,7 +216,7 @@ class GcsProtocol {
   void release_results(std::vector<CommandResult> fresh, TimeUs now_us, GcsOutput& out);
   void step_flow(TimeUs now_us, GcsOutput& out);
   FlightFacts facts() const;
-  std::string warnings_since(TimeUs since_us) const;
+  std::string warnings_since(TimeUs since_us, std::uint16_t command) const;
   void request_control_mode();
   std::uint32_t boot_ms(TimeUs now_us) const;
 

@@ -1,5 +1,6 @@
 // GcsProtocol, the vehicle's side of a flight: its words (STATUSTEXT and refusal reasons), the
 // flight phases (takeoff until complete, landing) and the facts they are judged from.
+#include <cctype>
 #include <cmath>
 #include <limits>
 
@@ -8,6 +9,33 @@
 
 namespace g2u::mavlink {
 namespace {
+
+/// Words by which ArduPilot's and PX4's texts name what they refuse ("PreArm: ...", "Arming
+/// denied: ...", "Preflight Fail: ...", "Mode change to GUIDED failed: ..."); nullptr: any text.
+const char* const* keywords_of(std::uint16_t command) {
+  static const char* const kArm[] = {"arm", "preflight", nullptr};
+  static const char* const kMode[] = {"mode", nullptr};
+  static const char* const kTakeoff[] = {"takeoff", "take off", nullptr};
+  static const char* const kLand[] = {"land", nullptr};
+  static const char* const kGripper[] = {"grip", nullptr};
+  switch (command) {
+    case kCmdComponentArmDisarm: return kArm;
+    case kCmdDoSetMode: return kMode;
+    case kCmdNavTakeoff: return kTakeoff;
+    case kCmdNavLand: return kLand;
+    case kCmdDoGripper: return kGripper;
+    default: return nullptr;
+  }
+}
+
+bool names(const std::string& text, const char* const* words) {
+  std::string lower(text);
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (; words != nullptr && *words != nullptr; ++words) {
+    if (lower.find(*words) != std::string::npos) return true;
+  }
+  return false;
+}
 
 bool refused_by_vehicle(CommandOutcome o) {
   return o == CommandOutcome::temporarily_rejected || o == CommandOutcome::denied ||
@@ -43,10 +71,18 @@ void GcsProtocol::step_texts(TimeUs now_us, GcsOutput& out) {
   new_texts_.clear();
 }
 
-std::string GcsProtocol::warnings_since(TimeUs since_us) const {
+std::string GcsProtocol::warnings_since(TimeUs since_us, std::uint16_t command) const {
+  // Texts that name the command's subject when there are any (another command's refusal may
+  // arrive in the same window), else every warning.
+  const char* const* words = keywords_of(command);
+  bool named = false;
+  for (const AutopilotText& t : recent_texts_) {
+    named = named || (t.now_us >= since_us && t.severity <= kSeverityWarning && names(t.text, words));
+  }
   std::string why;
   for (const AutopilotText& t : recent_texts_) {
     if (t.now_us < since_us || t.severity > kSeverityWarning) continue;
+    if (named && !names(t.text, words)) continue;
     if (why.find(t.text) != std::string::npos) continue;  // repeated pre-arm messages
     if (!why.empty()) why += "; ";
     why += t.text;
@@ -54,8 +90,10 @@ std::string GcsProtocol::warnings_since(TimeUs since_us) const {
   return why;
 }
 
-// A refused command is held until the autopilot's warning arrives (ArduPilot and PX4 send the
-// reason as STATUSTEXT just before or just after the COMMAND_ACK) or refusal_reason_wait_us.
+// A refused command is held for refusal_reason_wait_us after its ACK: ArduPilot and PX4 send the
+// reason as STATUSTEXT around the COMMAND_ACK, PX4 often after it and in several texts. The reason
+// is every warning (or worse) that arrived from the command's first transmission until then, so
+// the refusal of an earlier command does not explain this one.
 void GcsProtocol::release_results(std::vector<CommandResult> fresh, TimeUs now_us, GcsOutput& out) {
   for (CommandResult& r : fresh) {
     if (refused_by_vehicle(r.outcome)) {
@@ -65,12 +103,8 @@ void GcsProtocol::release_results(std::vector<CommandResult> fresh, TimeUs now_u
     }
   }
   for (auto it = held_.begin(); it != held_.end();) {
-    // Texts from half a second before the first transmission: a pre-arm failure is often
-    // reported just before the refusal.
-    const TimeUs since = it->acked_us - it->result.latency_us - 500'000;
-    const bool explained = !warnings_since(since).empty();
-    if (explained || now_us - it->acked_us >= params_.refusal_reason_wait_us) {
-      it->result.reason = warnings_since(since);
+    if (now_us - it->acked_us >= params_.refusal_reason_wait_us) {
+      it->result.reason = warnings_since(it->acked_us - it->result.latency_us, it->result.command);
       out.results.push_back(std::move(it->result));
       it = held_.erase(it);
     } else {
@@ -89,7 +123,7 @@ void GcsProtocol::step_flow(TimeUs now_us, GcsOutput& out) {
   flow_.update(facts(), now_us, events);
   for (FlowEvent& e : events) {
     if (e.kind == FlowEventKind::takeoff_failed) {
-      const std::string why = warnings_since(now_us - params_.flow.climb_timeout_us);
+      const std::string why = warnings_since(now_us - params_.flow.climb_timeout_us, kCmdNavTakeoff);
       if (!why.empty() && e.message.find(why) == std::string::npos) e.message += " (autopilot: " + why + ")";
     }
     out.flow.push_back(std::move(e));
