@@ -127,9 +127,11 @@ async function fly(kind, dir) {
     }
     row('arm', arm.ok, arm.message);
     if (!arm.ok) throw new Error('not armed');
+    // The HEARTBEAT shows the vehicle armed up to a second after the ACK.
+    await waitFor('the vehicle armed', async () => (await serve.state()).uav.armed, 5000, 50);
     const t0 = Date.now();
     const takeoff = await post(serve, '/api/uav/takeoff', { alt_m: ALT_M });
-    if (!takeoff.ok) row('takeoff', false, takeoff.message);
+    if (!takeoff.ok) throw new Error(`takeoff: ${takeoff.message}`);
     const done = await waitFor('the takeoff to end', async () => {
       const s = await serve.state();
       return ['complete', 'failed'].includes(s.uav.takeoff?.state) ? s : null;
