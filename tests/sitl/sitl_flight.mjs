@@ -175,8 +175,11 @@ async function fly(kind, dir) {
     const tgtAfter = median(within(29, 31).map((x) => x.s.command.altitude_target_m));
     const altBefore = median(within(24, 26).map((x) => x.s.uav.altitude_m));
     const altAfter = median(within(30, 32).map((x) => x.s.uav.altitude_m));
-    row('altitude-step gesture', tgtAfter - tgtBefore > 0.1 && altAfter - altBefore > 0.6 * (tgtAfter - tgtBefore),
-      `target +${fmt(tgtAfter - tgtBefore)} m, climbed ${fmt(altAfter - altBefore)} m`);
+    const gestures = events.filter((x) => x.e.kind === 'gesture').map((x) => `${x.e.gesture}@${fmt(x.t, 1)}s`);
+    const locked = within(24, 32).filter((x) => x.s.hand.finger_lock).length / Math.max(1, within(24, 32).length);
+    const stepOk = tgtAfter - tgtBefore > 0.1 && altAfter - altBefore > 0.6 * (tgtAfter - tgtBefore);
+    row('altitude-step gesture', stepOk, `target +${fmt(tgtAfter - tgtBefore)} m, climbed ${fmt(altAfter - altBefore)} m` +
+      (stepOk ? '' : ` (gestures: ${gestures.join(', ') || 'none'}; Finger Lock ${fmt(locked * 100, 0)} % of 24-32 s)`));
     const grip = events.find((x) => x.e.kind === 'uav' && x.e.action === 'gripper_close');
     row('gripper', grip !== undefined && (grip.e.result === 'accepted' || /gripper/.test(grip.e.message)),
       grip ? `${grip.e.result}: ${grip.e.message}` : 'no gripper command');

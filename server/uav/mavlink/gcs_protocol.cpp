@@ -33,33 +33,6 @@ CommandQueueParams interval_lane_params(const GcsParams& p) {
 }
 }  // namespace
 
-const char* mav_result_name(std::uint8_t r) {
-  static const char* const kNames[] = {"MAV_RESULT_ACCEPTED",      "MAV_RESULT_TEMPORARILY_REJECTED",
-                                       "MAV_RESULT_DENIED",        "MAV_RESULT_UNSUPPORTED",
-                                       "MAV_RESULT_FAILED",        "MAV_RESULT_IN_PROGRESS",
-                                       "MAV_RESULT_CANCELLED",     "MAV_RESULT_COMMAND_LONG_ONLY",
-                                       "MAV_RESULT_COMMAND_INT_ONLY",
-                                       "MAV_RESULT_COMMAND_UNSUPPORTED_MAV_FRAME"};
-  if (r == 255) return "no ACK";
-  return r < std::size(kNames) ? kNames[r] : "MAV_RESULT_UNKNOWN";
-}
-
-std::string describe(const CommandResult& r, const std::string& action) {
-  switch (r.outcome) {
-    case CommandOutcome::accepted: return action + " accepted";
-    case CommandOutcome::timeout:
-      return action + " timed out: no answer from the vehicle after " + std::to_string(r.attempts) +
-             " transmission(s)";
-    case CommandOutcome::no_link: return action + " refused: no link to the vehicle";
-    case CommandOutcome::link_lost: return action + " failed: the link to the vehicle was lost";
-    case CommandOutcome::queue_full: return action + " refused: too many commands pending";
-    case CommandOutcome::invalid: return action + " refused: parameter out of range";
-    default: break;
-  }
-  std::string why = r.reason.empty() ? "the autopilot gave no reason" : r.reason;
-  return action + " refused: " + why + " (" + mav_result_name(r.mav_result) + ")";
-}
-
 const char* to_string(GcsEvent e) {
   switch (e) {
     case GcsEvent::link_up: return "link_up";
@@ -289,38 +262,6 @@ std::uint32_t GcsProtocol::arm(TimeUs now_us) {
 
 std::uint32_t GcsProtocol::disarm(TimeUs now_us, bool force) {
   return submit(kCmdComponentArmDisarm, {0, force ? 21196.0f : 0.0f, 0, 0, 0, 0, 0}, now_us);
-}
-
-std::uint32_t GcsProtocol::takeoff(double alt_m, TimeUs now_us) {
-  if (!std::isfinite(alt_m) || alt_m <= 0.0 || alt_m > 1000.0) {
-    return commands_.refuse(kCmdNavTakeoff, CommandOutcome::invalid);
-  }
-  std::uint32_t ticket = 0;
-  if (autopilot_ == kAutopilotPx4) {
-    // An OFFBOARD switch during AUTO.TAKEOFF would end the takeoff: engaged after it instead.
-    if (mode_.ticket == 0) mode_ = ModeState{};
-    const double home_m = readiness_.home_set ? readiness_.home_amsl_m : home_amsl_mm_ / 1000.0;
-    const bool home = readiness_.home_set || home_known_;
-    const float amsl_m = home ? static_cast<float>(home_m + alt_m) : kNaN;
-    ticket = submit(kCmdNavTakeoff, {0, 0, 0, kNaN, kNaN, kNaN, amsl_m}, now_us);
-  } else {
-    // ArduCopter takes off only in GUIDED: ask for it first (commands go out in order).
-    if (autopilot_ == kAutopilotArdupilot && link_ok_ && !in_control_mode(autopilot_, custom_mode_)) {
-      submit(kCmdDoSetMode, {1, static_cast<float>(control_mode_for(autopilot_)), 0, 0, 0, 0, 0}, now_us);
-    }
-    ticket = submit(kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, static_cast<float>(alt_m)}, now_us);
-  }
-  takeoff_ticket_ = ticket;
-  px4_takeoff_mode_seen_ = false;
-  flow_.takeoff_requested(alt_m, facts(), now_us);
-  return ticket;
-}
-
-std::uint32_t GcsProtocol::land(TimeUs now_us) {
-  if (mode_.ticket == 0) mode_ = ModeState{};  // nothing may take it out of its landing
-  const std::uint32_t ticket = submit(kCmdNavLand, {0, 0, 0, 0, 0, 0, 0}, now_us);
-  if (link_ok_) flow_.land_requested(now_us);
-  return ticket;
 }
 
 std::uint32_t GcsProtocol::set_gripper(bool grab, TimeUs now_us) {

@@ -27,9 +27,12 @@ inline constexpr std::uint8_t kAutopilotGeneric = 0, kAutopilotArdupilot = 3, kA
 /// MAV_STATE values.
 inline constexpr std::uint8_t kStateUninit = 0, kStateBoot = 1, kStateStandby = 3, kStateActive = 4;
 /// MAV_MODE_FLAG bits of HEARTBEAT.base_mode.
-inline constexpr std::uint8_t kModeFlagCustomModeEnabled = 1, kModeFlagSafetyArmed = 128;
+inline constexpr std::uint8_t kModeFlagCustomModeEnabled = 1, kModeFlagGuidedEnabled = 8,
+                              kModeFlagStabilizeEnabled = 16, kModeFlagManualInputEnabled = 64,
+                              kModeFlagSafetyArmed = 128;
 /// MAV_FRAME values for SET_POSITION_TARGET_LOCAL_NED.
-inline constexpr std::uint8_t kFrameLocalNed = 1, kFrameBodyNed = 8;
+inline constexpr std::uint8_t kFrameLocalNed = 1, kFrameLocalOffsetNed = 7, kFrameBodyNed = 8,
+                              kFrameBodyOffsetNed = 9;
 /// MAV_CMD values (COMMAND_LONG.command).
 inline constexpr std::uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176,
                                kCmdDoGripper = 211, kCmdComponentArmDisarm = 400,

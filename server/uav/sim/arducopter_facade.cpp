@@ -14,12 +14,8 @@ using namespace g2u::mavlink;
 
 constexpr std::size_t kMaxNoticeChars = 50;  // one STATUSTEXT; ArduPilot never chunks
 constexpr double kNever = 1e9;               // s: the model's own disarm timers (the facade owns them)
-// MAV_MODE_FLAG bits ArduCopter sets besides custom-mode and armed (GCS_MAVLINK_Copter::base_mode).
-constexpr std::uint8_t kModeFlagGuidedEnabled = 8, kModeFlagStabilizeEnabled = 16,
-                       kModeFlagManualInputEnabled = 64;
 constexpr std::uint16_t kMaskPos = type_mask::kX | type_mask::kY | type_mask::kZ;
 constexpr std::uint16_t kMaskVel = type_mask::kVx | type_mask::kVy | type_mask::kVz;
-constexpr std::uint8_t kFrameLocalOffsetNed = 7, kFrameBodyOffsetNed = 9;
 
 /// The vehicle with the facade's rates, and without its own disarm timers (DISARM_DELAY is ours).
 Multicopter copter_vehicle(Multicopter v, const ArduCopterParams& p) {
