@@ -28,6 +28,9 @@ struct PipelineParams {
   SequenceTrackerParams sequence;
   GloveCalibration calibration;
   WristEstimatorParams wrist;
+  /// Re-acquisition of the wrist estimate after a gap or a persistent disagreement with the
+  /// accelerometer (docs/estimators.md): re-initialise, and no motion until it agrees again.
+  ReacquisitionParams reacquisition;
   FingerFilterParams fingers;
   ReferencePoseParams reference;
   GesturesParams gestures;
@@ -63,12 +66,16 @@ class Pipeline {
     GloveFrame calibrated;
     HandPose pose;
     GestureEvents gestures;
-    FlightIntent intent;
+    FlightIntent intent;  ///< zero velocities while hold_latched or reacquiring
+    bool reacquiring = false;  ///< the wrist estimate was re-acquired and is not trusted yet
   };
   struct Decision {
-    FlightCommand command;
+    FlightCommand command;  ///< motion_enabled false (hover) while reacquiring
     SafetyAlarms alarms;
     bool hold_latched = false;
+    /// The wrist estimate is being re-acquired (after a gap in the glove stream or a persistent
+    /// disagreement with the accelerometer): hovering, Finger Lock held, usually for < 100 ms.
+    bool reacquiring = false;
   };
 
   explicit Pipeline(const PipelineParams& params = {});
@@ -93,8 +100,17 @@ class Pipeline {
   /// The gesture being recognised (Gestures::in_progress), or nullptr.
   const char* gesture_in_progress() const { return pose_.finger_lock ? nullptr : gestures_.in_progress(); }
   bool hold_latched() const { return hold_latched_; }
+  /// The wrist estimate is being re-acquired: no motion until it agrees with the accelerometer.
+  bool reacquiring() const { return reacquisition_.reacquiring(); }
+  const Reacquisition& reacquisition() const { return reacquisition_; }
   SequenceStats sequence_stats() const;
   const WristEstimator& wrist() const { return wrist_; }
+
+  /// Everything the pipeline remembers between inputs (not its parameters): saved when a session
+  /// starts mid-flight and restored by its replay, as VQF saves its State. Trivially copyable.
+  struct State;
+  State state() const;
+  void set_state(const State& s);
 
  private:
   void filter_median(GloveFrame& frame);
@@ -104,6 +120,7 @@ class Pipeline {
   SequenceTracker sequence_;
   std::array<fw::ImuMedianFilter<7>, kImuCount> median_{};
   WristEstimator wrist_;
+  Reacquisition reacquisition_;
   FingerFilter fingers_;
   ReferencePose reference_;
   Gestures gestures_;
@@ -116,6 +133,23 @@ class Pipeline {
   std::array<bool, kFingerCount> finger_layout_{};
   bool reset_requested_ = false;
   bool hold_latched_ = false;
+};
+
+struct Pipeline::State {
+  SequenceTrackerState sequence;
+  std::array<fw::ImuMedianFilter<7>, kImuCount> median{};
+  WristEstimatorState wrist;
+  FingerFilterState fingers;
+  ReferencePoseState reference;
+  GesturesState gestures;
+  ControlMappingState mapping;
+  SafetyArbiterState arbiter;
+  HapticPolicyState haptic;
+  HandPose pose;
+  SafetyInput safety_in;
+  std::array<bool, kFingerCount> finger_layout{};
+  bool reset_requested = false;
+  bool hold_latched = false;
 };
 
 }  // namespace g2u

@@ -274,7 +274,12 @@ void Engine::control_tick() {
   for (auto it = other_gloves_.begin(); it != other_gloves_.end();) {
     it = now - it->second > kOtherGloveForgetUs ? other_gloves_.erase(it) : std::next(it);
   }
-  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config().session_end_silence_ms * 1000) {
+  // A long glove silence ends the session, but never while the UAV is armed or in the air: a
+  // glove that comes back during the flight continues it.
+  const Telemetry& tel = core_.telemetry();
+  const bool flying = tel.armed || tel.landed == LandedState::in_air || tel.landed == LandedState::taking_off ||
+                      tel.landed == LandedState::landing;
+  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config().session_end_silence_ms * 1000 && !flying) {
     if (recorder_->session_id()) stop_session("glove_silence");
     auto_session_paused_ = false;
   }
@@ -602,8 +607,9 @@ void Engine::begin_session(TimeUs now_us) {
   info.software_version = G2U_VERSION;
   info.started_unix_ms = unix_now_ms();
   info.start_us = now_us;
-  // Every session replays from a fresh pipeline with the recorded config and calibration.
-  core_.restart(core_.config());
+  // A session is bookkeeping: it records the console's state as it is (its replay starts from
+  // it), it never resets the flight (reference pose, estimator, altitude target, telemetry).
+  info.start_state = core_.save_state();
   const std::int64_t id = recorder_->begin_session(info);
   broadcast_event("session", {{"action", "started"}, {"session_id", id}}, now_us);
 }

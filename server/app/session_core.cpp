@@ -1,9 +1,11 @@
 // The console's deterministic core (see session_core.hpp).
 #include "app/session_core.hpp"
 
+#include <cstring>
 #include <stdexcept>
 
 #include "app/calibration_wizard.hpp"
+#include "storage/telemetry_pack.hpp"
 
 namespace g2u::app {
 
@@ -13,6 +15,50 @@ void SessionCore::restart(const Config& config) {
   config_ = config;
   pipeline_ = Pipeline(config.pipeline);
   telemetry_ = Telemetry{};
+}
+
+namespace {
+// The saved state: magic, the build's version, the size of Pipeline::State, its bytes, then the
+// packed telemetry. A different version or size means another layout: refused, not guessed.
+constexpr char kStateMagic[4] = {'G', '2', 'U', 'S'};
+std::string state_tag() { return std::string(G2U_VERSION) + "/" + std::to_string(sizeof(Pipeline::State)); }
+}  // namespace
+
+std::string SessionCore::save_state() const {
+  const Pipeline::State ps = pipeline_.state();
+  const std::string tag = state_tag();
+  std::string out(kStateMagic, sizeof kStateMagic);
+  out += static_cast<char>(tag.size());
+  out += tag;
+  out.append(reinterpret_cast<const char*>(&ps), sizeof ps);
+  out += storage::pack_telemetry(telemetry_);
+  return out;
+}
+
+bool SessionCore::load_state(std::string_view bytes, std::string* why) {
+  auto fail = [why](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (bytes.size() < 5 || std::memcmp(bytes.data(), kStateMagic, sizeof kStateMagic) != 0) {
+    return fail("not a saved console state");
+  }
+  const std::size_t tag_len = static_cast<unsigned char>(bytes[4]);
+  if (bytes.size() < 5 + tag_len) return fail("the saved state is truncated");
+  const std::string_view tag = bytes.substr(5, tag_len);
+  if (tag != state_tag()) {
+    return fail("the session began mid-flight in another build (" + std::string(tag) + ", this is " + state_tag() +
+                "): its starting state cannot be restored exactly");
+  }
+  const std::size_t at = 5 + tag_len;
+  if (bytes.size() < at + sizeof(Pipeline::State)) return fail("the saved state is truncated");
+  Pipeline::State ps;
+  std::memcpy(&ps, bytes.data() + at, sizeof ps);
+  const auto t = storage::unpack_telemetry(bytes.substr(at + sizeof ps));
+  if (!t) return fail("the saved telemetry is damaged");
+  pipeline_.set_state(ps);
+  telemetry_ = *t;
+  return true;
 }
 
 SessionCore::FrameStep SessionCore::on_frame(const GloveFrame& frame, TimeUs now_us) {

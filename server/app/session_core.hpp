@@ -39,8 +39,17 @@ class SessionCore {
   /// "calibration"(calibration)}. Throws std::invalid_argument on a malformed request.
   void on_operator(const nlohmann::json& request, TimeUs now_us);
 
-  /// Starts over with `config` (a new session).
+  /// Starts over with `config` (a new operator profile; never for a session boundary).
   void restart(const Config& config);
+
+  /// Everything the core remembers between inputs (the pipeline's State and the latest
+  /// telemetry) as bytes; the config is not in it (sessions record it beside). A session that
+  /// starts mid-flight records this, and its replay starts from it: recording never resets the
+  /// flight. The format is tied to this build (its layout and version are checked on load).
+  std::string save_state() const;
+  /// Restores save_state()'s bytes; false and `why` when they are from another build or damaged
+  /// (nothing changed then).
+  bool load_state(std::string_view bytes, std::string* why = nullptr);
 
   const Config& config() const { return config_; }
   Config& mutable_config() { return config_; }

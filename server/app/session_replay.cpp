@@ -109,6 +109,12 @@ Config session_config(const storage::SessionStore& store, std::int64_t id) {
 ReplayReport replay_session(const storage::SessionStore& store, std::int64_t id,
                             const std::function<void(std::size_t, std::size_t)>& progress) {
   SessionCore core(session_config(store, id));
+  // A session that began mid-flight starts from the console's state at that moment.
+  const auto info = store.info(id);
+  std::string why;
+  if (info && !info->start_state.empty() && !core.load_state(info->start_state, &why)) {
+    throw std::runtime_error("session " + std::to_string(id) + ": " + why);
+  }
   const std::vector<storage::InputRow> inputs = store.inputs(id);
   ReplayReport report;
   Comparator compare(store.commands(id), store.haptics(id), report);

@@ -65,6 +65,10 @@ const std::vector<const char*>& migrations() {
         json TEXT NOT NULL);
       CREATE INDEX events_by_time ON events(session_id, t_us);
       )sql",
+      // 1 -> 2: the console's state at the session's start (a session may begin mid-flight).
+      R"sql(
+      ALTER TABLE sessions ADD COLUMN start_state BLOB;
+      )sql",
   };
   return steps;
 }

@@ -173,11 +173,12 @@ std::optional<json> SessionStore::get(std::int64_t id) const {
 std::optional<SessionInfo> SessionStore::info(std::int64_t id) const {
   std::lock_guard lk(m_);
   sql::Statement st(*db_,
-                    "SELECT glove_id, uav_link, config_json, software_version, started_unix_ms, start_us, notes "
-                    "FROM sessions WHERE id = ?1");
+                    "SELECT glove_id, uav_link, config_json, software_version, started_unix_ms, start_us, notes, "
+                    "start_state FROM sessions WHERE id = ?1");
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
-  return SessionInfo{st.text(0), st.text(1), st.text(2), st.text(3), st.int64(4), st.int64(5), st.text(6)};
+  return SessionInfo{st.text(0), st.text(1), st.text(2),  st.text(3),
+                     st.int64(4), st.int64(5), st.text(6), std::string(st.blob(7))};
 }
 
 bool SessionStore::remove(std::int64_t id) {

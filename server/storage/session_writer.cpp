@@ -19,11 +19,12 @@ SessionWriter::SessionWriter(sql::Db& db, std::int64_t id, const SessionInfo& in
 void SessionWriter::insert_row() {
   sql::Statement st(db_,
                     "INSERT INTO sessions(id, started_unix_ms, start_us, last_us, glove_id, uav_link, config_json, "
-                    "software_version, notes) VALUES(?1, ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8)");
+                    "software_version, notes, start_state) VALUES(?1, ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   st.bind(1, id_).bind(2, info_.started_unix_ms).bind(3, info_.start_us);
   st.bind_text(4, info_.glove_id).bind_text(5, info_.uav_link);
   st.bind_text(6, info_.config_json.empty() ? std::string("{}") : info_.config_json);
   st.bind_text(7, info_.software_version).bind_text(8, info_.notes);
+  if (!info_.start_state.empty()) st.bind_blob(9, info_.start_state);
   st.run();
 }
 

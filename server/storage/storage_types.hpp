@@ -24,6 +24,7 @@ struct SessionInfo {
   std::int64_t started_unix_ms = 0;  ///< wall clock at the start, ms since 1970 (for display)
   TimeUs start_us = 0;             ///< console monotonic time at the start; series time is relative to it
   std::string notes;
+  std::string start_state;         ///< SessionCore::save_state() at the start (bytes); empty: fresh
 };
 
 /// Pipeline INPUTS, replayed in recorded order.

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <memory>
 
 #include <gtest/gtest.h>
 
@@ -31,14 +32,24 @@ Telemetry flying(TimeUs now_us, const FlightCommand& c) {
   return t;
 }
 
-Output run(const std::vector<test::RecordedDatagram>& datagrams, const Config& config) {
-  SessionCore core(config);
+// split_at: at that datagram the core's state is saved and a fresh core restored from it carries
+// on, as a session that begins mid-flight and its replay do.
+Output run(const std::vector<test::RecordedDatagram>& datagrams, const Config& config,
+           std::size_t split_at = SIZE_MAX) {
+  auto live = std::make_unique<SessionCore>(config);
   FrameDecoder decoder;
   GloveFrame frame;
   Output out;
   TimeUs next_tick = datagrams.front().now_us;
-  core.on_operator({{"op", "takeoff"}, {"alt_m", 2.0}}, next_tick);
+  live->on_operator({{"op", "takeoff"}, {"alt_m", 2.0}}, next_tick);
   for (std::size_t i = 0; i < datagrams.size(); ++i) {
+    if (i == split_at) {
+      const std::string saved = live->save_state();
+      live = std::make_unique<SessionCore>(config);
+      std::string why;
+      EXPECT_TRUE(live->load_state(saved, &why)) << why;
+    }
+    SessionCore& core = *live;
     const auto& d = datagrams[i];
     if (i == 400) core.on_operator({{"op", "reset_pose"}}, d.now_us);
     EXPECT_EQ(decoder.decode(d.bytes, frame), RejectReason::none) << decoder.last_detail();
@@ -77,6 +88,70 @@ TEST(SessionCore, SameInputsGiveBitIdenticalOutputs) {
   for (std::size_t i = 0; i < a.poses.size(); ++i) {
     ASSERT_TRUE(same_bits(&a.poses[i].wrist_q, &b.poses[i].wrist_q, sizeof(Quat))) << "pose " << i;
   }
+}
+
+void expect_identical(const Output& a, const Output& b) {
+  ASSERT_EQ(a.commands.size(), b.commands.size());
+  ASSERT_EQ(a.haptics.size(), b.haptics.size());
+  ASSERT_EQ(a.poses.size(), b.poses.size());
+  for (std::size_t i = 0; i < a.commands.size(); ++i) {
+    const FlightCommand& x = a.commands[i];
+    const FlightCommand& y = b.commands[i];
+    ASSERT_TRUE(same_bits(&x.forward_m_s, &y.forward_m_s, sizeof(double)) &&
+                same_bits(&x.right_m_s, &y.right_m_s, sizeof(double)) &&
+                same_bits(&x.yaw_rate_deg_s, &y.yaw_rate_deg_s, sizeof(double)) &&
+                same_bits(&x.down_m_s, &y.down_m_s, sizeof(double)) &&
+                same_bits(&x.altitude_target_m, &y.altitude_target_m, sizeof(double)) &&
+                x.motion_enabled == y.motion_enabled && x.gripper == y.gripper)
+        << "command " << i;
+  }
+  for (std::size_t i = 0; i < a.haptics.size(); ++i) {
+    ASSERT_TRUE(a.haptics[i].level == b.haptics[i].level &&
+                same_bits(&a.haptics[i].intensity, &b.haptics[i].intensity, sizeof(double)))
+        << "haptic " << i;
+  }
+  for (std::size_t i = 0; i < a.poses.size(); ++i) {
+    ASSERT_TRUE(same_bits(&a.poses[i].wrist_q, &b.poses[i].wrist_q, sizeof(Quat)) &&
+                a.poses[i].reference_set == b.poses[i].reference_set)
+        << "pose " << i;
+  }
+}
+
+// Issue 10: a session boundary mid-flight changes nothing the flight depends on. The state saved
+// at the boundary and restored into a fresh core (what the replay of a session that began
+// mid-flight does) continues with exactly the commands of the run without the boundary.
+TEST(SessionCore, SavedStateContinuesExactlyLikeTheLiveCore) {
+  const auto datagrams = test::scenario_datagrams("flight", 30.0);
+  const Output whole = run(datagrams, default_config());
+  for (const std::size_t split : {std::size_t{1}, std::size_t{401}, datagrams.size() / 2, datagrams.size() - 3}) {
+    SCOPED_TRACE("split at datagram " + std::to_string(split));
+    expect_identical(whole, run(datagrams, default_config(), split));
+  }
+  // A fresh core (what a session boundary used to do) flies differently: the test can fail.
+  SessionCore fresh(default_config());
+  SessionCore used(default_config());
+  FrameDecoder decoder;
+  GloveFrame frame;
+  for (std::size_t i = 0; i < 2000; ++i) {
+    ASSERT_EQ(decoder.decode(datagrams[i].bytes, frame), RejectReason::none);
+    used.on_frame(frame, datagrams[i].now_us);
+  }
+  EXPECT_NE(fresh.save_state(), used.save_state());
+}
+
+TEST(SessionCore, LoadStateRefusesForeignOrDamagedBytes) {
+  SessionCore core(default_config());
+  const std::string good = core.save_state();
+  std::string why;
+  EXPECT_FALSE(core.load_state("", &why));
+  EXPECT_EQ(why, "not a saved console state");
+  EXPECT_FALSE(core.load_state(good.substr(0, good.size() / 2), &why));
+  EXPECT_EQ(why, "the saved state is truncated");
+  std::string other = good;
+  other[5] = other[5] == '9' ? '8' : '9';  // another build's version tag
+  EXPECT_FALSE(core.load_state(other, &why));
+  EXPECT_NE(why.find("another build"), std::string::npos) << why;
+  EXPECT_TRUE(core.load_state(good, &why)) << why;
 }
 
 TEST(SessionCore, FlightScenarioCommandsMotionWithinLimits) {

@@ -65,13 +65,28 @@ TEST(Schema, NewDatabaseHasVersionMetaWalAndIndexes) {
   TempDir dir;
   const std::string db = dir.file("deep/er/g2u.db");  // the directories do not exist yet
   { Recorder r(db); }
-  EXPECT_EQ(query_int(db, "PRAGMA user_version"), 1);
-  EXPECT_EQ(query_text(db, "SELECT value FROM meta WHERE key = 'schema_version'"), "1");
+  EXPECT_EQ(query_int(db, "PRAGMA user_version"), 2);
+  EXPECT_EQ(query_text(db, "SELECT value FROM meta WHERE key = 'schema_version'"), "2");
   EXPECT_EQ(query_text(db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_int(db, "SELECT count(*) FROM sqlite_master WHERE name = 'chunks_by_time'"), 1);
   EXPECT_EQ(query_int(db, "PRAGMA auto_vacuum"), 2);  // incremental
   { Recorder again(db); }  // reopening migrates nothing and keeps the version
-  EXPECT_EQ(query_int(db, "PRAGMA user_version"), 1);
+  EXPECT_EQ(query_int(db, "PRAGMA user_version"), 2);
+}
+
+TEST(Schema, VersionOneDatabaseGainsTheStartStateColumn) {
+  TempDir dir;
+  const std::string db = dir.file("g2u.db");
+  { Recorder r(db); }
+  sqlite3* h = nullptr;
+  ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(h, "ALTER TABLE sessions DROP COLUMN start_state; PRAGMA user_version = 1", nullptr, nullptr, nullptr),
+            SQLITE_OK);
+  sqlite3_close(h);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM pragma_table_info('sessions') WHERE name = 'start_state'"), 0);
+  { Recorder again(db); }
+  EXPECT_EQ(query_int(db, "PRAGMA user_version"), 2);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM pragma_table_info('sessions') WHERE name = 'start_state'"), 1);
 }
 
 TEST(Schema, NewerSchemaIsRefusedNamingThePath) {

@@ -123,6 +123,53 @@ test('sessions from the virtual glove with the sim replay identically, with oper
   }
 });
 
+// Issue 10: a session is bookkeeping. Stopping one and starting another while flying keeps the
+// reference pose, the altitude target and the command stream; the new session records the
+// console's state at its start and replays identically from it.
+test('a session boundary mid-flight changes nothing, and the new session replays from its saved start', async () => {
+  const dir = tempDir();
+  const serve = await startServe(['--uav', 'sim']);
+  let glove;
+  try {
+    glove = await startGloveSim(serve.glovePort, { script: writeScript(dir, 'loop', SCRIPT) });
+    await waitFor('a session', async () => (await serve.state()).session_id, 3000);
+    const first = (await serve.state()).session_id;
+    await takeOff(serve);
+    const before = await waitFor('flying forward', async () => {
+      const s = await serve.state();
+      return s.uav.ground_speed_m_s > 1.0 && s.command.motion_enabled ? s : null;
+    }, 8000);
+    await stopSession(serve, first);
+    const started = await serve.post('/api/sessions/start');
+    assert.equal(started.status, 201, started.text);
+    const second = started.json.session_id;
+    const after = await serve.state();
+    assert.equal(after.session_id, second);
+    assert.equal(after.hand.reference_set, true, 'the reference pose survives the boundary');
+    assert.equal(after.command.altitude_target_m, before.command.altitude_target_m, 'the altitude target too');
+    assert.equal(after.uav.landed, 'in_air');
+    assert.ok(after.command.motion_enabled, 'the glove still flies the drone');
+    await waitFor('flying on in the new session', async () => (await serve.state()).uav.ground_speed_m_s > 1.0, 14000);
+    await land(serve);
+    await stopSession(serve, second);
+    const r = await replay(second, serve.db);
+    assert.equal(r.code, 0, r.stdout + r.stderr);
+    assert.match(r.stdout, /^identical$/m, r.stdout);
+    assert.match(r.stdout, /commands: \d+ recorded, \d+ replayed, 0 differ/);
+    // The saved start state is what makes it exact: without it the replay differs.
+    const copy = path.join(dir, 'no-start.db');
+    assert.equal((await sqlite(serve.db, `.backup '${copy}'`)).code, 0);
+    assert.equal((await sqlite(copy, `UPDATE sessions SET start_state = NULL WHERE id = ${second}`)).code, 0);
+    const bad = await replay(second, copy);
+    assert.equal(bad.code, 1, bad.stdout);
+    assert.match(bad.stdout, /^DIFFERENT: /m, bad.stdout);
+  } finally {
+    await glove?.stop();
+    const r = await serve.stop('SIGTERM');
+    assert.equal(r.code, 0, serve.output());
+  }
+});
+
 test('SIGKILL mid-flight: integrity ok, the session marked interrupted, its data up to the last second', async () => {
   const dir = tempDir();
   const dataDir = tempDir();
