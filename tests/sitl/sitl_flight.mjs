@@ -109,10 +109,10 @@ async function fly(kind, dir) {
         const bad = (st.preflight?.items ?? []).filter((i) => i.state !== 'ok' && i.state !== 'na').map((i) => `${i.label}: ${i.detail}`);
         log(`${kind}: waiting: ${bad.join('; ') || 'checking'}`);
       }
-      return st.preflight?.go && st.preflight.items.find((i) => i.id === 'prearm')?.state === 'ok' ? st : null;
+      // PX4 does not report its pre-arm state in SYS_STATUS (unknown): arming tells.
+      return st.preflight?.go && st.preflight.items.find((i) => i.id === 'prearm')?.state !== 'fail' ? st : null;
     }, 240000, 500);
-    const armableS = (Date.now() - sitl.started) / 1000;
-    row('ready to arm (preflight go)', true, `${fmt(armableS, 0)} s after SITL start`);
+    const goS = (Date.now() - sitl.started) / 1000;
     const refusals = st.autopilot_messages.filter((m) => m.severity <= 4).map((m) => m.text);
 
     // Arm (retried: a real stack may still refuse for a moment), then take off at once.
@@ -125,6 +125,8 @@ async function fly(kind, dir) {
       refusals.push(arm.message);
       await sleep(3000);
     }
+    row('ready to arm', arm.ok, `checklist GO ${fmt(goS, 0)} s, armed ${fmt((Date.now() - sitl.started) / 1000, 0)} s after SITL start` +
+      (refusals.length ? ` (refused before: ${[...new Set(refusals)].slice(-2).join(' | ')})` : ''));
     row('arm', arm.ok, arm.message);
     if (!arm.ok) throw new Error('not armed');
     // The HEARTBEAT shows the vehicle armed up to a second after the ACK.

@@ -203,6 +203,10 @@ TEST(GcsFlight, RefusedArmWaitsForAChunkedReasonAfterTheAck) {
   h.poll();
   ASSERT_EQ(h.results.size(), 1u);
   EXPECT_EQ(h.results[0].reason, "Preflight Fail: vertical velocity unstable; " + why);
+  // PX4 reports no pre-arm bit: the refusal is remembered as the pre-arm state until armed.
+  EXPECT_EQ(h.gcs.readiness().last_arm_refusal, describe(h.results[0], "arm"));
+  h.heartbeat(kAutopilotPx4, kPx4Loiter, true);
+  EXPECT_TRUE(h.gcs.readiness().last_arm_refusal.empty());
 }
 
 // The mode change's refusal text arrives after the arm went out (the queue sends the arm on the

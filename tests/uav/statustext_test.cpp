@@ -41,6 +41,15 @@ TEST(Statustext, ChunksOfOneIdAreJoined) {
   EXPECT_EQ(a.next_deadline_us(), std::numeric_limits<TimeUs>::max());
 }
 
+TEST(Statustext, TrailingWhitespaceIsDropped) {
+  // Seen from PX4 v1.15.4 SITL: "Arming denied: Resolve system health failures first\t".
+  StatustextAssembler a;
+  std::vector<AutopilotText> out;
+  a.add(chunk("Preflight Fail: ekf2 missing data\n", 0, 0), 1, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].text, "Preflight Fail: ekf2 missing data");
+}
+
 TEST(Statustext, MissingChunkIsMarkedAndRepeatsIgnored) {
   StatustextAssembler a;
   std::vector<AutopilotText> out;

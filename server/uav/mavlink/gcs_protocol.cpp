@@ -140,6 +140,7 @@ void GcsProtocol::on_heartbeat(const Frame& f, const Heartbeat& hb, TimeUs now_u
   telemetry_.now_us = now_us;
   telemetry_.link_ok = true;
   telemetry_.armed = (hb.base_mode & kModeFlagSafetyArmed) != 0;
+  if (telemetry_.armed) readiness_.last_arm_refusal.clear();
   telemetry_.mode = flight_mode_name(hb.autopilot, hb.base_mode, hb.custom_mode);
 }
 
@@ -257,7 +258,8 @@ std::uint32_t GcsProtocol::submit(std::uint16_t command, const std::array<float,
 }
 
 std::uint32_t GcsProtocol::arm(TimeUs now_us) {
-  return submit(kCmdComponentArmDisarm, {1, 0, 0, 0, 0, 0, 0}, now_us);
+  arm_ticket_ = submit(kCmdComponentArmDisarm, {1, 0, 0, 0, 0, 0, 0}, now_us);
+  return arm_ticket_;
 }
 
 std::uint32_t GcsProtocol::disarm(TimeUs now_us, bool force) {
@@ -375,6 +377,9 @@ void GcsProtocol::note_result(const CommandResult& r, TimeUs now_us) {
   if (r.ticket == mode_.ticket && mode_.ticket != 0) {
     mode_.ticket = 0;
     mode_.next_attempt_us = now_us + params_.mode_retry_us;  // time for a HEARTBEAT to show it
+  }
+  if (r.ticket == arm_ticket_ && arm_ticket_ != 0 && r.outcome != CommandOutcome::accepted) {
+    readiness_.last_arm_refusal = describe(r, "arm");
   }
   if (r.ticket == gripper_ticket_ && r.outcome == CommandOutcome::accepted) {
     telemetry_.gripper_closed = gripper_grab_requested_;

@@ -83,6 +83,9 @@ struct VehicleReadiness {
   double home_amsl_m = 0.0;                ///< home altitude above mean sea level (when home_set)
   std::optional<std::uint8_t> gps_fix_type;  ///< GPS_RAW_INT.fix_type
   int gps_satellites = -1;                 ///< -1 unknown
+  /// The last arm refusal's reason (cleared when armed): PX4 does not report its pre-arm state
+  /// in SYS_STATUS, so a refused arm is the only word of it.
+  std::string last_arm_refusal;
 };
 
 enum class GcsEvent : std::uint8_t {
@@ -268,6 +271,7 @@ class GcsProtocol {
   std::vector<FlowEvent> pending_flow_;      ///< flow events made outside poll()
   FlightFlow flow_;
   std::uint32_t takeoff_ticket_ = 0;
+  std::uint32_t arm_ticket_ = 0;
   bool px4_takeoff_mode_seen_ = false;
   VehicleReadiness readiness_;
   double global_height_m_ = 0.0;

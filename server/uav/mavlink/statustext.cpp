@@ -11,6 +11,7 @@ void StatustextAssembler::add(const Statustext& m, TimeUs now_us, std::vector<Au
   if (m.id == 0) {
     flush(out);  // a new text while a chunked one is pending: that one is not coming back whole
     out.push_back({now_us, m.severity, part, false});
+    trim(out.back().text);
     return;
   }
   if (pending_ && pending_->id != m.id) flush(out);
@@ -45,6 +46,12 @@ void StatustextAssembler::flush(std::vector<AutopilotText>& out) {
   if (!pending_) return;
   out.push_back(std::move(pending_->text));
   pending_.reset();
+  trim(out.back().text);
+}
+
+void StatustextAssembler::trim(std::string& s) {
+  // PX4 ends some texts with a tab or newline: not part of what the operator should read.
+  while (!s.empty() && static_cast<unsigned char>(s.back()) <= ' ') s.pop_back();
 }
 
 }  // namespace g2u::mavlink

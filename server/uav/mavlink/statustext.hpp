@@ -39,6 +39,7 @@ class StatustextAssembler {
 
  private:
   void flush(std::vector<AutopilotText>& out);
+  static void trim(std::string& s);
 
   struct Pending {
     std::uint16_t id = 0;
