@@ -77,8 +77,8 @@ void Engine::start() {
   ws_->start();
 
   if (!options_.sim_glove.empty()) start_sim_glove();
-  signals_.async_wait([this](std::error_code ec, int) {
-    if (!ec) stop();
+  signals_.async_wait([this](std::error_code ec, int signal) {
+    if (!ec) shutdown(signal);
   });
   schedule(control_timer_, kControlPeriod, &Engine::control_tick);
   schedule(state_timer_, kStatePeriod, &Engine::state_tick);
@@ -193,7 +193,7 @@ void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::e
     }
     return;
   }
-  glove_endpoint_ = from;
+  if (!glove_source_ok(from, now_us)) return;
   if (recorder_) {
     if (!recorder_->session_id() && !auto_session_paused_) begin_session(now_us);
     recorder_->input(storage::InputKind::glove_datagram, now_us, datagram);
@@ -232,8 +232,8 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
 // --- Control -------------------------------------------------------------------------------
 
 void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
-  uav_->set_setpoint(d.command, now_us);
-  if (d.command.gripper != GripperAction::none) {
+  uav_->set_setpoint(outgoing(d.command), now_us);
+  if (d.command.gripper != GripperAction::none && !shutting_down_) {
     const uav::Action a = d.command.gripper == GripperAction::close ? uav::Action::gripper_close
                                                                     : uav::Action::gripper_open;
     uav_->request(a, 0.0, [this, a](const uav::ActionResult& r) {
@@ -246,7 +246,7 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
   } else {
     clear_alarm("glove_stale", now_us);
   }
-  if (d.alarms.stale_action_requested && !stale_action_taken_) {
+  if (d.alarms.stale_action_requested && !stale_action_taken_ && alarms_.count("control_mode_lost") == 0) {
     stale_action_taken_ = true;
     const bool land = config().pipeline.arbiter.stale_action == StaleAction::land;
     raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding", now_us);
@@ -259,7 +259,7 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
     stale_action_taken_ = false;
     clear_alarm("glove_lost", now_us);
   }
-  last_command_ = d.command;
+  last_command_ = outgoing(d.command);
   if (recorder_) recorder_->command(now_us, d.command);
 }
 
@@ -271,6 +271,7 @@ void Engine::control_tick() {
   if (step.haptic.send) send_haptic(step.haptic.cue, now);
   for (auto& e : wizard_.take_events()) broadcast_event("calibration", std::move(e), now);
   wizard_.on_tick(now);
+  safety_tick(now);
   for (auto it = other_gloves_.begin(); it != other_gloves_.end();) {
     it = now - it->second > kOtherGloveForgetUs ? other_gloves_.erase(it) : std::next(it);
   }
@@ -385,6 +386,7 @@ api::Snapshot Engine::snapshot() const {
   for (std::size_t r = 1; r < kRejectReasonCount; ++r) {
     if (rejects_.by_reason[r] > 0) s.rejected.emplace_back(to_string(static_cast<RejectReason>(r)), rejects_.by_reason[r]);
   }
+  add_glove_counters(s);
   for (const auto& [id, t] : other_gloves_) s.other_gloves.push_back(id);
   s.other_gloves_unlisted = other_gloves_dropped_;
   s.hand = core_.pipeline().pose();
@@ -460,6 +462,7 @@ void Engine::operator_input(const nlohmann::json& request, TimeUs now_us) {
 
 void Engine::reset_pose() {
   const TimeUs now = monotonic_now_us();
+  if (!glove_fresh(now)) repin_requested_ = true;  // a glove back from another address may be obeyed
   operator_input({{"op", "reset_pose"}}, now);
   broadcast_event("pose", {{"action", "reset"}}, now);
 }

@@ -150,6 +150,19 @@ class Engine {
   /// Records an operator request as a session input and applies it (the one path replay takes).
   void operator_input(const nlohmann::json& request, TimeUs now_us);
 
+  // Faults (app/engine_safety.cpp).
+  /// The obeyed glove's frames must come from its pinned address; false: not obeyed (counted).
+  bool glove_source_ok(const asio::ip::udp::endpoint& from, TimeUs now_us);
+  /// On the control tick: glove_intruder expiry, control_mode_lost (the vehicle left OFFBOARD/GUIDED).
+  void safety_tick(TimeUs now_us);
+  bool vehicle_flying() const;  ///< armed, or not on the ground
+  /// SIGTERM/SIGINT: announce, hold (zero velocity) for a moment, then stop(); a second signal stops at once.
+  void shutdown(int signal);
+  /// The command as sent: a hold once shutting down.
+  FlightCommand outgoing(const FlightCommand& c) const;
+  /// The sequence tracker's drops and the wrong-source frames, in the snapshot's glove.rejected.
+  void add_glove_counters(api::Snapshot& s) const;
+
   ServeOptions options_;
   asio::io_context io_;
   asio::signal_set signals_;
@@ -191,6 +204,15 @@ class Engine {
   LatencyStats glove_to_setpoint_;
   bool stale_action_taken_ = false;
   bool auto_session_paused_ = false;
+
+  // Faults (app/engine_safety.cpp).
+  TimeUs pinned_last_us_ = 0;       ///< last frame from the pinned glove address
+  bool repin_requested_ = false;    ///< Reset pose while the pinned glove was stale
+  std::uint64_t intruder_frames_ = 0;
+  TimeUs intruder_last_us_ = 0;
+  std::string control_mode_;        ///< OFFBOARD / GUIDED once seen in this flight
+  bool shutting_down_ = false;
+  asio::steady_timer shutdown_timer_{io_};
 };
 
 }  // namespace g2u::app
