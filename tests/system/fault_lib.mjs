@@ -17,6 +17,7 @@ export async function flySim(serve, altM = 1.5) {
   await waitFor('a reference pose', async () => (await serve.state()).hand.reference_set, 5000);
   const arm = await serve.post('/api/uav/arm');
   if (arm.status >= 300) throw new Error(`arm: ${arm.status} ${arm.text}`);
+  await waitFor('armed', async () => (await serve.state()).uav.armed, 5000);
   const takeoff = await serve.post('/api/uav/takeoff', { alt_m: altM });
   if (takeoff.status >= 300) throw new Error(`takeoff: ${takeoff.status} ${takeoff.text}`);
   return waitFor('hovering under glove control', async () => {
@@ -38,7 +39,7 @@ export async function recordedCommands(serve, sessionId) {
   const cols = head.split(',');
   const at = (r, name) => Number(r[cols.indexOf(name)]);
   return rows.map((l) => l.split(',')).map((r) => ({
-    t_us: at(r, 't_us'), forward: at(r, 'forward_m_s'), right: at(r, 'right_m_s'),
+    t_s: at(r, 't_s'), t_us: at(r, 't_us'), forward: at(r, 'forward_m_s'), right: at(r, 'right_m_s'),
     down: at(r, 'down_m_s'), yaw: at(r, 'yaw_rate_deg_s'),
   }));
 }
