@@ -1,6 +1,7 @@
 // The console's deterministic core (see session_core.hpp).
 #include "app/session_core.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
@@ -15,13 +16,14 @@ void SessionCore::restart(const Config& config) {
   config_ = config;
   pipeline_ = Pipeline(config.pipeline);
   telemetry_ = Telemetry{};
+  clock_ = GloveClock{};
 }
 
 namespace {
 // The saved state: magic, the build's version, the size of Pipeline::State, its bytes, then the
 // packed telemetry. A different version or size means another layout: refused, not guessed.
 constexpr char kStateMagic[4] = {'G', '2', 'U', 'S'};
-std::string state_tag() { return std::string(G2U_VERSION) + "/" + std::to_string(sizeof(Pipeline::State)); }
+std::string state_tag() { return std::string(G2U_VERSION) + "/" + std::to_string(sizeof(Pipeline::State)) + "/1"; }
 }  // namespace
 
 std::string SessionCore::save_state() const {
@@ -31,6 +33,7 @@ std::string SessionCore::save_state() const {
   out += static_cast<char>(tag.size());
   out += tag;
   out.append(reinterpret_cast<const char*>(&ps), sizeof ps);
+  out.append(reinterpret_cast<const char*>(&clock_), sizeof clock_);
   out += storage::pack_telemetry(telemetry_);
   return out;
 }
@@ -51,19 +54,34 @@ bool SessionCore::load_state(std::string_view bytes, std::string* why) {
                 "): its starting state cannot be restored exactly");
   }
   const std::size_t at = 5 + tag_len;
-  if (bytes.size() < at + sizeof(Pipeline::State)) return fail("the saved state is truncated");
+  if (bytes.size() < at + sizeof(Pipeline::State) + sizeof(GloveClock)) return fail("the saved state is truncated");
   Pipeline::State ps;
   std::memcpy(&ps, bytes.data() + at, sizeof ps);
-  const auto t = storage::unpack_telemetry(bytes.substr(at + sizeof ps));
+  GloveClock clock;
+  std::memcpy(&clock, bytes.data() + at + sizeof ps, sizeof clock);
+  const auto t = storage::unpack_telemetry(bytes.substr(at + sizeof ps + sizeof clock));
   if (!t) return fail("the saved telemetry is damaged");
   pipeline_.set_state(ps);
+  clock_ = clock;
   telemetry_ = *t;
   return true;
 }
 
 SessionCore::FrameStep SessionCore::on_frame(const GloveFrame& frame, TimeUs now_us) {
+  // A late or duplicated frame goes back by a few frames: left alone (the sequence tracker judges
+  // it). A reboot goes back by seconds: continue one nominal frame period after the last frame.
+  constexpr std::uint64_t kNominalStepUs = 5'000;
+  GloveFrame f = frame;
+  if (clock_.started && frame.t_us + kGloveRebootUs < clock_.last_raw_us) {
+    clock_.offset_us = static_cast<std::int64_t>(clock_.last_mapped_us + kNominalStepUs) -
+                       static_cast<std::int64_t>(frame.t_us);
+  }
+  f.t_us = static_cast<std::uint64_t>(static_cast<std::int64_t>(frame.t_us) + clock_.offset_us);
+  clock_.started = true;
+  clock_.last_raw_us = frame.t_us;
+  clock_.last_mapped_us = std::max(clock_.last_mapped_us, f.t_us);
   FrameStep step;
-  step.frame = pipeline_.on_frame(frame, now_us);
+  step.frame = pipeline_.on_frame(f, now_us);
   if (step.frame.used) step.decision = pipeline_.decide(telemetry_, now_us);
   return step;
 }

@@ -28,8 +28,11 @@ class SessionCore {
 
   explicit SessionCore(const Config& config);
 
-  /// A decoded frame of the obeyed glove received at now_us.
+  /// A decoded frame of the obeyed glove received at now_us. A glove clock that goes back by more
+  /// than kGloveRebootUs (the glove rebooted: its clock and seq start over) is continued from where
+  /// it was, so every stage timing by the glove clock (gestures, Finger Lock) goes on at once.
   FrameStep on_frame(const GloveFrame& frame, TimeUs now_us);
+  static constexpr std::uint64_t kGloveRebootUs = 1'000'000;
   /// New telemetry (t.now_us is its console time): the haptic decision for it.
   HapticDecision on_telemetry(const Telemetry& t);
   /// The 50 Hz control tick: the command, and the haptic decision (the link-lost cue must keep
@@ -57,9 +60,18 @@ class SessionCore {
   const Telemetry& telemetry() const { return telemetry_; }
 
  private:
+  /// Glove clock continuity across reboots (saved with the state).
+  struct GloveClock {
+    bool started = false;
+    std::uint64_t last_raw_us = 0;     ///< the glove's own t_us of the last frame
+    std::uint64_t last_mapped_us = 0;  ///< what the pipeline saw for it
+    std::int64_t offset_us = 0;        ///< mapped = raw + offset
+  };
+
   Config config_;
   Pipeline pipeline_;
   Telemetry telemetry_;
+  GloveClock clock_;
 };
 
 }  // namespace g2u::app

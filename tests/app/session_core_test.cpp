@@ -230,6 +230,32 @@ TEST(SessionCoreGestures, AltitudeStepsScenarioStepsUpTwiceThenDownTwice) {
   EXPECT_EQ(gestures_of("altitude-steps", 19.0), expected);
 }
 
+// Issue 10 (glove clock jumping back): the glove reboots mid-flight (a new glove-sim process, its
+// clock and seq start over) and the operator grips 3 s later. Stages that time by the glove clock
+// (gestures, Finger Lock hold-off) must not wait for the new clock to pass the old one.
+TEST(SessionCoreGestures, AGloveRebootDoesNotFreezeGestures) {
+  auto before = test::scenario_datagrams("still", 30.0);
+  const auto after = test::scenario_datagrams("grip", 21.0, 2);
+  const TimeUs shift = before.back().now_us + 200'000;  // 0.2 s of silence while it reboots
+  for (auto d : after) {
+    d.now_us += shift;
+    before.push_back(d);
+  }
+  SessionCore core(default_config());
+  FrameDecoder decoder;
+  GloveFrame frame;
+  std::vector<GestureKind> kinds;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    if (i == 100) core.on_operator({{"op", "reset_pose"}}, before[i].now_us);
+    ASSERT_EQ(decoder.decode(before[i].bytes, frame), RejectReason::none);
+    for (const GestureEvent& g : core.on_frame(frame, before[i].now_us).frame.gestures) kinds.push_back(g.kind);
+  }
+  const std::vector<GestureKind> expected = {GestureKind::gripper_close, GestureKind::gripper_open,
+                                             GestureKind::gripper_close, GestureKind::gripper_open,
+                                             GestureKind::gripper_close, GestureKind::gripper_open};
+  EXPECT_EQ(kinds, expected);
+}
+
 TEST(SessionCoreGestures, FlightScenarioWithFingerWiggleHasNoGestures) {
   EXPECT_TRUE(gestures_of("flight", 60.0).empty());
 }
