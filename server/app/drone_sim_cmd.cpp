@@ -94,6 +94,7 @@ class DroneSimShell {
     signals_.async_wait([this](std::error_code e, int) {
       if (!e) stop();
     });
+    wait_pilot();
     read();
     tick();
   }
@@ -104,6 +105,7 @@ class DroneSimShell {
     timer_.cancel();
     socket_.close(ec);
     signals_.cancel();
+    pilot_signal_.cancel();
   }
 
   void print_summary() const {
@@ -136,6 +138,17 @@ class DroneSimShell {
         }
       }
       read();
+    });
+  }
+
+  // SIGUSR1: a pilot's RC mode switch (PX4 POSCTL, ArduCopter LOITER), as on a real vehicle.
+  void wait_pilot() {
+    pilot_signal_.async_wait([this](std::error_code e, int) {
+      if (e || stopped_) return;
+      uav::DroneSimOutput out;
+      sim_.pilot_takeover(monotonic_now_us(), out);
+      flush(out);
+      wait_pilot();
     });
   }
 
@@ -172,6 +185,7 @@ class DroneSimShell {
   asio::ip::udp::socket socket_;
   asio::steady_timer timer_;
   asio::signal_set signals_;
+  asio::signal_set pilot_signal_{io_, SIGUSR1};
   std::optional<asio::ip::udp::endpoint> peer_;
   asio::ip::udp::endpoint from_;
   std::array<std::uint8_t, 2048> rx_{};

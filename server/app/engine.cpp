@@ -246,13 +246,15 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
   } else {
     clear_alarm("glove_stale", now_us);
   }
-  if (d.alarms.stale_action_requested && !stale_action_taken_ && alarms_.count("control_mode_lost") == 0) {
+  if (d.alarms.stale_action_requested && !stale_action_taken_) {
     stale_action_taken_ = true;
     const bool land = config().pipeline.arbiter.stale_action == StaleAction::land;
     raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding", now_us);
-    // An autopilot's own takeoff ends in a hover and its landing goes on: neither is interrupted.
+    // An autopilot's own takeoff ends in a hover and its landing goes on: neither is interrupted;
+    // nor is a pilot who took over (control_mode_lost: the hold would switch the mode back).
     const std::string phase = uav_->vehicle_status().flight_phase;
-    if (core_.telemetry().armed && core_.telemetry().landed != LandedState::on_ground && phase == "flying") {
+    if (core_.telemetry().armed && core_.telemetry().landed != LandedState::on_ground && phase == "flying" &&
+        alarms_.count("control_mode_lost") == 0) {
       uav_->request(land ? uav::Action::land : uav::Action::hold, 0.0, [](const uav::ActionResult&) {});
     }
   } else if (!d.alarms.stale_action_requested && stale_action_taken_) {

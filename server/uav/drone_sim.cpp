@@ -165,6 +165,13 @@ TimeUs DroneSim::period_of(const Stream& s) const {
   return std::max<TimeUs>(requested, 1000);  // at most 1 kHz
 }
 
+void DroneSim::pilot_takeover(TimeUs now_us, DroneSimOutput& out) {
+  facade_->pilot_takeover(now_us);
+  emit(mavlink::Heartbeat::kId, now_us, out);  // the new mode at once, as after a mode change
+  send_notices(now_us, out);
+  report_changes(now_us, out);
+}
+
 void DroneSim::poll(TimeUs now_us, DroneSimOutput& out) {
   if (!started_) {
     started_ = true;

@@ -72,6 +72,8 @@ class DroneSim {
   void poll(TimeUs now_us, DroneSimOutput& out);
   /// When poll() next has work.
   TimeUs next_deadline_us() const;
+  /// A pilot's RC mode switch (drone-sim: SIGUSR1): the facade's takeover, its notice and mode line.
+  void pilot_takeover(TimeUs now_us, DroneSimOutput& out);
 
   const sim::AutopilotFacade& facade() const { return *facade_; }
   sim::AutopilotFacade& facade() { return *facade_; }

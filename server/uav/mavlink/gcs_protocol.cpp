@@ -286,6 +286,9 @@ std::uint32_t GcsProtocol::send_command(std::uint16_t command, const std::array<
 
 void GcsProtocol::engage_control(TimeUs now_us) {
   accept_time(now_us);
+  // No vehicle: nothing to engage (a request kept would switch the mode by itself when the link
+  // comes back; after link_up the operator engages the mode again).
+  if (!link_ok_) return;
   // During a takeoff the mode is engaged when it completes (step_flow); during a landing the
   // operator's Hold ends the landing.
   if (flow_.phase() == FlightPhase::taking_off) return;

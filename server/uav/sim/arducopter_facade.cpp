@@ -365,6 +365,12 @@ MavResult ArduCopterFacade::set_mode(std::uint32_t number) {
   return MavResult::accepted;
 }
 
+void ArduCopterFacade::pilot_takeover(TimeUs now_us) {
+  advance(now_us);
+  enter_mode(CopterMode::loiter);  // the RC flight-mode switch: no position check, LOITER holds
+  notice(kSeverityWarning, "RC: pilot took over, mode LOITER");
+}
+
 void ArduCopterFacade::enter_mode(CopterMode m) {
   mode_ = m;
   velocity_control_ = false;

@@ -65,6 +65,7 @@ class ArduCopterFacade final : public AutopilotFacade {
   CommandAck on_command(const CommandLong& cmd, TimeUs now_us) override;
   SetpointResult on_setpoint(const VelocityTarget& sp, TimeUs now_us) override;
   void update(TimeUs now_us) override;
+  void pilot_takeover(TimeUs now_us) override;
 
   AutopilotStatus status() const override;
   Telemetry telemetry() const override;

@@ -126,6 +126,9 @@ class AutopilotFacade {
   virtual SetpointResult on_setpoint(const VelocityTarget& sp, TimeUs now_us) = 0;
   /// Advances the vehicle to now_us and runs the autopilot's timers. Call at >= 50 Hz.
   virtual void update(TimeUs now_us) = 0;
+  /// A pilot's RC mode switch: the vehicle leaves the ground station's mode for the pilot's
+  /// position-holding mode (PX4 POSCTL, ArduCopter LOITER; no sticks: it holds), with a notice.
+  virtual void pilot_takeover(TimeUs now_us) = 0;
 
   virtual AutopilotStatus status() const = 0;
   /// The vehicle's telemetry with now_us = the facade's time and mode = the mode name.

@@ -28,6 +28,7 @@ const char* to_string(FlightMode m) {
     case FlightMode::auto_takeoff: return "AUTO.TAKEOFF";
     case FlightMode::auto_land: return "AUTO.LAND";
     case FlightMode::offboard: return "OFFBOARD";
+    case FlightMode::posctl: return "POSCTL";
   }
   return "unknown";
 }
@@ -38,6 +39,7 @@ std::uint32_t custom_mode_of(FlightMode m) {
     case FlightMode::auto_takeoff: return px4_custom_mode(kPx4MainAuto, kPx4AutoTakeoff);
     case FlightMode::auto_land: return px4_custom_mode(kPx4MainAuto, kPx4AutoLand);
     case FlightMode::offboard: return px4_custom_mode(kPx4MainOffboard);
+    case FlightMode::posctl: return px4_custom_mode(kPx4MainPosctl);
   }
   return 0;
 }
@@ -116,6 +118,14 @@ bool Px4Facade::stream_ok() const {
 }
 
 void Px4Facade::update(TimeUs now_us) { advance(now_us); }
+
+void Px4Facade::pilot_takeover(TimeUs now_us) {
+  advance(now_us);
+  const MulticopterState& s = vehicle_.state();
+  if (s.armed && airborne(s.phase)) vehicle_.hold();  // POSCTL with centred sticks holds position
+  mode_ = FlightMode::posctl;
+  notice(mavlink::kSeverityWarning, "RC: pilot took over, mode POSCTL");
+}
 
 // ---- inputs ------------------------------------------------------------------------------------
 

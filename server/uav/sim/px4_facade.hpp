@@ -30,7 +30,7 @@ constexpr std::uint32_t px4_custom_mode(std::uint8_t main, std::uint8_t sub = 0)
 enum class FailsafeAction : std::uint8_t { none, hold, land };
 
 /// The facade's mode (what HEARTBEAT.custom_mode reports).
-enum class FlightMode : std::uint8_t { auto_loiter, auto_takeoff, auto_land, offboard };
+enum class FlightMode : std::uint8_t { auto_loiter, auto_takeoff, auto_land, offboard, posctl };
 const char* to_string(FlightMode m);
 std::uint32_t custom_mode_of(FlightMode m);
 
@@ -72,6 +72,7 @@ class Px4Facade final : public AutopilotFacade {
   SetpointResult on_setpoint(const VelocityTarget& sp, TimeUs now_us) override;
   /// Advances the vehicle to now_us and runs the failsafes. Call at the telemetry rate (>= 50 Hz).
   void update(TimeUs now_us) override;
+  void pilot_takeover(TimeUs now_us) override;
 
   AutopilotStatus status() const override { return px4_status(); }
   Px4Status px4_status() const;
