@@ -148,6 +148,12 @@ async function fly(kind, dir) {
     await glove.stop();
     glove = await startGloveSim(serve.glovePort, { script: writeScript(work, 'flight', flightScript()), scenario: 'still' });
     const gloveT0 = Date.now();
+    // The console obeys the glove at the address it first heard (docs/operator-guide.md): a new
+    // glove process is a new address, taken over by a Reset pose once the old one is stale.
+    await waitFor('the first glove stale', async () => (await serve.state()).glove.stale, 3000, 20);
+    const repin = await post(serve, '/api/pose/reset');
+    if (!repin.ok && repin.status !== 202) throw new Error(`reset pose for the new glove: ${repin.message}`);
+    await waitFor('the new glove obeyed', async () => !(await serve.state()).glove.stale, 3000, 20);
     const from = ws.messages.length;
     await sleep(FLIGHT.end * 1000 + 1000);
     const samples = ws.messages.slice(from).filter((m) => m.msg.type === 'state').map((m) => ({ t: (m.at - gloveT0) / 1000, s: m.msg }));
@@ -183,7 +189,7 @@ async function fly(kind, dir) {
     row('altitude-step gesture', stepOk, `target +${fmt(tgtAfter - tgtBefore)} m, climbed ${fmt(altAfter - altBefore)} m` +
       (stepOk ? '' : ` (gestures: ${gestures.join(', ') || 'none'}; Finger Lock ${fmt(locked * 100, 0)} % of 24-32 s)`));
     const grip = events.find((x) => x.e.kind === 'uav' && x.e.action === 'gripper_close');
-    row('gripper', grip !== undefined && (grip.e.result === 'accepted' || /gripper/.test(grip.e.message)),
+    row('gripper', grip !== undefined && (grip.e.result === 'accepted' || /has no gripper|probably has no gripper/.test(grip.e.message)),
       grip ? `${grip.e.result}: ${grip.e.message}` : 'no gripper command');
 
     // Land and disarm.
