@@ -57,6 +57,7 @@ struct FingerFilterCounters {
   std::uint64_t clock_jumps = 0;      ///< gap > max_dt or large backward jump: re-initialised
   std::uint64_t gyro_saturated = 0;   ///< gyro saturated: angle taken from the accelerometer
   std::uint64_t timeouts = 0;         ///< finger went absent (present -> false)
+  std::uint64_t restarts = 0;         ///< re-initialised on request (restart(): a gap in the stream)
 };
 
 /// Everything that evolves in the finger filter.
@@ -67,6 +68,7 @@ struct FingerFilterState {
     std::uint64_t last_t_us = 0;    ///< glove time of the last accepted sample
     double flex_deg = 0.0;          ///< current flexion estimate, deg, in (-180, 180]
     double flex_rate_deg_s = 0.0;   ///< last relative flexion rate, deg/s
+    bool restart_pending = false;   ///< re-initialise from the accelerometer at the next sample
   };
   std::array<Finger, kFingerCount> fingers{};
   FingerFilterCounters counters;
@@ -80,6 +82,11 @@ class FingerFilter {
   /// finger (index i = ImuId(i + 1)). Frames are expected in glove-time order at any rate; a finger
   /// absent from a frame keeps its last estimate until present_timeout_ms passes.
   std::array<FingerState, kFingerCount> update(const GloveFrame& frame);
+
+  /// Every finger re-initialises at its next sample from the accelerometers (or keeps its last
+  /// estimate when they are unusable), as after a gap > max_dt_ms: the pipeline asks for it after
+  /// a gap in the glove stream shorter than that (ReacquisitionParams::max_gap_ms).
+  void restart();
 
   const FingerFilterParams& params() const { return params_; }
   void set_params(const FingerFilterParams& params) { params_ = params; }

@@ -34,6 +34,8 @@ struct MadgwickParams {
 struct MadgwickState {
   Quat q_nwu;                 ///< sensor-to-earth, earth frame NWU, unit, scalar first
   bool initialised = false;   ///< the first trusted sample was seen (init_from_first_sample)
+  /// Heading re-alignment made by the latest update or reacquire (earth turned about up, + ccw), rad.
+  double heading_step_rad = 0.0;
   EstimatorCounters counters; ///< what the screening rejected
 };
 
@@ -45,6 +47,13 @@ class Madgwick {
   /// skipped and counted (see screen_sample); the result is always a finite unit quaternion.
   /// Returns orientation(). Allocation-free; any rate.
   Quat update(const ImuSample& s, double dt_s);
+  /// Re-initialises from one sample after a gap or a persistent disagreement (Reacquisition):
+  /// the inclination from the accelerometer by the smallest rotation (which keeps the heading);
+  /// with a usable magnetometer the heading too, reported as heading_step_rad(). An unusable
+  /// accelerometer (non-finite, zero, saturated) changes nothing. Returns orientation().
+  Quat reacquire(const ImuSample& s);
+  /// The heading step of the latest update or reacquire (only reacquire makes one), rad.
+  double heading_step_rad() const { return state_.heading_step_rad; }
 
   /// Raw report maths, NWU. gyr in rad/s; acc and mag in any unit (normalised inside; a zero
   /// vector disables that correction). Inputs must be finite and dt_s > 0 (not checked here).

@@ -139,6 +139,7 @@ struct Pipeline::State {
   SequenceTrackerState sequence;
   std::array<fw::ImuMedianFilter<7>, kImuCount> median{};
   WristEstimatorState wrist;
+  ReacquisitionState reacquisition;
   FingerFilterState fingers;
   ReferencePoseState reference;
   GesturesState gestures;

@@ -58,6 +58,10 @@ struct ReferencePoseInput {
   std::uint32_t btn = 0;           ///< glove button bits; a rising bit 0 resets the pose
   bool reset_requested = false;    ///< console's Reset pose (one shot, e.g. POST /api/pose/reset)
   bool motion_requested = false;   ///< optional: the latest FlightIntent requests motion
+  /// The wrist estimate is being re-acquired after a gap or a disagreement (Pipeline, Reacquisition):
+  /// a Finger Lock engaged when frames stopped stays engaged and its hold-off counts from the last
+  /// such frame (the first time the hand is seen at neutral), and Zero-back pauses. Default false.
+  bool reacquiring = false;
 };
 
 /// Hand attitude relative to the reference, deg (signs in the file comment).
@@ -117,7 +121,7 @@ class ReferencePose {
   bool reset_edge(const ReferencePoseInput& in) const;
   void update_still(const ReferencePoseInput& in, double dt_s);
   void zero_back(Quat q, double dt_s);
-  bool finger_lock(std::uint64_t t_us, bool motion);
+  bool finger_lock(std::uint64_t t_us, bool motion, bool reacquiring);
 
   ReferencePoseParams params_;
   ReferencePoseState state_;

@@ -192,6 +192,13 @@ class RobustEstimator {
   /// sample. Bad samples are skipped and counted; the result is always a finite unit quaternion.
   /// Returns orientation(). Allocation-free, deterministic.
   Quat update(const ImuSample& s, double dt_s);
+  /// Re-initialises the inclination from one sample after a gap or a persistent disagreement
+  /// (Reacquisition): q_acc takes the smallest rotation that explains the accelerometer (the
+  /// heading is kept), the accelerometer, motion and rest filters restart from the next sample,
+  /// and the next trusted magnetometer sample restarts the heading alignment (a reported
+  /// heading_step_rad()). Bias and field reference are kept. An unusable accelerometer
+  /// (non-finite, zero, saturated) changes nothing. Returns orientation().
+  Quat reacquire(const ImuSample& s);
 
   /// Sensor-to-earth, ENU, scalar first.
   Quat orientation() const;

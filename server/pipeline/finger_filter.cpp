@@ -57,6 +57,10 @@ double FingerFilter::closure_of(double flex_deg, double open_deg, double closed_
   return clamp((flex_deg - open_deg) / span, 0.0, 1.0);
 }
 
+void FingerFilter::restart() {
+  for (FingerFilterState::Finger& f : state_.fingers) f.restart_pending = f.initialised;
+}
+
 std::array<FingerState, kFingerCount> FingerFilter::update(const GloveFrame& frame) {
   const ImuSample& wrist = frame.imu[index_of(ImuId::wrist)];
   const bool wrist_ok = frame.has(ImuId::wrist) && sample_finite(wrist);
@@ -99,6 +103,10 @@ void FingerFilter::update_finger(int i, const GloveFrame& frame) {
     reinit = true;  // the glove clock restarted
   }
   if (f.initialised && static_cast<double>(dt_us) > max_dt_us) reinit = true;
+  const bool requested = f.restart_pending && !reinit;  // a jump above counts as a jump
+  if (requested) ++state_.counters.restarts;
+  f.restart_pending = false;
+  reinit = reinit || requested;
   const double dt_s = reinit ? 0.0 : static_cast<double>(dt_us) * 1e-6;
   const bool gyro_sat = saturated(s.gyr_deg_s, params_.gyro_saturation_deg_s) ||
                         saturated(wrist.gyr_deg_s, params_.gyro_saturation_deg_s);
@@ -108,7 +116,7 @@ void FingerFilter::update_finger(int i, const GloveFrame& frame) {
   const double w_acc = acc_weight(params_, wrist.acc_g, finger_acc);
   const double acc_flex = acc_flex_deg(wrist.acc_g, finger_acc);
   if (reinit) {
-    if (f.initialised) ++state_.counters.clock_jumps;
+    if (f.initialised && !requested) ++state_.counters.clock_jumps;
     // Start from the accelerometer when it is usable at all, else from the last estimate (0 new).
     f.flex_deg = w_acc > 0.0 ? acc_flex : (f.initialised ? f.flex_deg : 0.0);
     f.initialised = true;

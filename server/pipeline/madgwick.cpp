@@ -109,6 +109,7 @@ Quat Madgwick::from_acc_mag(Vec3 acc, Vec3 mag) {
 }
 
 Quat Madgwick::update(const ImuSample& s, double dt_s) {
+  state_.heading_step_rad = 0.0;
   const ScreenedSample sc = screen_sample(s, dt_s, params_.limits, state_.counters);
   if (!sc.integrate) return orientation();
   const bool mag = params_.use_mag && sc.mag_usable;
@@ -123,6 +124,34 @@ Quat Madgwick::update(const ImuSample& s, double dt_s) {
   const Vec3 acc = sc.acc_trusted ? s.acc_g : Vec3{};  // zero acc: gyro only for this sample
   state_.q_nwu = mag ? step_marg(state_.q_nwu, w, acc, s.mag_uT, params_.beta, dt_s, params_.legacy_half_field)
                      : step_imu(state_.q_nwu, w, acc, params_.beta, dt_s);
+  return orientation();
+}
+
+Quat Madgwick::reacquire(const ImuSample& s) {
+  state_.heading_step_rad = 0.0;
+  const InputLimits& lim = params_.limits;
+  const Vec3& a = s.acc_g;
+  const double an = norm(a);
+  if (!is_finite(a) || !(an > 0.0) || std::fabs(a.x) >= lim.acc_saturation_g || std::fabs(a.y) >= lim.acc_saturation_g ||
+      std::fabs(a.z) >= lim.acc_saturation_g) {
+    return orientation();
+  }
+  // The smallest rotation turning the measured up (in the earth frame of the estimate) onto +z.
+  const Vec3 u = rotate(state_.q_nwu, a / an);
+  const Quat tilt = 1.0 + u.z < 1e-12 ? Quat{0.0, 1.0, 0.0, 0.0} : normalized(Quat{1.0 + u.z, u.y, -u.x, 0.0});
+  Quat q = normalized(tilt * state_.q_nwu);
+  const Vec3& m = s.mag_uT;
+  const bool mag = params_.use_mag && s.has_mag && is_finite(m) && std::fabs(m.x) <= lim.mag_max_uT &&
+                   std::fabs(m.y) <= lim.mag_max_uT && std::fabs(m.z) <= lim.mag_max_uT && norm(cross(a / an, m)) > 1e-3 * norm(m);  // not a vertical field
+  if (mag) {
+    // Same up, heading from the field: the two differ by a turn about up, the reported step.
+    const Quat qm = from_acc_mag(a, m);
+    const Quat d = qm * conj(q);
+    state_.heading_step_rad = std::remainder(2.0 * std::atan2(d.z, d.w), 2.0 * kPi);
+    q = qm;
+  }
+  state_.q_nwu = q;
+  state_.initialised = true;
   return orientation();
 }
 

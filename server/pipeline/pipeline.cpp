@@ -1,12 +1,15 @@
 // The glove pipeline composed from its stages (include/g2u/pipeline.hpp).
 #include "g2u/pipeline.hpp"
 
+#include <cmath>
+
 namespace g2u {
 
 Pipeline::Pipeline(const PipelineParams& params)
     : params_(params),
       sequence_(params.sequence),
       wrist_(params.wrist),
+      reacquisition_(params.reacquisition),
       fingers_(params.fingers),
       reference_(params.reference),
       gestures_(params.gestures),
@@ -23,6 +26,7 @@ void Pipeline::set_params(const PipelineParams& params) {
   params_ = params;
   sequence_.set_params(params.sequence);
   if (wrist_changed) wrist_ = WristEstimator(params.wrist);
+  reacquisition_.set_params(params.reacquisition);
   if (median_changed) {
     for (auto& m : median_) m.set_half_width(params.median_half_width);
   }
@@ -79,10 +83,30 @@ Pipeline::FrameOutput Pipeline::on_frame(const GloveFrame& frame, TimeUs now_us)
   const double dt_s = static_cast<double>(out.seq.dt_us) * 1e-6;
   ReferencePoseInput ref;
   ref.t_us = frame.t_us;
-  ref.wrist_q = wrist_.update(wrist, dt_s);
+  // After a gap the estimate is stale: re-initialise from this frame instead of integrating across
+  // the gap (the glove rate only raises the limit; it is read only then, its window is a loop).
+  const bool maybe_gap =
+      out.seq.time_restart || static_cast<double>(out.seq.dt_us) > params_.reacquisition.max_gap_ms * 1000.0;
+  const bool gap = maybe_gap && reacquisition_.is_gap(out.seq.cls == SeqClass::first, out.seq.time_restart,
+                                                      out.seq.dt_us, sequence_.frame_rate_hz());
+  if (gap) {
+    ref.wrist_q = wrist_.reacquire(wrist);
+    fingers_.restart();
+  } else {
+    ref.wrist_q = wrist_.update(wrist, dt_s);
+  }
+  ref.heading_step_rad = wrist_.heading_step_rad();
+  const ReacquisitionStep reacq = reacquisition_.update(frame.t_us, wrist, ref.wrist_q, wrist_.bias_deg_s(), gap);
+  if (reacq.reinitialise) {  // the accelerometer disagrees: re-initialise from its block mean
+    ImuSample measured = wrist;
+    measured.acc_g = reacq.up;
+    ref.wrist_q = wrist_.reacquire(measured);
+    ref.heading_step_rad += wrist_.heading_step_rad();
+  }
+  out.reacquiring = reacq.reacquiring;
+  ref.reacquiring = reacq.reacquiring;
   ref.wrist_rate_deg_s = wrist.gyr_deg_s;
   ref.wrist_bias_deg_s = wrist_.bias_deg_s();
-  ref.heading_step_rad = wrist_.heading_step_rad();
   ref.fingers = fingers_.update(out.calibrated);
   ref.btn = frame.btn;
   ref.reset_requested = reset_requested_;
@@ -94,7 +118,7 @@ Pipeline::FrameOutput Pipeline::on_frame(const GloveFrame& frame, TimeUs now_us)
 
   // Hold latches zero motion until the hand has come back to neutral.
   if (hold_latched_ && !out.intent.motion_requested) hold_latched_ = false;
-  if (hold_latched_) {
+  if (hold_latched_ || out.reacquiring) {
     out.intent.forward_m_s = 0.0;
     out.intent.right_m_s = 0.0;
     out.intent.yaw_rate_deg_s = 0.0;
@@ -114,6 +138,15 @@ Pipeline::Decision Pipeline::decide(const Telemetry& telemetry, TimeUs now_us) {
   d.command = s.command;
   d.alarms = s.alarms;
   d.hold_latched = hold_latched_;
+  d.reacquiring = reacquisition_.reacquiring();
+  if (d.reacquiring && d.command.motion_enabled) {
+    // The estimate is not trusted yet: hover as the arbiter does without motion (its altitude
+    // target is kept for when motion resumes).
+    const double alt = telemetry.altitude_m();
+    d.command.forward_m_s = d.command.right_m_s = d.command.down_m_s = d.command.yaw_rate_deg_s = 0.0;
+    d.command.altitude_target_m = std::isfinite(alt) ? alt : 0.0;
+    d.command.motion_enabled = false;
+  }
   return d;
 }
 

@@ -14,6 +14,7 @@ Pipeline::State Pipeline::state() const {
   s.sequence = sequence_.state();
   s.median = median_;
   s.wrist = wrist_.state();
+  s.reacquisition = reacquisition_.state();
   s.fingers = fingers_.state();
   s.reference = reference_.state();
   s.gestures = gestures_.state();
@@ -32,6 +33,7 @@ void Pipeline::set_state(const State& s) {
   sequence_.set_state(s.sequence);
   median_ = s.median;
   wrist_.set_state(s.wrist);
+  reacquisition_.set_state(s.reacquisition);
   fingers_.set_state(s.fingers);
   reference_.set_state(s.reference);
   gestures_.set_state(s.gestures);

@@ -72,8 +72,10 @@ void ReferencePose::zero_back(Quat q, double dt_s) {
   state_.counters.zero_back_total_deg += step_deg;
 }
 
-bool ReferencePose::finger_lock(std::uint64_t t_us, bool motion) {
-  if (motion) {
+bool ReferencePose::finger_lock(std::uint64_t t_us, bool motion, bool reacquiring) {
+  // While the estimate is re-acquired, an engaged lock's hold-off restarts: it counts from the
+  // first frame the hand is known to be at neutral, not from the stale pre-gap attitude.
+  if (motion || (reacquiring && state_.lock_holdoff)) {
     state_.lock_holdoff = true;
     state_.last_motion_t_us = t_us;
     return true;
@@ -112,7 +114,7 @@ HandPose ReferencePose::update(const ReferencePoseInput& in) {
     ++state_.counters.rejected_q;  // neutral attitude, fingers locked, still timer restarted
     state_.still = false;
     pose.reference_set = state_.reference_set;
-    pose.finger_lock = finger_lock(in.t_us, true);
+    pose.finger_lock = finger_lock(in.t_us, true, in.reacquiring);
     return pose;
   }
   const Quat q = normalized(in.wrist_q);
@@ -127,7 +129,7 @@ HandPose ReferencePose::update(const ReferencePoseInput& in) {
   if (state_.reference_set) {
     HandAttitude att = attitude_of(conj(state_.ref_q) * q);
     motion = motion || outside_deadzone(att, params_);
-    if (!motion && pose.quasi_static) zero_back(q, dt_s);
+    if (!motion && pose.quasi_static && !in.reacquiring) zero_back(q, dt_s);
     pose.wrist_rel_q = normalized(conj(state_.ref_q) * q);
     att = attitude_of(pose.wrist_rel_q);
     pose.tilt_forward_deg = att.tilt_forward_deg;
@@ -135,7 +137,7 @@ HandPose ReferencePose::update(const ReferencePoseInput& in) {
     pose.yaw_left_deg = att.yaw_left_deg;
   }
   pose.reference_set = state_.reference_set;
-  pose.finger_lock = finger_lock(in.t_us, motion);
+  pose.finger_lock = finger_lock(in.t_us, motion, in.reacquiring);
   return pose;
 }
 

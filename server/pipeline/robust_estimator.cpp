@@ -438,6 +438,22 @@ Quat RobustEstimator::update(const ImuSample& smp, double dt_s) {
   return orientation();
 }
 
+Quat RobustEstimator::reacquire(const ImuSample& smp) {
+  RobustEstimatorState& s = state_;
+  s.heading_step_rad = 0.0;  // the step, if any, comes with the next magnetometer sample
+  const double lim = params_.limits.acc_saturation_g;
+  const Vec3& a = smp.acc_g;
+  if (!is_finite(a) || !(norm(a) > 0.0) || std::fabs(a.x) >= lim || std::fabs(a.y) >= lim || std::fabs(a.z) >= lim)
+    return orientation();
+  // The filters' history belongs to the stale attitude: they restart (averaging) from the next sample.
+  s.acc_lp = {}, s.motion_lp = {}, s.rest_gyr_lp = {}, s.rest_acc_lp = {}, s.tremor_gyr_lp = {}, s.tremor_acc_lp = {};
+  s.rest_time_s = 0.0, s.rest = false, s.mag_bias_lp_set = false;
+  s.q_acc = normalized(rotation_to_up(normalized(rotate(s.q_acc * s.q_gyr, a))) * s.q_acc);
+  s.last_acc_earth = {0.0, 0.0, 1.0};
+  s.mag_heading_updates = 0.0;  // the next trusted field re-aligns the heading at once
+  return orientation();
+}
+
 Quat RobustEstimator::orientation_6d() const { return normalized(state_.q_acc * state_.q_gyr); }
 
 Quat RobustEstimator::orientation() const {

@@ -16,6 +16,7 @@ struct HandTruth {
   std::array<double, kFingerCount> flex_deg{};      ///< + closing, about hand +y
   std::array<double, kFingerCount> flex_rate_deg_s{};
   std::array<double, kFingerCount> flex_acc_deg_s2{};
+  Vec3 lin_acc_hand_g;                  ///< linear acceleration of the hand, hand frame (all IMUs)
 };
 
 /// Sensor imperfections of the synthetic glove.
@@ -24,6 +25,9 @@ struct SynthNoise {
   double acc_sigma_g = 0.0;
   std::array<Vec3, kImuCount> gyro_bias_deg_s{};
   double lever_m = 0.03;  ///< finger IMU distance from the knuckle (adds tangential/centripetal acc)
+  bool wrist_mag = false;  ///< the wrist IMU carries a magnetometer reading of field_enu_uT
+  Vec3 field_enu_uT{0.0, 19.0, -45.0};
+  double mag_sigma_uT = 0.0;
 };
 
 class GloveSynth {
@@ -36,8 +40,13 @@ class GloveSynth {
     f.t_us = t_us;
     f.seq = seq_++;
     const Vec3 up_hand = rotate(conj(h.wrist_q), Vec3{0, 0, 1});  // specific force at rest, g
-    f.imu[0].acc_g = up_hand + acc_noise();
+    f.imu[0].acc_g = up_hand + h.lin_acc_hand_g + acc_noise();
     f.imu[0].gyr_deg_s = h.wrist_rate_deg_s + noise_.gyro_bias_deg_s[0] + gyro_noise();
+    if (noise_.wrist_mag) {
+      f.imu[0].has_mag = true;
+      f.imu[0].mag_uT = rotate(conj(h.wrist_q), noise_.field_enu_uT) +
+                        Vec3{gauss(noise_.mag_sigma_uT), gauss(noise_.mag_sigma_uT), gauss(noise_.mag_sigma_uT)};
+    }
     f.present_mask = 1u;
     for (int i = 0; i < kFingerCount; ++i) {
       if (!((finger_mask >> i) & 1u)) continue;
@@ -48,7 +57,7 @@ class GloveSynth {
       const double r = noise_.lever_m;
       const Vec3 lin{r * (-a * std::sin(th) - w * w * std::cos(th)), 0.0,
                      r * (-a * std::cos(th) + w * w * std::sin(th))};
-      const Vec3 sf_hand = up_hand + lin / kGravity_m_s2;
+      const Vec3 sf_hand = up_hand + h.lin_acc_hand_g + lin / kGravity_m_s2;
       const Quat finger_in_hand = from_axis_angle({0, 1, 0}, th);
       ImuSample& s = f.imu[i + 1];
       s.acc_g = rotate(conj(finger_in_hand), sf_hand) + acc_noise();
