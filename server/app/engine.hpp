@@ -208,6 +208,7 @@ class Engine {
   // Faults (app/engine_safety.cpp).
   TimeUs pinned_last_us_ = 0;       ///< last frame from the pinned glove address
   bool repin_requested_ = false;    ///< Reset pose while the pinned glove was stale
+  std::optional<asio::ip::udp::endpoint> rival_;  ///< heard with the obeyed id while the pinned glove streamed
   std::uint64_t intruder_frames_ = 0;
   TimeUs intruder_last_us_ = 0;
   std::string control_mode_;        ///< OFFBOARD / GUIDED once seen in this flight

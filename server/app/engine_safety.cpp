@@ -25,17 +25,20 @@ bool Engine::vehicle_flying() const {
          t.landed == LandedState::landing;
 }
 
-// The obeyed glove is pinned to the address of its first accepted frame. Frames with its id from
-// another address are not obeyed (counted, glove_intruder alarm). The pin moves only when the
-// pinned glove has been silent for session.end_silence_ms while the vehicle is disarmed on the
-// ground, or after the operator's Reset pose while the pinned glove is stale (its next frame is
-// the new neutral pose, so a new address never flies from an old reference).
+// The obeyed glove is pinned to the address of its first accepted frame. While it streams, frames
+// with its id from any other address are not obeyed (counted, glove_intruder alarm), and such an
+// address is remembered as a rival. Once the pinned glove is stale (silent for the arbiter's
+// stale_after_ms) a new address takes the pin (the glove rebooted: the pipeline's re-acquisition
+// follows), but a rival only after the operator's Reset pose (its next frame is the new neutral
+// pose) or after session.end_silence_ms of silence with the vehicle disarmed on the ground.
 bool Engine::glove_source_ok(const asio::ip::udp::endpoint& from, TimeUs now_us) {
   if (glove_endpoint_ && *glove_endpoint_ != from) {
     const TimeUs silent_us = now_us - pinned_last_us_;
+    const bool pinned_fresh = silent_us <= static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
+    if (pinned_fresh) rival_ = from;
+    const bool rival = rival_ && *rival_ == from;
     const bool idle = silent_us > config().session_end_silence_ms * 1000 && !vehicle_flying();
-    const bool reset = repin_requested_ && silent_us > static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
-    if (!idle && !reset) {
+    if (pinned_fresh || (rival && !repin_requested_ && !idle)) {
       ++intruder_frames_;
       intruder_last_us_ = now_us;
       raise_alarm("glove_intruder",
@@ -47,6 +50,7 @@ bool Engine::glove_source_ok(const asio::ip::udp::endpoint& from, TimeUs now_us)
     std::printf("g2u serve: glove %s now obeyed at %s (was %s, silent %lld ms)\n", obeyed_glove_.c_str(),
                 address(from).c_str(), address(*glove_endpoint_).c_str(), static_cast<long long>(silent_us / 1000));
     std::fflush(stdout);
+    rival_.reset();
   }
   glove_endpoint_ = from;
   pinned_last_us_ = now_us;

@@ -20,8 +20,8 @@ test('row 1: duplicated and reordered glove bursts: the command stays smooth and
     // frame duplicated or held back behind the next with high probability.
     glove = await startScriptedGlove(serve.glovePort, 'tilts', [[0, 0, 0, 10], [6, 0, 0, 10], [8, 28, 0, 10], [10, 28, 0, 10], [12, 0, 0, 10], [14, 0, 0, 10]],
       ['--duplicate', '0.4', '--reorder', '0.3'], { loop: true });
-    await flySim(serve);
-    const sid = (await serve.state()).session_id;
+    const hover = await flySim(serve);
+    const sid = hover.session_id;
     await waitFor('flying forward on the tilt', async () => (await serve.state()).command.forward_m_s > 1.5, 20000);
     await waitFor('back to level', async () => Math.abs((await serve.state()).command.forward_m_s) < 0.01, 8000);
     const st = await serve.state();
@@ -30,8 +30,9 @@ test('row 1: duplicated and reordered glove bursts: the command stays smooth and
     assert.ok((r.duplicate ?? 0) > 200, `duplicates counted: ${JSON.stringify(r)}`);
     assert.ok((r.reordered ?? 0) > 100, `reordered frames counted: ${JSON.stringify(r)}`);
     assert.equal(st.glove.stale, false);
-    // Nothing alarmed, at any time of the run.
-    assert.deepEqual(alarmEvents(ws).filter((e) => e.active), [], 'no alarm raised');
+    // Nothing alarmed from the takeoff on (before the first frame the glove is rightly stale).
+    assert.deepEqual(alarmEvents(ws).filter((e) => e.active && e.t_ms > hover.t_ms), [], 'no alarm raised');
+    assert.ok(states(ws).map((m) => m.msg).filter((m) => m.t_ms > hover.t_ms).every((m) => !m.glove.stale), 'never stale');
     assert.deepEqual(st.alarms, []);
     // The commands the console sent (recorded): finite, and no step larger than the ramp explains.
     const cmds = await waitFor('the commands recorded', async () => {
@@ -88,13 +89,29 @@ test('row 2: a second glove with the same id from another address is not obeyed,
     assert.ok(alarmed.uav.ground_speed_m_s < 0.3 && alarmed.command.motion_enabled, JSON.stringify(alarmed.uav));
     // Haptic cues go to the pinned glove only.
     assert.ok(!intruder.lines().some((l) => l.startsWith('haptic ')), intruder.output());
-    // The intruder stops: the alarm clears after 5 s of quiet; the real glove flies on.
-    await intruder.stop();
-    intruder = null;
-    await waitFor('the alarm cleared', async () => !hasAlarm(await serve.state(), 'glove_intruder'), 9000);
-    const after = await serve.state();
-    assert.equal(after.glove.stale, false);
-    assert.ok(Math.abs(after.command.forward_m_s) < 0.05);
+    // The real glove dies: the other one, heard beside it, is still not obeyed (hover, then hold).
+    await glove.stop('SIGKILL');
+    glove = null;
+    const refused = (await waitFor('the real glove stale', async () => {
+      const st = await serve.state();
+      return st.glove.stale ? st : null;
+    }, 3000)).glove.rejected.wrong_source;
+    const stale = await waitFor('the other glove still refused', async () => {
+      const st = await serve.state();
+      return st.glove.rejected.wrong_source > refused + 200 ? st : null;
+    }, 5000);
+    assert.equal(stale.glove.stale, true);
+    assert.equal(stale.command.motion_enabled, false);
+    assert.equal(stale.command.forward_m_s, 0);
+    // The operator's Reset pose moves the pin: the other glove is obeyed, its pose the new neutral.
+    assert.equal((await serve.post('/api/pose/reset')).status, 202);
+    const moved = await waitFor('the other glove obeyed', async () => {
+      const st = await serve.state();
+      return !st.glove.stale && st.command.motion_enabled ? st : null;
+    }, 5000);
+    assert.ok(Math.abs(moved.command.forward_m_s) < 0.05 && Math.abs(moved.hand.tilt_forward_deg) < 3, JSON.stringify(moved.command));
+    assert.ok(serve.lines().some((l) => /^g2u serve: glove G2U-SIM now obeyed at 127\.0\.0\.1:\d+/.test(l)), serve.output());
+    await waitFor('the alarm cleared (5 s without refused frames)', async () => !hasAlarm(await serve.state(), 'glove_intruder'), 9000);
   } finally {
     ws?.close();
     await intruder?.stop();

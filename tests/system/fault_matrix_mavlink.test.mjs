@@ -90,12 +90,11 @@ test('row 4: the pilot takes over with the RC switch: the console does not fight
     assert.equal(droneMode(drone), 'POSCTL');
     assert.equal(modeAcks(drone), acksBefore, `the console asked for a mode by itself:\n${droneLines(drone).join('\n')}`);
     assert.ok(hasAlarm(during, 'control_mode_lost'));
-    // The operator's Hold takes control back (a glove streaming again: a new process, so a new
-    // address: obeyed after Reset pose while the old one is silent).
+    // The operator's Hold takes control back (a glove streaming again: a new process, a new
+    // address, obeyed since the old one is silent and it never streamed beside it).
     glove = await startScriptedGlove(serve.glovePort, 'level', [[0, 0, 0, 10], [600, 0, 0, 10]]);
-    await waitFor('the new glove refused while pinned', async () => hasAlarm(await serve.state(), 'glove_intruder'), 5000);
-    assert.equal((await serve.post('/api/pose/reset')).status, 202);
     await waitFor('a fresh glove', async () => !(await serve.state()).glove.stale, 5000);
+    assert.ok(!hasAlarm(await serve.state(), 'glove_intruder'));
     const hold = await serve.post('/api/uav/hold');
     assert.equal(hold.status, 200, hold.text);
     const back = await waitFor('OFFBOARD again', async () => {
