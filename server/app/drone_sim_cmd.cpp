@@ -1,5 +1,5 @@
 // g2u drone-sim: the simulated multicopter behind a PX4-like or ArduCopter-like autopilot facade,
-// speaking MAVLink v2 over UDP.
+// speaking MAVLink v2 over UDP or a serial port (uav/serial_transport.hpp, shared with the console).
 #include <asio.hpp>
 #include <cmath>
 #include <csignal>
@@ -14,19 +14,22 @@
 #include "app/worlds.hpp"
 #include "uav/drone_sim.hpp"
 #include "uav/mavlink_link.hpp"
+#include "uav/serial_transport.hpp"
 #include "uav/sim/world.hpp"
 
 namespace g2u::app {
 namespace {
 
 const char* kUsage =
-    "usage: g2u drone-sim --mavlink udp://[HOST]:PORT|udpout://HOST:PORT [options]\n\n"
+    "usage: g2u drone-sim --mavlink udp://[HOST]:PORT|udpout://HOST:PORT|serial://DEVICE[:BAUD] [options]\n\n"
     "A simulated quadrotor behind a PX4-like or ArduCopter-like autopilot (sysid 1, compid 1) speaking\n"
     "MAVLink v2, for testing `g2u serve --uav mavlink:...` like PX4 or ArduCopter SITL. State changes\n"
     "(armed, mode, landed, gripper, acks, STATUSTEXT) are printed on stdout.\n\n"
     "  --mavlink URL    udp://[HOST]:PORT listens (port 0: any free port) and replies to the last sender;\n"
     "                   udpout://HOST:PORT sends to the ground station (e.g. g2u serve --uav\n"
-    "                   mavlink:udp://:14540 with --mavlink udpout://127.0.0.1:14540)\n"
+    "                   mavlink:udp://:14540 with --mavlink udpout://127.0.0.1:14540);\n"
+    "                   serial://DEVICE[:BAUD] a serial port, raw 8N1 (default 57600 baud), reopened\n"
+    "                   with back-off when lost (e.g. one end of a socat pty pair, the console on the other)\n"
     "  --world NAME|FILE simulator world from data/worlds, or a .json path (default empty)\n"
     "  --sysid N        MAVLink system id, 1..254 (default 1)\n"
     "  --rate HZ        ATTITUDE and LOCAL_POSITION_NED rate until SET_MESSAGE_INTERVAL, (0, 1000]\n"
@@ -41,7 +44,8 @@ const char* kUsage =
     "                   (default 0 for px4, 8 for ardupilot)\n"
     "  --gripper yes|no whether a gripper is configured (DO_GRIPPER) (default yes for px4, no for\n"
     "                   ardupilot, as SITL)\n"
-    "  --loss P         drop each datagram, in and out, with probability P in [0, 1) (default 0)\n"
+    "  --loss P         drop each datagram (serial: each frame), in and out, with probability P in\n"
+    "                   [0, 1) (default 0)\n"
     "  --seed N         seed of the loss draws (default 1)\n";
 
 
@@ -69,6 +73,93 @@ class DroneSimShell {
       : io_(io), sim_(std::move(sim)), ep_(std::move(ep)), loss_(loss), socket_(io), timer_(io), signals_(io, SIGINT, SIGTERM) {}
 
   void start() {
+    signals_.async_wait([this](std::error_code e, int) {
+      if (!e) stop();
+    });
+    wait_pilot();
+    if (ep_.kind == uav::MavlinkEndpoint::Kind::serial) {
+      start_serial();
+    } else {
+      start_udp();
+      read();
+    }
+    tick();
+  }
+
+  void stop() {
+    std::error_code ec;
+    stopped_ = true;
+    timer_.cancel();
+    socket_.close(ec);
+    if (serial_) serial_->stop();
+    signals_.cancel();
+    pilot_signal_.cancel();
+  }
+
+  void print_summary() const {
+    const auto& c = sim_.counters();
+    const auto& pc = serial_ ? stream_parser_.counters() : sim_.parser().counters();
+    std::printf("drone-sim: done datagrams_in=%llu frames_in=%llu gcs_heartbeats=%llu commands=%llu setpoints=%llu "
+                "setpoints_rejected=%llu frames_out=%llu bad_crc=%llu dropped_in=%llu dropped_out=%llu",
+                static_cast<unsigned long long>(c.datagrams_in), static_cast<unsigned long long>(c.frames_in),
+                static_cast<unsigned long long>(c.gcs_heartbeats), static_cast<unsigned long long>(c.commands),
+                static_cast<unsigned long long>(c.setpoints), static_cast<unsigned long long>(c.setpoints_rejected),
+                static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(pc.bad_crc),
+                static_cast<unsigned long long>(dropped_in_), static_cast<unsigned long long>(dropped_out_));
+    if (serial_) {
+      const uav::SerialCounters& sc = serial_->counters();
+      std::printf(" serial_bytes_in=%llu serial_bytes_out=%llu queue_dropped=%llu closed_dropped=%llu losses=%llu",
+                  static_cast<unsigned long long>(sc.bytes_in), static_cast<unsigned long long>(sc.bytes_out),
+                  static_cast<unsigned long long>(sc.dropped_full), static_cast<unsigned long long>(sc.dropped_closed),
+                  static_cast<unsigned long long>(sc.losses));
+    }
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+
+ private:
+  const char* autopilot_name() const { return sim_.px4() ? "PX4" : "ArduPilot"; }
+
+  void start_serial() {
+    serial_ = std::make_unique<uav::SerialTransport>(io_, ep_.device, ep_.baud);
+    serial_->start([this](std::span<const std::uint8_t> bytes) { on_serial_bytes(bytes); },
+                   [this](bool open) {
+                     std::printf("drone-sim: %s %s\n", open ? "reopened" : "lost", serial_->status().c_str());
+                     std::fflush(stdout);
+                   });
+    std::printf("drone-sim: serial %s at %u baud sysid=%u autopilot=%s\n", ep_.device.c_str(), ep_.baud,
+                static_cast<unsigned>(sim_.params().sysid), autopilot_name());
+    std::fflush(stdout);
+  }
+
+  // A byte stream (any chunking): each whole frame goes to DroneSim as its own datagram.
+  void on_serial_bytes(std::span<const std::uint8_t> bytes) {
+    if (stopped_) return;
+    uav::DroneSimOutput out;
+    for (const mavlink::Frame& f : stream_parser_.feed(bytes)) {
+      if (loss_.drop()) {
+        ++dropped_in_;
+        continue;
+      }
+      const std::vector<std::uint8_t> wire = wire_bytes(f);
+      sim_.on_datagram(wire, monotonic_now_us(), out);
+    }
+    flush(out);
+  }
+
+  /// The frame as it was on the wire (the parser verified its checksum).
+  static std::vector<std::uint8_t> wire_bytes(const mavlink::Frame& f) {
+    std::vector<std::uint8_t> b = {mavlink::kMagicV2, f.len, f.incompat_flags, f.compat_flags, f.seq, f.sysid, f.compid,
+                                   static_cast<std::uint8_t>(f.msgid), static_cast<std::uint8_t>(f.msgid >> 8),
+                                   static_cast<std::uint8_t>(f.msgid >> 16)};
+    b.insert(b.end(), f.payload.begin(), f.payload.begin() + f.len);
+    b.push_back(static_cast<std::uint8_t>(f.checksum));
+    b.push_back(static_cast<std::uint8_t>(f.checksum >> 8));
+    if (f.is_signed()) b.insert(b.end(), f.signature.begin(), f.signature.end());
+    return b;
+  }
+
+  void start_udp() {
     std::error_code ec;
     socket_.open(asio::ip::udp::v4(), ec);
     if (ep_.kind == uav::MavlinkEndpoint::Kind::udp_listen) {
@@ -91,38 +182,7 @@ class DroneSimShell {
                   static_cast<unsigned>(sim_.params().sysid), autopilot_name());
     }
     std::fflush(stdout);
-    signals_.async_wait([this](std::error_code e, int) {
-      if (!e) stop();
-    });
-    wait_pilot();
-    read();
-    tick();
   }
-
-  void stop() {
-    std::error_code ec;
-    stopped_ = true;
-    timer_.cancel();
-    socket_.close(ec);
-    signals_.cancel();
-    pilot_signal_.cancel();
-  }
-
-  void print_summary() const {
-    const auto& c = sim_.counters();
-    const auto& pc = sim_.parser().counters();
-    std::printf("drone-sim: done datagrams_in=%llu frames_in=%llu gcs_heartbeats=%llu commands=%llu setpoints=%llu "
-                "setpoints_rejected=%llu frames_out=%llu bad_crc=%llu dropped_in=%llu dropped_out=%llu\n",
-                static_cast<unsigned long long>(c.datagrams_in), static_cast<unsigned long long>(c.frames_in),
-                static_cast<unsigned long long>(c.gcs_heartbeats), static_cast<unsigned long long>(c.commands),
-                static_cast<unsigned long long>(c.setpoints), static_cast<unsigned long long>(c.setpoints_rejected),
-                static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(pc.bad_crc),
-                static_cast<unsigned long long>(dropped_in_), static_cast<unsigned long long>(dropped_out_));
-    std::fflush(stdout);
-  }
-
- private:
-  const char* autopilot_name() const { return sim_.px4() ? "PX4" : "ArduPilot"; }
 
   void read() {
     socket_.async_receive_from(asio::buffer(rx_), from_, [this](std::error_code ec, std::size_t n) {
@@ -166,9 +226,13 @@ class DroneSimShell {
 
   void flush(const uav::DroneSimOutput& out) {
     for (const auto& f : out.frames) {
-      if (!peer_) continue;  // listening and nobody has spoken yet
+      if (!serial_ && !peer_) continue;  // listening and nobody has spoken yet
       if (loss_.drop()) {
         ++dropped_out_;
+        continue;
+      }
+      if (serial_) {
+        serial_->send(f);  // queued, never blocks; dropped and counted when full or closed
         continue;
       }
       std::error_code ec;
@@ -183,6 +247,8 @@ class DroneSimShell {
   uav::MavlinkEndpoint ep_;
   LossDraw loss_;
   asio::ip::udp::socket socket_;
+  std::unique_ptr<uav::SerialTransport> serial_;  ///< serial:// only
+  mavlink::Parser stream_parser_;                 ///< serial bytes -> frames
   asio::steady_timer timer_;
   asio::signal_set signals_;
   asio::signal_set pilot_signal_{io_, SIGUSR1};
@@ -200,7 +266,6 @@ uav::MavlinkEndpoint parse_endpoint(const std::string& url) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(std::string("--mavlink: ") + e.what());
   }
-  if (ep.kind == uav::MavlinkEndpoint::Kind::serial) throw UsageError("--mavlink: serial is not supported by drone-sim (udp:// or udpout://)");
   return ep;
 }
 
@@ -224,7 +289,7 @@ int run_drone_sim(const Args& args) {
   }
   if (!cli.positional().empty()) throw UsageError("unexpected argument '" + cli.positional().front() + "'");
   const auto url = cli.get("--mavlink");
-  if (!url) throw UsageError("--mavlink udp://[HOST]:PORT or udpout://HOST:PORT is required");
+  if (!url) throw UsageError("--mavlink udp://[HOST]:PORT, udpout://HOST:PORT or serial://DEVICE[:BAUD] is required");
   uav::MavlinkEndpoint ep;
   const std::string text = *url;
   // Port 0 (any free port) is allowed for listening; parse_connection refuses it, so map it here.

@@ -1,4 +1,5 @@
-// MAVLink link: GcsProtocol driven by Asio sockets and a deadline timer on the console loop.
+// MAVLink link: GcsProtocol driven by an Asio UDP socket or a SerialTransport and a deadline timer
+// on the console loop.
 #include "uav/mavlink_link.hpp"
 
 #include <array>
@@ -8,12 +9,11 @@
 #include <stdexcept>
 
 #include <asio/ip/udp.hpp>
-#include <asio/serial_port.hpp>
-#include <asio/write.hpp>
 #include <asio/steady_timer.hpp>
 
 #include "app/clock.hpp"
 #include "uav/mavlink/gcs_protocol.hpp"
+#include "uav/serial_transport.hpp"
 
 namespace g2u::uav {
 
@@ -37,6 +37,9 @@ ActionResult result_of(const mavlink::CommandResult& r, Action action) {
   if (gripper && (r.outcome == mavlink::CommandOutcome::unsupported ||
                   r.outcome == mavlink::CommandOutcome::denied || r.outcome == mavlink::CommandOutcome::failed)) {
     a.message += ": the vehicle has no gripper, or none is configured (MAV_CMD_DO_GRIPPER)";
+  } else if (gripper && r.outcome == mavlink::CommandOutcome::timeout) {
+    // PX4 v1.15.4 SITL (SIH) never answers MAV_CMD_DO_GRIPPER: no gripper there either.
+    a.message += ": the vehicle does not answer MAV_CMD_DO_GRIPPER (it probably has no gripper)";
   }
   return a;
 }
@@ -52,7 +55,7 @@ LinkEvent::Kind kind_of(mavlink::FlowEventKind k) {
 }
 
 /// The readiness facts the vehicle reported, judged for the operator.
-VehicleStatus status_of(const mavlink::GcsProtocol& gcs) {
+VehicleStatus status_of(const mavlink::GcsProtocol& gcs, bool link_ok) {
   using namespace mavlink;
   VehicleStatus v;
   const FlightFlow& flow = gcs.flight();
@@ -66,7 +69,7 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs) {
   for (const AutopilotText& t : gcs.recent_texts()) {
     if (t.severity <= kSeverityWarning) warning = t.text;
   }
-  if (!gcs.link_ok()) {
+  if (!link_ok) {
     v.prearm = v.estimator = v.home = v.gps = {Check::unknown, "no link"};
     return v;
   }
@@ -107,7 +110,9 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs) {
 class MavlinkLink final : public UavLink {
  public:
   MavlinkLink(asio::io_context& io, MavlinkEndpoint ep)
-      : io_(io), ep_(std::move(ep)), udp_(io), serial_(io), timer_(io) {}
+      : io_(io), ep_(std::move(ep)), udp_(io), timer_(io) {
+    if (ep_.kind == MavlinkEndpoint::Kind::serial) serial_ = std::make_unique<SerialTransport>(io, ep_.device, ep_.baud);
+  }
 
   std::string kind() const override { return "mavlink"; }
 
@@ -123,7 +128,7 @@ class MavlinkLink final : public UavLink {
     std::error_code ec;
     timer_.cancel();
     udp_.close(ec);
-    serial_.close(ec);
+    if (serial_) serial_->stop();
   }
 
   void set_setpoint(const FlightCommand& cmd, TimeUs now_us) override {
@@ -165,11 +170,11 @@ class MavlinkLink final : public UavLink {
   }
 
   Telemetry telemetry() const override { return telemetry_; }
-  VehicleStatus vehicle_status() const override { return status_of(gcs_); }
+  VehicleStatus vehicle_status() const override { return status_of(gcs_, link_ok()); }
 
   LinkHealth health() const override {
     LinkHealth h;
-    h.connected = gcs_.link_ok();
+    h.connected = link_ok();
     const auto& c = gcs_.counters();
     h.messages_in = c.frames_in;
     h.messages_out = c.heartbeats_sent + c.setpoints_sent + c.commands_sent;
@@ -178,17 +183,34 @@ class MavlinkLink final : public UavLink {
     h.setpoint_rate_hz = setpoint_rate_hz_;
     h.detail = std::string(gcs_.autopilot() == 12 ? "PX4" : gcs_.autopilot() == 3 ? "ArduPilot" : "no autopilot yet") +
                (gcs_.vehicle_known() ? " sys " + std::to_string(gcs_.vehicle_sysid()) : "");
+    if (serial_) h.detail = serial_detail(h.detail);
     return h;
   }
 
  private:
+  /// The vehicle is heard and, on serial, the port is open (a closed port is a lost link at once,
+  /// without waiting for the heartbeat timeout).
+  bool link_ok() const { return gcs_.link_ok() && (!serial_ || serial_->is_open()); }
+
+  /// "PX4 sys 1, serial /dev/ttyUSB0 57600 baud"; while the port is closed its error first:
+  /// "serial /dev/ttyUSB0: input/output error, reopening in 2 s; PX4 sys 1".
+  std::string serial_detail(const std::string& vehicle) const {
+    const SerialCounters& c = serial_->counters();
+    std::string d = serial_->is_open() ? vehicle + ", " + serial_->status() : serial_->status() + "; " + vehicle;
+    if (c.dropped_full > 0) d += ", " + std::to_string(c.dropped_full) + " frames dropped (write queue full)";
+    if (c.losses > 0) d += ", device lost " + std::to_string(c.losses) + "x";
+    return d;
+  }
+
   void open() {
     std::error_code ec;
-    if (ep_.kind == MavlinkEndpoint::Kind::serial) {
-      serial_.open(ep_.device, ec);
-      if (ec) throw std::runtime_error("mavlink: cannot open " + ep_.device + ": " + ec.message());
-      serial_.set_option(asio::serial_port_base::baud_rate(ep_.baud), ec);
-      read_serial();
+    if (serial_) {
+      try {
+        serial_->start([this](std::span<const std::uint8_t> bytes) { on_serial_bytes(bytes); },
+                       [this](bool) { pump(app::monotonic_now_us()); });  // link_ok changes at once
+      } catch (const std::runtime_error& e) {
+        throw std::runtime_error(std::string("mavlink: ") + e.what());
+      }
       return;
     }
     const auto addr = asio::ip::make_address(ep_.host.empty() ? "0.0.0.0" : ep_.host, ec);
@@ -220,23 +242,18 @@ class MavlinkLink final : public UavLink {
     });
   }
 
-  void read_serial() {
-    serial_.async_read_some(asio::buffer(rx_), [this](std::error_code ec, std::size_t n) {
-      if (ec == asio::error::operation_aborted || !running_) return;
-      if (ec) return;  // device gone: the link times out and the engine raises the alarm
-      const TimeUs now = app::monotonic_now_us();
-      for (const mavlink::Frame& f : serial_parser_.feed(std::span<const std::uint8_t>(rx_.data(), n))) {
-        gcs_.on_frame(f, now);
-      }
-      pump(now);
-      read_serial();
-    });
+  // Serial bytes (any chunking) from the transport; it closes and reopens the port on errors.
+  void on_serial_bytes(std::span<const std::uint8_t> bytes) {
+    if (!running_) return;
+    const TimeUs now = app::monotonic_now_us();
+    for (const mavlink::Frame& f : serial_parser_.feed(bytes)) gcs_.on_frame(f, now);
+    pump(now);
   }
 
   void send(const std::vector<std::uint8_t>& frame) {
     std::error_code ec;
-    if (ep_.kind == MavlinkEndpoint::Kind::serial) {
-      asio::write(serial_, asio::buffer(frame), ec);  // a few dozen bytes: the UART buffer takes them
+    if (serial_) {
+      serial_->send(frame);  // queued, never blocks; dropped and counted when the queue is full
     } else if (peer_) {
       udp_.send_to(asio::buffer(frame), *peer_, 0, ec);
     }
@@ -270,7 +287,7 @@ class MavlinkLink final : public UavLink {
   void publish_telemetry(TimeUs now_us) {
     Telemetry t = gcs_.telemetry();
     t.now_us = now_us;
-    t.link_ok = gcs_.link_ok();
+    t.link_ok = link_ok();
     const bool changed = t.link_ok != telemetry_.link_ok || gcs_.counters().frames_in != frames_seen_;
     frames_seen_ = gcs_.counters().frames_in;
     telemetry_ = t;
@@ -303,7 +320,7 @@ class MavlinkLink final : public UavLink {
   mavlink::GcsProtocol gcs_;
   mavlink::Parser serial_parser_;
   asio::ip::udp::socket udp_;
-  asio::serial_port serial_;
+  std::unique_ptr<SerialTransport> serial_;  ///< serial endpoints only
   asio::steady_timer timer_;
   std::optional<asio::ip::udp::endpoint> peer_;
   asio::ip::udp::endpoint from_;
@@ -343,14 +360,19 @@ MavlinkEndpoint parse_connection(const std::string& text) {
     const std::string rest = s.substr(9);
     const auto colon = rest.rfind(':');
     ep.device = colon == std::string::npos ? rest : rest.substr(0, colon);
+    if (ep.device.empty()) throw std::invalid_argument("serial needs a device: '" + text + "'");
     if (colon != std::string::npos) {
       unsigned b = 0;
       const std::string bs = rest.substr(colon + 1);
       const auto [p, ec] = std::from_chars(bs.data(), bs.data() + bs.size(), b);
-      if (ec != std::errc() || p != bs.data() + bs.size() || b == 0) throw std::invalid_argument("bad baud rate in '" + text + "'");
+      if (ec != std::errc() || p != bs.data() + bs.size() || bs.empty()) {
+        throw std::invalid_argument("bad baud rate '" + bs + "' for serial " + ep.device + " in '" + text + "'");
+      }
       ep.baud = b;
     }
-    if (ep.device.empty()) throw std::invalid_argument("serial needs a device: '" + text + "'");
+    if (const std::string problem = SerialTransport::baud_problem(ep.baud); !problem.empty()) {
+      throw std::invalid_argument("serial " + ep.device + " at " + std::to_string(ep.baud) + " baud: " + problem);
+    }
   } else {
     throw std::invalid_argument("unknown UAV link '" + text +
                                 "' (expected sim, mavlink:udp://:PORT, mavlink:udpout://HOST:PORT or "
