@@ -74,7 +74,8 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs, bool link_ok) {
     return v;
   }
   if (gcs.telemetry().armed) v.prearm = {Check::ok, "armed"};
-  else if (!r.prearm_ok) v.prearm = {Check::unknown, "not reported (SYS_STATUS)"};
+  else if (!r.prearm_ok && !r.last_arm_refusal.empty()) v.prearm = {Check::fail, r.last_arm_refusal};
+  else if (!r.prearm_ok) v.prearm = {Check::unknown, "not reported (SYS_STATUS): arming will tell"};
   else if (*r.prearm_ok) v.prearm = {Check::ok, "pre-arm checks pass"};
   else v.prearm = {Check::fail, warning.empty() ? "pre-arm checks fail" : warning};
   if (gcs.autopilot() != kAutopilotArdupilot) {
