@@ -67,6 +67,7 @@ struct Snapshot {
   FlightCommand command;
 
   // UAV.
+  bool reacquiring = false;  ///< the wrist estimate is being re-acquired (after a gap): hovering
   std::string uav_link;
   Telemetry telemetry;
   std::string flight_phase = "ground";  ///< ground, taking_off, flying, landing

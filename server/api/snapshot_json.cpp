@@ -77,6 +77,7 @@ json hand_json(const Snapshot& s) {
           {"rate_deg_s", vec(h.wrist_rate_deg_s)},
           {"quasi_static", h.quasi_static},
           {"finger_lock", h.finger_lock},
+          {"reacquiring", s.reacquiring},
           {"fingers", fingers}};
 }
 

@@ -397,6 +397,7 @@ api::Snapshot Engine::snapshot() const {
   if (const char* g = core_.pipeline().gesture_in_progress()) s.gesture_in_progress = g;
   s.last_gesture = last_gesture_;
   s.command = last_command_;
+  s.reacquiring = core_.pipeline().reacquiring();
   s.uav_link = uav_ ? uav_->kind() : "";
   s.telemetry = core_.telemetry();
   if (uav_) {

@@ -87,6 +87,8 @@ export interface StateSnapshot {
     rate_deg_s: Vec3;
     quasi_static: boolean;
     finger_lock: boolean;
+    /** The wrist estimate is being re-acquired after a glove gap (hovering); older consoles omit it. */
+    reacquiring?: boolean;
     fingers: Record<string, FingerSnapshot>;
   };
   gesture: {

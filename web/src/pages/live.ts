@@ -228,7 +228,9 @@ export class LivePage implements Page {
         this.set(`flex-${name}`, f?.present ? `${fmt(f.flex_deg, 0)}°` : 'absent');
       }
       this.set('finger-lock', h.finger_lock ? 'ENGAGED' : 'off', h.finger_lock ? 'warn' : '');
-      this.set('reference-set', h.reference_set ? 'set' : 'NOT SET', h.reference_set ? 'ok' : 'bad');
+      // After a glove gap the estimate is re-acquired (about 50 ms, hovering): said beside the reference.
+      if (h.reacquiring) this.set('reference-set', h.reference_set ? 'set · RE-ACQUIRING' : 'NOT SET · RE-ACQUIRING', 'warn');
+      else this.set('reference-set', h.reference_set ? 'set' : 'NOT SET', h.reference_set ? 'ok' : 'bad');
       this.set('quasi-static', h.quasi_static ? 'yes' : 'moving');
     }
     const g = s.gesture;
