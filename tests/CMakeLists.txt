@@ -42,6 +42,15 @@ g2u_add_gtest_dir(g2u_storage_tests storage g2u_storage)
 g2u_add_gtest_dir(g2u_glove_tests glove g2u_glove g2u_pipeline)
 g2u_add_gtest_dir(g2u_app_tests app g2u_app g2u_glove)
 
+# The stale-glove ramp against a simulated Wi-Fi link (simulated time, prints figures; not a timing
+# benchmark, so not in g2u_bench): docs/performance.md "Stale glove over Wi-Fi". The ctest runs one
+# simulated minute and fails when a goal is missed.
+add_executable(g2u_wifi_gap_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/wifi_gap_harness.cpp)
+target_include_directories(g2u_wifi_gap_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(g2u_wifi_gap_bench PRIVATE g2u_app g2u_glove g2u_pipeline g2u_warnings)
+add_test(NAME wifi_gap_bench_check COMMAND g2u_wifi_gap_bench --minutes 1 --check)
+set_tests_properties(wifi_gap_bench_check PROPERTIES TIMEOUT 300)
+
 # Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
 foreach(sub crosscheck system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

@@ -4,6 +4,10 @@
 // - Only fresh glove data drives motion: an intent whose frame is older than stale_after_ms (or
 //   none yet) gives a zero-velocity command (hover); after stale_action_after_ms in the air the
 //   configured hold or land is requested through the alarms.
+// - Glove gaps (the age of the last frame, from its arrival time frame_now_us to now_us): up to
+//   ramp_after_ms nothing changes; from there forward, right and yaw rate are scaled down linearly
+//   to exactly zero at zero_after_ms (altitude hold, steps and gripper are not scaled); the first
+//   frame after the gap restores the full command at once.
 // - Motion only while armed, in the air, with the UAV link alive and (by default) a reference pose.
 // - Horizontal speed (vector norm), yaw rate, climb and descent rates never exceed the limits;
 //   a non-finite intent is rejected whole (zero command) and counted.
@@ -23,7 +27,14 @@ namespace g2u {
 enum class StaleAction : std::uint8_t { hold, land };
 
 struct SafetyArbiterParams {
-  /// Glove data older than this is stale: zero velocity, ms. Default 250 ms.
+  /// A glove gap up to this changes nothing, ms. Default 60 ms: 12 frames at 200 Hz, above the
+  /// Wi-Fi jitter and short bursts a healthy link has (docs/gestures.md "Glove gaps").
+  double ramp_after_ms = 60.0;
+  /// From ramp_after_ms the velocity command falls linearly to zero at this gap, ms. Default 130 ms:
+  /// with 50 Hz control ticks (20 ms apart) the command sent is zero at most 150 ms after the last frame.
+  double zero_after_ms = 130.0;
+  /// Glove data older than this is stale: motion disabled (hover, the altitude target re-taken when
+  /// frames return), glove_stale alarm, takeoff refused, ms. Default 250 ms.
   double stale_after_ms = 250.0;
   /// Glove stale this long while flying -> the stale action is requested, ms. Default 3000 ms.
   double stale_action_after_ms = 3000.0;
@@ -60,6 +71,8 @@ struct SafetyInput {
 /// Conditions the app must show (dashboard, glove) and act on.
 struct SafetyAlarms {
   bool glove_stale = false;             ///< no fresh glove data: hovering
+  bool glove_gap = false;               ///< fresh, but older than ramp_after_ms: velocity ramped down (or zero)
+  double gap_scale = 1.0;               ///< factor on forward, right, yaw rate: 1 unchanged .. 0 (0 when stale)
   bool stale_action_requested = false;  ///< stale longer than stale_action_after_ms while flying
   bool stale_action_edge = false;       ///< stale_action_requested became true in this update
   StaleAction stale_action = StaleAction::hold;  ///< which action (from the params)
@@ -99,6 +112,9 @@ class SafetyArbiter {
 
   /// True when an intent of that frame is fresh at now_us.
   static bool glove_fresh(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& params);
+  /// The glove-gap factor on forward, right and yaw rate at now_us: 1 up to ramp_after_ms, linear
+  /// to 0 at zero_after_ms, 0 beyond and when the intent is not fresh.
+  static double gap_scale(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& params);
   /// True when the UAV link counts as lost at now_us.
   static bool link_lost(const Telemetry& telemetry, TimeUs now_us, const SafetyArbiterParams& params);
 

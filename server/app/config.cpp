@@ -149,7 +149,11 @@ std::vector<ConfigField> build_fields() {
   add(number("limits.max_alt_m", "m", "highest altitude target", 0.5, 120,
              [](Config& c) -> double& { return c.pipeline.arbiter.max_alt_m; }));
 
-  add(number("safety.stale_after_ms", "ms", "glove silent this long: zero velocity (hover)", 50, 2000,
+  add(number("safety.ramp_after_ms", "ms", "glove gap up to this changes nothing; beyond it the velocity ramps down", 0,
+             2000, [](Config& c) -> double& { return c.pipeline.arbiter.ramp_after_ms; }));
+  add(number("safety.zero_after_ms", "ms", "glove gap this long: zero velocity, the ramp's end (sent within one 20 ms tick)",
+             10, 2000, [](Config& c) -> double& { return c.pipeline.arbiter.zero_after_ms; }));
+  add(number("safety.stale_after_ms", "ms", "glove silent this long: stale, motion disabled (hover), alarm", 50, 2000,
              [](Config& c) -> double& { return c.pipeline.arbiter.stale_after_ms; }));
   add(number("safety.stale_action_after_ms", "ms", "glove silent this long: hold or land", 500, 60000,
              [](Config& c) -> double& { return c.pipeline.arbiter.stale_action_after_ms; }));
@@ -292,6 +296,12 @@ void check_cross_fields(const Config& c, ConfigErrors& errors) {
   }
   if (!(c.pipeline.arbiter.min_alt_m < c.pipeline.arbiter.max_alt_m)) {
     errors.push_back({"limits.min_alt_m", "must be below limits.max_alt_m"});
+  }
+  if (!(c.pipeline.arbiter.ramp_after_ms <= c.pipeline.arbiter.zero_after_ms)) {
+    errors.push_back({"safety.zero_after_ms", "must not be shorter than safety.ramp_after_ms"});
+  }
+  if (!(c.pipeline.arbiter.zero_after_ms <= c.pipeline.arbiter.stale_after_ms)) {
+    errors.push_back({"safety.stale_after_ms", "must not be shorter than safety.zero_after_ms"});
   }
   if (!(c.pipeline.arbiter.stale_after_ms < c.pipeline.arbiter.stale_action_after_ms)) {
     errors.push_back({"safety.stale_action_after_ms", "must be longer than safety.stale_after_ms"});

@@ -29,7 +29,12 @@ const char* kUsage =
     "  --loss P             drop each frame with probability P in [0, 1)\n"
     "  --duplicate P        send a frame twice with probability P\n"
     "  --reorder P          hold a frame back behind the next one with probability P\n"
-    "  --jitter-ms J        delay each datagram by uniform [0, J] ms\n"
+    "  --jitter-ms J        delay each datagram by uniform [0, J] ms (may reorder)\n"
+    "  --burst-ms MS        bursty loss (Gilbert-Elliott): mean burst length, ms (>= one frame)\n"
+    "  --burst-every S      mean time from one burst's start to the next, s (with --burst-ms)\n"
+    "  --jitter-profile P   none (default) or wifi: 1-4 ms latency, short holds (1/s, 10-45 ms) and\n"
+    "                       delay spikes (0.2/s, 50-150 ms) after which the held frames arrive\n"
+    "                       together, in order (docs/virtual-glove.md)\n"
     "  --fingers LIST       finger IMUs fitted, e.g. thumb,index,middle (default) or none\n"
     "  --glove-id ID        glove id (default G2U-SIM)\n"
     "  --log FILE           also append haptic events to FILE (\"t_us event\" lines)\n"
@@ -90,6 +95,12 @@ std::uint8_t parse_fingers(const std::string& v) {
   return mask;
 }
 
+glove::JitterProfile parse_profile(const std::string& v) {
+  if (v == "none") return glove::JitterProfile::none;
+  if (v == "wifi") return glove::JitterProfile::wifi;
+  throw UsageError{"--jitter-profile: expected none or wifi, got '" + v + "'"};
+}
+
 void parse_target(const std::string& v, Options& o) {
   const std::size_t colon = v.rfind(':');
   if (colon == std::string::npos || colon == 0 || colon + 1 >= v.size()) {
@@ -123,10 +134,17 @@ Options parse(const Args& args) {
     else if (a == "--duplicate") o.net.duplicate = parse_number(a, value(), 0.0, 1.0);
     else if (a == "--reorder") o.net.reorder = parse_number(a, value(), 0.0, 1.0);
     else if (a == "--jitter-ms") o.net.jitter_ms = parse_number(a, value(), 0.0, 10000.0);
+    else if (a == "--burst-ms") o.net.burst_ms = parse_number(a, value(), 0.0, 60000.0);
+    else if (a == "--burst-every") o.net.burst_every_s = parse_number(a, value(), 0.0, 86400.0);
+    else if (a == "--jitter-profile") o.net.jitter_profile = parse_profile(value());
     else if (a == "--fingers") o.layout = parse_fingers(value());
     else throw UsageError{"unknown option '" + a + "'"};
   }
   if (!o.help && !o.list && o.host.empty()) throw UsageError{"--to HOST:PORT is required"};
+  if (!o.help && !o.list) {
+    const std::string why = glove::validate(o.net, o.rate_hz);
+    if (!why.empty()) throw UsageError{why};
+  }
   return o;
 }
 
@@ -185,19 +203,20 @@ int run(const Options& o) {
   glove.set_on_finished([&] { signals.cancel(); });
   char duration[32] = "forever";
   if (p.duration_s > 0.0) std::snprintf(duration, sizeof duration, "%g s", p.duration_s);
-  std::printf("glove-sim: %s -> %s:%u scenario=%s imus=%s rate=%g Hz seed=%llu duration=%s\n",
+  std::printf("glove-sim: %s -> %s:%u scenario=%s imus=%s rate=%g Hz seed=%llu duration=%s jitter=%s\n",
               o.glove_id.c_str(), o.host.c_str(), static_cast<unsigned>(o.port), spec.name.c_str(),
-              layout_names(o.layout).c_str(), o.rate_hz, static_cast<unsigned long long>(o.seed), duration);
+              layout_names(o.layout).c_str(), o.rate_hz, static_cast<unsigned long long>(o.seed), duration,
+              glove::to_string(o.net.jitter_profile));
   std::fflush(stdout);
   io.run();
   const glove::VirtualGloveStats& s = glove.stats();
+  const auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
   std::printf("glove-sim: done frames=%llu datagrams=%llu lost=%llu duplicated=%llu reordered=%llu "
-              "skipped=%llu send_errors=%llu haptic_rx=%llu haptic_bad=%llu\n",
-              static_cast<unsigned long long>(s.frames), static_cast<unsigned long long>(s.datagrams),
-              static_cast<unsigned long long>(s.lost), static_cast<unsigned long long>(s.duplicated),
-              static_cast<unsigned long long>(s.reordered), static_cast<unsigned long long>(s.skipped),
-              static_cast<unsigned long long>(s.send_errors), static_cast<unsigned long long>(s.haptic_rx),
-              static_cast<unsigned long long>(s.haptic_bad));
+              "skipped=%llu send_errors=%llu haptic_rx=%llu haptic_bad=%llu bursts=%llu burst_lost=%llu "
+              "spikes=%llu short_holds=%llu held=%llu\n",
+              u(s.frames), u(s.datagrams), u(s.lost), u(s.duplicated), u(s.reordered), u(s.skipped),
+              u(s.send_errors), u(s.haptic_rx), u(s.haptic_bad), u(s.bursts), u(s.burst_lost), u(s.spikes),
+              u(s.short_holds), u(s.held));
   std::fflush(stdout);
   if (log != nullptr) std::fclose(log);
   if (!glove.error().empty()) {

@@ -1,12 +1,12 @@
-// The virtual glove on asio: sample timer, impairments, UDP send and haptic receive.
+// The virtual glove on asio: sample timer, impairments (NetworkModel), UDP send and haptic receive.
 #include "glove/virtual_glove.hpp"
 
 #include <array>
 #include <asio.hpp>
 #include <chrono>
+#include <map>
 #include <stdexcept>
-
-#include "glove/det_rng.hpp"
+#include <string_view>
 
 namespace g2u::glove {
 
@@ -21,23 +21,28 @@ struct VirtualGlove::Impl {
         model(p_.model, imu, std::move(motion)),
         socket(io_),
         timer(io_),
-        net_rng(DetRng::derive(p_.model.seed, 20)) {}
+        send_timer(io_),
+        net(p_.net, p_.model.rate_hz, p_.model.seed) {}
 
   asio::io_context& io;
   VirtualGloveParams p;
   GloveModel model;
   udp::socket socket;
   asio::steady_timer timer;
+  asio::steady_timer send_timer;  ///< the earliest delayed datagram
   udp::endpoint target;
   udp::endpoint sender;
   std::array<char, 2048> rx{};
-  DetRng net_rng;
+  NetworkModel net;
+  std::vector<Datagram> leaving;  ///< the network model's output for one frame
+  /// Delayed datagrams by delivery time (glove clock); equal times keep their order.
+  std::multimap<std::uint64_t, std::string> pending;
+  bool send_armed = false;
+  std::uint64_t send_armed_us = 0;
   Clock::time_point start_tp;
   std::uint64_t next_k = 0;
   bool running = false;
   bool finished = false;
-  bool have_held = false;
-  std::string held;  ///< a frame held back by the reorder impairment
   std::string error;
   VirtualGloveStats stats;
   std::vector<HapticLogEntry> log;
@@ -51,8 +56,9 @@ struct VirtualGlove::Impl {
     return p.model.t0_us + static_cast<std::uint64_t>(el > 0 ? el : 0);
   }
 
-  Clock::time_point deadline(std::uint64_t k) const {
-    return start_tp + std::chrono::microseconds(model.t_us_of(k) - p.model.t0_us);
+  Clock::time_point deadline(std::uint64_t k) const { return at_glove_time(model.t_us_of(k)); }
+  Clock::time_point at_glove_time(std::uint64_t t_us) const {
+    return start_tp + std::chrono::microseconds(t_us - p.model.t0_us);
   }
 
   void record(const fw::HapticEvent& e, std::uint64_t t_us) {
@@ -76,6 +82,8 @@ struct VirtualGlove::Impl {
     if (!why.empty()) error = why;
     asio::error_code ec;
     timer.cancel();
+    send_timer.cancel();
+    pending.clear();  // datagrams still delayed when the run ends are not sent
     socket.close(ec);
     if (on_finished) {
       asio::post(io, [cb = on_finished, a = alive] {
@@ -101,45 +109,50 @@ struct VirtualGlove::Impl {
     }
   }
 
-  void send(const std::string& bytes) {
-    if (p.net.jitter_ms <= 0.0) {
+  /// Sends every delayed datagram that is due, then waits for the next one.
+  void flush_pending() {
+    const auto now = Clock::now();
+    while (running && !pending.empty() && at_glove_time(pending.begin()->first) <= now) {
+      const std::string bytes = std::move(pending.begin()->second);
+      pending.erase(pending.begin());
       send_now(bytes);
-      return;
     }
-    const auto delay = std::chrono::microseconds(
-        static_cast<std::int64_t>(net_rng.uniform(0.0, p.net.jitter_ms) * 1000.0));
-    auto t = std::make_shared<asio::steady_timer>(io, delay);
-    t->async_wait([this, t, bytes, a = alive](const asio::error_code& ec) {
-      if (*a && !ec) send_now(bytes);
+    arm_send_timer();
+  }
+
+  void arm_send_timer() {
+    if (!running || pending.empty()) return;
+    const std::uint64_t due = pending.begin()->first;
+    if (send_armed && send_armed_us <= due) return;  // already waiting for an earlier one
+    send_armed = true;
+    send_armed_us = due;
+    send_timer.expires_at(at_glove_time(due));  // cancels a later wait (its handler sees aborted)
+    send_timer.async_wait([this, a = alive](const asio::error_code& ec) {
+      if (!*a || ec) return;
+      send_armed = false;
+      flush_pending();
     });
   }
 
-  /// Applies loss, duplication and reordering to one frame, then sends.
-  void emit(const std::string& bytes) {
-    if (net_rng.chance(p.net.loss)) {
-      ++stats.lost;
-      return;
+  /// Frame k through the network model: lost, or out now, or queued until its delivery time.
+  void emit(std::uint64_t k, std::string_view bytes) {
+    const std::uint64_t t_us = model.t_us_of(k);
+    leaving.clear();
+    net.send(k, t_us, bytes, leaving);
+    const NetStats& n = net.stats();
+    stats.lost = n.lost;
+    stats.burst_lost = n.burst_lost;
+    stats.bursts = n.bursts;
+    stats.duplicated = n.duplicated;
+    stats.reordered = n.reordered;
+    stats.spikes = n.spikes;
+    stats.short_holds = n.short_holds;
+    stats.held = n.held;
+    for (Datagram& d : leaving) {
+      if (d.at_us <= t_us && pending.empty()) send_now(d.bytes);
+      else pending.emplace(d.at_us, std::move(d.bytes));
     }
-    const bool dup = net_rng.chance(p.net.duplicate);
-    if (!have_held && net_rng.chance(p.net.reorder)) {
-      held = bytes;
-      have_held = true;
-      ++stats.reordered;
-      if (dup) {  // the copy goes out now, the original after the next frame
-        ++stats.duplicated;
-        send(bytes);
-      }
-      return;
-    }
-    send(bytes);
-    if (dup) {
-      ++stats.duplicated;
-      send(bytes);
-    }
-    if (have_held) {
-      have_held = false;
-      send(held);
-    }
+    if (!pending.empty()) flush_pending();
   }
 
   void on_tick(const asio::error_code& ec) {
@@ -161,7 +174,7 @@ struct VirtualGlove::Impl {
       const ModelFrame f = model.frame(next_k);
       ++next_k;
       ++stats.frames;
-      if (!f.bytes.empty()) emit(std::string(f.bytes));
+      if (!f.bytes.empty()) emit(f.k, f.bytes);
       record(model.core().update_haptics(glove_now_us()), glove_now_us());
     }
     if (!running) return;

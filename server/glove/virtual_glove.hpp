@@ -1,6 +1,7 @@
 // The virtual glove: a GloveModel on a real UDP socket, run by an asio::io_context owned by the
 // caller (g2u glove-sim, or the console's own loop for `g2u serve --sim-glove`). Sends frames at
-// a drift-free rate with optional network impairments, plays haptic commands it receives.
+// a drift-free rate with optional network impairments (glove/net_model.hpp), plays haptic
+// commands it receives.
 #pragma once
 
 #include <cstdint>
@@ -12,20 +13,13 @@
 
 #include "g2u_fw/haptic_player.hpp"
 #include "glove/glove_model.hpp"
+#include "glove/net_model.hpp"
 
 namespace asio {
 class io_context;
 }
 
 namespace g2u::glove {
-
-/// Network impairments applied to the outgoing frames (deterministic from the seed).
-struct Impairments {
-  double loss = 0.0;       ///< probability a frame is dropped, [0, 1)
-  double duplicate = 0.0;  ///< probability a frame is sent twice, [0, 1]
-  double reorder = 0.0;    ///< probability a frame is held back and sent after the next one, [0, 1]
-  double jitter_ms = 0.0;  ///< extra send delay, uniform in [0, jitter_ms], ms
-};
 
 struct VirtualGloveParams {
   GloveModelParams model{};
@@ -41,9 +35,14 @@ struct VirtualGloveParams {
 struct VirtualGloveStats {
   std::uint64_t frames = 0;       ///< frames generated
   std::uint64_t datagrams = 0;    ///< datagrams sent (duplicates included)
-  std::uint64_t lost = 0;         ///< dropped by the loss impairment
+  std::uint64_t lost = 0;         ///< dropped by the loss impairments (i.i.d. and bursts)
+  std::uint64_t burst_lost = 0;   ///< of which in Gilbert-Elliott loss bursts
+  std::uint64_t bursts = 0;       ///< loss bursts begun
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
+  std::uint64_t spikes = 0;       ///< wifi jitter profile: delay spikes (50-150 ms holds) begun
+  std::uint64_t short_holds = 0;  ///< wifi jitter profile: short holds begun
+  std::uint64_t held = 0;         ///< wifi jitter profile: datagrams that waited for a hold to end
   std::uint64_t skipped = 0;      ///< samples skipped because the process was > 1 s late
   std::uint64_t send_errors = 0;  ///< failed sends that were not fatal (e.g. nobody listening yet)
   std::uint64_t haptic_rx = 0;    ///< datagrams received
@@ -59,6 +58,7 @@ struct HapticLogEntry {
 
 class VirtualGlove {
  public:
+  /// Throws std::invalid_argument when p.net is not usable at the rate (glove::validate's message).
   VirtualGlove(asio::io_context& io, const VirtualGloveParams& p, const SyntheticImuParams& imu,
                std::shared_ptr<const HandMotion> motion);
   ~VirtualGlove();

@@ -23,6 +23,16 @@ bool SafetyArbiter::glove_fresh(const SafetyInput& in, TimeUs now_us, const Safe
   return age <= p.stale_after_ms && age >= -p.stale_after_ms;  // a frame "from the future" is a bug
 }
 
+double SafetyArbiter::gap_scale(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& p) {
+  if (!glove_fresh(in, now_us, p)) return 0.0;
+  // In microseconds, so a gap of exactly ramp_after_ms or zero_after_ms falls on the documented side.
+  const auto age_us = static_cast<double>(now_us - in.frame_now_us);
+  const double ramp_us = p.ramp_after_ms * 1000.0, zero_us = p.zero_after_ms * 1000.0;
+  if (age_us <= ramp_us) return 1.0;
+  if (age_us >= zero_us) return 0.0;
+  return (zero_us - age_us) / (zero_us - ramp_us);
+}
+
 bool SafetyArbiter::link_lost(const Telemetry& t, TimeUs now_us, const SafetyArbiterParams& p) {
   return !t.link_ok || age_ms(now_us, t.now_us) > p.telemetry_timeout_ms;
 }
@@ -41,6 +51,8 @@ SafetyOutput SafetyArbiter::update(const SafetyInput& in, const Telemetry& tel, 
   const bool lost = link_lost(tel, now_us, params_);
   const bool flying = tel.armed && tel.landed == LandedState::in_air && !lost;
   a.glove_stale = !fresh;
+  a.gap_scale = gap_scale(in, now_us, params_);
+  a.glove_gap = fresh && a.gap_scale < 1.0;
   a.uav_link_lost = lost;
   a.stale_action = params_.stale_action;
   c.glove_fresh = fresh;
@@ -79,6 +91,12 @@ SafetyOutput SafetyArbiter::update(const SafetyInput& in, const Telemetry& tel, 
         clamp(state_.altitude_target_m + intent.altitude_step_m, params_.min_alt_m, params_.max_alt_m);
   }
   limit_motion(intent, alt, out);
+  if (a.gap_scale < 1.0) {  // a glove gap: ramp the velocity down (exactly zero at the end)
+    const double k = a.gap_scale;
+    c.forward_m_s = k > 0.0 ? c.forward_m_s * k : 0.0;
+    c.right_m_s = k > 0.0 ? c.right_m_s * k : 0.0;
+    c.yaw_rate_deg_s = k > 0.0 ? c.yaw_rate_deg_s * k : 0.0;
+  }
   return out;
 }
 

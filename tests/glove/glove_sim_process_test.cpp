@@ -260,6 +260,44 @@ TEST(GloveSimProcess, SameSeedSameBytes) {
   EXPECT_EQ(runs[0][5].find("\"thumb\""), std::string::npos);
 }
 
+TEST(GloveSimProcess, WifiProfileAndBurstsOverUdp) {
+  Console console;
+  Child child = Child::spawn({"glove-sim", "--to", "127.0.0.1:" + std::to_string(console.port), "--scenario",
+                              "still", "--duration", "4", "--seed", "3", "--jitter-profile", "wifi", "--burst-ms",
+                              "30", "--burst-every", "0.5"});
+  ASSERT_GT(child.pid, 0);
+  g2u::FrameDecoder decoder;
+  std::vector<std::uint32_t> seqs;
+  while (true) {
+    const std::string d = console.receive(50);
+    if (!d.empty()) {
+      g2u::GloveFrame f;
+      ASSERT_EQ(decoder.decode(d, f), g2u::RejectReason::none) << decoder.last_detail();
+      seqs.push_back(f.seq);
+    }
+    if (child.poll_exit() && d.empty()) break;
+  }
+  ASSERT_EQ(child.wait(), 0) << child.err;
+  EXPECT_NE(child.out.find("jitter=wifi"), std::string::npos) << child.out;
+  // One radio queue: in order, no copies; what is missing is what the model dropped.
+  for (std::size_t i = 1; i < seqs.size(); ++i) ASSERT_GT(seqs[i], seqs[i - 1]);
+  unsigned long long frames = 0, datagrams = 0, lost = 0, bursts = 0, burst_lost = 0;
+  const auto at = child.out.find("glove-sim: done");
+  ASSERT_NE(at, std::string::npos) << child.out;
+  ASSERT_EQ(std::sscanf(child.out.c_str() + at, "glove-sim: done frames=%llu datagrams=%llu lost=%llu", &frames,
+                        &datagrams, &lost), 3) << child.out;
+  const auto b = child.out.find("bursts=", at);
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_EQ(std::sscanf(child.out.c_str() + b, "bursts=%llu burst_lost=%llu", &bursts, &burst_lost), 2);
+  EXPECT_EQ(frames, 800u);
+  EXPECT_EQ(lost, burst_lost);
+  EXPECT_GE(bursts, 2u) << child.out;  // mean 8 in 4 s
+  // Datagrams still delayed by a hold when the run ends are not sent (at most a 150 ms spike's 30).
+  EXPECT_LE(datagrams + lost, frames);
+  EXPECT_GE(datagrams + lost + 40, frames);
+  EXPECT_EQ(seqs.size(), datagrams);  // nothing is lost on loopback
+}
+
 TEST(GloveSimProcess, BadInputGivesAClearMessageAndNonZeroExit) {
   struct Case {
     std::vector<std::string> args;
@@ -272,6 +310,14 @@ TEST(GloveSimProcess, BadInputGivesAClearMessageAndNonZeroExit) {
       {{"glove-sim", "--to", "127.0.0.1:9750", "--loss", "1.5"}, 2, "--loss"},
       {{"glove-sim", "--to", "127.0.0.1:9750", "--fingers", "thumb,pinky"}, 2, "unknown finger 'pinky'"},
       {{"glove-sim", "--to", "127.0.0.1:9750", "--bogus"}, 2, "unknown option '--bogus'"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "40"}, 2, "--burst-ms and --burst-every go together"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "2", "--burst-every", "5"}, 2,
+       "--burst-ms: a burst lasts at least one frame period (5 ms at 200 Hz)"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "40", "--burst-every", "0.01"}, 2, "--burst-every: the mean time"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "-3", "--burst-every", "1"}, 2, "--burst-ms: expected a number"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--jitter-profile", "lte"}, 2, "--jitter-profile: expected none or wifi, got 'lte'"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--jitter-profile", "wifi", "--jitter-ms", "5"}, 2,
+       "--jitter-ms and --jitter-profile wifi exclude each other"},
       {{"glove-sim", "--to", "127.0.0.1:9750", "--scenario", "nope"}, 1, "unknown scenario 'nope'"},
       {{"glove-sim", "--to", "no-such-host.invalid:9750", "--duration", "1"}, 1, "cannot resolve"},
   };

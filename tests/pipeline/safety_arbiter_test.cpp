@@ -39,8 +39,10 @@ SafetyInput intent(TimeUs frame_now_us, double fwd, double right = 0, double yaw
 }
 
 TEST(SafetyArbiter, StaleGloveGivesZeroVelocity) {
-  struct Case { TimeUs age_us; bool fresh; };
-  const Case cases[] = {{0, true}, {100 * kMs, true}, {250 * kMs, true}, {251 * kMs, false}, {5000 * kMs, false}};
+  // scale: the glove-gap ramp (1 up to 60 ms, 0 from 130 ms; safety_arbiter_gap_test.cpp).
+  struct Case { TimeUs age_us; bool fresh; double scale; };
+  const Case cases[] = {{0, true, 1.0},         {60 * kMs, true, 1.0},    {100 * kMs, true, 3.0 / 7.0},
+                        {250 * kMs, true, 0.0}, {251 * kMs, false, 0.0}, {5000 * kMs, false, 0.0}};
   for (const Case& c : cases) {
     SafetyArbiter sa;
     const TimeUs now = 10'000 * kMs;
@@ -48,9 +50,9 @@ TEST(SafetyArbiter, StaleGloveGivesZeroVelocity) {
     EXPECT_EQ(o.command.glove_fresh, c.fresh) << c.age_us;
     EXPECT_EQ(o.alarms.glove_stale, !c.fresh) << c.age_us;
     EXPECT_EQ(o.command.motion_enabled, c.fresh) << c.age_us;
-    EXPECT_EQ(o.command.forward_m_s, c.fresh ? 3.0 : 0.0) << c.age_us;
-    EXPECT_EQ(o.command.right_m_s, c.fresh ? -1.0 : 0.0) << c.age_us;
-    EXPECT_EQ(o.command.yaw_rate_deg_s, c.fresh ? 20.0 : 0.0) << c.age_us;
+    EXPECT_DOUBLE_EQ(o.command.forward_m_s, 3.0 * c.scale) << c.age_us;
+    EXPECT_DOUBLE_EQ(o.command.right_m_s, -1.0 * c.scale) << c.age_us;
+    EXPECT_DOUBLE_EQ(o.command.yaw_rate_deg_s, 20.0 * c.scale) << c.age_us;
     EXPECT_EQ(o.command.down_m_s, 0.0) << c.age_us;
   }
   SafetyArbiter sa;  // no intent ever

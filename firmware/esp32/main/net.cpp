@@ -69,8 +69,12 @@ void wifi_start() {
   load_credentials(&wc);
   esp_wifi_set_mode(WIFI_MODE_STA);
   esp_wifi_set_config(WIFI_IF_STA, &wc);
-  esp_wifi_set_ps(WIFI_PS_NONE);  // modem sleep delays haptic commands by up to a DTIM interval
   esp_wifi_start();
+  // No modem sleep (ESP-IDF's station default is WIFI_PS_MIN_MODEM): asleep between DTIM beacons
+  // the radio holds haptic commands at the access point for up to a beacon interval (~100 ms or
+  // more) and delays and bunches our 200 Hz frames, which the console's stale-glove ramp (60 ms)
+  // would see as gaps. Costs battery: see firmware/README.md "Wi-Fi power save".
+  if (esp_wifi_set_ps(WIFI_PS_NONE) != ESP_OK) ESP_LOGE(kTag, "cannot disable Wi-Fi power save");
 }
 
 bool wifi_connected() { return g_events != nullptr && (xEventGroupGetBits(g_events) & kConnectedBit) != 0; }
