@@ -96,6 +96,13 @@ Config session_config(const storage::SessionStore& store, std::int64_t id) {
   Config c = default_config();
   if (snap.is_discarded() || !snap.is_object()) throw std::runtime_error("session " + std::to_string(id) + ": unreadable config snapshot");
   if (snap.contains("config")) {
+    // Recorded before the stale-glove ramp existed: that console zeroed only at stale_after_ms.
+    const nlohmann::json* safety = snap["config"].contains("safety") ? &snap["config"]["safety"] : nullptr;
+    if (safety != nullptr && safety->is_object() && !safety->contains("ramp_after_ms") &&
+        safety->contains("stale_after_ms") && (*safety)["stale_after_ms"].is_number()) {
+      const double stale = (*safety)["stale_after_ms"].get<double>();
+      c.pipeline.arbiter.ramp_after_ms = c.pipeline.arbiter.zero_after_ms = stale;
+    }
     const ConfigErrors errors = apply_json(c, snap["config"]);
     if (!errors.empty()) {
       throw std::runtime_error("session " + std::to_string(id) + ": config snapshot: " + errors.front().field + ": " +
