@@ -28,7 +28,8 @@ TEST(MavlinkCrc, CheckValueOfCrc16Mcrf4xx) {
   EXPECT_EQ(crc, 0x6F91);  // the catalogued check value of CRC-16/MCRF4XX
 }
 
-// The three vectors of REFERENCE.md (sysid 255, compid 190), byte for byte.
+// Three reference frames (sysid 255, compid 190), byte for byte; node-mavlink re-derives them in
+// tests/crosscheck/mavlink_crosscheck.mjs.
 TEST(MavlinkVectors, HeartbeatSeq0) {
   Encoder e(255, 190);
   Heartbeat hb;

@@ -3,7 +3,7 @@
 // Inputs: received datagrams/frames and operator/pipeline requests, each with the console time
 // now_us. Output: poll(now_us) returns the frames to send, finished commands and events. The
 // caller (an Asio adapter) sends the frames and calls poll() again by next_deadline_us() at the
-// latest. Behaviour (DESIGN §6, REFERENCE "Autopilot rules"):
+// latest. Behaviour (docs/mavlink.md, "Ground-station protocol" and "Flight flows"):
 // - HEARTBEAT (GCS: type 6, autopilot 8, state 4) every heartbeat_period_us, from the first poll.
 // - Velocity setpoints (SET_POSITION_TARGET_LOCAL_NED, BODY_NED frame 8, type_mask 1479: vx, vy,
 //   vz and yaw rate together, as ArduCopter wants) every setpoint_period_us and at once on change,
