@@ -28,8 +28,8 @@ TEST(MavlinkCrc, CheckValueOfCrc16Mcrf4xx) {
   EXPECT_EQ(crc, 0x6F91);  // the catalogued check value of CRC-16/MCRF4XX
 }
 
-// Three reference frames (sysid 255, compid 190), byte for byte; node-mavlink re-derives them in
-// tests/crosscheck/mavlink_crosscheck.mjs.
+// Three reference frames (sysid 255, compid 190), byte for byte. Independently, the frames we
+// encode are re-serialized byte for byte by node-mavlink (tests/crosscheck/mavlink_crosscheck.mjs).
 TEST(MavlinkVectors, HeartbeatSeq0) {
   Encoder e(255, 190);
   Heartbeat hb;
