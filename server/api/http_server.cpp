@@ -2,6 +2,7 @@
 #include "api/http_server.hpp"
 
 #include <atomic>
+#include <chrono>
 #include <regex>
 #include <stdexcept>
 #include <thread>
@@ -215,6 +216,11 @@ void HttpServer::start() {
     impl_->port = o.port;
   }
   impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
+  // Until its accept loop runs, cpp-httplib's stop() is lost and listen then never returns (a
+  // console whose later start step failed hung at exit): return only once it is running.
+  for (int i = 0; i < 2000 && !impl_->server.is_running(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
 }
 
 void HttpServer::stop() {
