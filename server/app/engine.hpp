@@ -1,6 +1,6 @@
 // The console engine: one Asio event loop owning the glove socket, the UAV link, the timers, the
-// pipeline and the WebSocket hub (DESIGN §3). HTTP handlers run elsewhere and hand their work to
-// the loop with call().
+// pipeline and the WebSocket hub (docs/architecture.md, "Threads"). HTTP handlers run elsewhere
+// and hand their work to the loop with call().
 #pragma once
 
 #include <chrono>

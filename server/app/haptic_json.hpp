@@ -1,4 +1,4 @@
-// The console -> glove haptic datagram (DESIGN §5): {"v":1,"type":"haptic","seq":..,"level":..,...}.
+// The console -> glove haptic datagram (docs/protocol.md): {"v":1,"type":"haptic","seq":..,"level":..,...}.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// REST routes of `g2u serve` (DESIGN §7, docs/api.md): JSON in and out, work handed to the loop.
+// REST routes of `g2u serve` (docs/api.md): JSON in and out, work handed to the loop.
 #pragma once
 
 namespace g2u::api {

@@ -1,4 +1,4 @@
-// UDP socket the console receives glove frames on and sends haptic datagrams from (DESIGN §5).
+// UDP socket the console receives glove frames on and sends haptic datagrams from (docs/protocol.md).
 #pragma once
 
 #include <array>

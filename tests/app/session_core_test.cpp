@@ -69,27 +69,6 @@ Output run(const std::vector<test::RecordedDatagram>& datagrams, const Config& c
 
 bool same_bits(const void* a, const void* b, std::size_t n) { return std::memcmp(a, b, n) == 0; }
 
-TEST(SessionCore, SameInputsGiveBitIdenticalOutputs) {
-  const auto datagrams = test::scenario_datagrams("flight", 30.0);
-  ASSERT_GT(datagrams.size(), 5000u);
-  const Output a = run(datagrams, default_config());
-  const Output b = run(datagrams, default_config());
-  ASSERT_EQ(a.commands.size(), b.commands.size());
-  ASSERT_EQ(a.haptics.size(), b.haptics.size());
-  for (std::size_t i = 0; i < a.commands.size(); ++i) {
-    const FlightCommand& x = a.commands[i];
-    const FlightCommand& y = b.commands[i];
-    ASSERT_TRUE(same_bits(&x.forward_m_s, &y.forward_m_s, sizeof(double)) &&
-                same_bits(&x.right_m_s, &y.right_m_s, sizeof(double)) &&
-                same_bits(&x.yaw_rate_deg_s, &y.yaw_rate_deg_s, sizeof(double)) &&
-                same_bits(&x.down_m_s, &y.down_m_s, sizeof(double)) && x.motion_enabled == y.motion_enabled)
-        << "command " << i;
-  }
-  for (std::size_t i = 0; i < a.poses.size(); ++i) {
-    ASSERT_TRUE(same_bits(&a.poses[i].wrist_q, &b.poses[i].wrist_q, sizeof(Quat))) << "pose " << i;
-  }
-}
-
 void expect_identical(const Output& a, const Output& b) {
   ASSERT_EQ(a.commands.size(), b.commands.size());
   ASSERT_EQ(a.haptics.size(), b.haptics.size());
@@ -115,6 +94,12 @@ void expect_identical(const Output& a, const Output& b) {
                 a.poses[i].reference_set == b.poses[i].reference_set)
         << "pose " << i;
   }
+}
+
+TEST(SessionCore, SameInputsGiveBitIdenticalOutputs) {
+  const auto datagrams = test::scenario_datagrams("flight", 30.0);
+  ASSERT_GT(datagrams.size(), 5000u);
+  expect_identical(run(datagrams, default_config()), run(datagrams, default_config()));
 }
 
 // Issue 10: a session boundary mid-flight changes nothing the flight depends on. The state saved

@@ -1,4 +1,4 @@
-// Payload layouts of the messages in messages.hpp (byte offsets as in ../shared/REFERENCE.md).
+// Payload layouts of the messages in messages.hpp (byte offsets as in docs/mavlink.md, "Messages").
 #include "uav/mavlink/messages.hpp"
 
 #include <algorithm>
