@@ -1,4 +1,5 @@
-// Per-IMU calibration (mounting, gyro bias, acc offset/scale, magnetometer hard/soft iron) and its application.
+// Per-IMU calibration (mounting, gyro bias, acc offset/scale, magnetometer hard/soft iron) and its
+// application.
 #pragma once
 
 #include <array>
@@ -40,7 +41,7 @@ struct NeutralPose {
 
 /// Everything the calibration wizard produces for one glove.
 struct GloveCalibration {
-  std::array<ImuCalibration, kImuCount> imu{};     ///< indexed by index_of(ImuId)
+  std::array<ImuCalibration, kImuCount> imu{};      ///< indexed by index_of(ImuId)
   std::array<FingerRange, kFingerCount> fingers{};  ///< thumb..little
   NeutralPose neutral;
 };

@@ -1,4 +1,5 @@
-// Calibration solvers: pure functions over recorded samples, each returns a result with a quality or a refusal.
+// Calibration solvers: pure functions over recorded samples, each returns a result with a quality or a
+// refusal.
 #pragma once
 
 #include <array>
@@ -34,21 +35,23 @@ struct SolveResult {
 /// movement checks judge the signals below the tremor band, and the bias is the window mean
 /// whatever the tremor (it has zero mean).
 struct GyroBiasParams {
-  std::size_t min_samples = 100;     ///< fewer samples: too_few_samples. Default 100 (1 s at 100 Hz).
+  std::size_t min_samples = 100;  ///< fewer samples: too_few_samples. Default 100 (1 s at 100 Hz).
   /// Rate of the samples, Hz: sets the low-pass and the rotation integral (the wizard passes the
   /// measured rate). Default 100 Hz.
   double sample_rate_hz = 100.0;
   /// Cut-off of the low-pass (two first-order stages) applied before the std-dev checks, Hz; below
   /// the tremor band. 0 = raw samples. Default 2 Hz.
   double tremor_cutoff_hz = 2.0;
-  double max_gyro_std_deg_s = 1.0;   ///< per-axis std-dev of the low-passed gyro above this: moving. Default 1 deg/s.
-  double max_acc_std_g = 0.02;       ///< per-axis std-dev of the low-passed acc above this: moving. Default 0.02 g.
+  double max_gyro_std_deg_s =
+      1.0;  ///< per-axis std-dev of the low-passed gyro above this: moving. Default 1 deg/s.
+  double max_acc_std_g =
+      0.02;  ///< per-axis std-dev of the low-passed acc above this: moving. Default 0.02 g.
   /// The hand turned: largest angle of the integrated rate (window mean removed) from the start
   /// of the window above this: moving (a slow sway the std-dev check misses). A resting hand
   /// turns well under 1 deg (tremor ~0.2 deg); the glove's own boot zero-offset, applied ~1 s
   /// after power-up, shifts the mean rate once and reads as ~2 deg over 5 s. Default 5 deg.
   double max_rotation_deg = 5.0;
-  double max_bias_deg_s = 30.0;      ///< |bias| component above this: bias_implausible. Default 30 deg/s.
+  double max_bias_deg_s = 30.0;  ///< |bias| component above this: bias_implausible. Default 30 deg/s.
 };
 
 /// Mean gyro over a still window of raw samples (sensor frame). quality = RMS over axes of the
@@ -64,7 +67,8 @@ struct NeutralPoseParams {
 
 /// Average orientation of a still window (Markley's quaternion average: the principal eigenvector of
 /// sum q q^T, so q and -q count the same). quality = RMS angle to the mean, deg.
-SolveResult<Quat> solve_neutral_pose(std::span<const Quat> orientations, const NeutralPoseParams& params = {});
+SolveResult<Quat> solve_neutral_pose(std::span<const Quat> orientations,
+                                     const NeutralPoseParams& params = {});
 
 // ---- Magnetometer hard/soft iron --------------------------------------------------------------
 
@@ -84,17 +88,18 @@ struct MagFitParams {
 };
 
 struct MagCalibration {
-  Vec3 hard_iron_uT;                                    ///< ellipsoid centre, uT
+  Vec3 hard_iron_uT;                                           ///< ellipsoid centre, uT
   std::array<double, 9> soft_iron{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< symmetric, row-major: maps onto the sphere
-  double field_uT = 0.0;                                ///< radius of the corrected sphere, uT
-  double coverage = 0.0;                                ///< fraction of direction cells visited, 0..1
+  double field_uT = 0.0;                                       ///< radius of the corrected sphere, uT
+  double coverage = 0.0;                                       ///< fraction of direction cells visited, 0..1
 };
 
 /// General ellipsoid least-squares fit (algebraic, on centred and scaled data), then
 /// soft_iron = field * sqrtm(M) for the fitted (x - c)^T M (x - c) = 1, so that
 /// |soft_iron (raw - hard_iron)| = field. The symmetric soft iron is returned: any rotation of it
 /// fits the data equally, the mounting carries the rotation. quality = RMS radial residual, uT.
-SolveResult<MagCalibration> solve_mag_ellipsoid(std::span<const Vec3> mag_uT, const MagFitParams& params = {});
+SolveResult<MagCalibration> solve_mag_ellipsoid(std::span<const Vec3> mag_uT,
+                                                const MagFitParams& params = {});
 
 // ---- Finger open/closed range -----------------------------------------------------------------
 

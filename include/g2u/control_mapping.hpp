@@ -61,7 +61,9 @@ class ControlMapping {
   /// Shaped axis output in -1..1 (0 inside the deadzone, 0 for a non-finite angle).
   static double shape(double angle_deg, const AxisShape& axis);
   /// True when the angle is outside the axis deadzone.
-  static bool outside(double angle_deg, const AxisShape& axis) { return std::fabs(angle_deg) > axis.deadzone_deg; }
+  static bool outside(double angle_deg, const AxisShape& axis) {
+    return std::fabs(angle_deg) > axis.deadzone_deg;
+  }
 
  private:
   ControlMappingParams params_;

@@ -22,12 +22,12 @@ struct InputLimits {
 
 /// What the screening rejected, cumulative since construction or reset.
 struct EstimatorCounters {
-  std::uint64_t updates = 0;        ///< samples that were integrated
-  std::uint64_t nonfinite = 0;      ///< skipped: NaN or inf in gyro, acc or dt
-  std::uint64_t bad_dt = 0;         ///< skipped: dt <= 0 or dt > max_dt_s
-  std::uint64_t saturated = 0;      ///< integrated without accelerometer correction (saturation)
-  std::uint64_t mag_nonfinite = 0;  ///< mag flagged present but not finite or beyond mag_max_uT: 6-axis
-  std::uint64_t numeric_resets = 0; ///< the state went non-finite (never expected) and was reset
+  std::uint64_t updates = 0;         ///< samples that were integrated
+  std::uint64_t nonfinite = 0;       ///< skipped: NaN or inf in gyro, acc or dt
+  std::uint64_t bad_dt = 0;          ///< skipped: dt <= 0 or dt > max_dt_s
+  std::uint64_t saturated = 0;       ///< integrated without accelerometer correction (saturation)
+  std::uint64_t mag_nonfinite = 0;   ///< mag flagged present but not finite or beyond mag_max_uT: 6-axis
+  std::uint64_t numeric_resets = 0;  ///< the state went non-finite (never expected) and was reset
 };
 
 /// How one sample may be used.

@@ -63,12 +63,12 @@ struct FingerFilterCounters {
 /// Everything that evolves in the finger filter.
 struct FingerFilterState {
   struct Finger {
-    bool initialised = false;       ///< flex_deg holds an estimate
-    bool present = false;           ///< reported presence
-    std::uint64_t last_t_us = 0;    ///< glove time of the last accepted sample
-    double flex_deg = 0.0;          ///< current flexion estimate, deg, in (-180, 180]
-    double flex_rate_deg_s = 0.0;   ///< last relative flexion rate, deg/s
-    bool restart_pending = false;   ///< re-initialise from the accelerometer at the next sample
+    bool initialised = false;      ///< flex_deg holds an estimate
+    bool present = false;          ///< reported presence
+    std::uint64_t last_t_us = 0;   ///< glove time of the last accepted sample
+    double flex_deg = 0.0;         ///< current flexion estimate, deg, in (-180, 180]
+    double flex_rate_deg_s = 0.0;  ///< last relative flexion rate, deg/s
+    bool restart_pending = false;  ///< re-initialise from the accelerometer at the next sample
   };
   std::array<Finger, kFingerCount> fingers{};
   FingerFilterCounters counters;

@@ -43,8 +43,8 @@ struct DecoderLimits {
   /// Per-component |mag| limit, uT. Default 4912: the AK8963 range, which the firmware encoder clamps
   /// to, so a saturated magnetometer is not a reject (the brief's 4900 would drop saturated frames).
   double max_abs_mag_uT = 4912.0;
-  double max_bat_v = 10.0;                ///< bat_v must be in [0, max_bat_v], V. Default 10.
-  std::size_t max_glove_id_chars = 32;    ///< glove id length limit, characters. Default 32.
+  double max_bat_v = 10.0;              ///< bat_v must be in [0, max_bat_v], V. Default 10.
+  std::size_t max_glove_id_chars = 32;  ///< glove id length limit, characters. Default 32.
 };
 
 /// Decodes protocol v1 datagrams. Holds reusable parse buffers (no allocation per frame once warm);

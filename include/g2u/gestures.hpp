@@ -87,14 +87,14 @@ struct GesturesState {
   // Flick detector.
   DebouncedLevel flick;
   enum class Flick : std::uint8_t { unarmed, armed, in_flick } flick_phase = Flick::unarmed;
-  bool flick_reached_closed = false;     ///< the flick in progress reached the closed level
-  std::uint64_t flick_start_us = 0;      ///< when the flick in progress left the open level
-  bool pending_first = false;            ///< one flick done, waiting for a second
-  std::uint64_t pending_end_us = 0;      ///< when the pending flick ended
-  bool second_flick = false;             ///< the flick in progress is the second of a pair
-  std::uint64_t rejected = 0;            ///< frames with a non-monotonic time stamp (ignored)
-  std::uint64_t suppressed = 0;          ///< frames under Finger Lock
-  std::uint64_t absent = 0;              ///< frames with a needed finger absent
+  bool flick_reached_closed = false;  ///< the flick in progress reached the closed level
+  std::uint64_t flick_start_us = 0;   ///< when the flick in progress left the open level
+  bool pending_first = false;         ///< one flick done, waiting for a second
+  std::uint64_t pending_end_us = 0;   ///< when the pending flick ended
+  bool second_flick = false;          ///< the flick in progress is the second of a pair
+  std::uint64_t rejected = 0;         ///< frames with a non-monotonic time stamp (ignored)
+  std::uint64_t suppressed = 0;       ///< frames under Finger Lock
+  std::uint64_t absent = 0;           ///< frames with a needed finger absent
 };
 
 class Gestures {
@@ -111,7 +111,8 @@ class Gestures {
   void reset() { state_ = {}; }
 
   /// Raw level of a finger set: unknown when a finger of the mask is absent or the mask is empty.
-  static ClosureLevel level_of(const HandPose& pose, unsigned mask, double open_closure, double close_closure);
+  static ClosureLevel level_of(const HandPose& pose, unsigned mask, double open_closure,
+                               double close_closure);
   /// The gesture being recognised right now, for the operator's display: "altitude_step" while a
   /// flick is under way or waiting for a possible second one, "gripper_close" / "gripper_open"
   /// while the fingers hold the other grip level but not yet long enough; nullptr otherwise.

@@ -50,17 +50,17 @@ struct HapticPolicyParams {
 };
 
 struct HapticDecision {
-  HapticCue cue;            ///< what the glove should be doing now
-  bool send = false;        ///< send cue to the glove now (changed, or refresh due)
-  int speed_level = 0;      ///< 0..3 from the speed alone (kept while the link is lost: 0)
-  bool link_lost = false;   ///< the cue is the link-lost cue
+  HapticCue cue;           ///< what the glove should be doing now
+  bool send = false;       ///< send cue to the glove now (changed, or refresh due)
+  int speed_level = 0;     ///< 0..3 from the speed alone (kept while the link is lost: 0)
+  bool link_lost = false;  ///< the cue is the link-lost cue
 };
 
 struct HapticPolicyState {
-  int level = 0;               ///< current speed level 0..3
-  TimeUs level_since_us = 0;   ///< console time the current level began
+  int level = 0;              ///< current speed level 0..3
+  TimeUs level_since_us = 0;  ///< console time the current level began
   bool have_sent = false;
-  HapticCue last_sent;         ///< the last cue the app was told to send
+  HapticCue last_sent;  ///< the last cue the app was told to send
   TimeUs last_send_us = 0;
   std::uint64_t rejected = 0;  ///< telemetry with a non-finite speed (level kept)
 };

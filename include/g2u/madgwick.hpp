@@ -32,11 +32,11 @@ struct MadgwickParams {
 
 /// Everything that evolves; get/set it to save, restore and replay.
 struct MadgwickState {
-  Quat q_nwu;                 ///< sensor-to-earth, earth frame NWU, unit, scalar first
-  bool initialised = false;   ///< the first trusted sample was seen (init_from_first_sample)
+  Quat q_nwu;                ///< sensor-to-earth, earth frame NWU, unit, scalar first
+  bool initialised = false;  ///< the first trusted sample was seen (init_from_first_sample)
   /// Heading re-alignment made by the latest update or reacquire (earth turned about up, + ccw), rad.
   double heading_step_rad = 0.0;
-  EstimatorCounters counters; ///< what the screening rejected
+  EstimatorCounters counters;  ///< what the screening rejected
 };
 
 class Madgwick {

@@ -60,13 +60,13 @@ struct SequenceStats {
 class Pipeline {
  public:
   struct FrameOutput {
-    bool used = false;    ///< false: dropped (duplicate or late), nothing else below is set
+    bool used = false;  ///< false: dropped (duplicate or late), nothing else below is set
     SeqVerdict seq;
     GloveFrame filtered;  ///< after the median filter, before calibration (the wizard's input)
     GloveFrame calibrated;
     HandPose pose;
     GestureEvents gestures;
-    FlightIntent intent;  ///< zero velocities while hold_latched or reacquiring
+    FlightIntent intent;       ///< zero velocities while hold_latched or reacquiring
     bool reacquiring = false;  ///< the wrist estimate was re-acquired and is not trusted yet
   };
   struct Decision {

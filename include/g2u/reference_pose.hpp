@@ -46,18 +46,18 @@ struct ReferencePoseParams {
 
 /// Input of one step, from one glove frame.
 struct ReferencePoseInput {
-  std::uint64_t t_us = 0;          ///< glove time of the frame
-  Quat wrist_q;                    ///< wrist estimate, hand -> earth (ENU), unit
-  Vec3 wrist_rate_deg_s;           ///< calibrated wrist gyro, hand frame, deg/s
-  Vec3 wrist_bias_deg_s;           ///< the estimator's gyro bias estimate (subtracted for the still test), deg/s
+  std::uint64_t t_us = 0;  ///< glove time of the frame
+  Quat wrist_q;            ///< wrist estimate, hand -> earth (ENU), unit
+  Vec3 wrist_rate_deg_s;   ///< calibrated wrist gyro, hand frame, deg/s
+  Vec3 wrist_bias_deg_s;   ///< the estimator's gyro bias estimate (subtracted for the still test), deg/s
   /// The wrist estimator re-aligned its heading frame in this step (earth turned about up by this,
   /// + counter-clockwise; WristEstimator::heading_step_rad), rad: the reference turns with it, so
   /// the relative attitude does not jump. Default 0.
   double heading_step_rad = 0.0;
   std::array<FingerState, kFingerCount> fingers{};  ///< from the finger filter, copied to the pose
-  std::uint32_t btn = 0;           ///< glove button bits; a rising bit 0 resets the pose
-  bool reset_requested = false;    ///< console's Reset pose (one shot, e.g. POST /api/pose/reset)
-  bool motion_requested = false;   ///< optional: the latest FlightIntent requests motion
+  std::uint32_t btn = 0;                            ///< glove button bits; a rising bit 0 resets the pose
+  bool reset_requested = false;   ///< console's Reset pose (one shot, e.g. POST /api/pose/reset)
+  bool motion_requested = false;  ///< optional: the latest FlightIntent requests motion
   /// The wrist estimate is being re-acquired after a gap or a disagreement (Pipeline, Reacquisition):
   /// a Finger Lock engaged when frames stopped stays engaged and its hold-off counts from the last
   /// such frame (the first time the hand is seen at neutral), and Zero-back pauses. Default false.
@@ -72,25 +72,25 @@ struct HandAttitude {
 };
 
 struct ReferencePoseCounters {
-  std::uint64_t rejected_q = 0;   ///< non-finite or non-unit wrist_q: neutral pose, lock engaged
-  std::uint64_t resets = 0;       ///< reference captured (button, request or set_reference)
-  double zero_back_total_deg = 0.0;  ///< total angle Zero-back has moved the reference
+  std::uint64_t rejected_q = 0;         ///< non-finite or non-unit wrist_q: neutral pose, lock engaged
+  std::uint64_t resets = 0;             ///< reference captured (button, request or set_reference)
+  double zero_back_total_deg = 0.0;     ///< total angle Zero-back has moved the reference
   std::uint64_t heading_reanchors = 0;  ///< reference turned with an estimator heading re-alignment
 };
 
 /// Everything that evolves in the reference pose.
 struct ReferencePoseState {
   bool reference_set = false;
-  Quat ref_q;                        ///< the neutral orientation, hand -> earth
-  bool have_frame = false;           ///< last_t_us and last_btn are valid
+  Quat ref_q;               ///< the neutral orientation, hand -> earth
+  bool have_frame = false;  ///< last_t_us and last_btn are valid
   std::uint64_t last_t_us = 0;
   std::uint32_t last_btn = 0;
-  bool still = false;                ///< filtered rate below the still threshold now
-  bool still_filter_set = false;     ///< the still low-pass holds a value (restarts after a gap)
-  Vec3 still_lp1_deg_s;              ///< first low-pass stage of the bias-corrected rate
-  Vec3 still_lp2_deg_s;              ///< second stage: the rate the still test judges
-  std::uint64_t still_since_us = 0;  ///< glove time the current still period began
-  bool lock_holdoff = false;         ///< a hold-off is running since last_motion_t_us
+  bool still = false;                  ///< filtered rate below the still threshold now
+  bool still_filter_set = false;       ///< the still low-pass holds a value (restarts after a gap)
+  Vec3 still_lp1_deg_s;                ///< first low-pass stage of the bias-corrected rate
+  Vec3 still_lp2_deg_s;                ///< second stage: the rate the still test judges
+  std::uint64_t still_since_us = 0;    ///< glove time the current still period began
+  bool lock_holdoff = false;           ///< a hold-off is running since last_motion_t_us
   std::uint64_t last_motion_t_us = 0;  ///< last frame with the wrist outside the deadzone
   ReferencePoseCounters counters;
 };
@@ -104,7 +104,10 @@ class ReferencePose {
 
   /// Sets the reference explicitly (e.g. restored from calibration).
   void set_reference(Quat ref_q);
-  void clear_reference() { state_.reference_set = false; state_.ref_q = Quat{}; }
+  void clear_reference() {
+    state_.reference_set = false;
+    state_.ref_q = Quat{};
+  }
 
   const ReferencePoseParams& params() const { return params_; }
   void set_params(const ReferencePoseParams& params) { params_ = params; }

@@ -114,57 +114,57 @@ struct LowPassState {
 
 /// Coefficients derived once from the params and a sample period.
 struct RobustEstimatorCoefficients {
-  double dt_s = 0.0;             ///< the sample period they were computed for
-  LowPassCoefficients acc_lp;    ///< tau_acc_s
-  LowPassCoefficients rest_lp;   ///< rest_filter_tau_s
+  double dt_s = 0.0;              ///< the sample period they were computed for
+  LowPassCoefficients acc_lp;     ///< tau_acc_s
+  LowPassCoefficients rest_lp;    ///< rest_filter_tau_s
   LowPassCoefficients tremor_lp;  ///< rest_tremor_cutoff_hz (pass-through when 0)
-  double k_mag = 0.0;            ///< heading correction gain per sample
-  double k_mag_bias = 0.0;       ///< vertical bias integral gain per sample, dt / mag_bias_time_s
-  double k_mag_ref = 0.0;        ///< reference norm/dip follower gain per sample
-  double k_mag_current = 0.0;    ///< current norm/dip low-pass gain per sample
-  double bias_p0 = 0.0;          ///< initial bias variance, (rad/s)^2
-  double bias_v = 0.0;           ///< bias process variance per sample, (rad/s)^2
-  double bias_r_motion = 0.0;    ///< motion measurement variance, (rad/s)^2
-  double bias_r_rest = 0.0;      ///< rest measurement variance, (rad/s)^2
+  double k_mag = 0.0;             ///< heading correction gain per sample
+  double k_mag_bias = 0.0;        ///< vertical bias integral gain per sample, dt / mag_bias_time_s
+  double k_mag_ref = 0.0;         ///< reference norm/dip follower gain per sample
+  double k_mag_current = 0.0;     ///< current norm/dip low-pass gain per sample
+  double bias_p0 = 0.0;           ///< initial bias variance, (rad/s)^2
+  double bias_v = 0.0;            ///< bias process variance per sample, (rad/s)^2
+  double bias_r_motion = 0.0;     ///< motion measurement variance, (rad/s)^2
+  double bias_r_rest = 0.0;       ///< rest measurement variance, (rad/s)^2
 };
 
 /// Magnetometer status, as reported to the console.
 enum class MagStatus : std::uint8_t {
-  absent,       ///< no magnetometer data (or use_mag false): 6-axis
-  learning,     ///< no reference field yet: heading not corrected yet
-  ok,           ///< field matches the reference: heading corrected
-  disturbed,    ///< field differs from the reference: heading held by the gyro
-  unusable,     ///< disturbed longer than mag_unusable_time_s: 6-axis until a usable field returns
+  absent,     ///< no magnetometer data (or use_mag false): 6-axis
+  learning,   ///< no reference field yet: heading not corrected yet
+  ok,         ///< field matches the reference: heading corrected
+  disturbed,  ///< field differs from the reference: heading held by the gyro
+  unusable,   ///< disturbed longer than mag_unusable_time_s: 6-axis until a usable field returns
 };
 
 /// Everything that evolves; get/set it to save, restore and replay.
 struct RobustEstimatorState {
-  Quat q_gyr;              ///< sensor -> I, gyro strapdown
-  Quat q_acc;              ///< I -> E', inclination correction
-  double delta_rad = 0.0;  ///< heading offset E' -> E about up (+ counter-clockwise)
-  Vec3 bias_rad_s;         ///< gyro bias estimate, sensor frame
-  std::array<double, 9> bias_p{};  ///< bias covariance, (rad/s)^2, row-major; 0 = not set up
-  LowPassState<3> acc_lp;          ///< acc in I, g
-  LowPassState<12> motion_lp;      ///< rotation matrix S -> E' (9) and R * bias (3)
+  Quat q_gyr;                          ///< sensor -> I, gyro strapdown
+  Quat q_acc;                          ///< I -> E', inclination correction
+  double delta_rad = 0.0;              ///< heading offset E' -> E about up (+ counter-clockwise)
+  Vec3 bias_rad_s;                     ///< gyro bias estimate, sensor frame
+  std::array<double, 9> bias_p{};      ///< bias covariance, (rad/s)^2, row-major; 0 = not set up
+  LowPassState<3> acc_lp;              ///< acc in I, g
+  LowPassState<12> motion_lp;          ///< rotation matrix S -> E' (9) and R * bias (3)
   Vec3 last_acc_earth{0.0, 0.0, 1.0};  ///< low-passed acc direction in E' before the correction
 
-  LowPassState<3> rest_gyr_lp;  ///< raw gyro, rad/s
-  LowPassState<3> rest_acc_lp;  ///< acc, g
+  LowPassState<3> rest_gyr_lp;    ///< raw gyro, rad/s
+  LowPassState<3> rest_acc_lp;    ///< acc, g
   LowPassState<3> tremor_gyr_lp;  ///< raw gyro below the tremor band, rad/s
   LowPassState<3> tremor_acc_lp;  ///< acc below the tremor band, g
-  double rest_time_s = 0.0;     ///< time the rest conditions have held
-  bool rest = false;            ///< at rest now
+  double rest_time_s = 0.0;       ///< time the rest conditions have held
+  bool rest = false;              ///< at rest now
 
-  bool mag_seen = false;            ///< the current norm/dip filter is initialised
-  double mag_norm_uT = 0.0;         ///< low-passed field norm
-  double mag_dip_rad = 0.0;         ///< low-passed dip angle (+ up)
+  bool mag_seen = false;     ///< the current norm/dip filter is initialised
+  double mag_norm_uT = 0.0;  ///< low-passed field norm
+  double mag_dip_rad = 0.0;  ///< low-passed dip angle (+ up)
   bool mag_ref_set = false;
   double mag_ref_norm_uT = 0.0;
   double mag_ref_dip_rad = 0.0;
-  double mag_cand_norm_uT = 0.0;    ///< candidate for a new reference
+  double mag_cand_norm_uT = 0.0;  ///< candidate for a new reference
   double mag_cand_dip_rad = 0.0;
-  double mag_cand_time_s = 0.0;     ///< time the candidate stayed consistent (while turning)
-  bool mag_disturbed = true;        ///< true until a reference exists
+  double mag_cand_time_s = 0.0;  ///< time the candidate stayed consistent (while turning)
+  bool mag_disturbed = true;     ///< true until a reference exists
   double mag_undisturbed_time_s = 0.0;
   double mag_disturbed_time_s = 0.0;  ///< length of the current disturbance
   double mag_recovery_time_s = 0.0;   ///< remaining time of faster correction after a disturbance
@@ -173,11 +173,11 @@ struct RobustEstimatorState {
   /// with tau_mag so they match the age of the heading correction (vertical bias from the mag).
   std::array<double, 4> mag_bias_lp{};
   bool mag_bias_lp_set = false;
-  bool heading_output = false;        ///< an orientation with a heading has been returned
-  double heading_step_rad = 0.0;      ///< heading re-alignment made by the latest update (+ ccw)
+  bool heading_output = false;           ///< an orientation with a heading has been returned
+  double heading_step_rad = 0.0;         ///< heading re-alignment made by the latest update (+ ccw)
   std::uint64_t heading_alignments = 0;  ///< re-alignments after the first output
   MagStatus mag_status = MagStatus::absent;
-  double mag_elapsed_s = 0.0;         ///< time since the previous magnetometer sample
+  double mag_elapsed_s = 0.0;  ///< time since the previous magnetometer sample
 
   double coeff_dt_s = 0.0;  ///< sample period the coefficients were computed for (0: not yet)
   double dt_avg_s = 0.0;    ///< running average of dt; coefficients follow it when it drifts > 10 %

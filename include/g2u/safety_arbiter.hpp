@@ -61,24 +61,24 @@ struct SafetyArbiterParams {
 
 /// The latest operator intent and the frame it came from.
 struct SafetyInput {
-  bool has_intent = false;        ///< an intent has been produced since start
-  FlightIntent intent;            ///< from the control mapping
-  std::uint64_t glove_t_us = 0;   ///< glove time of the intent's frame
-  TimeUs frame_now_us = 0;        ///< console time that frame was received
-  bool reference_set = false;     ///< HandPose::reference_set of that frame
+  bool has_intent = false;       ///< an intent has been produced since start
+  FlightIntent intent;           ///< from the control mapping
+  std::uint64_t glove_t_us = 0;  ///< glove time of the intent's frame
+  TimeUs frame_now_us = 0;       ///< console time that frame was received
+  bool reference_set = false;    ///< HandPose::reference_set of that frame
 };
 
 /// Conditions the app must show (dashboard, glove) and act on.
 struct SafetyAlarms {
-  bool glove_stale = false;             ///< no fresh glove data: hovering
-  bool glove_gap = false;               ///< fresh, but older than ramp_after_ms: velocity ramped down (or zero)
-  double gap_scale = 1.0;               ///< factor on forward, right, yaw rate: 1 unchanged .. 0 (0 when stale)
-  bool stale_action_requested = false;  ///< stale longer than stale_action_after_ms while flying
-  bool stale_action_edge = false;       ///< stale_action_requested became true in this update
+  bool glove_stale = false;  ///< no fresh glove data: hovering
+  bool glove_gap = false;    ///< fresh, but older than ramp_after_ms: velocity ramped down (or zero)
+  double gap_scale = 1.0;    ///< factor on forward, right, yaw rate: 1 unchanged .. 0 (0 when stale)
+  bool stale_action_requested = false;           ///< stale longer than stale_action_after_ms while flying
+  bool stale_action_edge = false;                ///< stale_action_requested became true in this update
   StaleAction stale_action = StaleAction::hold;  ///< which action (from the params)
-  bool uav_link_lost = false;           ///< telemetry too old or link_ok false
-  bool limited = false;                 ///< the intent was clamped to a limit
-  bool rejected_input = false;          ///< the intent was non-finite and replaced by zero
+  bool uav_link_lost = false;                    ///< telemetry too old or link_ok false
+  bool limited = false;                          ///< the intent was clamped to a limit
+  bool rejected_input = false;                   ///< the intent was non-finite and replaced by zero
 };
 
 struct SafetyOutput {
@@ -87,10 +87,10 @@ struct SafetyOutput {
 };
 
 struct SafetyArbiterState {
-  bool have_applied = false;           ///< a frame's actions were applied
+  bool have_applied = false;  ///< a frame's actions were applied
   std::uint64_t applied_glove_t_us = 0;
   TimeUs applied_frame_now_us = 0;
-  bool target_valid = false;           ///< altitude_target_m is in use
+  bool target_valid = false;  ///< altitude_target_m is in use
   double altitude_target_m = 0.0;
   bool stale_action_active = false;
   std::uint64_t rejected_intents = 0;  ///< non-finite intents (per frame)
@@ -126,7 +126,14 @@ class SafetyArbiter {
   SafetyArbiterState state_;
 };
 
-enum class TakeoffRefusal : std::uint8_t { none, no_reference, glove_stale, uav_link_lost, already_flying, altitude_out_of_limits };
+enum class TakeoffRefusal : std::uint8_t {
+  none,
+  no_reference,
+  glove_stale,
+  uav_link_lost,
+  already_flying,
+  altitude_out_of_limits
+};
 
 struct TakeoffCheck {
   bool allowed = false;

@@ -1,4 +1,5 @@
-// Classifies glove frames by seq (uint32, wraps) and t_us: in order, gap, duplicate, late, clock jump, restart.
+// Classifies glove frames by seq (uint32, wraps) and t_us: in order, gap, duplicate, late, clock jump,
+// restart.
 #pragma once
 
 #include <array>
@@ -48,16 +49,16 @@ inline constexpr std::size_t kMaxRateWindow = 256;
 /// Per-class counters and loss totals since reset.
 struct SequenceCounters {
   std::array<std::uint64_t, kSeqClassCount> by_class{};
-  std::uint64_t lost_frames = 0;      ///< sum of the gaps (frames that never arrived in order)
-  std::uint64_t late_recovered = 0;   ///< of those, frames that arrived later (reordered)
+  std::uint64_t lost_frames = 0;     ///< sum of the gaps (frames that never arrived in order)
+  std::uint64_t late_recovered = 0;  ///< of those, frames that arrived later (reordered)
   std::uint64_t count(SeqClass c) const { return by_class[static_cast<std::size_t>(c)]; }
 };
 
 /// Everything that evolves (get/set/reset for save, restore and replay).
 struct SequenceTrackerState {
   bool started = false;
-  std::uint32_t newest_seq = 0;   ///< highest accepted seq (serial-number order)
-  std::uint64_t newest_t_us = 0;  ///< t_us of that frame
+  std::uint32_t newest_seq = 0;     ///< highest accepted seq (serial-number order)
+  std::uint64_t newest_t_us = 0;    ///< t_us of that frame
   std::uint64_t received_mask = 0;  ///< bit i: seq newest_seq - i was received (bit 0 = newest)
   // Restart candidate (a run of frames far behind the newest).
   std::uint32_t candidate_count = 0;
@@ -75,10 +76,10 @@ struct SequenceTrackerState {
 /// The verdict on one frame.
 struct SeqVerdict {
   SeqClass cls = SeqClass::first;
-  bool accept = false;          ///< true: pass the frame on; false: drop it (late or duplicate)
-  bool time_restart = false;    ///< accepted but do not integrate across it (first, clock_jump, restart)
-  std::uint32_t lost = 0;       ///< frames missing just before this one (gap size - 1)
-  std::uint64_t dt_us = 0;      ///< t_us since the previous accepted frame; 0 when time_restart or dropped
+  bool accept = false;        ///< true: pass the frame on; false: drop it (late or duplicate)
+  bool time_restart = false;  ///< accepted but do not integrate across it (first, clock_jump, restart)
+  std::uint32_t lost = 0;     ///< frames missing just before this one (gap size - 1)
+  std::uint64_t dt_us = 0;    ///< t_us since the previous accepted frame; 0 when time_restart or dropped
 };
 
 /// Sequence tracking stage. Pure: driven by the frame's seq and t_us only.

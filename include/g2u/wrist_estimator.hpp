@@ -141,8 +141,8 @@ struct ReacquisitionState {
 struct ReacquisitionStep {
   /// Re-initialise: WristEstimator::reacquire with this frame's sample, its acc replaced by up.
   bool reinitialise = false;
-  Vec3 up;                    ///< the measured up to re-initialise from, sensor frame, unit
-  bool reacquiring = false;   ///< the estimate is not trusted yet: no motion, Finger Lock held
+  Vec3 up;                   ///< the measured up to re-initialise from, sensor frame, unit
+  bool reacquiring = false;  ///< the estimate is not trusted yet: no motion, Finger Lock held
 };
 
 /// Watches the wrist estimate against the accelerometer. Pure: glove time only.

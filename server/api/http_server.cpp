@@ -18,8 +18,7 @@ std::optional<std::string> HttpRequest::query_value(const std::string& key) cons
   return it->second;
 }
 
-HttpResponse json_error(int status, std::string_view code, std::string_view message,
-                        std::string_view field) {
+HttpResponse json_error(int status, std::string_view code, std::string_view message, std::string_view field) {
   nlohmann::json err = {{"code", code}, {"message", message}};
   if (!field.empty()) err["field"] = field;
   HttpResponse r;
@@ -100,12 +99,14 @@ struct HttpServer::Impl {
       return json_error(403, "bad_host", "this console serves loopback names only (Host: " + host + ")");
     }
     if (api && !token_ok(req)) {
-      return json_error(401, "unauthorized", "a token is required: Authorization: Bearer TOKEN or ?token=TOKEN");
+      return json_error(401, "unauthorized",
+                        "a token is required: Authorization: Bearer TOKEN or ?token=TOKEN");
     }
     const bool changes_state = req.method == "POST" || req.method == "PUT" || req.method == "DELETE";
     if (changes_state && req.has_header("Origin") &&
         !same_origin(req.get_header_value("Origin"), host, port, token_required())) {
-      return json_error(403, "bad_origin", "a state-changing request must come from the console's own origin");
+      return json_error(403, "bad_origin",
+                        "a state-changing request must come from the console's own origin");
     }
     return std::nullopt;
   }
@@ -163,18 +164,23 @@ HttpServer::HttpServer(Options options) : impl_(std::make_unique<Impl>()) {
   // One catch-all per method: our own router gives 405 vs 404 and the error shape.
   for (const char* m : {"GET", "POST", "PUT", "DELETE", "PATCH"}) {
     const std::string method = m;
-    if (method == "GET") s.Get(".*", handler);
-    else if (method == "POST") s.Post(".*", handler);
-    else if (method == "PUT") s.Put(".*", handler);
-    else if (method == "DELETE") s.Delete(".*", handler);
-    else s.Patch(".*", handler);
+    if (method == "GET")
+      s.Get(".*", handler);
+    else if (method == "POST")
+      s.Post(".*", handler);
+    else if (method == "PUT")
+      s.Put(".*", handler);
+    else if (method == "DELETE")
+      s.Delete(".*", handler);
+    else
+      s.Patch(".*", handler);
   }
   s.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
     if (!res.body.empty()) return;
     if (res.status == 413) {
       write(res, json_error(413, "body_too_large", "request body exceeds the limit"));
-    } else if (res.status == 400 && (req.method == "POST" || req.method == "PUT") && !req.has_header("Content-Length") &&
-               !req.has_header("Transfer-Encoding")) {
+    } else if (res.status == 400 && (req.method == "POST" || req.method == "PUT") &&
+               !req.has_header("Content-Length") && !req.has_header("Transfer-Encoding")) {
       // cpp-httplib 0.11 waits for a body it was not told the length of, then gives up.
       write(res, json_error(400, "length_required",
                             req.method + " needs a body or Content-Length: 0 (curl: -d '' or -d '{}')"));

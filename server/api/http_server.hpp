@@ -18,9 +18,9 @@
 namespace g2u::api {
 
 struct HttpRequest {
-  std::string method;                        ///< "GET", "POST", ...
-  std::string path;                          ///< without the query
-  std::vector<std::string> params;           ///< regex captures of the route pattern
+  std::string method;               ///< "GET", "POST", ...
+  std::string path;                 ///< without the query
+  std::vector<std::string> params;  ///< regex captures of the route pattern
   std::multimap<std::string, std::string> query;
   std::string body;
 
@@ -49,7 +49,7 @@ class HttpServer {
  public:
   struct Options {
     std::string host = "127.0.0.1";
-    std::uint16_t port = 8080;       ///< 0 = any free port (see port())
+    std::uint16_t port = 8080;  ///< 0 = any free port (see port())
     /// Required on every /api request when non-empty (bound off loopback):
     /// `Authorization: Bearer TOKEN` or `?token=TOKEN`.
     std::string token;

@@ -20,7 +20,7 @@ struct Percentiles {
 };
 
 struct Alarm {
-  std::string code;     ///< glove_stale, glove_lost, uav_link_lost, recorder_overflow, ...
+  std::string code;  ///< glove_stale, glove_lost, uav_link_lost, recorder_overflow, ...
   std::string message;
   std::int64_t since_ms = 0;
 };

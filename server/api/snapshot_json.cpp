@@ -7,21 +7,30 @@ namespace g2u::api {
 
 const char* to_string(GestureKind kind) {
   switch (kind) {
-    case GestureKind::gripper_close: return "gripper_close";
-    case GestureKind::gripper_open: return "gripper_open";
-    case GestureKind::altitude_up: return "altitude_up";
-    case GestureKind::altitude_down: return "altitude_down";
+    case GestureKind::gripper_close:
+      return "gripper_close";
+    case GestureKind::gripper_open:
+      return "gripper_open";
+    case GestureKind::altitude_up:
+      return "altitude_up";
+    case GestureKind::altitude_down:
+      return "altitude_down";
   }
   return "unknown";
 }
 
 const char* to_string(LandedState s) {
   switch (s) {
-    case LandedState::unknown: return "unknown";
-    case LandedState::on_ground: return "on_ground";
-    case LandedState::in_air: return "in_air";
-    case LandedState::taking_off: return "taking_off";
-    case LandedState::landing: return "landing";
+    case LandedState::unknown:
+      return "unknown";
+    case LandedState::on_ground:
+      return "on_ground";
+    case LandedState::in_air:
+      return "in_air";
+    case LandedState::taking_off:
+      return "taking_off";
+    case LandedState::landing:
+      return "landing";
   }
   return "unknown";
 }
@@ -83,24 +92,25 @@ json hand_json(const Snapshot& s) {
 
 json uav_json(const Snapshot& s) {
   const Telemetry& t = s.telemetry;
-  return {{"link", s.uav_link},
-          {"link_ok", t.link_ok},
-          {"armed", t.armed},
-          {"mode", t.mode},
-          {"landed", to_string(t.landed)},
-          {"altitude_m", num(t.altitude_m())},
-          {"ground_speed_m_s", num(t.ground_speed_m_s())},
-          {"pos_ned_m", vec(t.pos_ned_m)},
-          {"vel_ned_m_s", vec(t.vel_ned_m_s)},
-          {"roll_deg", num(t.roll_rad * kRadToDeg)},
-          {"pitch_deg", num(t.pitch_rad * kRadToDeg)},
-          {"yaw_deg", num(t.yaw_rad * kRadToDeg)},
-          {"battery_v", num(t.battery_v)},
-          {"battery_pct", num(t.battery_pct)},
-          {"gripper_closed", t.gripper_closed},
-          {"flight_phase", s.flight_phase},
-          {"takeoff",
-           {{"state", s.takeoff_state}, {"target_m", num(s.takeoff_target_m)}, {"detail", s.takeoff_detail}}}};
+  return {
+      {"link", s.uav_link},
+      {"link_ok", t.link_ok},
+      {"armed", t.armed},
+      {"mode", t.mode},
+      {"landed", to_string(t.landed)},
+      {"altitude_m", num(t.altitude_m())},
+      {"ground_speed_m_s", num(t.ground_speed_m_s())},
+      {"pos_ned_m", vec(t.pos_ned_m)},
+      {"vel_ned_m_s", vec(t.vel_ned_m_s)},
+      {"roll_deg", num(t.roll_rad * kRadToDeg)},
+      {"pitch_deg", num(t.pitch_rad * kRadToDeg)},
+      {"yaw_deg", num(t.yaw_rad * kRadToDeg)},
+      {"battery_v", num(t.battery_v)},
+      {"battery_pct", num(t.battery_pct)},
+      {"gripper_closed", t.gripper_closed},
+      {"flight_phase", s.flight_phase},
+      {"takeoff",
+       {{"state", s.takeoff_state}, {"target_m", num(s.takeoff_target_m)}, {"detail", s.takeoff_detail}}}};
 }
 
 json preflight_json(const Snapshot& s) {
@@ -114,7 +124,9 @@ json preflight_json(const Snapshot& s) {
 json autopilot_messages_json(const Snapshot& s) {
   json out = json::array();
   for (const AutopilotMessage& m : s.autopilot_messages) {
-    out.push_back({{"t_ms", m.t_ms}, {"severity", m.severity}, {"severity_name", severity_name(m.severity)},
+    out.push_back({{"t_ms", m.t_ms},
+                   {"severity", m.severity},
+                   {"severity_name", severity_name(m.severity)},
                    {"text", m.text}});
   }
   return out;

@@ -98,7 +98,8 @@ WsHub::WsHub(asio::io_context& io, Options options, Authorizer authorize)
   s.set_http_handler([this](Hdl h) {
     Server::connection_ptr con = impl_->server.get_con_from_hdl(h);
     con->set_status(websocketpp::http::status_code::upgrade_required);
-    con->set_body("{\"error\":{\"code\":\"upgrade_required\",\"message\":\"this port serves the WebSocket only\"}}");
+    con->set_body(
+        "{\"error\":{\"code\":\"upgrade_required\",\"message\":\"this port serves the WebSocket only\"}}");
   });
 }
 

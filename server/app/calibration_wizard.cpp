@@ -12,10 +12,14 @@ namespace {
 
 const char* to_string(CalibrationWizard::Status s) {
   switch (s) {
-    case CalibrationWizard::Status::pending: return "pending";
-    case CalibrationWizard::Status::running: return "running";
-    case CalibrationWizard::Status::done: return "done";
-    case CalibrationWizard::Status::refused: return "refused";
+    case CalibrationWizard::Status::pending:
+      return "pending";
+    case CalibrationWizard::Status::running:
+      return "running";
+    case CalibrationWizard::Status::done:
+      return "done";
+    case CalibrationWizard::Status::refused:
+      return "refused";
   }
   return "pending";
 }
@@ -30,7 +34,8 @@ CalibrationWizard::CalibrationWizard(const PipelineParams& params) {
 }
 
 void CalibrationWizard::clear() {
-  const auto step = [](std::string id, std::string title, std::string instruction, double duration_s, bool required) {
+  const auto step = [](std::string id, std::string title, std::string instruction, double duration_s,
+                       bool required) {
     Step s;
     s.id = std::move(id);
     s.title = std::move(title);
@@ -40,12 +45,14 @@ void CalibrationWizard::clear() {
     return s;
   };
   steps_ = {
-      step("gyro_bias", "Hold still", "Rest the hand flat on the table, palm down, and keep it completely still.", 3.0,
-           true),
+      step("gyro_bias", "Hold still",
+           "Rest the hand flat on the table, palm down, and keep it completely still.", 3.0, true),
       step("neutral_pose", "Neutral pose",
-           "Hold the hand in your relaxed flying pose: flat, fingers open, pointing ahead. Keep it there.", 2.0, true),
+           "Hold the hand in your relaxed flying pose: flat, fingers open, pointing ahead. Keep it there.",
+           2.0, true),
       step("magnetometer", "Turn the hand",
-           "Slowly turn the hand in every direction (figure eights, palm up and down). Skip indoors near steel.",
+           "Slowly turn the hand in every direction (figure eights, palm up and down). Skip indoors near "
+           "steel.",
            20.0, false),
       step("fingers_open", "Fingers open", "Open the hand fully and hold it open.", 2.0, true),
       step("fingers_closed", "Fingers closed", "Close the fingers into a loose fist and hold.", 2.0, true),
@@ -65,7 +72,8 @@ CalibrationWizard::Step* CalibrationWizard::find(const std::string& id) {
   return nullptr;
 }
 
-std::optional<CalibrationWizard::Refusal> CalibrationWizard::start(const std::string& step_id, TimeUs now_us) {
+std::optional<CalibrationWizard::Refusal> CalibrationWizard::start(const std::string& step_id,
+                                                                   TimeUs now_us) {
   Step* step = find(step_id);
   if (step == nullptr) {
     std::string ids;
@@ -73,7 +81,8 @@ std::optional<CalibrationWizard::Refusal> CalibrationWizard::start(const std::st
     return Refusal{404, "unknown_step", "no calibration step '" + step_id + "' (steps: " + ids + ")"};
   }
   if (running_ >= 0 && steps_[static_cast<std::size_t>(running_)].id != step_id) {
-    return Refusal{409, "step_running", "step '" + steps_[static_cast<std::size_t>(running_)].id + "' is running"};
+    return Refusal{409, "step_running",
+                   "step '" + steps_[static_cast<std::size_t>(running_)].id + "' is running"};
   }
   if (step_id == "fingers_closed" && find("fingers_open")->status != Status::done) {
     return Refusal{409, "needs_fingers_open", "calibrate the open hand first (fingers_open)"};
@@ -130,10 +139,14 @@ void CalibrationWizard::on_tick(TimeUs now_us) {
 
 void CalibrationWizard::finish(Step& step) {
   step.progress = 1.0;
-  if (step.id == "gyro_bias") solve_gyro_bias(step);
-  else if (step.id == "neutral_pose") solve_neutral(step);
-  else if (step.id == "magnetometer") solve_mag(step);
-  else solve_fingers(step);
+  if (step.id == "gyro_bias")
+    solve_gyro_bias(step);
+  else if (step.id == "neutral_pose")
+    solve_neutral(step);
+  else if (step.id == "magnetometer")
+    solve_mag(step);
+  else
+    solve_fingers(step);
 }
 
 template <class T>
@@ -152,7 +165,8 @@ void CalibrationWizard::solve_gyro_bias(Step& step) {
     if (!present_[static_cast<std::size_t>(i)]) continue;
     const auto& samples = imu_samples_[static_cast<std::size_t>(i)];
     GyroBiasParams gp;  // the solver's low-pass and rotation integral need the frame rate
-    if (samples.size() > 1 && step.duration_s > 0.0) gp.sample_rate_hz = static_cast<double>(samples.size()) / step.duration_s;
+    if (samples.size() > 1 && step.duration_s > 0.0)
+      gp.sample_rate_hz = static_cast<double>(samples.size()) / step.duration_s;
     const auto r = g2u::solve_gyro_bias(samples, gp);
     if (!r.ok) {
       report(step, r, "deg/s");
@@ -242,7 +256,8 @@ std::string CalibrationWizard::missing_steps() const {
 GloveCalibration CalibrationWizard::result(const GloveCalibration& base) const {
   GloveCalibration c = base;
   for (int i = 0; i < kImuCount; ++i) {
-    if (gyro_bias_[static_cast<std::size_t>(i)]) c.imu[static_cast<std::size_t>(i)].gyro_bias_deg_s = *gyro_bias_[static_cast<std::size_t>(i)];
+    if (gyro_bias_[static_cast<std::size_t>(i)])
+      c.imu[static_cast<std::size_t>(i)].gyro_bias_deg_s = *gyro_bias_[static_cast<std::size_t>(i)];
   }
   if (neutral_) c.neutral = {*neutral_, true};
   if (mag_result_) {
@@ -250,7 +265,8 @@ GloveCalibration CalibrationWizard::result(const GloveCalibration& base) const {
     c.imu[0].mag_soft_iron = mag_result_->soft_iron;
   }
   for (int f = 0; f < kFingerCount; ++f) {
-    if (ranges_[static_cast<std::size_t>(f)]) c.fingers[static_cast<std::size_t>(f)] = *ranges_[static_cast<std::size_t>(f)];
+    if (ranges_[static_cast<std::size_t>(f)])
+      c.fingers[static_cast<std::size_t>(f)] = *ranges_[static_cast<std::size_t>(f)];
   }
   return c;
 }
@@ -274,8 +290,12 @@ std::vector<json> CalibrationWizard::take_events() {
 json CalibrationWizard::to_json() const {
   json steps = json::array();
   for (const Step& s : steps_) {
-    json j = {{"id", s.id},          {"title", s.title},   {"instruction", s.instruction},
-              {"duration_s", s.duration_s}, {"required", s.required}, {"status", to_string(s.status)},
+    json j = {{"id", s.id},
+              {"title", s.title},
+              {"instruction", s.instruction},
+              {"duration_s", s.duration_s},
+              {"required", s.required},
+              {"status", to_string(s.status)},
               {"progress", s.progress}};
     if (s.status == Status::done) {
       j["quality"] = s.quality;
@@ -313,8 +333,9 @@ json calibration_to_json(const GloveCalibration& c) {
   json fingers = json::object();
   for (int f = 0; f < kFingerCount; ++f) {
     const FingerRange& r = c.fingers[static_cast<std::size_t>(f)];
-    fingers[kImuNames[static_cast<std::size_t>(f + 1)]] = {
-        {"flex_open_deg", r.flex_open_deg}, {"flex_closed_deg", r.flex_closed_deg}, {"calibrated", r.calibrated}};
+    fingers[kImuNames[static_cast<std::size_t>(f + 1)]] = {{"flex_open_deg", r.flex_open_deg},
+                                                           {"flex_closed_deg", r.flex_closed_deg},
+                                                           {"calibrated", r.calibrated}};
   }
   const Quat& q = c.neutral.wrist_q;
   return {{"imu", imus},
@@ -331,7 +352,8 @@ GloveCalibration calibration_from_json(const json& j) {
       const json& m = j["imu"][name];
       ImuCalibration& out = c.imu[static_cast<std::size_t>(i)];
       const json& q = m.at("mounting");
-      out.mounting = normalized(Quat{q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>()});
+      out.mounting = normalized(
+          Quat{q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>()});
       out.gyro_bias_deg_s = vec_from(m.at("gyro_bias_deg_s"), "imu." + name + ".gyro_bias_deg_s");
       out.acc_offset_g = vec_from(m.at("acc_offset_g"), "imu." + name + ".acc_offset_g");
       out.acc_scale = vec_from(m.at("acc_scale"), "imu." + name + ".acc_scale");
@@ -342,13 +364,15 @@ GloveCalibration calibration_from_json(const json& j) {
       const std::string name = kImuNames[static_cast<std::size_t>(f + 1)];
       if (!j.contains("fingers") || !j["fingers"].contains(name)) continue;
       const json& r = j["fingers"][name];
-      c.fingers[static_cast<std::size_t>(f)] = {r.at("flex_open_deg").get<double>(), r.at("flex_closed_deg").get<double>(),
+      c.fingers[static_cast<std::size_t>(f)] = {r.at("flex_open_deg").get<double>(),
+                                                r.at("flex_closed_deg").get<double>(),
                                                 r.at("calibrated").get<bool>()};
     }
     if (j.contains("neutral")) {
       const json& q = j["neutral"].at("wrist_q");
       c.neutral.present = j["neutral"].at("present").get<bool>();
-      c.neutral.wrist_q = normalized(Quat{q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>()});
+      c.neutral.wrist_q = normalized(
+          Quat{q.at(0).get<double>(), q.at(1).get<double>(), q.at(2).get<double>(), q.at(3).get<double>()});
     }
   } catch (const json::exception& e) {
     throw std::runtime_error(std::string("calibration profile: ") + e.what());

@@ -20,17 +20,17 @@ class CalibrationWizard {
  public:
   enum class Status { pending, running, done, refused };
   struct Step {
-    std::string id;           ///< gyro_bias, neutral_pose, magnetometer, fingers_open, fingers_closed
+    std::string id;  ///< gyro_bias, neutral_pose, magnetometer, fingers_open, fingers_closed
     std::string title;
     std::string instruction;
     double duration_s = 0.0;
     bool required = true;
     Status status = Status::pending;
-    double progress = 0.0;    ///< 0..1 while running
-    double quality = 0.0;     ///< solver quality figure when done (unit in quality_unit)
+    double progress = 0.0;  ///< 0..1 while running
+    double quality = 0.0;   ///< solver quality figure when done (unit in quality_unit)
     std::string quality_unit;
-    std::string reason;       ///< refusal reason code
-    std::string detail;       ///< refusal or result detail for the operator
+    std::string reason;  ///< refusal reason code
+    std::string detail;  ///< refusal or result detail for the operator
   };
   struct Refusal {
     int status = 409;

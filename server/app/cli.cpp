@@ -59,7 +59,8 @@ std::optional<double> Cli::number(const std::string& name, double lo, double hi)
     throw UsageError(name + ": '" + *text + "' is not a number");
   }
   if (v < lo || v > hi) {
-    throw UsageError(name + ": " + *text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    throw UsageError(name + ": " + *text + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                     "]");
   }
   return v;
 }

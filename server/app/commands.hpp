@@ -15,12 +15,12 @@ inline constexpr int kExitFailure = 1;  ///< the command ran and failed (bad dat
 inline constexpr int kExitUsage = 2;    ///< bad command line
 
 int run_version(const Args& args);
-int run_estimate(const Args& args);  ///< g2u estimate: wrist estimator over an IMU CSV
-int run_glove_sim(const Args& args); ///< g2u glove-sim: the virtual glove on UDP
-int run_serve(const Args& args);     ///< g2u serve: the console
-int run_replay(const Args& args);    ///< g2u replay: re-run a recorded session and compare
-int run_export(const Args& args);    ///< g2u export: a session as CSV files
-int run_config(const Args& args);    ///< g2u config: defaults, checks and docs of the settings
-int run_drone_sim(const Args& args); ///< g2u drone-sim: simulated PX4-like autopilot on MAVLink
+int run_estimate(const Args& args);   ///< g2u estimate: wrist estimator over an IMU CSV
+int run_glove_sim(const Args& args);  ///< g2u glove-sim: the virtual glove on UDP
+int run_serve(const Args& args);      ///< g2u serve: the console
+int run_replay(const Args& args);     ///< g2u replay: re-run a recorded session and compare
+int run_export(const Args& args);     ///< g2u export: a session as CSV files
+int run_config(const Args& args);     ///< g2u config: defaults, checks and docs of the settings
+int run_drone_sim(const Args& args);  ///< g2u drone-sim: simulated PX4-like autopilot on MAVLink
 
 }  // namespace g2u::app

@@ -106,8 +106,10 @@ std::vector<ConfigField> build_fields() {
   add(number("fingers.tau_s", "s", "finger complementary filter time constant", 0.02, 5,
              [](Config& c) -> double& { return c.pipeline.fingers.tau_s; }));
 
-  add_all(axis_fields("forward", "forward/back tilt", [](Config& c) -> AxisShape& { return c.pipeline.mapping.forward; }));
-  add_all(axis_fields("right", "left/right tilt", [](Config& c) -> AxisShape& { return c.pipeline.mapping.right; }));
+  add_all(axis_fields("forward", "forward/back tilt",
+                      [](Config& c) -> AxisShape& { return c.pipeline.mapping.forward; }));
+  add_all(axis_fields("right", "left/right tilt",
+                      [](Config& c) -> AxisShape& { return c.pipeline.mapping.right; }));
   add_all(axis_fields("yaw", "yaw", [](Config& c) -> AxisShape& { return c.pipeline.mapping.yaw; }));
   add(number("mapping.max_speed_m_s", "m/s", "horizontal speed at full tilt", 0.1, 15,
              [](Config& c) -> double& { return c.pipeline.mapping.max_speed_m_s; }));
@@ -116,19 +118,20 @@ std::vector<ConfigField> build_fields() {
   add(number("mapping.altitude_step_m", "m", "altitude change of one flick gesture", 0.1, 5,
              [](Config& c) -> double& { return c.pipeline.mapping.step_m; }));
 
-  add(number("reference.lock_holdoff_ms", "ms", "Finger Lock stays engaged this long after the hand returns to neutral", 0, 5000,
+  add(number("reference.lock_holdoff_ms", "ms",
+             "Finger Lock stays engaged this long after the hand returns to neutral", 0, 5000,
              [](Config& c) -> double& { return c.pipeline.reference.lock_holdoff_ms; }));
   add(number("reference.zero_back_rate_deg_s", "deg/s", "Zero-back alignment rate (0 off)", 0, 5,
              [](Config& c) -> double& { return c.pipeline.reference.zero_back_rate_deg_s; }));
   add(number("reference.zero_back_max_deg", "deg", "Zero-back works only this close to neutral", 0, 10,
              [](Config& c) -> double& { return c.pipeline.reference.zero_back_max_deg; }));
 
-  add(number("gestures.grip_close_closure", "", "closure (0 open .. 1 closed) that closes the gripper", 0.1, 1,
-             [](Config& c) -> double& { return c.pipeline.gestures.grip_close_closure; }));
+  add(number("gestures.grip_close_closure", "", "closure (0 open .. 1 closed) that closes the gripper", 0.1,
+             1, [](Config& c) -> double& { return c.pipeline.gestures.grip_close_closure; }));
   add(number("gestures.grip_open_closure", "", "closure below which the gripper opens", 0, 0.9,
              [](Config& c) -> double& { return c.pipeline.gestures.grip_open_closure; }));
-  add(number("gestures.grip_close_min_ms", "ms", "fingers held closed this long to close the gripper", 50, 5000,
-             [](Config& c) -> double& { return c.pipeline.gestures.grip_close_min_ms; }));
+  add(number("gestures.grip_close_min_ms", "ms", "fingers held closed this long to close the gripper", 50,
+             5000, [](Config& c) -> double& { return c.pipeline.gestures.grip_close_min_ms; }));
   add(number("gestures.grip_open_min_ms", "ms", "fingers held open this long to open the gripper", 50, 5000,
              [](Config& c) -> double& { return c.pipeline.gestures.grip_open_min_ms; }));
   add(number("gestures.flick_max_ms", "ms", "a flick (altitude step) is shorter than this", 100, 2000,
@@ -149,12 +152,14 @@ std::vector<ConfigField> build_fields() {
   add(number("limits.max_alt_m", "m", "highest altitude target", 0.5, 120,
              [](Config& c) -> double& { return c.pipeline.arbiter.max_alt_m; }));
 
-  add(number("safety.ramp_after_ms", "ms", "glove gap up to this changes nothing; beyond it the velocity ramps down", 0,
-             2000, [](Config& c) -> double& { return c.pipeline.arbiter.ramp_after_ms; }));
-  add(number("safety.zero_after_ms", "ms", "glove gap this long: zero velocity, the ramp's end (sent within one 20 ms tick)",
-             10, 2000, [](Config& c) -> double& { return c.pipeline.arbiter.zero_after_ms; }));
-  add(number("safety.stale_after_ms", "ms", "glove silent this long: stale, motion disabled (hover), alarm", 50, 2000,
-             [](Config& c) -> double& { return c.pipeline.arbiter.stale_after_ms; }));
+  add(number("safety.ramp_after_ms", "ms",
+             "glove gap up to this changes nothing; beyond it the velocity ramps down", 0, 2000,
+             [](Config& c) -> double& { return c.pipeline.arbiter.ramp_after_ms; }));
+  add(number("safety.zero_after_ms", "ms",
+             "glove gap this long: zero velocity, the ramp's end (sent within one 20 ms tick)", 10, 2000,
+             [](Config& c) -> double& { return c.pipeline.arbiter.zero_after_ms; }));
+  add(number("safety.stale_after_ms", "ms", "glove silent this long: stale, motion disabled (hover), alarm",
+             50, 2000, [](Config& c) -> double& { return c.pipeline.arbiter.stale_after_ms; }));
   add(number("safety.stale_action_after_ms", "ms", "glove silent this long: hold or land", 500, 60000,
              [](Config& c) -> double& { return c.pipeline.arbiter.stale_action_after_ms; }));
   ConfigField action;
@@ -191,11 +196,13 @@ std::vector<ConfigField> build_fields() {
   add(integer("session.end_silence_ms", "ms", "a recorded session ends after this much glove silence", 1000,
               3600000, [](Config& c) -> std::int64_t& { return c.session_end_silence_ms; }));
   add(integer("storage.retention_max_mb", "MB",
-              "delete the oldest finished sessions while the database is larger (0 off; checked at start and after each session; read at start)",
+              "delete the oldest finished sessions while the database is larger (0 off; checked at start and "
+              "after each session; read at start)",
               0, 10'000'000, [](Config& c) -> std::int64_t& { return c.retention_max_mb; }));
   add(integer("storage.retention_max_age_days", "days",
-              "delete finished sessions older than this (0 off; checked at start and after each session; read at start)", 0, 36500,
-              [](Config& c) -> int& { return c.recorder.retention_max_age_days; }));
+              "delete finished sessions older than this (0 off; checked at start and after each session; "
+              "read at start)",
+              0, 36500, [](Config& c) -> int& { return c.recorder.retention_max_age_days; }));
   return f;
 }
 
@@ -225,8 +232,10 @@ std::string range_text(const ConfigField& f) {
 // Type and bounds of one value; empty when fine.
 std::string check_value(const ConfigField& f, const json& v) {
   switch (f.kind) {
-    case Kind::boolean: return v.is_boolean() ? "" : "expected true or false";
-    case Kind::text: return v.is_string() ? "" : "expected a string";
+    case Kind::boolean:
+      return v.is_boolean() ? "" : "expected true or false";
+    case Kind::text:
+      return v.is_string() ? "" : "expected a string";
     case Kind::choice: {
       if (!v.is_string()) return "expected a string";
       for (const auto& c : f.choices) {
@@ -292,7 +301,8 @@ void check_cross_fields(const Config& c, ConfigErrors& errors) {
   axis(c.pipeline.mapping.right, "right");
   axis(c.pipeline.mapping.yaw, "yaw");
   if (!(c.pipeline.gestures.grip_open_closure < c.pipeline.gestures.grip_close_closure)) {
-    errors.push_back({"gestures.grip_open_closure", "must be below gestures.grip_close_closure (hysteresis)"});
+    errors.push_back(
+        {"gestures.grip_open_closure", "must be below gestures.grip_close_closure (hysteresis)"});
   }
   if (!(c.pipeline.arbiter.min_alt_m < c.pipeline.arbiter.max_alt_m)) {
     errors.push_back({"limits.min_alt_m", "must be below limits.max_alt_m"});
@@ -387,7 +397,8 @@ std::string config_markdown() {
   const Config d = default_config();
   for (const ConfigField& f : config_fields()) {
     std::string range;
-    if (f.kind == Kind::number || f.kind == Kind::integer || f.kind == Kind::number_list) range = range_text(f);
+    if (f.kind == Kind::number || f.kind == Kind::integer || f.kind == Kind::number_list)
+      range = range_text(f);
     if (f.kind == Kind::choice) {
       for (const auto& ch : f.choices) range += (range.empty() ? "" : " | ") + ch;
     }

@@ -25,11 +25,11 @@ struct Config {
   PipelineParams pipeline;
   sim::MulticopterParams sim;
   storage::RecorderOptions recorder;
-  std::string glove_id;                 ///< obey this glove; empty: the first one heard
-  std::string operator_name = "default";  ///< whose calibration profile is used
-  double takeoff_alt_m = 1.5;           ///< default takeoff altitude, m
+  std::string glove_id;                          ///< obey this glove; empty: the first one heard
+  std::string operator_name = "default";         ///< whose calibration profile is used
+  double takeoff_alt_m = 1.5;                    ///< default takeoff altitude, m
   std::int64_t session_end_silence_ms = 30'000;  ///< a session ends after this much glove silence
-  std::int64_t retention_max_mb = 0;   ///< storage.retention_max_mb (recorder.retention_max_bytes follows)
+  std::int64_t retention_max_mb = 0;  ///< storage.retention_max_mb (recorder.retention_max_bytes follows)
 
   std::vector<double> speed_thresholds() const;
 };

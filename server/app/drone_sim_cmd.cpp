@@ -29,7 +29,8 @@ const char* kUsage =
     "                   udpout://HOST:PORT sends to the ground station (e.g. g2u serve --uav\n"
     "                   mavlink:udp://:14540 with --mavlink udpout://127.0.0.1:14540);\n"
     "                   serial://DEVICE[:BAUD] a serial port, raw 8N1 (default 57600 baud), reopened\n"
-    "                   with back-off when lost (e.g. one end of a socat pty pair, the console on the other)\n"
+    "                   with back-off when lost (e.g. one end of a socat pty pair, the console on the "
+    "other)\n"
     "  --world NAME|FILE simulator world from data/worlds, or a .json path (default empty)\n"
     "  --sysid N        MAVLink system id, 1..254 (default 1)\n"
     "  --rate HZ        ATTITUDE and LOCAL_POSITION_NED rate until SET_MESSAGE_INTERVAL, (0, 1000]\n"
@@ -47,7 +48,6 @@ const char* kUsage =
     "  --loss P         drop each datagram (serial: each frame), in and out, with probability P in\n"
     "                   [0, 1) (default 0)\n"
     "  --seed N         seed of the loss draws (default 1)\n";
-
 
 /// SplitMix64: a seeded, platform-independent loss draw.
 class LossDraw {
@@ -70,7 +70,13 @@ class LossDraw {
 class DroneSimShell {
  public:
   DroneSimShell(asio::io_context& io, uav::DroneSim sim, uav::MavlinkEndpoint ep, LossDraw loss)
-      : io_(io), sim_(std::move(sim)), ep_(std::move(ep)), loss_(loss), socket_(io), timer_(io), signals_(io, SIGINT, SIGTERM) {}
+      : io_(io),
+        sim_(std::move(sim)),
+        ep_(std::move(ep)),
+        loss_(loss),
+        socket_(io),
+        timer_(io),
+        signals_(io, SIGINT, SIGTERM) {}
 
   void start() {
     signals_.async_wait([this](std::error_code e, int) {
@@ -99,19 +105,21 @@ class DroneSimShell {
   void print_summary() const {
     const auto& c = sim_.counters();
     const auto& pc = serial_ ? stream_parser_.counters() : sim_.parser().counters();
-    std::printf("drone-sim: done datagrams_in=%llu frames_in=%llu gcs_heartbeats=%llu commands=%llu setpoints=%llu "
-                "setpoints_rejected=%llu frames_out=%llu bad_crc=%llu dropped_in=%llu dropped_out=%llu",
-                static_cast<unsigned long long>(c.datagrams_in), static_cast<unsigned long long>(c.frames_in),
-                static_cast<unsigned long long>(c.gcs_heartbeats), static_cast<unsigned long long>(c.commands),
-                static_cast<unsigned long long>(c.setpoints), static_cast<unsigned long long>(c.setpoints_rejected),
-                static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(pc.bad_crc),
-                static_cast<unsigned long long>(dropped_in_), static_cast<unsigned long long>(dropped_out_));
+    std::printf(
+        "drone-sim: done datagrams_in=%llu frames_in=%llu gcs_heartbeats=%llu commands=%llu setpoints=%llu "
+        "setpoints_rejected=%llu frames_out=%llu bad_crc=%llu dropped_in=%llu dropped_out=%llu",
+        static_cast<unsigned long long>(c.datagrams_in), static_cast<unsigned long long>(c.frames_in),
+        static_cast<unsigned long long>(c.gcs_heartbeats), static_cast<unsigned long long>(c.commands),
+        static_cast<unsigned long long>(c.setpoints), static_cast<unsigned long long>(c.setpoints_rejected),
+        static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(pc.bad_crc),
+        static_cast<unsigned long long>(dropped_in_), static_cast<unsigned long long>(dropped_out_));
     if (serial_) {
       const uav::SerialCounters& sc = serial_->counters();
-      std::printf(" serial_bytes_in=%llu serial_bytes_out=%llu queue_dropped=%llu closed_dropped=%llu losses=%llu",
-                  static_cast<unsigned long long>(sc.bytes_in), static_cast<unsigned long long>(sc.bytes_out),
-                  static_cast<unsigned long long>(sc.dropped_full), static_cast<unsigned long long>(sc.dropped_closed),
-                  static_cast<unsigned long long>(sc.losses));
+      std::printf(
+          " serial_bytes_in=%llu serial_bytes_out=%llu queue_dropped=%llu closed_dropped=%llu losses=%llu",
+          static_cast<unsigned long long>(sc.bytes_in), static_cast<unsigned long long>(sc.bytes_out),
+          static_cast<unsigned long long>(sc.dropped_full),
+          static_cast<unsigned long long>(sc.dropped_closed), static_cast<unsigned long long>(sc.losses));
     }
     std::printf("\n");
     std::fflush(stdout);
@@ -149,8 +157,15 @@ class DroneSimShell {
 
   /// The frame as it was on the wire (the parser verified its checksum).
   static std::vector<std::uint8_t> wire_bytes(const mavlink::Frame& f) {
-    std::vector<std::uint8_t> b = {mavlink::kMagicV2, f.len, f.incompat_flags, f.compat_flags, f.seq, f.sysid, f.compid,
-                                   static_cast<std::uint8_t>(f.msgid), static_cast<std::uint8_t>(f.msgid >> 8),
+    std::vector<std::uint8_t> b = {mavlink::kMagicV2,
+                                   f.len,
+                                   f.incompat_flags,
+                                   f.compat_flags,
+                                   f.seq,
+                                   f.sysid,
+                                   f.compid,
+                                   static_cast<std::uint8_t>(f.msgid),
+                                   static_cast<std::uint8_t>(f.msgid >> 8),
                                    static_cast<std::uint8_t>(f.msgid >> 16)};
     b.insert(b.end(), f.payload.begin(), f.payload.begin() + f.len);
     b.push_back(static_cast<std::uint8_t>(f.checksum));
@@ -166,14 +181,17 @@ class DroneSimShell {
       const auto addr = asio::ip::make_address(ep_.host, ec);
       if (ec) throw std::runtime_error("bad listen address '" + ep_.host + "'");
       socket_.bind({addr, ep_.port}, ec);
-      if (ec) throw std::runtime_error("cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) + ": " + ec.message());
+      if (ec)
+        throw std::runtime_error("cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) +
+                                 ": " + ec.message());
       std::printf("drone-sim: listening udp://%s:%u sysid=%u autopilot=%s\n", ep_.host.c_str(),
-                  static_cast<unsigned>(socket_.local_endpoint().port()), static_cast<unsigned>(sim_.params().sysid),
-                  autopilot_name());
+                  static_cast<unsigned>(socket_.local_endpoint().port()),
+                  static_cast<unsigned>(sim_.params().sysid), autopilot_name());
     } else {
       asio::ip::udp::resolver resolver(io_);
       const auto results = resolver.resolve(asio::ip::udp::v4(), ep_.host, std::to_string(ep_.port), ec);
-      if (ec || results.empty()) throw std::runtime_error("cannot resolve '" + ep_.host + "': " + ec.message());
+      if (ec || results.empty())
+        throw std::runtime_error("cannot resolve '" + ep_.host + "': " + ec.message());
       peer_ = *results.begin();
       socket_.bind({asio::ip::address_v4::any(), 0}, ec);
       if (ec) throw std::runtime_error("cannot open a UDP socket: " + ec.message());
@@ -281,19 +299,23 @@ bool yes_no(const Cli& cli, const std::string& name, bool fallback) {
 }  // namespace
 
 int run_drone_sim(const Args& args) {
-  const Cli cli(args, {"--mavlink", "--world", "--sysid", "--rate", "--loss", "--seed", "--home-amsl", "--autopilot",
-                       "--ready-after", "--gripper"}, {});
+  const Cli cli(args,
+                {"--mavlink", "--world", "--sysid", "--rate", "--loss", "--seed", "--home-amsl",
+                 "--autopilot", "--ready-after", "--gripper"},
+                {});
   if (cli.help()) {
     std::printf("%s", kUsage);
     return kExitOk;
   }
   if (!cli.positional().empty()) throw UsageError("unexpected argument '" + cli.positional().front() + "'");
   const auto url = cli.get("--mavlink");
-  if (!url) throw UsageError("--mavlink udp://[HOST]:PORT, udpout://HOST:PORT or serial://DEVICE[:BAUD] is required");
+  if (!url)
+    throw UsageError("--mavlink udp://[HOST]:PORT, udpout://HOST:PORT or serial://DEVICE[:BAUD] is required");
   uav::MavlinkEndpoint ep;
   const std::string text = *url;
   // Port 0 (any free port) is allowed for listening; parse_connection refuses it, so map it here.
-  const bool any_port = text.size() > 2 && text.compare(text.size() - 2, 2, ":0") == 0 && text.rfind("udp://", 0) == 0;
+  const bool any_port =
+      text.size() > 2 && text.compare(text.size() - 2, 2, ":0") == 0 && text.rfind("udp://", 0) == 0;
   ep = parse_endpoint(any_port ? text.substr(0, text.size() - 1) + "1" : text);
   if (any_port) ep.port = 0;
 

@@ -10,8 +10,8 @@
 #include "app/clock.hpp"
 #include "app/commands.hpp"
 #include "app/files.hpp"
-#include "app/worlds.hpp"
 #include "app/haptic_json.hpp"
+#include "app/worlds.hpp"
 #include "g2u/math.hpp"
 #include "glove/glove_socket.hpp"
 #include "glove/scenario.hpp"
@@ -26,19 +26,20 @@ namespace g2u::app {
 
 namespace {
 
-
 nlohmann::json sim_event_json(const sim::SimEvent& e) {
-  return {{"event", sim::to_string(e.kind)}, {"name", e.name},
-          {"pos_ned_m", {e.pos_ned_m.x, e.pos_ned_m.y, e.pos_ned_m.z}}, {"speed_m_s", e.speed_m_s},
+  return {{"event", sim::to_string(e.kind)},
+          {"name", e.name},
+          {"pos_ned_m", {e.pos_ned_m.x, e.pos_ned_m.y, e.pos_ned_m.z}},
+          {"speed_m_s", e.speed_m_s},
           {"direction", e.direction}};
 }
 
 constexpr auto kControlPeriod = std::chrono::microseconds(20'000);  // 50 Hz arbiter tick
 constexpr auto kStatePeriod = std::chrono::microseconds(33'333);    // 30 Hz state stream
 constexpr TimeUs kOtherGloveForgetUs = 5'000'000;
-constexpr std::size_t kMaxOtherGloves = 16;      // listed in the snapshot, the rest only counted
-constexpr TimeUs kEstimatePeriodUs = 10'000;  // estimates recorded at <= 100 Hz
-constexpr std::size_t kAutopilotMessages = 20;   // kept for the snapshot
+constexpr std::size_t kMaxOtherGloves = 16;     // listed in the snapshot, the rest only counted
+constexpr TimeUs kEstimatePeriodUs = 10'000;    // estimates recorded at <= 100 Hz
+constexpr std::size_t kAutopilotMessages = 20;  // kept for the snapshot
 }  // namespace
 
 Engine::Engine(ServeOptions options, Config config)
@@ -93,7 +94,9 @@ int Engine::authorize_ws(const std::string& resource, const std::string& origin)
     std::size_t start = q == std::string::npos ? std::string::npos : q + 1;
     while (start != std::string::npos && start < resource.size()) {
       const auto end = resource.find('&', start);
-      if (resource.compare(start, end == std::string::npos ? std::string::npos : end - start, "token=" + token) == 0) ok = true;
+      if (resource.compare(start, end == std::string::npos ? std::string::npos : end - start,
+                           "token=" + token) == 0)
+        ok = true;
       start = end == std::string::npos ? end : end + 1;
     }
     if (!ok) return 401;
@@ -151,9 +154,8 @@ void Engine::schedule(asio::steady_timer& timer, std::chrono::microseconds perio
 std::unique_ptr<uav::UavLink> Engine::make_uav_link() {
   if (options_.uav == "sim") {
     auto link = std::make_unique<uav::SimLink>(io_, config().sim, load_world(options_.world));
-    link->on_event([this](const sim::SimEvent& e) {
-      broadcast_event("sim", sim_event_json(e), monotonic_now_us());
-    });
+    link->on_event(
+        [this](const sim::SimEvent& e) { broadcast_event("sim", sim_event_json(e), monotonic_now_us()); });
     return link;
   }
   return uav::make_mavlink_link(io_, options_.uav);
@@ -169,7 +171,8 @@ void Engine::start_sim_glove() {
   vp.out = nullptr;
   vp.model.seed = options_.sim_glove_seed;
   const auto motion = std::make_shared<glove::Scenario>(spec, options_.sim_glove_seed);
-  sim_glove_ = std::make_unique<glove::VirtualGlove>(io_, vp, glove::imu_params_for(spec, vp.model.layout_mask), motion);
+  sim_glove_ = std::make_unique<glove::VirtualGlove>(
+      io_, vp, glove::imu_params_for(spec, vp.model.layout_mask), motion);
   sim_glove_->start();
 }
 
@@ -234,8 +237,8 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
 void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
   uav_->set_setpoint(outgoing(d.command), now_us);
   if (d.command.gripper != GripperAction::none && !shutting_down_) {
-    const uav::Action a = d.command.gripper == GripperAction::close ? uav::Action::gripper_close
-                                                                    : uav::Action::gripper_open;
+    const uav::Action a =
+        d.command.gripper == GripperAction::close ? uav::Action::gripper_close : uav::Action::gripper_open;
     uav_->request(a, 0.0, [this, a](const uav::ActionResult& r) {
       broadcast_event("uav", {{"action", uav::to_string(a)}, {"result", r.code}, {"message", r.message}},
                       monotonic_now_us());
@@ -249,7 +252,8 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
   if (d.alarms.stale_action_requested && !stale_action_taken_) {
     stale_action_taken_ = true;
     const bool land = config().pipeline.arbiter.stale_action == StaleAction::land;
-    raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding", now_us);
+    raise_alarm("glove_lost", land ? "glove silent too long: landing" : "glove silent too long: holding",
+                now_us);
     // An autopilot's own takeoff ends in a hover and its landing goes on: neither is interrupted;
     // nor is a pilot who took over (control_mode_lost: the hold would switch the mode back).
     const std::string phase = uav_->vehicle_status().flight_phase;
@@ -280,16 +284,19 @@ void Engine::control_tick() {
   // A long glove silence ends the session, but never while the UAV is armed or in the air: a
   // glove that comes back during the flight continues it.
   const Telemetry& tel = core_.telemetry();
-  const bool flying = tel.armed || tel.landed == LandedState::in_air || tel.landed == LandedState::taking_off ||
-                      tel.landed == LandedState::landing;
-  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config().session_end_silence_ms * 1000 && !flying) {
+  const bool flying = tel.armed || tel.landed == LandedState::in_air ||
+                      tel.landed == LandedState::taking_off || tel.landed == LandedState::landing;
+  if (recorder_ && last_frame_us_ != 0 && now - last_frame_us_ > config().session_end_silence_ms * 1000 &&
+      !flying) {
     if (recorder_->session_id()) stop_session("glove_silence");
     auto_session_paused_ = false;
   }
   if (recorder_) {
     const auto st = recorder_->stats();
     if (st.dropped > 0 || !st.healthy) {
-      raise_alarm("recorder", st.healthy ? "recorder queue full: rows dropped" : "recording failed: " + st.last_error, now);
+      raise_alarm("recorder",
+                  st.healthy ? "recorder queue full: rows dropped" : "recording failed: " + st.last_error,
+                  now);
     }
   }
 }
@@ -301,8 +308,10 @@ void Engine::on_telemetry(const Telemetry& t) {
     recorder_->input(storage::InputKind::telemetry, t.now_us, storage::pack_telemetry(t));
     recorder_->telemetry(t);
   }
-  if (!t.link_ok) raise_alarm("uav_link_lost", "no telemetry from the UAV", t.now_us);
-  else clear_alarm("uav_link_lost", t.now_us);
+  if (!t.link_ok)
+    raise_alarm("uav_link_lost", "no telemetry from the UAV", t.now_us);
+  else
+    clear_alarm("uav_link_lost", t.now_us);
   const HapticDecision h = core_.on_telemetry(t);
   if (h.send) send_haptic(h.cue, t.now_us);
 }
@@ -314,8 +323,9 @@ void Engine::on_link_event(const uav::LinkEvent& e) {
     case Kind::autopilot_text:
       if (autopilot_messages_.size() >= kAutopilotMessages) autopilot_messages_.pop_front();
       autopilot_messages_.push_back({t_ms(now), e.severity, e.text});
-      broadcast_event("autopilot", {{"severity", e.severity}, {"severity_name", severity_name(e.severity)}, {"text", e.text}},
-                      now);
+      broadcast_event(
+          "autopilot",
+          {{"severity", e.severity}, {"severity_name", severity_name(e.severity)}, {"text", e.text}}, now);
       return;
     case Kind::takeoff_climbing:
       broadcast_event("uav", {{"action", "takeoff"}, {"result", "climbing"}, {"message", e.text}}, now);
@@ -336,7 +346,8 @@ void Engine::on_link_event(const uav::LinkEvent& e) {
 
 void Engine::send_haptic(const HapticCue& cue, TimeUs now_us) {
   if (cue.level != haptic_.level || cue.pattern != haptic_.pattern) {
-    broadcast_event("haptic", {{"level", cue.level}, {"intensity", cue.intensity}, {"pattern", to_string(cue.pattern)}},
+    broadcast_event("haptic",
+                    {{"level", cue.level}, {"intensity", cue.intensity}, {"pattern", to_string(cue.pattern)}},
                     now_us);
   }
   haptic_ = cue;
@@ -378,7 +389,8 @@ api::Snapshot Engine::snapshot() const {
   s.glove_id = obeyed_glove_;
   s.glove_connected = last_frame_us_ != 0 && now - last_frame_us_ < 1'000'000;
   s.last_frame_age_ms = last_frame_us_ == 0 ? -1 : (now - last_frame_us_) / 1000;
-  s.glove_stale = last_frame_us_ == 0 || static_cast<double>(now - last_frame_us_) > config().pipeline.arbiter.stale_after_ms * 1000.0;
+  s.glove_stale = last_frame_us_ == 0 || static_cast<double>(now - last_frame_us_) >
+                                             config().pipeline.arbiter.stale_after_ms * 1000.0;
   const SequenceStats seq = core_.pipeline().sequence_stats();
   s.glove_rate_hz = seq.rate_hz;
   s.glove_loss_pct = seq.loss_fraction * 100.0;
@@ -386,7 +398,8 @@ api::Snapshot Engine::snapshot() const {
   s.glove_battery_known = glove_battery_known_;
   s.frames = frames_;
   for (std::size_t r = 1; r < kRejectReasonCount; ++r) {
-    if (rejects_.by_reason[r] > 0) s.rejected.emplace_back(to_string(static_cast<RejectReason>(r)), rejects_.by_reason[r]);
+    if (rejects_.by_reason[r] > 0)
+      s.rejected.emplace_back(to_string(static_cast<RejectReason>(r)), rejects_.by_reason[r]);
   }
   add_glove_counters(s);
   for (const auto& [id, t] : other_gloves_) s.other_gloves.push_back(id);
@@ -409,7 +422,8 @@ api::Snapshot Engine::snapshot() const {
   }
   const Preflight pf = preflight(now);
   s.preflight_go = pf.go;
-  for (const PreflightItem& i : pf.items) s.preflight.push_back({i.id, i.label, uav::to_string(i.state), i.detail});
+  for (const PreflightItem& i : pf.items)
+    s.preflight.push_back({i.id, i.label, uav::to_string(i.state), i.detail});
   s.autopilot_messages.assign(autopilot_messages_.begin(), autopilot_messages_.end());
   s.haptic = haptic_;
   s.speed_thresholds_m_s = config().speed_thresholds();
@@ -434,8 +448,9 @@ api::Snapshot Engine::snapshot() const {
 }
 
 nlohmann::json Engine::info() const {
-  const std::string ws_url = "ws://" + (options_.http_host == "0.0.0.0" ? std::string("127.0.0.1") : options_.http_host) +
-                             ":" + std::to_string(ws_port()) + "/ws";
+  const std::string ws_url =
+      "ws://" + (options_.http_host == "0.0.0.0" ? std::string("127.0.0.1") : options_.http_host) + ":" +
+      std::to_string(ws_port()) + "/ws";
   return {{"name", "g2u"},
           {"version", G2U_VERSION},
           {"http_port", http_port()},
@@ -443,10 +458,15 @@ nlohmann::json Engine::info() const {
           {"ws_url", ws_url},
           {"glove_port", glove_port()},
           {"token_required", !options_.token.empty()},
-          {"glove", {{"id", obeyed_glove_}, {"frames", frames_}, {"simulated", !options_.sim_glove.empty()},
-                     {"scenario", options_.sim_glove}}},
-          {"uav", {{"link", uav_ ? uav_->kind() : ""}, {"connection", options_.uav},
-                   {"detail", uav_ ? uav_->health().detail : ""}}},
+          {"glove",
+           {{"id", obeyed_glove_},
+            {"frames", frames_},
+            {"simulated", !options_.sim_glove.empty()},
+            {"scenario", options_.sim_glove}}},
+          {"uav",
+           {{"link", uav_ ? uav_->kind() : ""},
+            {"connection", options_.uav},
+            {"detail", uav_ ? uav_->health().detail : ""}}},
           {"recording", {{"enabled", recorder_ != nullptr}, {"db_path", options_.db_path}}}};
 }
 
@@ -553,8 +573,10 @@ nlohmann::json Engine::save_calibration() {
     where = path;
   }
   wizard_.clear();
-  broadcast_event("calibration", {{"step", "save"}, {"status", "done"}, {"saved_to", where}}, monotonic_now_us());
-  return {{"status", "saved"}, {"operator", config().operator_name}, {"saved_to", where}, {"profile", profile}};
+  broadcast_event("calibration", {{"step", "save"}, {"status", "done"}, {"saved_to", where}},
+                  monotonic_now_us());
+  return {
+      {"status", "saved"}, {"operator", config().operator_name}, {"saved_to", where}, {"profile", profile}};
 }
 
 void Engine::load_profile() {
@@ -601,8 +623,10 @@ void Engine::stop_session(const std::string& reason) {
 }
 
 nlohmann::json Engine::session_config_json() const {
-  return {{"config", to_json(config())}, {"calibration", calibration_to_json(config().pipeline.calibration)},
-          {"world", options_.world}, {"operator", config().operator_name}};
+  return {{"config", to_json(config())},
+          {"calibration", calibration_to_json(config().pipeline.calibration)},
+          {"world", options_.world},
+          {"operator", config().operator_name}};
 }
 
 void Engine::begin_session(TimeUs now_us) {

@@ -38,11 +38,11 @@ class WsHub;
 namespace g2u::glove {
 class GloveSocket;
 class VirtualGlove;
-}
+}  // namespace g2u::glove
 namespace g2u::storage {
 class Recorder;
 class ProfileStore;
-}
+}  // namespace g2u::storage
 
 namespace g2u::app {
 
@@ -53,15 +53,15 @@ struct ServeOptions {
   std::optional<std::uint16_t> ws_port;  ///< default: http_port + 1 (0 when http_port is 0)
   std::string glove_host = "0.0.0.0";
   std::uint16_t glove_port = 9750;
-  std::string uav = "sim";               ///< "sim" or a mavlink: connection string
-  std::string db_path;                   ///< empty: recording off (set by serve from the data dir)
-  std::string sim_glove;                 ///< scenario name or file; empty: none
+  std::string uav = "sim";  ///< "sim" or a mavlink: connection string
+  std::string db_path;      ///< empty: recording off (set by serve from the data dir)
+  std::string sim_glove;    ///< scenario name or file; empty: none
   std::uint64_t sim_glove_seed = 1;
-  std::string token;                     ///< required off loopback
-  std::string web_root;                  ///< serve the dashboard from this folder instead
-  std::string world = "empty";           ///< simulator world name or file
-  std::string data_dir;                  ///< profiles and the default database live here
-  std::string config_path;               ///< where PUT /api/config persists (empty: not persisted)
+  std::string token;            ///< required off loopback
+  std::string web_root;         ///< serve the dashboard from this folder instead
+  std::string world = "empty";  ///< simulator world name or file
+  std::string data_dir;         ///< profiles and the default database live here
+  std::string config_path;      ///< where PUT /api/config persists (empty: not persisted)
 };
 
 /// Thrown by Engine::call when the loop did not answer in time.
@@ -85,8 +85,7 @@ class Engine {
 
   /// Runs f on the loop thread and returns its result (any thread but the loop's).
   template <class F>
-  auto call(F&& f, std::chrono::milliseconds timeout = std::chrono::milliseconds(2000))
-      -> decltype(f()) {
+  auto call(F&& f, std::chrono::milliseconds timeout = std::chrono::milliseconds(2000)) -> decltype(f()) {
     using R = decltype(f());
     auto task = std::make_shared<std::packaged_task<R()>>(std::forward<F>(f));
     std::future<R> result = task->get_future();
@@ -206,12 +205,13 @@ class Engine {
   bool auto_session_paused_ = false;
 
   // Faults (app/engine_safety.cpp).
-  TimeUs pinned_last_us_ = 0;       ///< last frame from the pinned glove address
-  bool repin_requested_ = false;    ///< Reset pose while the pinned glove was stale
-  std::optional<asio::ip::udp::endpoint> rival_;  ///< heard with the obeyed id while the pinned glove streamed
+  TimeUs pinned_last_us_ = 0;     ///< last frame from the pinned glove address
+  bool repin_requested_ = false;  ///< Reset pose while the pinned glove was stale
+  std::optional<asio::ip::udp::endpoint>
+      rival_;  ///< heard with the obeyed id while the pinned glove streamed
   std::uint64_t intruder_frames_ = 0;
   TimeUs intruder_last_us_ = 0;
-  std::string control_mode_;        ///< OFFBOARD / GUIDED once seen in this flight
+  std::string control_mode_;  ///< OFFBOARD / GUIDED once seen in this flight
   bool shutting_down_ = false;
   asio::steady_timer shutdown_timer_{io_};
 };

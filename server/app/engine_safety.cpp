@@ -11,7 +11,7 @@
 namespace g2u::app {
 
 namespace {
-constexpr TimeUs kIntruderForgetUs = 5'000'000;           // glove_intruder clears after this quiet
+constexpr TimeUs kIntruderForgetUs = 5'000'000;                 // glove_intruder clears after this quiet
 constexpr auto kShutdownHold = std::chrono::milliseconds(500);  // zero setpoints before exiting
 
 std::string address(const asio::ip::udp::endpoint& e) {
@@ -34,7 +34,8 @@ bool Engine::vehicle_flying() const {
 bool Engine::glove_source_ok(const asio::ip::udp::endpoint& from, TimeUs now_us) {
   if (glove_endpoint_ && *glove_endpoint_ != from) {
     const TimeUs silent_us = now_us - pinned_last_us_;
-    const bool pinned_fresh = silent_us <= static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
+    const bool pinned_fresh =
+        silent_us <= static_cast<TimeUs>(config().pipeline.arbiter.stale_after_ms * 1000);
     if (pinned_fresh) rival_ = from;
     const bool rival = rival_ && *rival_ == from;
     const bool idle = silent_us > config().session_end_silence_ms * 1000 && !vehicle_flying();
@@ -42,13 +43,15 @@ bool Engine::glove_source_ok(const asio::ip::udp::endpoint& from, TimeUs now_us)
       ++intruder_frames_;
       intruder_last_us_ = now_us;
       raise_alarm("glove_intruder",
-                  "glove " + obeyed_glove_ + " also streams from " + address(from) + ": ignored (the console obeys " +
-                      address(*glove_endpoint_) + "; Reset pose while that one is silent moves it)",
+                  "glove " + obeyed_glove_ + " also streams from " + address(from) +
+                      ": ignored (the console obeys " + address(*glove_endpoint_) +
+                      "; Reset pose while that one is silent moves it)",
                   now_us);
       return false;
     }
     std::printf("g2u serve: glove %s now obeyed at %s (was %s, silent %lld ms)\n", obeyed_glove_.c_str(),
-                address(from).c_str(), address(*glove_endpoint_).c_str(), static_cast<long long>(silent_us / 1000));
+                address(from).c_str(), address(*glove_endpoint_).c_str(),
+                static_cast<long long>(silent_us / 1000));
     std::fflush(stdout);
     rival_.reset();
   }
@@ -99,10 +102,12 @@ void Engine::shutdown(int signal) {
   shutting_down_ = true;
   const TimeUs now = monotonic_now_us();
   const char* name = signal == SIGINT ? "SIGINT" : "SIGTERM";
-  std::printf("g2u serve: %s: shutting down: holding the vehicle (zero velocity), ending the session\n", name);
+  std::printf("g2u serve: %s: shutting down: holding the vehicle (zero velocity), ending the session\n",
+              name);
   std::fflush(stdout);
-  const std::string message = "the console is shutting down: the vehicle holds (zero velocity); once the console "
-                              "is gone the autopilot's own failsafe takes over";
+  const std::string message =
+      "the console is shutting down: the vehicle holds (zero velocity); once the console "
+      "is gone the autopilot's own failsafe takes over";
   broadcast_event("console", {{"event", "shutting_down"}, {"signal", name}, {"message", message}}, now);
   raise_alarm("console_shutting_down", message, now);
   if (uav_) uav_->set_setpoint(outgoing(last_command_), now);

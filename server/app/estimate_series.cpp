@@ -19,7 +19,8 @@ std::vector<Quat> estimate_series(const std::vector<ImuCsvRow>& rows, double rat
   WristEstimator est(params);
   std::vector<Quat> out;
   out.reserve(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) out.push_back(est.update(rows[i].sample, series_step_s(rows, i, rate_hz)));
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    out.push_back(est.update(rows[i].sample, series_step_s(rows, i, rate_hz)));
   if (counters != nullptr) *counters = est.counters();
   return out;
 }

@@ -63,11 +63,13 @@ struct UsageError {
   std::string message;
 };
 
-double parse_number(const std::string& opt, const std::string& v, double lo, double hi, bool hi_open = false) {
+double parse_number(const std::string& opt, const std::string& v, double lo, double hi,
+                    bool hi_open = false) {
   char* end = nullptr;
   errno = 0;
   const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || end == nullptr || *end != '\0' || errno != 0 || !(x >= lo) || x > hi || (hi_open && x >= hi)) {
+  if (v.empty() || end == nullptr || *end != '\0' || errno != 0 || !(x >= lo) || x > hi ||
+      (hi_open && x >= hi)) {
     throw UsageError{opt + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
                      (hi_open ? ")" : "]") + ", got '" + v + "'"};
   }
@@ -86,7 +88,8 @@ std::uint8_t parse_fingers(const std::string& v) {
       if (name == kImuNames[static_cast<std::size_t>(i)]) slot = i;
     }
     if (slot < 0) {
-      throw UsageError{"--fingers: unknown finger '" + name + "' (thumb, index, middle, ring, little, or none)"};
+      throw UsageError{"--fingers: unknown finger '" + name +
+                       "' (thumb, index, middle, ring, little, or none)"};
     }
     mask = static_cast<std::uint8_t>(mask | (1u << slot));
     if (comma == std::string::npos) break;
@@ -119,26 +122,46 @@ Options parse(const Args& args) {
       if (i + 1 >= args.size()) throw UsageError{a + ": missing value"};
       return args[++i];
     };
-    if (a == "--help" || a == "-h") o.help = true;
-    else if (a == "--list") o.list = true;
-    else if (a == "--to") parse_target(value(), o);
-    else if (a == "--scenario") o.scenario = value();
-    else if (a == "--script") o.script = value();
-    else if (a == "--scenario-dir") o.dir = value();
-    else if (a == "--log") o.log_path = value();
-    else if (a == "--glove-id") o.glove_id = value();
-    else if (a == "--rate") o.rate_hz = parse_number(a, value(), 0.1, 2000.0);
-    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(parse_number(a, value(), 0, 9007199254740992.0));
-    else if (a == "--duration") o.duration_s = parse_number(a, value(), 0.0, 1e7);
-    else if (a == "--loss") o.net.loss = parse_number(a, value(), 0.0, 1.0, true);
-    else if (a == "--duplicate") o.net.duplicate = parse_number(a, value(), 0.0, 1.0);
-    else if (a == "--reorder") o.net.reorder = parse_number(a, value(), 0.0, 1.0);
-    else if (a == "--jitter-ms") o.net.jitter_ms = parse_number(a, value(), 0.0, 10000.0);
-    else if (a == "--burst-ms") o.net.burst_ms = parse_number(a, value(), 0.0, 60000.0);
-    else if (a == "--burst-every") o.net.burst_every_s = parse_number(a, value(), 0.0, 86400.0);
-    else if (a == "--jitter-profile") o.net.jitter_profile = parse_profile(value());
-    else if (a == "--fingers") o.layout = parse_fingers(value());
-    else throw UsageError{"unknown option '" + a + "'"};
+    if (a == "--help" || a == "-h")
+      o.help = true;
+    else if (a == "--list")
+      o.list = true;
+    else if (a == "--to")
+      parse_target(value(), o);
+    else if (a == "--scenario")
+      o.scenario = value();
+    else if (a == "--script")
+      o.script = value();
+    else if (a == "--scenario-dir")
+      o.dir = value();
+    else if (a == "--log")
+      o.log_path = value();
+    else if (a == "--glove-id")
+      o.glove_id = value();
+    else if (a == "--rate")
+      o.rate_hz = parse_number(a, value(), 0.1, 2000.0);
+    else if (a == "--seed")
+      o.seed = static_cast<std::uint64_t>(parse_number(a, value(), 0, 9007199254740992.0));
+    else if (a == "--duration")
+      o.duration_s = parse_number(a, value(), 0.0, 1e7);
+    else if (a == "--loss")
+      o.net.loss = parse_number(a, value(), 0.0, 1.0, true);
+    else if (a == "--duplicate")
+      o.net.duplicate = parse_number(a, value(), 0.0, 1.0);
+    else if (a == "--reorder")
+      o.net.reorder = parse_number(a, value(), 0.0, 1.0);
+    else if (a == "--jitter-ms")
+      o.net.jitter_ms = parse_number(a, value(), 0.0, 10000.0);
+    else if (a == "--burst-ms")
+      o.net.burst_ms = parse_number(a, value(), 0.0, 60000.0);
+    else if (a == "--burst-every")
+      o.net.burst_every_s = parse_number(a, value(), 0.0, 86400.0);
+    else if (a == "--jitter-profile")
+      o.net.jitter_profile = parse_profile(value());
+    else if (a == "--fingers")
+      o.layout = parse_fingers(value());
+    else
+      throw UsageError{"unknown option '" + a + "'"};
   }
   if (!o.help && !o.list && o.host.empty()) throw UsageError{"--to HOST:PORT is required"};
   if (!o.help && !o.list) {
@@ -211,12 +234,13 @@ int run(const Options& o) {
   io.run();
   const glove::VirtualGloveStats& s = glove.stats();
   const auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
-  std::printf("glove-sim: done frames=%llu datagrams=%llu lost=%llu duplicated=%llu reordered=%llu "
-              "skipped=%llu send_errors=%llu haptic_rx=%llu haptic_bad=%llu bursts=%llu burst_lost=%llu "
-              "spikes=%llu short_holds=%llu held=%llu\n",
-              u(s.frames), u(s.datagrams), u(s.lost), u(s.duplicated), u(s.reordered), u(s.skipped),
-              u(s.send_errors), u(s.haptic_rx), u(s.haptic_bad), u(s.bursts), u(s.burst_lost), u(s.spikes),
-              u(s.short_holds), u(s.held));
+  std::printf(
+      "glove-sim: done frames=%llu datagrams=%llu lost=%llu duplicated=%llu reordered=%llu "
+      "skipped=%llu send_errors=%llu haptic_rx=%llu haptic_bad=%llu bursts=%llu burst_lost=%llu "
+      "spikes=%llu short_holds=%llu held=%llu\n",
+      u(s.frames), u(s.datagrams), u(s.lost), u(s.duplicated), u(s.reordered), u(s.skipped), u(s.send_errors),
+      u(s.haptic_rx), u(s.haptic_bad), u(s.bursts), u(s.burst_lost), u(s.spikes), u(s.short_holds),
+      u(s.held));
   std::fflush(stdout);
   if (log != nullptr) std::fclose(log);
   if (!glove.error().empty()) {

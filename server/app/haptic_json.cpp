@@ -19,7 +19,8 @@ std::string haptic_datagram(const HapticCue& cue, std::uint32_t seq) {
   const std::uint32_t ttl_ms = std::clamp<std::uint32_t>(cue.ttl_ms, 1, 10000);
   char period[32] = "";
   if (pattern == HapticPattern::pulse) {
-    std::snprintf(period, sizeof period, ",\"period_ms\":%u", std::clamp<std::uint32_t>(cue.period_ms, 20, 5000));
+    std::snprintf(period, sizeof period, ",\"period_ms\":%u",
+                  std::clamp<std::uint32_t>(cue.period_ms, 20, 5000));
   }
   char buf[192];
   const int n = std::snprintf(buf, sizeof buf,

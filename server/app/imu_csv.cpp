@@ -29,7 +29,8 @@ std::string parse_fields(std::string_view line, std::array<double, N>& v, std::a
   std::size_t pos = 0;
   while (true) {
     const std::size_t comma = line.find(',', pos);
-    const std::string_view f = trim(line.substr(pos, comma == std::string_view::npos ? line.npos : comma - pos));
+    const std::string_view f =
+        trim(line.substr(pos, comma == std::string_view::npos ? line.npos : comma - pos));
     if (i >= N) return "expected " + std::to_string(N) + " columns, found more";
     empty[i] = f.empty();
     if (f.empty()) {
@@ -83,7 +84,8 @@ CsvResult<Row> parse_lines(std::string_view text, std::string_view header, std::
       return res;
     }
   }
-  if (!header_seen) res.error = where(name, 1) + "empty file, expected the header '" + std::string(header) + "'";
+  if (!header_seen)
+    res.error = where(name, 1) + "empty file, expected the header '" + std::string(header) + "'";
   return res;
 }
 

@@ -17,14 +17,14 @@ inline constexpr std::string_view kImuCsvHeader = "t_s,gx,gy,gz,ax,ay,az,mx,my,m
 inline constexpr std::string_view kTruthCsvHeader = "t_s,qw,qx,qy,qz,movement";
 
 struct ImuCsvRow {
-  double t_s = 0.0;   ///< time stamp as written, s
-  ImuSample sample;   ///< has_mag false when the three mag fields are empty
+  double t_s = 0.0;  ///< time stamp as written, s
+  ImuSample sample;  ///< has_mag false when the three mag fields are empty
 };
 
 struct TruthCsvRow {
   double t_s = 0.0;
-  Quat q;                ///< sensor-to-earth (ENU); NaN components where the truth is unknown
-  bool movement = false; ///< row belongs to a movement phase (scored)
+  Quat q;                 ///< sensor-to-earth (ENU); NaN components where the truth is unknown
+  bool movement = false;  ///< row belongs to a movement phase (scored)
 };
 
 /// Result of reading a file: rows, or an error naming the file and line ("FILE:LINE: message").

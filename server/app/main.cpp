@@ -23,7 +23,8 @@ const Command kCommands[] = {
     {"config", "print the default settings, check a settings file, or document them", g2u::app::run_config},
     {"version", "print the version", g2u::app::run_version},
     {"estimate", "run the wrist orientation estimator over an IMU CSV", g2u::app::run_estimate},
-    {"glove-sim", "the virtual glove: synthetic IMUs streaming protocol v1 over UDP", g2u::app::run_glove_sim},
+    {"glove-sim", "the virtual glove: synthetic IMUs streaming protocol v1 over UDP",
+     g2u::app::run_glove_sim},
     {"drone-sim", "a simulated PX4-like multicopter speaking MAVLink v2 over UDP", g2u::app::run_drone_sim},
 };
 

@@ -43,7 +43,8 @@ std::int64_t session_arg(const Cli& cli) {
   const std::string& s = cli.positional().front();
   char* end = nullptr;
   const long long v = std::strtoll(s.c_str(), &end, 10);
-  if (end == s.c_str() || *end != '\0' || v <= 0) throw UsageError("SESSION must be a positive integer, got '" + s + "'");
+  if (end == s.c_str() || *end != '\0' || v <= 0)
+    throw UsageError("SESSION must be a positive integer, got '" + s + "'");
   return v;
 }
 
@@ -69,8 +70,9 @@ int run_replay(const Args& args) {
   const ReplayReport r = replay_session(store, id, [quiet](std::size_t done, std::size_t total) {
     if (!quiet) std::fprintf(stderr, "replay: %zu / %zu inputs\n", done, total);
   });
-  std::printf("session %lld: %zu inputs (%zu glove frames, %zu telemetry, %zu ticks, %zu operator requests)\n",
-              static_cast<long long>(id), r.inputs, r.frames, r.telemetry, r.ticks, r.operator_inputs);
+  std::printf(
+      "session %lld: %zu inputs (%zu glove frames, %zu telemetry, %zu ticks, %zu operator requests)\n",
+      static_cast<long long>(id), r.inputs, r.frames, r.telemetry, r.ticks, r.operator_inputs);
   std::printf("commands: %zu recorded, %zu replayed, %zu differ\n", r.commands_recorded, r.commands_replayed,
               r.command_differences);
   std::printf("haptic cues: %zu recorded, %zu replayed, %zu differ\n", r.haptics_recorded, r.haptics_replayed,

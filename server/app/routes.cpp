@@ -42,7 +42,8 @@ HttpResponse action_route(Engine& engine, uav::Action action, double param) {
   std::optional<uav::ActionResult> refused;
   try {
     refused = engine.call([&engine, action, param, promise] {
-      return engine.uav_action(action, param, [promise](const uav::ActionResult& r) { promise->set_value(r); });
+      return engine.uav_action(action, param,
+                               [promise](const uav::ActionResult& r) { promise->set_value(r); });
     });
   } catch (const LoopTimeout& e) {
     return json_error(503, "busy", e.what());
@@ -61,10 +62,12 @@ HttpResponse action_route(Engine& engine, uav::Action action, double param) {
 }
 
 void register_uav_routes(api::HttpServer& http, Engine& engine) {
-  const std::pair<const char*, uav::Action> simple[] = {
-      {"arm", uav::Action::arm}, {"disarm", uav::Action::disarm}, {"land", uav::Action::land},
-      {"hold", uav::Action::hold}, {"gripper/close", uav::Action::gripper_close},
-      {"gripper/open", uav::Action::gripper_open}};
+  const std::pair<const char*, uav::Action> simple[] = {{"arm", uav::Action::arm},
+                                                        {"disarm", uav::Action::disarm},
+                                                        {"land", uav::Action::land},
+                                                        {"hold", uav::Action::hold},
+                                                        {"gripper/close", uav::Action::gripper_close},
+                                                        {"gripper/open", uav::Action::gripper_open}};
   for (const auto& [name, action] : simple) {
     const uav::Action a = action;
     http.route("POST", std::string("/api/uav/") + name,
@@ -101,7 +104,8 @@ void register_config_routes(api::HttpServer& http, Engine& engine) {
         HttpResponse r = json_error(422, "invalid_field", errors.front().message, errors.front().field);
         json j = json::parse(r.body);
         j["error"]["errors"] = json::array();
-        for (const ConfigError& e : errors) j["error"]["errors"].push_back({{"field", e.field}, {"message", e.message}});
+        for (const ConfigError& e : errors)
+          j["error"]["errors"].push_back({{"field", e.field}, {"message", e.message}});
         r.body = j.dump();
         return r;
       }
@@ -146,7 +150,8 @@ void register_routes(api::HttpServer& http, Engine& engine) {
   http.route("POST", "/api/pose/reset", [&engine](const HttpRequest&) {
     return on_loop(engine, [&engine] {
       engine.reset_pose();
-      return json_ok({{"status", "requested"}, {"message", "the next glove frame becomes the neutral pose"}}, 202);
+      return json_ok({{"status", "requested"}, {"message", "the next glove frame becomes the neutral pose"}},
+                     202);
     });
   });
   register_uav_routes(http, engine);

@@ -59,7 +59,8 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
   o.http_port = http.port;
   if (cli.get("--ws")) o.ws_port = static_cast<std::uint16_t>(*cli.number("--ws", 0, 65535));
   std::string glove = cli.get_or("--glove", "udp://0.0.0.0:9750");
-  if (glove.rfind("udp://", 0) != 0) throw UsageError("--glove: expected udp://HOST:PORT, got '" + glove + "'");
+  if (glove.rfind("udp://", 0) != 0)
+    throw UsageError("--glove: expected udp://HOST:PORT, got '" + glove + "'");
   const HostPort g = parse_host_port(glove.substr(6), "--glove");
   o.glove_host = g.host;
   o.glove_port = g.port;
@@ -69,19 +70,24 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
   }
   o.world = cli.get_or("--world", "empty");
   o.sim_glove = cli.get_or("--sim-glove", "");
-  if (cli.get("--sim-glove-seed")) o.sim_glove_seed = static_cast<std::uint64_t>(*cli.number("--sim-glove-seed", 0, 1e15));
+  if (cli.get("--sim-glove-seed"))
+    o.sim_glove_seed = static_cast<std::uint64_t>(*cli.number("--sim-glove-seed", 0, 1e15));
   o.data_dir = cli.get_or("--data-dir", default_data_dir());
   o.config_path = cli.get_or("--config", "");
-  if (!o.config_path.empty() && std::filesystem::exists(o.config_path)) config = load_config_file(o.config_path);
+  if (!o.config_path.empty() && std::filesystem::exists(o.config_path))
+    config = load_config_file(o.config_path);
   if (cli.get("--operator")) config.operator_name = *cli.get("--operator");
   if (!cli.flag("--no-record")) o.db_path = cli.get_or("--db", o.data_dir + "/sessions.db");
   o.web_root = cli.get_or("--web-root", "");
   o.token = cli.get_or("--token", "");
-  const bool loopback = o.http_host.rfind("127.", 0) == 0 || o.http_host == "localhost" || o.http_host == "::1";
+  const bool loopback =
+      o.http_host.rfind("127.", 0) == 0 || o.http_host == "localhost" || o.http_host == "::1";
   if (!loopback && o.token.empty()) {
     o.token = random_token();
-    std::printf("g2u serve: bound off loopback: API token %s (send Authorization: Bearer TOKEN, or open "
-                "http://HOST:%u/?token=TOKEN)\n", o.token.c_str(), o.http_port);
+    std::printf(
+        "g2u serve: bound off loopback: API token %s (send Authorization: Bearer TOKEN, or open "
+        "http://HOST:%u/?token=TOKEN)\n",
+        o.token.c_str(), o.http_port);
   }
   return o;
 }
@@ -89,8 +95,9 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
 }  // namespace
 
 int run_serve(const Args& args) {
-  const Cli cli(args, {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
-                       "--config", "--db", "--data-dir", "--operator", "--token", "--web-root"},
+  const Cli cli(args,
+                {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
+                 "--config", "--db", "--data-dir", "--operator", "--token", "--web-root"},
                 {"--no-record"});
   if (cli.help()) {
     std::fputs(kUsage, stdout);
@@ -117,8 +124,9 @@ int run_serve(const Args& args) {
     std::fprintf(stderr, "g2u serve: %s\n", e.what());
     return kExitFailure;
   }
-  std::printf("g2u serve: listening http=http://%s:%u ws=%u glove=udp://%s:%u uav=%s db=%s\n", options.http_host.c_str(),
-              http.port(), engine.ws_port(), options.glove_host.c_str(), engine.glove_port(), options.uav.c_str(),
+  std::printf("g2u serve: listening http=http://%s:%u ws=%u glove=udp://%s:%u uav=%s db=%s\n",
+              options.http_host.c_str(), http.port(), engine.ws_port(), options.glove_host.c_str(),
+              engine.glove_port(), options.uav.c_str(),
               options.db_path.empty() ? "(not recording)" : options.db_path.c_str());
   std::fflush(stdout);
   const int code = engine.run();

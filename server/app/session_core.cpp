@@ -23,7 +23,9 @@ namespace {
 // The saved state: magic, the build's version, the size of Pipeline::State, its bytes, then the
 // packed telemetry. A different version or size means another layout: refused, not guessed.
 constexpr char kStateMagic[4] = {'G', '2', 'U', 'S'};
-std::string state_tag() { return std::string(G2U_VERSION) + "/" + std::to_string(sizeof(Pipeline::State)) + "/1"; }
+std::string state_tag() {
+  return std::string(G2U_VERSION) + "/" + std::to_string(sizeof(Pipeline::State)) + "/1";
+}
 }  // namespace
 
 std::string SessionCore::save_state() const {
@@ -50,11 +52,12 @@ bool SessionCore::load_state(std::string_view bytes, std::string* why) {
   if (bytes.size() < 5 + tag_len) return fail("the saved state is truncated");
   const std::string_view tag = bytes.substr(5, tag_len);
   if (tag != state_tag()) {
-    return fail("the session began mid-flight in another build (" + std::string(tag) + ", this is " + state_tag() +
-                "): its starting state cannot be restored exactly");
+    return fail("the session began mid-flight in another build (" + std::string(tag) + ", this is " +
+                state_tag() + "): its starting state cannot be restored exactly");
   }
   const std::size_t at = 5 + tag_len;
-  if (bytes.size() < at + sizeof(Pipeline::State) + sizeof(GloveClock)) return fail("the saved state is truncated");
+  if (bytes.size() < at + sizeof(Pipeline::State) + sizeof(GloveClock))
+    return fail("the saved state is truncated");
   Pipeline::State ps;
   std::memcpy(&ps, bytes.data() + at, sizeof ps);
   GloveClock clock;
@@ -102,12 +105,14 @@ void SessionCore::on_operator(const nlohmann::json& request, TimeUs now_us) {
   } else if (op == "hold") {
     pipeline_.apply({OperatorOp::hold, 0.0}, now_us);
   } else if (op == "takeoff") {
-    if (!request.contains("alt_m") || !request["alt_m"].is_number()) throw std::invalid_argument("takeoff without alt_m");
+    if (!request.contains("alt_m") || !request["alt_m"].is_number())
+      throw std::invalid_argument("takeoff without alt_m");
     pipeline_.apply({OperatorOp::takeoff, request["alt_m"].get<double>()}, now_us);
   } else if (op == "config") {
     Config next = config_;
     const ConfigErrors errors = apply_json(next, request.at("config"));
-    if (!errors.empty()) throw std::invalid_argument("config: " + errors.front().field + ": " + errors.front().message);
+    if (!errors.empty())
+      throw std::invalid_argument("config: " + errors.front().field + ": " + errors.front().message);
     config_ = next;
     pipeline_.set_params(config_.pipeline);
   } else if (op == "calibration") {

@@ -20,8 +20,9 @@ namespace {
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 bool same(const FlightCommand& a, const FlightCommand& b) {
-  return a.now_us == b.now_us && same_bits(a.forward_m_s, b.forward_m_s) && same_bits(a.right_m_s, b.right_m_s) &&
-         same_bits(a.down_m_s, b.down_m_s) && same_bits(a.yaw_rate_deg_s, b.yaw_rate_deg_s) &&
+  return a.now_us == b.now_us && same_bits(a.forward_m_s, b.forward_m_s) &&
+         same_bits(a.right_m_s, b.right_m_s) && same_bits(a.down_m_s, b.down_m_s) &&
+         same_bits(a.yaw_rate_deg_s, b.yaw_rate_deg_s) &&
          same_bits(a.altitude_target_m, b.altitude_target_m) && a.gripper == b.gripper &&
          a.motion_enabled == b.motion_enabled && a.glove_fresh == b.glove_fresh;
 }
@@ -42,23 +43,28 @@ std::string describe(const FlightCommand& c) {
 // Compares produced outputs with the recorded ones as they come.
 class Comparator {
  public:
-  Comparator(std::vector<storage::CommandRow> commands, std::vector<storage::HapticRow> haptics, ReplayReport& r)
+  Comparator(std::vector<storage::CommandRow> commands, std::vector<storage::HapticRow> haptics,
+             ReplayReport& r)
       : commands_(std::move(commands)), haptics_(std::move(haptics)), r_(r) {
     r_.commands_recorded = commands_.size();
     r_.haptics_recorded = haptics_.size();
   }
   void command(TimeUs now_us, const FlightCommand& c) {
     const std::size_t i = r_.commands_replayed++;
-    if (i >= commands_.size()) return note("command #" + std::to_string(i) + " at " + std::to_string(now_us) + ": not recorded", r_.command_differences);
+    if (i >= commands_.size())
+      return note("command #" + std::to_string(i) + " at " + std::to_string(now_us) + ": not recorded",
+                  r_.command_differences);
     const auto& rec = commands_[i];
     if (rec.now_us != now_us || !same(rec.command, c)) {
-      note("command #" + std::to_string(i) + ": recorded {" + describe(rec.command) + "} replayed {" + describe(c) + "}",
+      note("command #" + std::to_string(i) + ": recorded {" + describe(rec.command) + "} replayed {" +
+               describe(c) + "}",
            r_.command_differences);
     }
   }
   void haptic(TimeUs now_us, const HapticCue& c) {
     const std::size_t i = r_.haptics_replayed++;
-    if (i >= haptics_.size()) return note("haptic cue #" + std::to_string(i) + ": not recorded", r_.haptic_differences);
+    if (i >= haptics_.size())
+      return note("haptic cue #" + std::to_string(i) + ": not recorded", r_.haptic_differences);
     const auto& rec = haptics_[i];
     if (rec.now_us != now_us || !same(rec.cue, c)) {
       note("haptic cue #" + std::to_string(i) + " at " + std::to_string(now_us) + ": recorded level " +
@@ -68,12 +74,12 @@ class Comparator {
   }
   void finish() {
     if (r_.commands_replayed < commands_.size() && !r_.first_difference) {
-      r_.first_difference = "replay produced " + std::to_string(r_.commands_replayed) + " commands, the session recorded " +
-                            std::to_string(commands_.size());
+      r_.first_difference = "replay produced " + std::to_string(r_.commands_replayed) +
+                            " commands, the session recorded " + std::to_string(commands_.size());
     }
     if (r_.haptics_replayed < haptics_.size() && !r_.first_difference) {
-      r_.first_difference = "replay produced " + std::to_string(r_.haptics_replayed) + " haptic cues, the session recorded " +
-                            std::to_string(haptics_.size());
+      r_.first_difference = "replay produced " + std::to_string(r_.haptics_replayed) +
+                            " haptic cues, the session recorded " + std::to_string(haptics_.size());
     }
   }
 
@@ -94,7 +100,8 @@ Config session_config(const storage::SessionStore& store, std::int64_t id) {
   if (!info) throw std::runtime_error("no session " + std::to_string(id));
   const nlohmann::json snap = nlohmann::json::parse(info->config_json, nullptr, false);
   Config c = default_config();
-  if (snap.is_discarded() || !snap.is_object()) throw std::runtime_error("session " + std::to_string(id) + ": unreadable config snapshot");
+  if (snap.is_discarded() || !snap.is_object())
+    throw std::runtime_error("session " + std::to_string(id) + ": unreadable config snapshot");
   if (snap.contains("config")) {
     // Recorded before the stale-glove ramp existed: that console zeroed only at stale_after_ms.
     const nlohmann::json* safety = snap["config"].contains("safety") ? &snap["config"]["safety"] : nullptr;
@@ -105,8 +112,8 @@ Config session_config(const storage::SessionStore& store, std::int64_t id) {
     }
     const ConfigErrors errors = apply_json(c, snap["config"]);
     if (!errors.empty()) {
-      throw std::runtime_error("session " + std::to_string(id) + ": config snapshot: " + errors.front().field + ": " +
-                               errors.front().message);
+      throw std::runtime_error("session " + std::to_string(id) +
+                               ": config snapshot: " + errors.front().field + ": " + errors.front().message);
     }
   }
   if (snap.contains("calibration")) c.pipeline.calibration = calibration_from_json(snap["calibration"]);

@@ -16,14 +16,15 @@ class SessionStore;
 namespace g2u::app {
 
 struct ReplayReport {
-  std::size_t inputs = 0;              ///< recorded inputs fed
+  std::size_t inputs = 0;  ///< recorded inputs fed
   std::size_t frames = 0, ticks = 0, telemetry = 0, operator_inputs = 0;
   std::size_t commands_recorded = 0, commands_replayed = 0;
   std::size_t haptics_recorded = 0, haptics_replayed = 0;
   std::size_t command_differences = 0, haptic_differences = 0;
   std::optional<std::string> first_difference;  ///< human description of the first mismatch
   bool identical() const {
-    return !first_difference && commands_recorded == commands_replayed && haptics_recorded == haptics_replayed;
+    return !first_difference && commands_recorded == commands_replayed &&
+           haptics_recorded == haptics_replayed;
   }
 };
 

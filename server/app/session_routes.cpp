@@ -61,23 +61,31 @@ json world_json(const std::string& name_or_path) {
   const sim::World& w = *load.world;
   json obstacles = json::array();
   for (const sim::BoxObstacle& b : w.boxes) {
-    obstacles.push_back({{"kind", "box"}, {"name", b.name},
+    obstacles.push_back({{"kind", "box"},
+                         {"name", b.name},
                          {"center_ned_m", ned((b.min_ned_m + b.max_ned_m) * 0.5)},
                          {"size_m", ned(b.max_ned_m - b.min_ned_m)}});
   }
   for (const sim::CylinderObstacle& c : w.cylinders) {
-    obstacles.push_back({{"kind", "cylinder"}, {"name", c.name},
+    obstacles.push_back({{"kind", "cylinder"},
+                         {"name", c.name},
                          {"center_ned_m", {c.north_m, c.east_m, -0.5 * (c.bottom_alt_m + c.top_alt_m)}},
-                         {"radius_m", c.radius_m}, {"height_m", c.top_alt_m - c.bottom_alt_m}});
+                         {"radius_m", c.radius_m},
+                         {"height_m", c.top_alt_m - c.bottom_alt_m}});
   }
   json gates = json::array();
   for (const sim::Gate& g : w.gates) {
-    gates.push_back({{"name", g.name}, {"center_ned_m", ned(g.center_ned_m)}, {"heading_deg", g.heading_deg},
-                     {"width_m", g.width_m}, {"height_m", g.height_m}});
+    gates.push_back({{"name", g.name},
+                     {"center_ned_m", ned(g.center_ned_m)},
+                     {"heading_deg", g.heading_deg},
+                     {"width_m", g.width_m},
+                     {"height_m", g.height_m}});
   }
   json objects = json::array();
   for (const sim::GraspableObject& o : w.objects) {
-    objects.push_back({{"name", o.name}, {"pos_ned_m", ned(o.pos_ned_m)}, {"grasp_radius_m", o.grasp_radius_m},
+    objects.push_back({{"name", o.name},
+                       {"pos_ned_m", ned(o.pos_ned_m)},
+                       {"grasp_radius_m", o.grasp_radius_m},
                        {"height_m", o.height_m}});
   }
   return {{"name", w.name},
@@ -91,7 +99,8 @@ json world_json(const std::string& name_or_path) {
 // The session detail plus its world (null when the snapshot names none).
 json detail_with_world(json detail) {
   const json& cfg = detail.contains("config") ? detail["config"] : json();
-  if (cfg.is_object() && cfg.contains("world") && cfg["world"].is_string() && !cfg["world"].get<std::string>().empty()) {
+  if (cfg.is_object() && cfg.contains("world") && cfg["world"].is_string() &&
+      !cfg["world"].get<std::string>().empty()) {
     detail["world"] = world_json(cfg["world"].get<std::string>());
   } else {
     detail["world"] = nullptr;
@@ -115,7 +124,8 @@ using ContextPtr = std::shared_ptr<Context>;
 template <class F>
 api::HttpServer::Handler with_session(const ContextPtr& ctx, F f) {
   return [ctx, f](const HttpRequest& req) -> HttpResponse {
-    if (ctx->store == nullptr) return json_error(404, "not_recording", "this console does not record sessions (--no-record)");
+    if (ctx->store == nullptr)
+      return json_error(404, "not_recording", "this console does not record sessions (--no-record)");
     const auto id = parse_id(req.params.at(0));
     if (!id) return json_error(400, "bad_id", "session id must be a positive integer", "id");
     try {
@@ -137,7 +147,8 @@ HttpResponse series(const ContextPtr& ctx, const HttpRequest& req, std::int64_t 
   }
   const std::string names_text = req.query_value("names").value_or("");
   const auto names = split(names_text);
-  if (names.empty()) return json_error(400, "missing_field", "names= lists the series (comma separated)", "names");
+  if (names.empty())
+    return json_error(400, "missing_field", "names= lists the series (comma separated)", "names");
   std::optional<nlohmann::json> r;
   try {
     r = ctx->store->series(id, names, from, to, max_points ? static_cast<std::size_t>(*max_points) : 2000);
@@ -175,43 +186,48 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
     return json_ok(ctx->store->list());
   });
   http.route("GET", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest&, std::int64_t id) {
-    auto s = ctx->store->get(id);
-    return s ? json_ok(detail_with_world(std::move(*s))) : no_session(id);
-  }));
+               auto s = ctx->store->get(id);
+               return s ? json_ok(detail_with_world(std::move(*s))) : no_session(id);
+             }));
   http.route("PUT", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) {
-    const json body = json::parse(req.body, nullptr, false);
-    if (body.is_discarded() || !body.is_object()) return json_error(400, "malformed_json", "expected a JSON object");
-    if (!body.contains("notes") || !body["notes"].is_string()) {
-      return json_error(400, "wrong_type", "notes must be a string", "notes");
-    }
-    if (body["notes"].get<std::string>().size() > 10000) {
-      return json_error(400, "out_of_range", "notes are limited to 10000 characters", "notes");
-    }
-    if (!ctx->store->set_notes(id, body["notes"].get<std::string>())) return no_session(id);
-    return json_ok(*ctx->store->get(id));
-  }));
+               const json body = json::parse(req.body, nullptr, false);
+               if (body.is_discarded() || !body.is_object())
+                 return json_error(400, "malformed_json", "expected a JSON object");
+               if (!body.contains("notes") || !body["notes"].is_string()) {
+                 return json_error(400, "wrong_type", "notes must be a string", "notes");
+               }
+               if (body["notes"].get<std::string>().size() > 10000) {
+                 return json_error(400, "out_of_range", "notes are limited to 10000 characters", "notes");
+               }
+               if (!ctx->store->set_notes(id, body["notes"].get<std::string>())) return no_session(id);
+               return json_ok(*ctx->store->get(id));
+             }));
   http.route("DELETE", "/api/sessions/(\\d+)", with_session(ctx, [ctx](const HttpRequest&, std::int64_t id) {
-    const auto running = ctx->engine.call([ctx] { return ctx->engine.session_id(); });
-    if (running && *running == id) {
-      return json_error(409, "session_running", "session " + std::to_string(id) + " is being recorded: stop it first");
-    }
-    // A session the console has just stopped is closed by the writer thread within its flush
-    // interval: wait for that here (on this HTTP thread, never on the loop).
-    for (int attempt = 0; attempt < 40; ++attempt) {
-      if (ctx->store->remove(id)) return json_ok({{"deleted", id}});
-      const auto s = ctx->store->get(id);
-      if (!s) return no_session(id);
-      if (!s->value("live", false)) return json_error(500, "delete_failed", "session " + std::to_string(id) + " could not be deleted");
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    return json_error(409, "session_closing", "session " + std::to_string(id) + " is still being closed: try again");
-  }));
-  http.route("GET", "/api/sessions/(\\d+)/series", with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) {
-    return series(ctx, req, id);
-  }));
-  http.route("GET", "/api/sessions/(\\d+)/export\\.csv", with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) {
-    return export_csv(ctx, req, id);
-  }));
+               const auto running = ctx->engine.call([ctx] { return ctx->engine.session_id(); });
+               if (running && *running == id) {
+                 return json_error(409, "session_running",
+                                   "session " + std::to_string(id) + " is being recorded: stop it first");
+               }
+               // A session the console has just stopped is closed by the writer thread within its flush
+               // interval: wait for that here (on this HTTP thread, never on the loop).
+               for (int attempt = 0; attempt < 40; ++attempt) {
+                 if (ctx->store->remove(id)) return json_ok({{"deleted", id}});
+                 const auto s = ctx->store->get(id);
+                 if (!s) return no_session(id);
+                 if (!s->value("live", false))
+                   return json_error(500, "delete_failed",
+                                     "session " + std::to_string(id) + " could not be deleted");
+                 std::this_thread::sleep_for(std::chrono::milliseconds(50));
+               }
+               return json_error(409, "session_closing",
+                                 "session " + std::to_string(id) + " is still being closed: try again");
+             }));
+  http.route(
+      "GET", "/api/sessions/(\\d+)/series",
+      with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) { return series(ctx, req, id); }));
+  http.route(
+      "GET", "/api/sessions/(\\d+)/export\\.csv",
+      with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) { return export_csv(ctx, req, id); }));
   http.route("POST", "/api/sessions/start", [ctx](const HttpRequest&) {
     return ctx->engine.call([ctx] {
       const auto r = ctx->engine.start_session();
@@ -224,7 +240,8 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
     if (!id) return json_error(400, "bad_id", "session id must be a positive integer", "id");
     return ctx->engine.call([ctx, id] {
       const auto running = ctx->engine.session_id();
-      if (!running || *running != *id) return json_error(409, "not_running", "session " + std::to_string(*id) + " is not being recorded");
+      if (!running || *running != *id)
+        return json_error(409, "not_running", "session " + std::to_string(*id) + " is not being recorded");
       ctx->engine.stop_session("stop");
       return json_ok({{"stopped", *id}});
     });

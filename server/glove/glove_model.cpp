@@ -55,7 +55,8 @@ GloveModel::GloveModel(const GloveModelParams& p, const SyntheticImuParams& imu,
 
 double GloveModel::battery_read(void* ctx) {
   const auto* self = static_cast<const GloveModel*>(ctx);
-  const double v = self->params_.battery_start_v - self->params_.battery_drain_v_per_h * self->now_t_s_ / 3600.0;
+  const double v =
+      self->params_.battery_start_v - self->params_.battery_drain_v_per_h * self->now_t_s_ / 3600.0;
   return v > 3.0 ? v : 3.0;
 }
 

@@ -16,15 +16,15 @@
 namespace g2u::glove {
 
 struct GloveModelParams {
-  std::string glove_id = "G2U-SIM";   ///< "glove" field ([A-Za-z0-9_.-], 1..16 chars)
-  double rate_hz = 200.0;             ///< sampling and frame rate, Hz; default 200
-  std::uint64_t seed = 1;             ///< sensor errors and tremor phases; same seed -> same bytes
-  std::uint8_t layout_mask = 0x0F;    ///< IMUs fitted (bit index_of(ImuId)); default wrist+thumb+index+middle
-  std::uint64_t t0_us = 1000000;      ///< glove clock at sample 0, us (the board booted 1 s earlier)
-  int median_half_width = 1;          ///< firmware median window half-width
-  bool zero_offset = true;            ///< firmware boot gyro zero-offset
-  double battery_start_v = 4.15;      ///< simulated cell voltage at t = 0, V
-  double battery_drain_v_per_h = 0.3; ///< simulated discharge, V per hour
+  std::string glove_id = "G2U-SIM";  ///< "glove" field ([A-Za-z0-9_.-], 1..16 chars)
+  double rate_hz = 200.0;            ///< sampling and frame rate, Hz; default 200
+  std::uint64_t seed = 1;            ///< sensor errors and tremor phases; same seed -> same bytes
+  std::uint8_t layout_mask = 0x0F;   ///< IMUs fitted (bit index_of(ImuId)); default wrist+thumb+index+middle
+  std::uint64_t t0_us = 1000000;     ///< glove clock at sample 0, us (the board booted 1 s earlier)
+  int median_half_width = 1;         ///< firmware median window half-width
+  bool zero_offset = true;           ///< firmware boot gyro zero-offset
+  double battery_start_v = 4.15;     ///< simulated cell voltage at t = 0, V
+  double battery_drain_v_per_h = 0.3;  ///< simulated discharge, V per hour
 };
 
 /// Sensor model parameters for a scenario and layout (the scenario's "sensor" settings).
@@ -32,17 +32,18 @@ SyntheticImuParams imu_params_for(const ScenarioSpec& spec, std::uint8_t layout_
 
 /// One generated frame.
 struct ModelFrame {
-  std::string_view bytes;   ///< the datagram (valid until the next call); empty if the core refused
-  std::uint64_t k = 0;      ///< sample index
+  std::string_view bytes;  ///< the datagram (valid until the next call); empty if the core refused
+  std::uint64_t k = 0;     ///< sample index
   std::uint32_t seq = 0;
-  std::uint64_t t_us = 0;   ///< glove clock of the sample
-  double t_s = 0.0;         ///< motion time of the sample (k / rate)
+  std::uint64_t t_us = 0;  ///< glove clock of the sample
+  double t_s = 0.0;        ///< motion time of the sample (k / rate)
   fw::SampleResult result{};
 };
 
 class GloveModel {
  public:
-  GloveModel(const GloveModelParams& p, const SyntheticImuParams& imu, std::shared_ptr<const HandMotion> motion);
+  GloveModel(const GloveModelParams& p, const SyntheticImuParams& imu,
+             std::shared_ptr<const HandMotion> motion);
 
   /// Generates sample k (k must exceed the previous one; skipped indices are never sampled, like a
   /// late firmware tick).

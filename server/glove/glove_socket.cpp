@@ -7,8 +7,7 @@
 
 namespace g2u::glove {
 
-GloveSocket::GloveSocket(asio::io_context& io, Handler handler)
-    : socket_(io), handler_(std::move(handler)) {}
+GloveSocket::GloveSocket(asio::io_context& io, Handler handler) : socket_(io), handler_(std::move(handler)) {}
 
 void GloveSocket::open(const std::string& host, std::uint16_t port) {
   std::error_code ec;
@@ -41,8 +40,10 @@ std::uint16_t GloveSocket::port() const {
 void GloveSocket::send_to(std::string_view datagram, const asio::ip::udp::endpoint& to) {
   std::error_code ec;
   socket_.send_to(asio::buffer(datagram.data(), datagram.size()), to, 0, ec);
-  if (ec) ++stats_.send_errors;
-  else ++stats_.sent;
+  if (ec)
+    ++stats_.send_errors;
+  else
+    ++stats_.sent;
 }
 
 void GloveSocket::receive() {

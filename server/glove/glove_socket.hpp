@@ -17,8 +17,8 @@ namespace g2u::glove {
 class GloveSocket {
  public:
   /// Called on the loop thread for every datagram, with the console time read on arrival.
-  using Handler = std::function<void(std::string_view datagram, const asio::ip::udp::endpoint& from,
-                                     TimeUs now_us)>;
+  using Handler =
+      std::function<void(std::string_view datagram, const asio::ip::udp::endpoint& from, TimeUs now_us)>;
   struct Stats {
     std::uint64_t datagrams = 0;
     std::uint64_t bytes = 0;

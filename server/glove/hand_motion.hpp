@@ -18,10 +18,10 @@ namespace g2u::glove {
 /// (thumb..little) is the hand rotated by +flex_deg[i] about the hand y axis: closing the finger
 /// (fingertip curling down toward the palm, -z) is positive flex.
 struct HandState {
-  Quat wrist_q;                                ///< hand -> ENU
-  std::array<double, kFingerCount> flex_deg{}; ///< thumb..little, deg, + = closing
-  Vec3 pos_m;                                  ///< hand position, ENU, m
-  bool button = false;                         ///< Reset-pose button held (raw level)
+  Quat wrist_q;                                 ///< hand -> ENU
+  std::array<double, kFingerCount> flex_deg{};  ///< thumb..little, deg, + = closing
+  Vec3 pos_m;                                   ///< hand position, ENU, m
+  bool button = false;                          ///< Reset-pose button held (raw level)
 };
 
 /// Orientation of finger i's IMU (hand -> finger rotation composed on the wrist), sensor -> ENU.

@@ -26,7 +26,8 @@ std::string validate_wifi(const WifiJitter& w) {
       !range(w.spike_min_ms, w.spike_max_ms)) {
     return "jitter profile wifi: every [min, max] must satisfy 0 <= min <= max <= 60000 ms";
   }
-  if (!in(w.short_hold_rate_hz, 0.0, 1000.0) || !in(w.spike_rate_hz, 0.0, 1000.0) || !in(w.release_gap_ms, 0.0, 1000.0)) {
+  if (!in(w.short_hold_rate_hz, 0.0, 1000.0) || !in(w.spike_rate_hz, 0.0, 1000.0) ||
+      !in(w.release_gap_ms, 0.0, 1000.0)) {
     return "jitter profile wifi: rates must be in [0, 1000] 1/s and release_gap_ms in [0, 1000] ms";
   }
   return "";
@@ -38,24 +39,29 @@ const char* to_string(JitterProfile j) { return j == JitterProfile::wifi ? "wifi
 
 std::string validate(const Impairments& p, double rate_hz) {
   if (!in(rate_hz, 1e-3, 1e6)) return "frame rate must be positive, got " + num(rate_hz) + " Hz";
-  if (!in(p.loss, 0.0, 1.0) || p.loss >= 1.0) return "--loss: expected a probability in [0, 1), got " + num(p.loss);
-  if (!in(p.duplicate, 0.0, 1.0)) return "--duplicate: expected a probability in [0, 1], got " + num(p.duplicate);
+  if (!in(p.loss, 0.0, 1.0) || p.loss >= 1.0)
+    return "--loss: expected a probability in [0, 1), got " + num(p.loss);
+  if (!in(p.duplicate, 0.0, 1.0))
+    return "--duplicate: expected a probability in [0, 1], got " + num(p.duplicate);
   if (!in(p.reorder, 0.0, 1.0)) return "--reorder: expected a probability in [0, 1], got " + num(p.reorder);
   if (!in(p.jitter_ms, 0.0, 10000.0)) return "--jitter-ms: expected [0, 10000] ms, got " + num(p.jitter_ms);
   const double period_ms = 1000.0 / rate_hz;
   if (p.burst_ms != 0.0 || p.burst_every_s != 0.0) {
-    if (p.burst_ms == 0.0 || p.burst_every_s == 0.0) return "--burst-ms and --burst-every go together (give both)";
+    if (p.burst_ms == 0.0 || p.burst_every_s == 0.0)
+      return "--burst-ms and --burst-every go together (give both)";
     if (!in(p.burst_ms, period_ms, 60000.0)) {
-      return "--burst-ms: a burst lasts at least one frame period (" + num(period_ms) + " ms at " + num(rate_hz) +
-             " Hz) and at most 60000 ms, got " + num(p.burst_ms);
+      return "--burst-ms: a burst lasts at least one frame period (" + num(period_ms) + " ms at " +
+             num(rate_hz) + " Hz) and at most 60000 ms, got " + num(p.burst_ms);
     }
     if (!in(p.burst_every_s, 0.0, 86400.0) || p.burst_every_s * 1000.0 < p.burst_ms + period_ms) {
-      return "--burst-every: the mean time between burst starts must be at least the burst length plus one frame (" +
+      return "--burst-every: the mean time between burst starts must be at least the burst length plus one "
+             "frame (" +
              num((p.burst_ms + period_ms) / 1000.0) + " s) and at most 86400 s, got " + num(p.burst_every_s);
     }
   }
   if (p.jitter_profile == JitterProfile::wifi) {
-    if (p.jitter_ms != 0.0) return "--jitter-ms and --jitter-profile wifi exclude each other (the profile has its own latency)";
+    if (p.jitter_ms != 0.0)
+      return "--jitter-ms and --jitter-profile wifi exclude each other (the profile has its own latency)";
     return validate_wifi(p.wifi);
   }
   return "";
@@ -90,7 +96,9 @@ bool NetworkModel::burst_drop() {
 std::uint64_t NetworkModel::depart_after_holds(std::uint64_t t_us) {
   const WifiJitter& w = p_.wifi;
   const double inf = std::numeric_limits<double>::infinity();
-  const auto first = [&](double rate_hz) { return rate_hz > 0.0 ? exponential(wifi_rng_, 1e6 / rate_hz) : inf; };
+  const auto first = [&](double rate_hz) {
+    return rate_hz > 0.0 ? exponential(wifi_rng_, 1e6 / rate_hz) : inf;
+  };
   const double t = static_cast<double>(t_us);
   if (!holds_started_) {
     holds_started_ = true;
@@ -138,7 +146,8 @@ void NetworkModel::emit(Datagram d, std::uint64_t t_us, std::vector<Datagram>& o
   out.push_back(std::move(d));
 }
 
-void NetworkModel::send(std::uint64_t k, std::uint64_t t_us, std::string_view bytes, std::vector<Datagram>& out) {
+void NetworkModel::send(std::uint64_t k, std::uint64_t t_us, std::string_view bytes,
+                        std::vector<Datagram>& out) {
   if (burst_drop()) {
     ++stats_.lost;
     ++stats_.burst_lost;

@@ -26,23 +26,24 @@ enum class JitterProfile : std::uint8_t { none, wifi };
 /// The `wifi` jitter profile's constants (documented in docs/virtual-glove.md; tests and benches
 /// may change them through Impairments::wifi).
 struct WifiJitter {
-  double base_min_ms = 1.0;          ///< per-datagram latency, uniform [base_min_ms, base_max_ms], ms
+  double base_min_ms = 1.0;  ///< per-datagram latency, uniform [base_min_ms, base_max_ms], ms
   double base_max_ms = 4.0;
-  double short_hold_rate_hz = 1.0;   ///< short holds (contention, retries): Poisson rate, 1/s
-  double short_hold_min_ms = 10.0;   ///< their length, uniform [min, max], ms
+  double short_hold_rate_hz = 1.0;  ///< short holds (contention, retries): Poisson rate, 1/s
+  double short_hold_min_ms = 10.0;  ///< their length, uniform [min, max], ms
   double short_hold_max_ms = 45.0;
-  double spike_rate_hz = 0.2;        ///< delay spikes (background scans, AP buffering): Poisson rate, 1/s
-  double spike_min_ms = 50.0;        ///< their length, uniform [min, max], ms
+  double spike_rate_hz = 0.2;  ///< delay spikes (background scans, AP buffering): Poisson rate, 1/s
+  double spike_min_ms = 50.0;  ///< their length, uniform [min, max], ms
   double spike_max_ms = 150.0;
-  double release_gap_ms = 0.1;       ///< FIFO spacing of datagrams that leave together, ms
+  double release_gap_ms = 0.1;  ///< FIFO spacing of datagrams that leave together, ms
 };
 
 /// Network impairments applied to the outgoing frames (deterministic from the seed).
 struct Impairments {
-  double loss = 0.0;       ///< probability a frame is dropped, [0, 1) (i.i.d.; in the good state of the burst model)
-  double duplicate = 0.0;  ///< probability a frame is sent twice, [0, 1]
-  double reorder = 0.0;    ///< probability a frame is held back and sent after the next one, [0, 1]
-  double jitter_ms = 0.0;  ///< extra send delay, uniform in [0, jitter_ms], ms (may reorder)
+  double loss =
+      0.0;  ///< probability a frame is dropped, [0, 1) (i.i.d.; in the good state of the burst model)
+  double duplicate = 0.0;      ///< probability a frame is sent twice, [0, 1]
+  double reorder = 0.0;        ///< probability a frame is held back and sent after the next one, [0, 1]
+  double jitter_ms = 0.0;      ///< extra send delay, uniform in [0, jitter_ms], ms (may reorder)
   double burst_ms = 0.0;       ///< Gilbert-Elliott loss bursts: mean burst length, ms; 0 = off
   double burst_every_s = 0.0;  ///< mean time from the start of one burst to the start of the next, s
   JitterProfile jitter_profile = JitterProfile::none;
@@ -62,9 +63,9 @@ struct Datagram {
 };
 
 struct NetStats {
-  std::uint64_t lost = 0;         ///< frames dropped (i.i.d. and bursts)
-  std::uint64_t burst_lost = 0;   ///< of which in a loss burst
-  std::uint64_t bursts = 0;       ///< loss bursts begun
+  std::uint64_t lost = 0;        ///< frames dropped (i.i.d. and bursts)
+  std::uint64_t burst_lost = 0;  ///< of which in a loss burst
+  std::uint64_t bursts = 0;      ///< loss bursts begun
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
   std::uint64_t short_holds = 0;  ///< wifi profile: short holds begun
@@ -93,9 +94,9 @@ class NetworkModel {
   Impairments p_;
   double p_good_to_bad_ = 0.0;  ///< per frame
   double p_bad_to_good_ = 1.0;  ///< per frame
-  DetRng rng_;        ///< i.i.d. loss, duplicate, reorder, uniform jitter (the glove's stream 20)
-  DetRng burst_rng_;  ///< Gilbert-Elliott chain (stream 21)
-  DetRng wifi_rng_;   ///< wifi profile (stream 22)
+  DetRng rng_;                  ///< i.i.d. loss, duplicate, reorder, uniform jitter (the glove's stream 20)
+  DetRng burst_rng_;            ///< Gilbert-Elliott chain (stream 21)
+  DetRng wifi_rng_;             ///< wifi profile (stream 22)
   bool bad_ = false;
   bool have_held_ = false;
   Datagram held_;

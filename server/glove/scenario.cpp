@@ -62,11 +62,13 @@ class Schema {
   bool boolean(const json& obj, const std::string& path, const char* key, bool fallback) const {
     const auto it = obj.find(key);
     if (it == obj.end()) return fallback;
-    if (!it->is_boolean()) fail(join(path, key), std::string("expected true or false, got ") + it->type_name());
+    if (!it->is_boolean())
+      fail(join(path, key), std::string("expected true or false, got ") + it->type_name());
     return it->get<bool>();
   }
 
-  std::string string(const json& obj, const std::string& path, const char* key, const std::string& fallback) const {
+  std::string string(const json& obj, const std::string& path, const char* key,
+                     const std::string& fallback) const {
     const auto it = obj.find(key);
     if (it == obj.end()) return fallback;
     if (!it->is_string()) fail(join(path, key), std::string("expected a string, got ") + it->type_name());
@@ -87,7 +89,9 @@ class Schema {
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
-  static std::string index(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
+  static std::string index(const std::string& path, std::size_t i) {
+    return path + "[" + std::to_string(i) + "]";
+  }
 
  private:
   std::string source_;
@@ -165,7 +169,8 @@ void parse_fingers(const Schema& s, const json& v, const std::string& path, Keyf
     for (int i = 0; i < kFingerCount; ++i) {
       if (it.key() == kImuNames[static_cast<std::size_t>(i + 1)]) finger = i;
     }
-    if (finger < 0) s.fail(path + "." + it.key(), "unknown finger (thumb, index, middle, ring, little or all)");
+    if (finger < 0)
+      s.fail(path + "." + it.key(), "unknown finger (thumb, index, middle, ring, little or all)");
     k.flex_deg[static_cast<std::size_t>(finger)] = s.number_value(*it, path + "." + it.key(), -30.0, 120.0);
   }
 }
@@ -212,7 +217,6 @@ void parse_disturbances(const Schema& s, const json& root, ScenarioSpec& spec) {
   }
 }
 
-
 std::string stem_of(const std::string& source) { return std::filesystem::path(source).stem().string(); }
 
 }  // namespace
@@ -233,8 +237,9 @@ ScenarioSpec parse_scenario(const std::string& text, const std::string& source) 
   }
   const Schema s(source);
   s.object(root, "");
-  s.only_keys(root, "", {"name", "description", "loop", "interpolation", "duration_s", "tremor",
-                         "finger_wiggle", "sensor", "mag_disturbances", "keyframes"});
+  s.only_keys(root, "",
+              {"name", "description", "loop", "interpolation", "duration_s", "tremor", "finger_wiggle",
+               "sensor", "mag_disturbances", "keyframes"});
   ScenarioSpec spec;
   spec.source = source;
   spec.name = s.string(root, "", "name", stem_of(source));
@@ -267,8 +272,9 @@ std::string default_scenario_dir() { return G2U_SCENARIO_DIR; }
 
 std::string resolve_scenario(const std::string& name_or_path, const std::string& dir) {
   namespace fs = std::filesystem;
-  const bool looks_like_path = name_or_path.find('/') != std::string::npos ||
-                               (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json");
+  const bool looks_like_path =
+      name_or_path.find('/') != std::string::npos ||
+      (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json");
   if (looks_like_path) {
     if (!fs::is_regular_file(name_or_path)) throw ScenarioError(name_or_path + ": no such scenario file");
     return name_or_path;
@@ -300,7 +306,8 @@ std::vector<ScenarioInfo> list_scenarios(const std::string& dir) {
     }
     out.push_back(info);
   }
-  std::sort(out.begin(), out.end(), [](const ScenarioInfo& a, const ScenarioInfo& b) { return a.name < b.name; });
+  std::sort(out.begin(), out.end(),
+            [](const ScenarioInfo& a, const ScenarioInfo& b) { return a.name < b.name; });
   return out;
 }
 
@@ -325,7 +332,8 @@ Keyframe Scenario::pose_at(double t_s) const {
   }
   if (t_s <= k.front().t_s) return k.front();
   if (t_s >= k.back().t_s) return k.back();
-  const auto hi = std::upper_bound(k.begin(), k.end(), t_s, [](double t, const Keyframe& f) { return t < f.t_s; });
+  const auto hi =
+      std::upper_bound(k.begin(), k.end(), t_s, [](double t, const Keyframe& f) { return t < f.t_s; });
   const Keyframe& b = *hi;
   const Keyframe& a = *(hi - 1);
   double u = (t_s - a.t_s) / (b.t_s - a.t_s);
@@ -363,8 +371,8 @@ HandState Scenario::at(double t_s) const {
   const Oscillation& w = spec_.finger_wiggle;
   if (w.amplitude_deg > 0.0 && w.frequency_hz > 0.0) {
     for (std::size_t i = 0; i < h.flex_deg.size(); ++i) {
-      h.flex_deg[i] += w.amplitude_deg * std::sin(2.0 * kPi * w.frequency_hz * wiggle_freq_scale_[i] * t_s +
-                                                   wiggle_phase_[i]);
+      h.flex_deg[i] += w.amplitude_deg *
+                       std::sin(2.0 * kPi * w.frequency_hz * wiggle_freq_scale_[i] * t_s + wiggle_phase_[i]);
     }
   }
   h.pos_m = p.pos_m;

@@ -42,17 +42,17 @@ struct Oscillation {
 };
 
 struct ScenarioSpec {
-  std::string name;          ///< file stem, or "name" in the file
-  std::string description;   ///< one line, shown by --list
-  std::string source;        ///< file it came from
+  std::string name;                 ///< file stem, or "name" in the file
+  std::string description;          ///< one line, shown by --list
+  std::string source;               ///< file it came from
   std::vector<Keyframe> keyframes;  ///< at least one, strictly increasing t_s
-  bool smooth = true;        ///< "interpolation": "smooth" (zero velocity at keyframes) or "linear"
-  bool loop = false;         ///< repeat the timeline forever
-  double duration_s = 0.0;   ///< timeline length (default: the last keyframe's t_s)
-  Oscillation tremor{};      ///< wrist tremor (physiological: ~0.2 deg at 8-12 Hz)
-  Oscillation finger_wiggle{};  ///< independent per-finger flex oscillation
-  ImuErrorParams sensor{};   ///< sensor error model ("sensor" object overrides the defaults)
-  bool mag_on_fingers = false;  ///< read the finger magnetometers too (default wrist only)
+  bool smooth = true;               ///< "interpolation": "smooth" (zero velocity at keyframes) or "linear"
+  bool loop = false;                ///< repeat the timeline forever
+  double duration_s = 0.0;          ///< timeline length (default: the last keyframe's t_s)
+  Oscillation tremor{};             ///< wrist tremor (physiological: ~0.2 deg at 8-12 Hz)
+  Oscillation finger_wiggle{};      ///< independent per-finger flex oscillation
+  ImuErrorParams sensor{};          ///< sensor error model ("sensor" object overrides the defaults)
+  bool mag_on_fingers = false;      ///< read the finger magnetometers too (default wrist only)
   std::vector<MagDisturbance> mag_disturbances;  ///< scripted magnetic disturbances
 };
 
@@ -91,7 +91,7 @@ class Scenario final : public HandMotion {
  private:
   Keyframe pose_at(double t_s) const;
   ScenarioSpec spec_;
-  std::array<double, 6> tremor_phase_{};             ///< two components per axis
+  std::array<double, 6> tremor_phase_{};  ///< two components per axis
   std::array<double, kFingerCount> wiggle_phase_{};
   std::array<double, kFingerCount> wiggle_freq_scale_{};
 };

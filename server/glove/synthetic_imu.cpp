@@ -127,7 +127,8 @@ void SyntheticImu::draw_episodes_until(double t_s) {
 
 Vec3 SyntheticImu::disturbance_at(double t_s) const {
   Vec3 d;
-  for (const MagDisturbance& m : params_.disturbances) d = d + m.field_uT * envelope(t_s, m.t_s, m.duration_s);
+  for (const MagDisturbance& m : params_.disturbances)
+    d = d + m.field_uT * envelope(t_s, m.t_s, m.duration_s);
   for (const Episode& ep : state_.random_episodes) d = d + ep.field_uT * envelope(t_s, ep.t_s, ep.duration_s);
   return d;
 }
@@ -153,7 +154,8 @@ ImuSample SyntheticImu::corrupt(int slot, const ImuSample& ideal, double t_s, do
   out.has_mag = ((params_.mag_mask >> slot) & 1u) != 0;
   if (out.has_mag) {
     if (e.mag_rate_hz <= 0.0 || t_s >= s.mag_next_t_s) {
-      const Vec3 noise{rng_.normal(e.noise_scale * e.mag_noise_uT), rng_.normal(e.noise_scale * e.mag_noise_uT),
+      const Vec3 noise{rng_.normal(e.noise_scale * e.mag_noise_uT),
+                       rng_.normal(e.noise_scale * e.mag_noise_uT),
                        rng_.normal(e.noise_scale * e.mag_noise_uT)};
       s.mag_held_uT = mul(s.mag_scale, ideal.mag_uT) + s.mag_offset_uT + noise;
       if (e.mag_rate_hz > 0.0) {
@@ -169,9 +171,12 @@ ImuSample SyntheticImu::corrupt(int slot, const ImuSample& ideal, double t_s, do
     const int ch = static_cast<int>(rng_.uniform() * channels) % channels;
     const double sign = rng_.uniform() < 0.5 ? -1.0 : 1.0;
     const double frac = rng_.uniform(0.3, 1.0);
-    if (ch < 3) axis(out.acc_g, ch) = sign * frac * e.acc_full_scale_g;
-    else if (ch < 6) axis(out.gyr_deg_s, ch - 3) = sign * frac * e.gyr_full_scale_dps;
-    else axis(out.mag_uT, ch - 6) = sign * frac * 1000.0;
+    if (ch < 3)
+      axis(out.acc_g, ch) = sign * frac * e.acc_full_scale_g;
+    else if (ch < 6)
+      axis(out.gyr_deg_s, ch - 3) = sign * frac * e.gyr_full_scale_dps;
+    else
+      axis(out.mag_uT, ch - 6) = sign * frac * 1000.0;
     ++state_.spikes;
   }
   out.gyr_deg_s = quantise(out.gyr_deg_s, gyr_lsb, e.gyr_full_scale_dps, e.quantise);

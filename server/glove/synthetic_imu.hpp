@@ -22,35 +22,35 @@ inline constexpr Vec3 kDefaultEarthField_uT{0.0, 19.0, -45.0};
 
 /// Sensor error model; defaults follow the MPU-9250 / AK8963 datasheets (typical values).
 struct ImuErrorParams {
-  double noise_scale = 1.0;                 ///< multiplies every white-noise term (0 = noiseless)
+  double noise_scale = 1.0;  ///< multiplies every white-noise term (0 = noiseless)
   // Gyroscope
-  double gyr_noise_density_dps_rthz = 0.01; ///< rate noise spectral density, dps/sqrt(Hz) (datasheet 0.01)
-  double gyr_bandwidth_hz = 92.0;           ///< DLPF bandwidth, Hz (DLPF_CFG = 2)
-  double gyr_bias_sigma_dps = 1.0;          ///< per-axis initial bias sigma, dps (datasheet ZRO +-5 dps max)
-  double gyr_bias_walk_dps_rts = 0.005;     ///< bias random walk, dps/sqrt(s)
-  double gyr_scale_sigma = 0.01;            ///< per-axis scale-factor error sigma (datasheet +-3 %)
-  double gyr_full_scale_dps = 1000.0;       ///< full scale (250/500/1000/2000), dps
+  double gyr_noise_density_dps_rthz = 0.01;  ///< rate noise spectral density, dps/sqrt(Hz) (datasheet 0.01)
+  double gyr_bandwidth_hz = 92.0;            ///< DLPF bandwidth, Hz (DLPF_CFG = 2)
+  double gyr_bias_sigma_dps = 1.0;           ///< per-axis initial bias sigma, dps (datasheet ZRO +-5 dps max)
+  double gyr_bias_walk_dps_rts = 0.005;      ///< bias random walk, dps/sqrt(s)
+  double gyr_scale_sigma = 0.01;             ///< per-axis scale-factor error sigma (datasheet +-3 %)
+  double gyr_full_scale_dps = 1000.0;        ///< full scale (250/500/1000/2000), dps
   // Accelerometer
-  double acc_noise_density_g_rthz = 300e-6; ///< noise density, g/sqrt(Hz) (datasheet 300 ug/sqrt(Hz))
-  double acc_bandwidth_hz = 99.0;           ///< A_DLPF bandwidth, Hz (A_DLPFCFG = 2)
-  double acc_bias_sigma_g = 0.02;           ///< per-axis zero-g offset sigma, g (datasheet +-60/80 mg)
-  double acc_bias_walk_g_rts = 0.0002;      ///< offset random walk, g/sqrt(s)
-  double acc_scale_sigma = 0.01;            ///< per-axis scale error sigma (datasheet +-3 %)
-  double acc_full_scale_g = 8.0;            ///< full scale (2/4/8/16), g
+  double acc_noise_density_g_rthz = 300e-6;  ///< noise density, g/sqrt(Hz) (datasheet 300 ug/sqrt(Hz))
+  double acc_bandwidth_hz = 99.0;            ///< A_DLPF bandwidth, Hz (A_DLPFCFG = 2)
+  double acc_bias_sigma_g = 0.02;            ///< per-axis zero-g offset sigma, g (datasheet +-60/80 mg)
+  double acc_bias_walk_g_rts = 0.0002;       ///< offset random walk, g/sqrt(s)
+  double acc_scale_sigma = 0.01;             ///< per-axis scale error sigma (datasheet +-3 %)
+  double acc_full_scale_g = 8.0;             ///< full scale (2/4/8/16), g
   // Magnetometer (AK8963, 16-bit)
-  double mag_noise_uT = 0.4;                ///< white noise, uT rms per axis
-  double mag_hard_iron_sigma_uT = 4.0;      ///< board hard-iron offset sigma per axis, uT
-  double mag_scale_sigma = 0.02;            ///< soft-iron scale error sigma per axis
-  double mag_lsb_uT = 0.15;                 ///< resolution, uT/LSB (16-bit mode)
-  double mag_range_uT = 4912.0;             ///< measurement range, uT
-  double mag_rate_hz = 100.0;               ///< continuous mode 2: new data at 100 Hz (sample and hold)
-  bool quantise = true;                     ///< round to the LSB and saturate at full scale
+  double mag_noise_uT = 0.4;            ///< white noise, uT rms per axis
+  double mag_hard_iron_sigma_uT = 4.0;  ///< board hard-iron offset sigma per axis, uT
+  double mag_scale_sigma = 0.02;        ///< soft-iron scale error sigma per axis
+  double mag_lsb_uT = 0.15;             ///< resolution, uT/LSB (16-bit mode)
+  double mag_range_uT = 4912.0;         ///< measurement range, uT
+  double mag_rate_hz = 100.0;           ///< continuous mode 2: new data at 100 Hz (sample and hold)
+  bool quantise = true;                 ///< round to the LSB and saturate at full scale
   // Faults
-  double spike_rate_hz = 0.2;               ///< single-sample spikes per IMU per second (I2C glitches)
-  double mag_disturbance_per_min = 0.0;     ///< random magnetic disturbance episodes per minute
-  double mag_disturbance_min_uT = 10.0;     ///< episode strength range, uT
+  double spike_rate_hz = 0.2;            ///< single-sample spikes per IMU per second (I2C glitches)
+  double mag_disturbance_per_min = 0.0;  ///< random magnetic disturbance episodes per minute
+  double mag_disturbance_min_uT = 10.0;  ///< episode strength range, uT
   double mag_disturbance_max_uT = 40.0;
-  double mag_disturbance_min_s = 1.0;       ///< episode duration range, s
+  double mag_disturbance_min_s = 1.0;  ///< episode duration range, s
   double mag_disturbance_max_s = 4.0;
 
   /// An ideal sensor: no noise, bias, scale error, quantisation or faults (full-scale clamp kept).
@@ -68,7 +68,7 @@ struct MagDisturbance {
 struct SyntheticImuParams {
   /// IMUs fitted (bit index_of(ImuId)); the wrist is always computed. Default wrist + thumb + index + middle.
   std::uint8_t layout_mask = 0x0F;
-  std::uint8_t mag_mask = 0x01;     ///< IMUs whose magnetometer is read; default the wrist only
+  std::uint8_t mag_mask = 0x01;  ///< IMUs whose magnetometer is read; default the wrist only
   Vec3 earth_field_uT = kDefaultEarthField_uT;
   ImuErrorParams errors{};
   std::vector<MagDisturbance> disturbances;  ///< scripted episodes (in addition to random ones)
@@ -99,7 +99,7 @@ class SyntheticImu {
     double last_t_s = -1.0;
     std::vector<Episode> random_episodes;  ///< drawn so far
     double next_episode_t_s = 0.0;
-    std::uint64_t spikes = 0;              ///< spikes injected so far
+    std::uint64_t spikes = 0;  ///< spikes injected so far
   };
 
   SyntheticImu(const SyntheticImuParams& p, std::uint64_t seed);
@@ -119,10 +119,9 @@ class SyntheticImu {
   void draw_episodes_until(double t_s);
   ImuSample corrupt(int slot, const ImuSample& ideal, double t_s, double dt_s);
   SyntheticImuParams params_;
-  DetRng rng_;       ///< noise, walk, spikes
-  DetRng fault_rng_; ///< disturbance episodes (kept apart so they do not shift the noise)
+  DetRng rng_;        ///< noise, walk, spikes
+  DetRng fault_rng_;  ///< disturbance episodes (kept apart so they do not shift the noise)
   State state_{};
 };
-
 
 }  // namespace g2u::glove

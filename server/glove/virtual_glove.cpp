@@ -149,8 +149,10 @@ struct VirtualGlove::Impl {
     stats.short_holds = n.short_holds;
     stats.held = n.held;
     for (Datagram& d : leaving) {
-      if (d.at_us <= t_us && pending.empty()) send_now(d.bytes);
-      else pending.emplace(d.at_us, std::move(d.bytes));
+      if (d.at_us <= t_us && pending.empty())
+        send_now(d.bytes);
+      else
+        pending.emplace(d.at_us, std::move(d.bytes));
     }
     if (!pending.empty()) flush_pending();
   }
@@ -185,20 +187,21 @@ struct VirtualGlove::Impl {
   }
 
   void receive() {
-    socket.async_receive_from(asio::buffer(rx), sender, [this, a = alive](const asio::error_code& ec, std::size_t n) {
-      if (!*a || !running || ec == asio::error::operation_aborted) return;
-      if (!ec) {
-        ++stats.haptic_rx;
-        const std::uint64_t now_us = glove_now_us();
-        const fw::HapticEvent e = model.core().on_datagram(rx.data(), n, now_us);
-        if (e.kind == fw::HapticEvent::Kind::rejected ||
-            (e.kind == fw::HapticEvent::Kind::stopped && e.reason == fw::HapticOffReason::malformed)) {
-          ++stats.haptic_bad;
-        }
-        record(e, now_us);
-      }
-      receive();
-    });
+    socket.async_receive_from(
+        asio::buffer(rx), sender, [this, a = alive](const asio::error_code& ec, std::size_t n) {
+          if (!*a || !running || ec == asio::error::operation_aborted) return;
+          if (!ec) {
+            ++stats.haptic_rx;
+            const std::uint64_t now_us = glove_now_us();
+            const fw::HapticEvent e = model.core().on_datagram(rx.data(), n, now_us);
+            if (e.kind == fw::HapticEvent::Kind::rejected ||
+                (e.kind == fw::HapticEvent::Kind::stopped && e.reason == fw::HapticOffReason::malformed)) {
+              ++stats.haptic_bad;
+            }
+            record(e, now_us);
+          }
+          receive();
+        });
   }
 };
 
@@ -221,8 +224,8 @@ void VirtualGlove::start() {
   udp::resolver resolver(m.io);
   const auto results = resolver.resolve(udp::v4(), m.p.host, std::to_string(m.p.port), ec);
   if (ec || results.empty()) {
-    throw std::runtime_error("cannot resolve console address '" + m.p.host + "': " +
-                             (ec ? ec.message() : std::string("no IPv4 address")));
+    throw std::runtime_error("cannot resolve console address '" + m.p.host +
+                             "': " + (ec ? ec.message() : std::string("no IPv4 address")));
   }
   m.target = *results.begin();
   m.socket.open(udp::v4(), ec);
@@ -249,7 +252,9 @@ std::uint16_t VirtualGlove::local_port() const {
 }
 const VirtualGloveStats& VirtualGlove::stats() const { return impl_->stats; }
 const std::vector<HapticLogEntry>& VirtualGlove::haptic_log() const { return impl_->log; }
-fw::MotorOutput VirtualGlove::motor() const { return impl_->model.core().motor_output(impl_->glove_now_us()); }
+fw::MotorOutput VirtualGlove::motor() const {
+  return impl_->model.core().motor_output(impl_->glove_now_us());
+}
 const GloveModel& VirtualGlove::model() const { return impl_->model; }
 
 }  // namespace g2u::glove

@@ -28,16 +28,16 @@ struct VirtualGloveParams {
   std::uint16_t local_port = 0;    ///< local UDP port (0 = any)
   double duration_s = 0.0;         ///< stop after this much motion time (0 = until stop())
   Impairments net{};
-  std::FILE* out = stdout;         ///< haptic lines ("haptic level=2 ..."); nullptr = silent
-  std::FILE* log = nullptr;        ///< optional log: "t_us <event>" lines
+  std::FILE* out = stdout;   ///< haptic lines ("haptic level=2 ..."); nullptr = silent
+  std::FILE* log = nullptr;  ///< optional log: "t_us <event>" lines
 };
 
 struct VirtualGloveStats {
-  std::uint64_t frames = 0;       ///< frames generated
-  std::uint64_t datagrams = 0;    ///< datagrams sent (duplicates included)
-  std::uint64_t lost = 0;         ///< dropped by the loss impairments (i.i.d. and bursts)
-  std::uint64_t burst_lost = 0;   ///< of which in Gilbert-Elliott loss bursts
-  std::uint64_t bursts = 0;       ///< loss bursts begun
+  std::uint64_t frames = 0;      ///< frames generated
+  std::uint64_t datagrams = 0;   ///< datagrams sent (duplicates included)
+  std::uint64_t lost = 0;        ///< dropped by the loss impairments (i.i.d. and bursts)
+  std::uint64_t burst_lost = 0;  ///< of which in Gilbert-Elliott loss bursts
+  std::uint64_t bursts = 0;      ///< loss bursts begun
   std::uint64_t duplicated = 0;
   std::uint64_t reordered = 0;
   std::uint64_t spikes = 0;       ///< wifi jitter profile: delay spikes (50-150 ms holds) begun

@@ -71,7 +71,8 @@ bool validate(const GloveCalibration& cal, std::string* why) {
       return set_why(why, "non-finite finger range");
     }
   }
-  if (!is_finite(cal.neutral.wrist_q) || (cal.neutral.present && std::fabs(norm(cal.neutral.wrist_q) - 1.0) > 1e-3)) {
+  if (!is_finite(cal.neutral.wrist_q) ||
+      (cal.neutral.present && std::fabs(norm(cal.neutral.wrist_q) - 1.0) > 1e-3)) {
     return set_why(why, "neutral pose is not a unit quaternion");
   }
   return true;

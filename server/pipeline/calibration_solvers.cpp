@@ -61,7 +61,8 @@ struct Movement {
   double rotation_deg = 0.0;
 };
 
-Movement movement_of(std::span<const ImuSample> samples, Vec3 gyr_mean, Vec3 acc_mean, const GyroBiasParams& p) {
+Movement movement_of(std::span<const ImuSample> samples, Vec3 gyr_mean, Vec3 acc_mean,
+                     const GyroBiasParams& p) {
   const double dt = p.sample_rate_hz > 0.0 ? 1.0 / p.sample_rate_hz : 0.01;
   const double a = p.tremor_cutoff_hz > 0.0 ? 1.0 - std::exp(-2.0 * kPi * p.tremor_cutoff_hz * dt) : 1.0;
   // Both stages start at the window mean: no start-up transient from where the tremor happened to be.
@@ -92,7 +93,8 @@ SolveResult<Vec3> solve_gyro_bias(std::span<const ImuSample> samples, const Gyro
   }
   AxisStats gyr, acc;
   for (const auto& s : samples) {
-    if (!is_finite(s.gyr_deg_s) || !is_finite(s.acc_g)) return refuse<Vec3>("non_finite", "a sample is not finite");
+    if (!is_finite(s.gyr_deg_s) || !is_finite(s.acc_g))
+      return refuse<Vec3>("non_finite", "a sample is not finite");
     gyr.add(s.gyr_deg_s);
     acc.add(s.acc_g);
   }
@@ -100,29 +102,40 @@ SolveResult<Vec3> solve_gyro_bias(std::span<const ImuSample> samples, const Gyro
   // Refuse movement, not tremor: every check looks below the tremor band or at the net rotation.
   const Movement m = movement_of(samples, gyr.mean, acc.mean, p);
   if (max_of(m.gyr_lp_std_deg_s) > p.max_gyro_std_deg_s) {
-    return refuse<Vec3>("moving", fmt("low-passed gyro std-dev %.2f deg/s > %.2f", max_of(m.gyr_lp_std_deg_s), p.max_gyro_std_deg_s), quality);
+    return refuse<Vec3>(
+        "moving",
+        fmt("low-passed gyro std-dev %.2f deg/s > %.2f", max_of(m.gyr_lp_std_deg_s), p.max_gyro_std_deg_s),
+        quality);
   }
   if (max_of(m.acc_lp_std_g) > p.max_acc_std_g) {
-    return refuse<Vec3>("moving", fmt("low-passed acc std-dev %.4f g > %.4f", max_of(m.acc_lp_std_g), p.max_acc_std_g), quality);
+    return refuse<Vec3>("moving",
+                        fmt("low-passed acc std-dev %.4f g > %.4f", max_of(m.acc_lp_std_g), p.max_acc_std_g),
+                        quality);
   }
   if (m.rotation_deg > p.max_rotation_deg) {
-    return refuse<Vec3>("moving", fmt("the hand turned %.2f deg > %.2f", m.rotation_deg, p.max_rotation_deg), quality);
+    return refuse<Vec3>("moving", fmt("the hand turned %.2f deg > %.2f", m.rotation_deg, p.max_rotation_deg),
+                        quality);
   }
   const Vec3 b = gyr.mean;
   if (std::max({std::fabs(b.x), std::fabs(b.y), std::fabs(b.z)}) > p.max_bias_deg_s) {
-    return refuse<Vec3>("bias_implausible", fmt("bias %.1f deg/s > %.1f", max_of({std::fabs(b.x), std::fabs(b.y), std::fabs(b.z)}), p.max_bias_deg_s), quality);
+    return refuse<Vec3>("bias_implausible",
+                        fmt("bias %.1f deg/s > %.1f",
+                            max_of({std::fabs(b.x), std::fabs(b.y), std::fabs(b.z)}), p.max_bias_deg_s),
+                        quality);
   }
   return {true, b, quality, "", ""};
 }
 
 SolveResult<Quat> solve_neutral_pose(std::span<const Quat> orientations, const NeutralPoseParams& p) {
   if (orientations.size() < p.min_samples || orientations.empty()) {
-    return refuse<Quat>("too_few_samples", fmt("%.0f samples < %.0f", static_cast<double>(orientations.size()),
-                                               static_cast<double>(p.min_samples)));
+    return refuse<Quat>("too_few_samples",
+                        fmt("%.0f samples < %.0f", static_cast<double>(orientations.size()),
+                            static_cast<double>(p.min_samples)));
   }
   Eigen::Matrix4d acc = Eigen::Matrix4d::Zero();
   for (const Quat& q0 : orientations) {
-    if (!is_finite(q0) || norm(q0) < 0.5) return refuse<Quat>("non_finite", "an orientation is not a finite unit quaternion");
+    if (!is_finite(q0) || norm(q0) < 0.5)
+      return refuse<Quat>("non_finite", "an orientation is not a finite unit quaternion");
     const Quat q = normalized(q0);
     const Eigen::Vector4d v(q.w, q.x, q.y, q.z);
     acc += v * v.transpose();
@@ -139,7 +152,8 @@ SolveResult<Quat> solve_neutral_pose(std::span<const Quat> orientations, const N
   }
   const double quality = std::sqrt(sum_sq / static_cast<double>(orientations.size()));
   if (worst > p.max_spread_deg) {
-    return refuse<Quat>("moving", fmt("orientation spread %.2f deg > %.2f", worst, p.max_spread_deg), quality);
+    return refuse<Quat>("moving", fmt("orientation spread %.2f deg > %.2f", worst, p.max_spread_deg),
+                        quality);
   }
   return {true, mean, quality, "", ""};
 }
@@ -151,7 +165,8 @@ double direction_coverage(const std::vector<Eigen::Vector3d>& dirs) {
   std::array<bool, 32> hit{};
   for (const auto& u : dirs) {
     const int band = std::clamp(static_cast<int>((u.z() + 1.0) * 2.0), 0, 3);
-    const int sector = std::clamp(static_cast<int>((std::atan2(u.y(), u.x()) + kPi) / (2.0 * kPi) * 8.0), 0, 7);
+    const int sector =
+        std::clamp(static_cast<int>((std::atan2(u.y(), u.x()) + kPi) / (2.0 * kPi) * 8.0), 0, 7);
     hit[static_cast<std::size_t>(band * 8 + sector)] = true;
   }
   int n = 0;
@@ -165,8 +180,8 @@ bool fit_quadric(const std::vector<Eigen::Vector3d>& pts, Eigen::Matrix3d& A, Ei
   Eigen::Matrix<double, 10, 10> dtd = Eigen::Matrix<double, 10, 10>::Zero();
   for (const auto& q : pts) {
     Eigen::Matrix<double, 10, 1> row;
-    row << q.x() * q.x(), q.y() * q.y(), q.z() * q.z(), 2 * q.x() * q.y(), 2 * q.x() * q.z(), 2 * q.y() * q.z(),
-        2 * q.x(), 2 * q.y(), 2 * q.z(), 1.0;
+    row << q.x() * q.x(), q.y() * q.y(), q.z() * q.z(), 2 * q.x() * q.y(), 2 * q.x() * q.z(),
+        2 * q.y() * q.z(), 2 * q.x(), 2 * q.y(), 2 * q.z(), 1.0;
     dtd += row * row.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 10, 10>> es(dtd);
@@ -189,7 +204,8 @@ SolveResult<MagCalibration> solve_mag_ellipsoid(std::span<const Vec3> mag_uT, co
   using R = SolveResult<MagCalibration>;
   const std::size_t n = mag_uT.size();
   if (n < p.min_samples || n < 10) {
-    return refuse<MagCalibration>("too_few_samples", fmt("%.0f samples < %.0f", static_cast<double>(n), static_cast<double>(p.min_samples)));
+    return refuse<MagCalibration>("too_few_samples", fmt("%.0f samples < %.0f", static_cast<double>(n),
+                                                         static_cast<double>(p.min_samples)));
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Vec3& m : mag_uT) {
@@ -206,19 +222,23 @@ SolveResult<MagCalibration> solve_mag_ellipsoid(std::span<const Vec3> mag_uT, co
   const Eigen::Vector3d cev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
   if (!(cev(2) > 0) || cev(0) / cev(2) < p.min_eigen_ratio) {
     return refuse<MagCalibration>("insufficient_rotation",
-                                  fmt("covariance eigenvalue ratio %.3f < %.3f", cev(2) > 0 ? cev(0) / cev(2) : 0.0, p.min_eigen_ratio));
+                                  fmt("covariance eigenvalue ratio %.3f < %.3f",
+                                      cev(2) > 0 ? cev(0) / cev(2) : 0.0, p.min_eigen_ratio));
   }
   // Centre and scale so the quadric fit is well conditioned whatever the units and offset.
   const double scale = std::sqrt(cov.trace());
   std::vector<Eigen::Vector3d> pts(n);
-  for (std::size_t i = 0; i < n; ++i) pts[i] = (Eigen::Vector3d(mag_uT[i].x, mag_uT[i].y, mag_uT[i].z) - mean) / scale;
+  for (std::size_t i = 0; i < n; ++i)
+    pts[i] = (Eigen::Vector3d(mag_uT[i].x, mag_uT[i].y, mag_uT[i].z) - mean) / scale;
   Eigen::Matrix3d A;
   Eigen::Vector3d b;
   double c = 0.0;
-  if (!fit_quadric(pts, A, b, c)) return refuse<MagCalibration>("not_ellipsoid", "the best quadric is not an ellipsoid");
+  if (!fit_quadric(pts, A, b, c))
+    return refuse<MagCalibration>("not_ellipsoid", "the best quadric is not an ellipsoid");
   const Eigen::Vector3d centre_s = -A.ldlt().solve(b);
   const double k = centre_s.dot(A * centre_s) - c;
-  if (!(k > 0) || !centre_s.allFinite()) return refuse<MagCalibration>("not_ellipsoid", "degenerate ellipsoid");
+  if (!(k > 0) || !centre_s.allFinite())
+    return refuse<MagCalibration>("not_ellipsoid", "degenerate ellipsoid");
   // Back to uT: (x - o)^T M (x - o) = 1 with o = mean + scale * centre_s, M = A / (k scale^2).
   const Eigen::Vector3d o = mean + scale * centre_s;
   const Eigen::Matrix3d M = A / (k * scale * scale);
@@ -244,10 +264,14 @@ SolveResult<MagCalibration> solve_mag_ellipsoid(std::span<const Vec3> mag_uT, co
   out.value.field_uT = field;
   out.value.coverage = direction_coverage(dirs);
   if (out.value.coverage < p.min_coverage) {
-    return refuse<MagCalibration>("insufficient_coverage", fmt("direction coverage %.2f < %.2f", out.value.coverage, p.min_coverage), out.quality);
+    return refuse<MagCalibration>("insufficient_coverage",
+                                  fmt("direction coverage %.2f < %.2f", out.value.coverage, p.min_coverage),
+                                  out.quality);
   }
   if (out.quality > p.max_residual_fraction * field) {
-    return refuse<MagCalibration>("poor_fit", fmt("RMS residual %.2f uT > %.2f", out.quality, p.max_residual_fraction * field), out.quality);
+    return refuse<MagCalibration>(
+        "poor_fit", fmt("RMS residual %.2f uT > %.2f", out.quality, p.max_residual_fraction * field),
+        out.quality);
   }
   out.ok = true;
   return out;
@@ -273,10 +297,12 @@ Moments moments_of(std::span<const double> xs) {
 }  // namespace
 
 SolveResult<FingerRange> solve_finger_range(std::span<const double> open_flex_deg,
-                                            std::span<const double> closed_flex_deg, const FingerRangeParams& p) {
+                                            std::span<const double> closed_flex_deg,
+                                            const FingerRangeParams& p) {
   if (open_flex_deg.size() < p.min_samples || closed_flex_deg.size() < p.min_samples) {
-    return refuse<FingerRange>("too_few_samples", fmt("%.0f open / %.0f closed samples", static_cast<double>(open_flex_deg.size()),
-                                                      static_cast<double>(closed_flex_deg.size())));
+    return refuse<FingerRange>(
+        "too_few_samples", fmt("%.0f open / %.0f closed samples", static_cast<double>(open_flex_deg.size()),
+                               static_cast<double>(closed_flex_deg.size())));
   }
   const Moments open = moments_of(open_flex_deg);
   const Moments closed = moments_of(closed_flex_deg);
@@ -288,7 +314,8 @@ SolveResult<FingerRange> solve_finger_range(std::span<const double> open_flex_de
   }
   const double range = closed.mean - open.mean;
   if (range < p.min_range_deg) {
-    return refuse<FingerRange>("range_too_small", fmt("closed - open = %.1f deg < %.1f", range, p.min_range_deg), quality);
+    return refuse<FingerRange>("range_too_small",
+                               fmt("closed - open = %.1f deg < %.1f", range, p.min_range_deg), quality);
   }
   return {true, FingerRange{open.mean, closed.mean, true}, quality, "", ""};
 }

@@ -22,10 +22,18 @@ FlightIntent ControlMapping::update(const HandPose& pose, const GestureEvents& e
   FlightIntent intent;
   for (const GestureEvent& e : events) {
     switch (e.kind) {
-      case GestureKind::altitude_up: intent.altitude_step_m += params_.step_m; break;
-      case GestureKind::altitude_down: intent.altitude_step_m -= params_.step_m; break;
-      case GestureKind::gripper_close: intent.gripper = GripperAction::close; break;
-      case GestureKind::gripper_open: intent.gripper = GripperAction::open; break;
+      case GestureKind::altitude_up:
+        intent.altitude_step_m += params_.step_m;
+        break;
+      case GestureKind::altitude_down:
+        intent.altitude_step_m -= params_.step_m;
+        break;
+      case GestureKind::gripper_close:
+        intent.gripper = GripperAction::close;
+        break;
+      case GestureKind::gripper_open:
+        intent.gripper = GripperAction::open;
+        break;
     }
   }
   if (!std::isfinite(intent.altitude_step_m)) intent.altitude_step_m = 0.0;
@@ -44,7 +52,8 @@ FlightIntent ControlMapping::update(const HandPose& pose, const GestureEvents& e
     intent.right_m_s *= max_speed / speed;
   }
   intent.motion_requested = outside(pose.tilt_forward_deg, params_.forward) ||
-                            outside(pose.tilt_right_deg, params_.right) || outside(pose.yaw_left_deg, params_.yaw);
+                            outside(pose.tilt_right_deg, params_.right) ||
+                            outside(pose.yaw_left_deg, params_.yaw);
   return intent;
 }
 

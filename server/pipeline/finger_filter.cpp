@@ -25,7 +25,7 @@ double acc_weight(const FingerFilterParams& p, Vec3 aw, Vec3 af) {
   if (saturated(aw, p.acc_saturation_g) || saturated(af, p.acc_saturation_g)) return 0.0;
   const double plane = std::fmin(std::hypot(aw.x, aw.z), std::hypot(af.x, af.z));
   const double w_plane = p.min_plane_g > 0.0 ? clamp((plane - p.min_plane_g) / p.min_plane_g, 0.0, 1.0)
-                                              : (plane > 0.0 ? 1.0 : 0.0);
+                                             : (plane > 0.0 ? 1.0 : 0.0);
   const double mismatch = std::fabs(norm(af) - norm(aw));
   const double w_norm =
       p.max_norm_mismatch_g > 0.0 ? clamp(1.0 - mismatch / p.max_norm_mismatch_g, 0.0, 1.0) : 1.0;

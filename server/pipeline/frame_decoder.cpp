@@ -19,20 +19,34 @@ namespace sj = simdjson::ondemand;
 
 const char* to_string(RejectReason reason) {
   switch (reason) {
-    case RejectReason::none: return "none";
-    case RejectReason::oversized: return "oversized";
-    case RejectReason::malformed_json: return "malformed_json";
-    case RejectReason::wrong_version: return "wrong_version";
-    case RejectReason::missing_field: return "missing_field";
-    case RejectReason::wrong_type: return "wrong_type";
-    case RejectReason::missing_wrist: return "missing_wrist";
-    case RejectReason::unknown_imu: return "unknown_imu";
-    case RejectReason::wrong_array_length: return "wrong_array_length";
-    case RejectReason::non_finite: return "non_finite";
-    case RejectReason::out_of_range: return "out_of_range";
-    case RejectReason::duplicate_field: return "duplicate_field";
-    case RejectReason::bad_glove_id: return "bad_glove_id";
-    case RejectReason::count: break;
+    case RejectReason::none:
+      return "none";
+    case RejectReason::oversized:
+      return "oversized";
+    case RejectReason::malformed_json:
+      return "malformed_json";
+    case RejectReason::wrong_version:
+      return "wrong_version";
+    case RejectReason::missing_field:
+      return "missing_field";
+    case RejectReason::wrong_type:
+      return "wrong_type";
+    case RejectReason::missing_wrist:
+      return "missing_wrist";
+    case RejectReason::unknown_imu:
+      return "unknown_imu";
+    case RejectReason::wrong_array_length:
+      return "wrong_array_length";
+    case RejectReason::non_finite:
+      return "non_finite";
+    case RejectReason::out_of_range:
+      return "out_of_range";
+    case RejectReason::duplicate_field:
+      return "duplicate_field";
+    case RejectReason::bad_glove_id:
+      return "bad_glove_id";
+    case RejectReason::count:
+      break;
   }
   return "unknown";
 }
@@ -66,8 +80,8 @@ int imu_index(std::string_view name) {
 }
 
 bool is_glove_id_char(char c) {
-  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' ||
-         c == '.' || c == '-';
+  return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '.' ||
+         c == '-';
 }
 
 /// A token a C printf would write for a non-finite value: nan, -nan, inf, -inf, Infinity, NaN...
@@ -91,9 +105,12 @@ R classify_number_error(simdjson::error_code err, sj::value& v) {
     case simdjson::INCORRECT_TYPE:  // a number that is not an unsigned integer: negative or fractional
       if (!starts_like_number(tok)) return R::wrong_type;
       return tok.find_first_of(".eE") == std::string_view::npos ? R::out_of_range : R::wrong_type;
-    case simdjson::NUMBER_OUT_OF_RANGE: return R::out_of_range;
-    case simdjson::NUMBER_ERROR: return starts_like_number(tok) ? R::non_finite : R::malformed_json;
-    default: return R::malformed_json;
+    case simdjson::NUMBER_OUT_OF_RANGE:
+      return R::out_of_range;
+    case simdjson::NUMBER_ERROR:
+      return starts_like_number(tok) ? R::non_finite : R::malformed_json;
+    default:
+      return R::malformed_json;
   }
 }
 
@@ -122,7 +139,9 @@ struct FrameDecoder::Impl {
   std::string detail;
 
   explicit Impl(const DecoderLimits& l)
-      : limits(l), parser(l.max_datagram_bytes + 1), buf(l.max_datagram_bytes + simdjson::SIMDJSON_PADDING, '\0') {}
+      : limits(l),
+        parser(l.max_datagram_bytes + 1),
+        buf(l.max_datagram_bytes + simdjson::SIMDJSON_PADDING, '\0') {}
 
   [[gnu::noinline, gnu::cold]] R fail(R reason, const Where& where, std::string_view what) {
     detail = where.str();
@@ -136,8 +155,10 @@ struct FrameDecoder::Impl {
     const auto err = v.get_uint64().get(out);
     if (err != simdjson::SUCCESS) {
       const R r = classify_number_error(err, v);
-      return fail(r, where, r == R::wrong_type ? "expected an unsigned integer"
-                            : r == R::out_of_range ? "integer out of range" : "not a valid integer");
+      return fail(r, where,
+                  r == R::wrong_type     ? "expected an unsigned integer"
+                  : r == R::out_of_range ? "integer out of range"
+                                         : "not a valid integer");
     }
     if (out > max) return fail(R::out_of_range, where, "integer out of range");
     return R::none;
@@ -160,22 +181,24 @@ struct FrameDecoder::Impl {
   R decode(std::string_view datagram, GloveFrame& out);
 };
 
-
 R FrameDecoder::Impl::read_vec3(sj::value& v, double limit, Vec3& out, const char* imu, const char* field) {
   sj::array arr;
-  if (v.get_array().get(arr) != simdjson::SUCCESS) return fail(R::wrong_type, Where("imu", imu, field), "expected an array of 3 numbers");
+  if (v.get_array().get(arr) != simdjson::SUCCESS)
+    return fail(R::wrong_type, Where("imu", imu, field), "expected an array of 3 numbers");
   double c[3] = {0, 0, 0};
   int n = 0;
   for (auto element : arr) {
     sj::value e;
-    if (element.get(e) != simdjson::SUCCESS) return fail(R::malformed_json, Where("imu", imu, field), "bad array");
+    if (element.get(e) != simdjson::SUCCESS)
+      return fail(R::malformed_json, Where("imu", imu, field), "bad array");
     if (n == 3) return fail(R::wrong_array_length, Where("imu", imu, field), "expected 3 numbers");
     if (const R r = read_double(e, c[n], Where("imu", imu, field)); r != R::none) return r;
     ++n;
   }
   if (n != 3) return fail(R::wrong_array_length, Where("imu", imu, field), "expected 3 numbers");
   for (double x : c) {
-    if (std::fabs(x) > limit) return fail(R::out_of_range, Where("imu", imu, field), "component beyond the sensor range");
+    if (std::fabs(x) > limit)
+      return fail(R::out_of_range, Where("imu", imu, field), "component beyond the sensor range");
   }
   out = {c[0], c[1], c[2]};
   return R::none;
@@ -184,12 +207,14 @@ R FrameDecoder::Impl::read_vec3(sj::value& v, double limit, Vec3& out, const cha
 R FrameDecoder::Impl::read_imu(sj::value& v, int id, ImuSample& out) {
   const char* name = kImuNames[static_cast<std::size_t>(id)];
   sj::object obj;
-  if (v.get_object().get(obj) != simdjson::SUCCESS) return fail(R::wrong_type, Where("imu", name), "expected an object");
+  if (v.get_object().get(obj) != simdjson::SUCCESS)
+    return fail(R::wrong_type, Where("imu", name), "expected an object");
   unsigned seen = 0;  // 1 acc, 2 gyr, 4 mag
   for (auto field_result : obj) {
     sj::field f;
     std::string_view key;
-    if (std::move(field_result).get(f) != simdjson::SUCCESS || f.unescaped_key().get(key) != simdjson::SUCCESS) {
+    if (std::move(field_result).get(f) != simdjson::SUCCESS ||
+        f.unescaped_key().get(key) != simdjson::SUCCESS) {
       return fail(R::malformed_json, Where("imu", name), "bad object");
     }
     unsigned bit = 0;
@@ -223,13 +248,17 @@ R FrameDecoder::Impl::read_imus(sj::value& v, GloveFrame& out) {
   for (auto field_result : obj) {
     sj::field f;
     std::string_view key;
-    if (std::move(field_result).get(f) != simdjson::SUCCESS || f.unescaped_key().get(key) != simdjson::SUCCESS) {
+    if (std::move(field_result).get(f) != simdjson::SUCCESS ||
+        f.unescaped_key().get(key) != simdjson::SUCCESS) {
       return fail(R::malformed_json, "imu", "bad object");
     }
     const int id = imu_index(key);
-    if (id < 0) return fail(R::unknown_imu, "imu", std::string("unknown IMU \"").append(key.substr(0, 32)).append("\""));
+    if (id < 0)
+      return fail(R::unknown_imu, "imu",
+                  std::string("unknown IMU \"").append(key.substr(0, 32)).append("\""));
     const auto bit = static_cast<std::uint8_t>(1u << id);
-    if ((out.present_mask & bit) != 0) return fail(R::duplicate_field, Where("imu", kImuNames[static_cast<std::size_t>(id)]), "given twice");
+    if ((out.present_mask & bit) != 0)
+      return fail(R::duplicate_field, Where("imu", kImuNames[static_cast<std::size_t>(id)]), "given twice");
     sj::value value = f.value();
     if (const R r = read_imu(value, id, out.imu[static_cast<std::size_t>(id)]); r != R::none) return r;
     out.present_mask = static_cast<std::uint8_t>(out.present_mask | bit);
@@ -242,15 +271,24 @@ R FrameDecoder::Impl::read_top_field(sj::field& f, unsigned& seen, GloveFrame& o
   std::string_view key;
   if (f.unescaped_key().get(key) != simdjson::SUCCESS) return fail(R::malformed_json, "frame", "bad key");
   unsigned bit = 0;
-  if (key == "v") bit = kV;
-  else if (key == "glove") bit = kGlove;
-  else if (key == "seq") bit = kSeq;
-  else if (key == "t_us") bit = kTus;
-  else if (key == "imu") bit = kImu;
-  else if (key == "bat_v") bit = kBat;
-  else if (key == "btn") bit = kBtn;
-  else return R::none;  // unknown top-level field: ignored (forward compatible)
-  if ((seen & bit) != 0) return fail(R::duplicate_field, Where(kTopKeyNames[std::countr_zero(bit)]), "given twice");
+  if (key == "v")
+    bit = kV;
+  else if (key == "glove")
+    bit = kGlove;
+  else if (key == "seq")
+    bit = kSeq;
+  else if (key == "t_us")
+    bit = kTus;
+  else if (key == "imu")
+    bit = kImu;
+  else if (key == "bat_v")
+    bit = kBat;
+  else if (key == "btn")
+    bit = kBtn;
+  else
+    return R::none;  // unknown top-level field: ignored (forward compatible)
+  if ((seen & bit) != 0)
+    return fail(R::duplicate_field, Where(kTopKeyNames[std::countr_zero(bit)]), "given twice");
   seen |= bit;
   sj::value v = f.value();
   std::uint64_t u = 0;
@@ -266,8 +304,10 @@ R FrameDecoder::Impl::read_top_field(sj::field& f, unsigned& seen, GloveFrame& o
     }
     case kGlove: {
       std::string_view s;
-      if (v.get_string().get(s) != simdjson::SUCCESS) return fail(R::wrong_type, "glove", "expected a string");
-      if (s.empty() || s.size() > limits.max_glove_id_chars) return fail(R::bad_glove_id, "glove", "empty or too long");
+      if (v.get_string().get(s) != simdjson::SUCCESS)
+        return fail(R::wrong_type, "glove", "expected a string");
+      if (s.empty() || s.size() > limits.max_glove_id_chars)
+        return fail(R::bad_glove_id, "glove", "empty or too long");
       for (char c : s) {
         if (!is_glove_id_char(c)) return fail(R::bad_glove_id, "glove", "characters outside [A-Za-z0-9_.-]");
       }
@@ -279,11 +319,14 @@ R FrameDecoder::Impl::read_top_field(sj::field& f, unsigned& seen, GloveFrame& o
       out.seq = static_cast<std::uint32_t>(u);
       return r;
     }
-    case kTus: return read_uint(v, UINT64_MAX, out.t_us, "t_us");
-    case kImu: return read_imus(v, out);
+    case kTus:
+      return read_uint(v, UINT64_MAX, out.t_us, "t_us");
+    case kImu:
+      return read_imus(v, out);
     case kBat: {
       if (const R r = read_double(v, out.bat_v, "bat_v"); r != R::none) return r;
-      if (out.bat_v < 0.0 || out.bat_v > limits.max_bat_v) return fail(R::out_of_range, "bat_v", "outside [0, max_bat_v]");
+      if (out.bat_v < 0.0 || out.bat_v > limits.max_bat_v)
+        return fail(R::out_of_range, "bat_v", "outside [0, max_bat_v]");
       return R::none;
     }
     case kBtn: {
@@ -291,13 +334,15 @@ R FrameDecoder::Impl::read_top_field(sj::field& f, unsigned& seen, GloveFrame& o
       out.btn = static_cast<std::uint32_t>(u);
       return r;
     }
-    default: return R::none;
+    default:
+      return R::none;
   }
 }
 
 R FrameDecoder::Impl::decode(std::string_view datagram, GloveFrame& out) {
   detail.clear();
-  if (datagram.size() > limits.max_datagram_bytes) return fail(R::oversized, "frame", "datagram longer than the limit");
+  if (datagram.size() > limits.max_datagram_bytes)
+    return fail(R::oversized, "frame", "datagram longer than the limit");
   if (datagram.empty()) return fail(R::malformed_json, "frame", "empty datagram");
   std::memcpy(buf.data(), datagram.data(), datagram.size());
   std::memset(buf.data() + datagram.size(), 0, simdjson::SIMDJSON_PADDING);
@@ -326,8 +371,11 @@ R FrameDecoder::Impl::decode(std::string_view datagram, GloveFrame& out) {
     return fail(R::malformed_json, "frame", "trailing bytes after the object");
   }
   if ((seen & kRequired) != kRequired) {
-    const char* missing = (seen & kV) == 0 ? "v" : (seen & kGlove) == 0 ? "glove" : (seen & kSeq) == 0 ? "seq"
-                          : (seen & kTus) == 0 ? "t_us" : "imu";
+    const char* missing = (seen & kV) == 0       ? "v"
+                          : (seen & kGlove) == 0 ? "glove"
+                          : (seen & kSeq) == 0   ? "seq"
+                          : (seen & kTus) == 0   ? "t_us"
+                                                 : "imu";
     return fail(R::missing_field, missing, "missing");
   }
   for (int i = 0; i < kImuCount; ++i) {
@@ -342,7 +390,9 @@ FrameDecoder::~FrameDecoder() = default;
 FrameDecoder::FrameDecoder(FrameDecoder&&) noexcept = default;
 FrameDecoder& FrameDecoder::operator=(FrameDecoder&&) noexcept = default;
 
-RejectReason FrameDecoder::decode(std::string_view datagram, GloveFrame& out) { return impl_->decode(datagram, out); }
+RejectReason FrameDecoder::decode(std::string_view datagram, GloveFrame& out) {
+  return impl_->decode(datagram, out);
+}
 const std::string& FrameDecoder::last_detail() const { return impl_->detail; }
 const DecoderLimits& FrameDecoder::limits() const { return impl_->limits; }
 

@@ -26,7 +26,8 @@ bool debounce(DebouncedLevel& d, ClosureLevel raw, std::uint64_t t_us, double de
 
 Gestures::Gestures(const GesturesParams& params) : params_(params) {}
 
-ClosureLevel Gestures::level_of(const HandPose& pose, unsigned mask, double open_closure, double close_closure) {
+ClosureLevel Gestures::level_of(const HandPose& pose, unsigned mask, double open_closure,
+                                double close_closure) {
   double lo = 1.0, hi = 0.0;
   bool any = false;
   for (int i = 0; i < kFingerCount; ++i) {
@@ -73,17 +74,20 @@ GestureEvents Gestures::update(const HandPose& pose) {
 }
 
 void Gestures::update_grip(const HandPose& pose, GestureEvents& out) {
-  const ClosureLevel raw = level_of(pose, params_.grip_fingers, params_.grip_open_closure, params_.grip_close_closure);
+  const ClosureLevel raw =
+      level_of(pose, params_.grip_fingers, params_.grip_open_closure, params_.grip_close_closure);
   if (raw == ClosureLevel::unknown) {
     state_.grip = {};
     return;
   }
   debounce(state_.grip, raw, pose.t_us, params_.debounce_ms);
   const double held_ms = ms_between(pose.t_us, state_.grip.since_us);
-  if (state_.grip.level == ClosureLevel::closed && !state_.gripper_closed && held_ms >= params_.grip_close_min_ms) {
+  if (state_.grip.level == ClosureLevel::closed && !state_.gripper_closed &&
+      held_ms >= params_.grip_close_min_ms) {
     out.push(GestureKind::gripper_close, pose.t_us);
     state_.gripper_closed = true;
-  } else if (state_.grip.level == ClosureLevel::open && state_.gripper_closed && held_ms >= params_.grip_open_min_ms) {
+  } else if (state_.grip.level == ClosureLevel::open && state_.gripper_closed &&
+             held_ms >= params_.grip_open_min_ms) {
     out.push(GestureKind::gripper_open, pose.t_us);
     state_.gripper_closed = false;
   }
@@ -101,13 +105,15 @@ void Gestures::update_flick(const HandPose& pose, GestureEvents& out) {
     return;
   }
   const ClosureLevel before = state_.flick.level;
-  if (debounce(state_.flick, raw, pose.t_us, params_.debounce_ms)) flick_level_changed(before, state_.flick, out);
+  if (debounce(state_.flick, raw, pose.t_us, params_.debounce_ms))
+    flick_level_changed(before, state_.flick, out);
 
   const std::uint64_t t = pose.t_us;
   if (state_.flick_phase == Flick::unarmed && state_.flick.level == ClosureLevel::open &&
       ms_between(t, state_.flick.since_us) >= params_.flick_rest_min_ms) {
     state_.flick_phase = Flick::armed;
-  } else if (state_.flick_phase == Flick::in_flick && ms_between(t, state_.flick_start_us) > params_.flick_max_ms) {
+  } else if (state_.flick_phase == Flick::in_flick &&
+             ms_between(t, state_.flick_start_us) > params_.flick_max_ms) {
     state_.flick_phase = Flick::unarmed;  // a long closure (grip or hold): never a flick, drop a pending one
     state_.pending_first = false;
     state_.second_flick = false;
@@ -124,7 +130,8 @@ void Gestures::flick_level_changed(ClosureLevel from, const DebouncedLevel& now,
   GesturesState& s = state_;
   if (now.level == ClosureLevel::open && s.flick_phase == Flick::in_flick) {
     const double dur_ms = ms_between(now.since_us, s.flick_start_us);
-    const bool valid = s.flick_reached_closed && dur_ms >= params_.flick_min_ms && dur_ms <= params_.flick_max_ms;
+    const bool valid =
+        s.flick_reached_closed && dur_ms >= params_.flick_min_ms && dur_ms <= params_.flick_max_ms;
     if (valid && s.second_flick) {
       out.push(GestureKind::altitude_down, s.last_t_us);  // recognised now
       s.pending_first = false;
@@ -141,7 +148,8 @@ void Gestures::flick_level_changed(ClosureLevel from, const DebouncedLevel& now,
     return;
   }
   if (from == ClosureLevel::open && s.flick_phase == Flick::armed) {
-    s.second_flick = s.pending_first && ms_between(now.since_us, s.pending_end_us) <= params_.double_window_ms;
+    s.second_flick =
+        s.pending_first && ms_between(now.since_us, s.pending_end_us) <= params_.double_window_ms;
     s.flick_phase = Flick::in_flick;
     s.flick_start_us = now.since_us;
     s.flick_reached_closed = false;

@@ -15,8 +15,8 @@ HapticPolicy::HapticPolicy(const HapticPolicyParams& params) : params_(params) {
 HapticCue HapticPolicy::cue_of(int level) const {
   HapticCue c;
   if (level <= 0) return c;
-  const HapticLevelCue& l = level >= kHapticLinkLostLevel ? params_.link_lost
-                                                          : params_.levels[static_cast<std::size_t>(level - 1)];
+  const HapticLevelCue& l =
+      level >= kHapticLinkLostLevel ? params_.link_lost : params_.levels[static_cast<std::size_t>(level - 1)];
   c.level = level >= kHapticLinkLostLevel ? kHapticLinkLostLevel : level;
   c.intensity = clamp(l.intensity, 0.0, 1.0);
   c.pattern = l.pattern;
@@ -31,7 +31,9 @@ int HapticPolicy::next_level(double v, TimeUs now_us) const {
   if (level > state_.level) return level;  // rising: at once
   const bool held = static_cast<double>(now_us - state_.level_since_us) >= params_.min_on_ms * 1000.0;
   if (!held) return level;
-  while (level > 0 && v < params_.thresholds_m_s[static_cast<std::size_t>(level - 1)] - params_.hysteresis_m_s) --level;
+  while (level > 0 &&
+         v < params_.thresholds_m_s[static_cast<std::size_t>(level - 1)] - params_.hysteresis_m_s)
+    --level;
   return level;
 }
 

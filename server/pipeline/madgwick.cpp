@@ -122,8 +122,9 @@ Quat Madgwick::update(const ImuSample& s, double dt_s) {
   }
   state_.initialised = true;
   const Vec3 acc = sc.acc_trusted ? s.acc_g : Vec3{};  // zero acc: gyro only for this sample
-  state_.q_nwu = mag ? step_marg(state_.q_nwu, w, acc, s.mag_uT, params_.beta, dt_s, params_.legacy_half_field)
-                     : step_imu(state_.q_nwu, w, acc, params_.beta, dt_s);
+  state_.q_nwu =
+      mag ? step_marg(state_.q_nwu, w, acc, s.mag_uT, params_.beta, dt_s, params_.legacy_half_field)
+          : step_imu(state_.q_nwu, w, acc, params_.beta, dt_s);
   return orientation();
 }
 
@@ -132,17 +133,19 @@ Quat Madgwick::reacquire(const ImuSample& s) {
   const InputLimits& lim = params_.limits;
   const Vec3& a = s.acc_g;
   const double an = norm(a);
-  if (!is_finite(a) || !(an > 0.0) || std::fabs(a.x) >= lim.acc_saturation_g || std::fabs(a.y) >= lim.acc_saturation_g ||
-      std::fabs(a.z) >= lim.acc_saturation_g) {
+  if (!is_finite(a) || !(an > 0.0) || std::fabs(a.x) >= lim.acc_saturation_g ||
+      std::fabs(a.y) >= lim.acc_saturation_g || std::fabs(a.z) >= lim.acc_saturation_g) {
     return orientation();
   }
   // The smallest rotation turning the measured up (in the earth frame of the estimate) onto +z.
   const Vec3 u = rotate(state_.q_nwu, a / an);
-  const Quat tilt = 1.0 + u.z < 1e-12 ? Quat{0.0, 1.0, 0.0, 0.0} : normalized(Quat{1.0 + u.z, u.y, -u.x, 0.0});
+  const Quat tilt =
+      1.0 + u.z < 1e-12 ? Quat{0.0, 1.0, 0.0, 0.0} : normalized(Quat{1.0 + u.z, u.y, -u.x, 0.0});
   Quat q = normalized(tilt * state_.q_nwu);
   const Vec3& m = s.mag_uT;
   const bool mag = params_.use_mag && s.has_mag && is_finite(m) && std::fabs(m.x) <= lim.mag_max_uT &&
-                   std::fabs(m.y) <= lim.mag_max_uT && std::fabs(m.z) <= lim.mag_max_uT && norm(cross(a / an, m)) > 1e-3 * norm(m);  // not a vertical field
+                   std::fabs(m.y) <= lim.mag_max_uT && std::fabs(m.z) <= lim.mag_max_uT &&
+                   norm(cross(a / an, m)) > 1e-3 * norm(m);  // not a vertical field
   if (mag) {
     // Same up, heading from the field: the two differ by a turn about up, the reported step.
     const Quat qm = from_acc_mag(a, m);

@@ -21,7 +21,8 @@ Pipeline::Pipeline(const PipelineParams& params)
 }
 
 void Pipeline::set_params(const PipelineParams& params) {
-  const bool wrist_changed = params.wrist.kind != params_.wrist.kind || params.wrist.use_mag != params_.wrist.use_mag;
+  const bool wrist_changed =
+      params.wrist.kind != params_.wrist.kind || params.wrist.use_mag != params_.wrist.use_mag;
   const bool median_changed = params.median_half_width != params_.median_half_width;
   params_ = params;
   sequence_.set_params(params.sequence);
@@ -96,7 +97,8 @@ Pipeline::FrameOutput Pipeline::on_frame(const GloveFrame& frame, TimeUs now_us)
     ref.wrist_q = wrist_.update(wrist, dt_s);
   }
   ref.heading_step_rad = wrist_.heading_step_rad();
-  const ReacquisitionStep reacq = reacquisition_.update(frame.t_us, wrist, ref.wrist_q, wrist_.bias_deg_s(), gap);
+  const ReacquisitionStep reacq =
+      reacquisition_.update(frame.t_us, wrist, ref.wrist_q, wrist_.bias_deg_s(), gap);
   if (reacq.reinitialise) {  // the accelerometer disagrees: re-initialise from its block mean
     ImuSample measured = wrist;
     measured.acc_g = reacq.up;
@@ -157,8 +159,12 @@ HapticDecision Pipeline::haptics(const Telemetry& telemetry, TimeUs now_us) {
 void Pipeline::apply(const OperatorInput& in, TimeUs now_us) {
   (void)now_us;
   switch (in.op) {
-    case OperatorOp::reset_pose: reset_requested_ = true; break;
-    case OperatorOp::hold: hold_latched_ = true; break;
+    case OperatorOp::reset_pose:
+      reset_requested_ = true;
+      break;
+    case OperatorOp::hold:
+      hold_latched_ = true;
+      break;
     case OperatorOp::takeoff: {
       SafetyArbiterState st = arbiter_.state();
       st.target_valid = true;

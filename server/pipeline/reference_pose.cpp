@@ -97,7 +97,8 @@ HandPose ReferencePose::update(const ReferencePoseInput& in) {
   double dt_s = 0.0;
   if (state_.have_frame) {
     const std::int64_t dt_us = signed_diff_us(in.t_us, state_.last_t_us);
-    if (dt_us > 0 && static_cast<double>(dt_us) <= params_.max_dt_ms * 1000.0) dt_s = static_cast<double>(dt_us) * 1e-6;
+    if (dt_us > 0 && static_cast<double>(dt_us) <= params_.max_dt_ms * 1000.0)
+      dt_s = static_cast<double>(dt_us) * 1e-6;
   }
   const bool edge = reset_edge(in);
   state_.have_frame = true;
@@ -122,8 +123,8 @@ HandPose ReferencePose::update(const ReferencePoseInput& in) {
   if (edge || in.reset_requested) set_reference(q);
 
   update_still(in, dt_s);
-  pose.quasi_static =
-      state_.still && static_cast<double>(signed_diff_us(in.t_us, state_.still_since_us)) >= params_.still_min_ms * 1000.0;
+  pose.quasi_static = state_.still && static_cast<double>(signed_diff_us(in.t_us, state_.still_since_us)) >=
+                                          params_.still_min_ms * 1000.0;
 
   bool motion = in.motion_requested;
   if (state_.reference_set) {

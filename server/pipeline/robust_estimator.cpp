@@ -37,11 +37,9 @@ inline bool invert(const Mat3& m, Mat3& inv) {
 /// Rotation matrix (sensor -> earth) of a unit quaternion.
 inline Mat3 rotation_matrix(Quat q) {
   const double ww = q.w * q.w, xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
-  const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z, wx = q.w * q.x, wy = q.w * q.y,
-               wz = q.w * q.z;
-  return {ww + xx - yy - zz, 2 * (xy - wz),     2 * (xz + wy),
-          2 * (xy + wz),     ww - xx + yy - zz, 2 * (yz - wx),
-          2 * (xz - wy),     2 * (yz + wx),     ww - xx - yy + zz};
+  const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z, wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+  return {ww + xx - yy - zz, 2 * (xy - wz), 2 * (xz + wy), 2 * (xy + wz),    ww - xx + yy - zz,
+          2 * (yz - wx),     2 * (xz - wy), 2 * (yz + wx), ww - xx - yy + zz};
 }
 inline std::array<double, 3> arr(Vec3 v) { return {v.x, v.y, v.z}; }
 inline Vec3 vec(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
@@ -95,9 +93,8 @@ LowPassCoefficients RobustEstimator::butterworth(double tau_s, double dt_s) {
 }
 
 template <int N>
-std::array<double, N> RobustEstimator::low_pass(const std::array<double, N>& x,
-                                                const LowPassCoefficients& c, double dt_s,
-                                                LowPassState<N>& s) {
+std::array<double, N> RobustEstimator::low_pass(const std::array<double, N>& x, const LowPassCoefficients& c,
+                                                double dt_s, LowPassState<N>& s) {
   std::array<double, N> y{};
   if (!s.running) {
     // Average the first tau seconds: a good start value, then the filter takes over from it.
@@ -135,15 +132,15 @@ template std::array<double, 12> RobustEstimator::low_pass<12>(const std::array<d
                                                               const LowPassCoefficients&, double,
                                                               LowPassState<12>&);
 
-RobustEstimatorCoefficients RobustEstimator::make_coefficients(const RobustEstimatorParams& p,
-                                                               double dt_s) {
+RobustEstimatorCoefficients RobustEstimator::make_coefficients(const RobustEstimatorParams& p, double dt_s) {
   RobustEstimatorCoefficients c;
   c.dt_s = dt_s;
   c.acc_lp = butterworth(p.tau_acc_s, dt_s);
   c.rest_lp = butterworth(p.rest_filter_tau_s, dt_s);
   // A cut-off fc is a time constant sqrt(2) / (2 pi fc) for butterworth().
-  c.tremor_lp = p.rest_tremor_cutoff_hz > 0.0 ? butterworth(std::sqrt(2.0) / (2.0 * kPi * p.rest_tremor_cutoff_hz), dt_s)
-                                              : LowPassCoefficients{};
+  c.tremor_lp = p.rest_tremor_cutoff_hz > 0.0
+                    ? butterworth(std::sqrt(2.0) / (2.0 * kPi * p.rest_tremor_cutoff_hz), dt_s)
+                    : LowPassCoefficients{};
   auto gain = [dt_s](double tau_s) { return tau_s > 0.0 ? 1.0 - std::exp(-dt_s / tau_s) : 1.0; };
   c.k_mag = gain(p.tau_mag_s);
   // Integral gain of the vertical bias from the heading correction: with the proportional gain
@@ -341,7 +338,8 @@ void RobustEstimator::update_mag_bias(double omega_h_rad_s, double dt_s) {
   // turns delta back: omega_h = -e_v. Measurement of (R b)_z: lp(u . b) - omega_h, with u the
   // sensor's up direction (row 3 of R) low-passed like the correction ages (tau_mag).
   const Mat3 r = rotation_matrix(s.q_acc * s.q_gyr);
-  const std::array<double, 4> x{r[6], r[7], r[8], r[6] * s.bias_rad_s.x + r[7] * s.bias_rad_s.y + r[8] * s.bias_rad_s.z};
+  const std::array<double, 4> x{r[6], r[7], r[8],
+                                r[6] * s.bias_rad_s.x + r[7] * s.bias_rad_s.y + r[8] * s.bias_rad_s.z};
   const double k = gain_for(coeffs_.k_mag, coeffs_.dt_s, dt_s);
   for (std::size_t i = 0; i < x.size(); ++i)
     s.mag_bias_lp[i] = s.mag_bias_lp_set ? s.mag_bias_lp[i] + k * (x[i] - s.mag_bias_lp[i]) : x[i];
@@ -352,7 +350,8 @@ void RobustEstimator::update_mag_bias(double omega_h_rad_s, double dt_s) {
   // scaled by how uncertain that bias component still is (u^T P u relative to the initial
   // variance): a bias measured at rest is not dragged by the heading correction's transients.
   const Mat3& p = s.bias_p;
-  const double pu = hu.x * (p[0] * hu.x + p[1] * hu.y + p[2] * hu.z) + hu.y * (p[3] * hu.x + p[4] * hu.y + p[5] * hu.z) +
+  const double pu = hu.x * (p[0] * hu.x + p[1] * hu.y + p[2] * hu.z) +
+                    hu.y * (p[3] * hu.x + p[4] * hu.y + p[5] * hu.z) +
                     hu.z * (p[6] * hu.x + p[7] * hu.y + p[8] * hu.z);
   const double weight = coeffs_.bias_p0 > 0.0 ? std::min(1.0, pu / coeffs_.bias_p0) : 1.0;
   const double ki = coeffs_.dt_s > 0.0 ? weight * coeffs_.k_mag_bias * dt_s / coeffs_.dt_s : 0.0;
@@ -389,8 +388,8 @@ void RobustEstimator::update_mag(Vec3 mag_uT, double gyr_norm_rad_s, double dt_s
     s.mag_status = MagStatus::learning;
     correct_heading(m_e, dt_s, false);
   } else if (s.mag_disturbed) {
-    s.mag_status = s.mag_disturbed_time_s >= params_.mag_unusable_time_s ? MagStatus::unusable
-                                                                        : MagStatus::disturbed;
+    s.mag_status =
+        s.mag_disturbed_time_s >= params_.mag_unusable_time_s ? MagStatus::unusable : MagStatus::disturbed;
   } else {
     s.mag_status = MagStatus::ok;
     correct_heading(m_e, dt_s, true);
@@ -443,10 +442,12 @@ Quat RobustEstimator::reacquire(const ImuSample& smp) {
   s.heading_step_rad = 0.0;  // the step, if any, comes with the next magnetometer sample
   const double lim = params_.limits.acc_saturation_g;
   const Vec3& a = smp.acc_g;
-  if (!is_finite(a) || !(norm(a) > 0.0) || std::fabs(a.x) >= lim || std::fabs(a.y) >= lim || std::fabs(a.z) >= lim)
+  if (!is_finite(a) || !(norm(a) > 0.0) || std::fabs(a.x) >= lim || std::fabs(a.y) >= lim ||
+      std::fabs(a.z) >= lim)
     return orientation();
   // The filters' history belongs to the stale attitude: they restart (averaging) from the next sample.
-  s.acc_lp = {}, s.motion_lp = {}, s.rest_gyr_lp = {}, s.rest_acc_lp = {}, s.tremor_gyr_lp = {}, s.tremor_acc_lp = {};
+  s.acc_lp = {}, s.motion_lp = {}, s.rest_gyr_lp = {}, s.rest_acc_lp = {}, s.tremor_gyr_lp = {},
+  s.tremor_acc_lp = {};
   s.rest_time_s = 0.0, s.rest = false, s.mag_bias_lp_set = false;
   s.q_acc = normalized(rotation_to_up(normalized(rotate(s.q_acc * s.q_gyr, a))) * s.q_acc);
   s.last_acc_earth = {0.0, 0.0, 1.0};

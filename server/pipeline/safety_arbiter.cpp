@@ -58,7 +58,8 @@ SafetyOutput SafetyArbiter::update(const SafetyInput& in, const Telemetry& tel, 
   c.glove_fresh = fresh;
 
   // Stale action: only while flying, once the glove has been silent long enough (or never spoke).
-  const bool long_stale = !fresh && (!in.has_intent || age_ms(now_us, in.frame_now_us) > params_.stale_action_after_ms);
+  const bool long_stale =
+      !fresh && (!in.has_intent || age_ms(now_us, in.frame_now_us) > params_.stale_action_after_ms);
   a.stale_action_requested = long_stale && tel.armed && tel.landed == LandedState::in_air;
   a.stale_action_edge = a.stale_action_requested && !state_.stale_action_active;
   state_.stale_action_active = a.stale_action_requested;
@@ -76,7 +77,8 @@ SafetyOutput SafetyArbiter::update(const SafetyInput& in, const Telemetry& tel, 
   }
 
   const double alt = tel.altitude_m();
-  c.motion_enabled = flying && fresh && (in.reference_set || !params_.require_reference) && std::isfinite(alt);
+  c.motion_enabled =
+      flying && fresh && (in.reference_set || !params_.require_reference) && std::isfinite(alt);
   if (!c.motion_enabled) {
     state_.target_valid = false;  // re-synchronised to the altitude when motion resumes
     c.altitude_target_m = std::isfinite(alt) ? alt : 0.0;
@@ -117,8 +119,8 @@ void SafetyArbiter::limit_motion(const FlightIntent& intent, double alt, SafetyO
   c.yaw_rate_deg_s = clamp(intent.yaw_rate_deg_s, -max_yaw, max_yaw);
   limited = limited || c.yaw_rate_deg_s != intent.yaw_rate_deg_s;
   c.altitude_target_m = state_.altitude_target_m;
-  c.down_m_s = clamp(-params_.alt_gain_1_s * (state_.altitude_target_m - alt), -std::fmax(0.0, params_.max_climb_m_s),
-                     std::fmax(0.0, params_.max_descent_m_s));
+  c.down_m_s = clamp(-params_.alt_gain_1_s * (state_.altitude_target_m - alt),
+                     -std::fmax(0.0, params_.max_climb_m_s), std::fmax(0.0, params_.max_descent_m_s));
   out.alarms.limited = limited;
   if (limited) ++state_.limited_commands;
 }
@@ -126,22 +128,33 @@ void SafetyArbiter::limit_motion(const FlightIntent& intent, double alt, SafetyO
 TakeoffCheck takeoff_allowed(bool reference_set, bool glove_fresh, double alt_m, const Telemetry& tel,
                              TimeUs now_us, const SafetyArbiterParams& p) {
   TakeoffRefusal r = TakeoffRefusal::none;
-  if (!reference_set) r = TakeoffRefusal::no_reference;
-  else if (!glove_fresh) r = TakeoffRefusal::glove_stale;
-  else if (SafetyArbiter::link_lost(tel, now_us, p)) r = TakeoffRefusal::uav_link_lost;
-  else if (tel.landed == LandedState::in_air || tel.landed == LandedState::taking_off) r = TakeoffRefusal::already_flying;
-  else if (!std::isfinite(alt_m) || alt_m < p.min_alt_m || alt_m > p.max_alt_m) r = TakeoffRefusal::altitude_out_of_limits;
+  if (!reference_set)
+    r = TakeoffRefusal::no_reference;
+  else if (!glove_fresh)
+    r = TakeoffRefusal::glove_stale;
+  else if (SafetyArbiter::link_lost(tel, now_us, p))
+    r = TakeoffRefusal::uav_link_lost;
+  else if (tel.landed == LandedState::in_air || tel.landed == LandedState::taking_off)
+    r = TakeoffRefusal::already_flying;
+  else if (!std::isfinite(alt_m) || alt_m < p.min_alt_m || alt_m > p.max_alt_m)
+    r = TakeoffRefusal::altitude_out_of_limits;
   return TakeoffCheck{r == TakeoffRefusal::none, r, r == TakeoffRefusal::none ? "" : to_string(r)};
 }
 
 const char* to_string(TakeoffRefusal r) {
   switch (r) {
-    case TakeoffRefusal::none: return "";
-    case TakeoffRefusal::no_reference: return "no reference pose: press Reset pose first";
-    case TakeoffRefusal::glove_stale: return "no fresh glove data";
-    case TakeoffRefusal::uav_link_lost: return "UAV link lost";
-    case TakeoffRefusal::already_flying: return "the UAV is already flying";
-    case TakeoffRefusal::altitude_out_of_limits: return "takeoff altitude outside the altitude limits";
+    case TakeoffRefusal::none:
+      return "";
+    case TakeoffRefusal::no_reference:
+      return "no reference pose: press Reset pose first";
+    case TakeoffRefusal::glove_stale:
+      return "no fresh glove data";
+    case TakeoffRefusal::uav_link_lost:
+      return "UAV link lost";
+    case TakeoffRefusal::already_flying:
+      return "the UAV is already flying";
+    case TakeoffRefusal::altitude_out_of_limits:
+      return "takeoff altitude outside the altitude limits";
   }
   return "";
 }

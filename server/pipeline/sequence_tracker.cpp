@@ -7,14 +7,22 @@ namespace g2u {
 
 const char* to_string(SeqClass c) {
   switch (c) {
-    case SeqClass::first: return "first";
-    case SeqClass::in_order: return "in_order";
-    case SeqClass::gap: return "gap";
-    case SeqClass::duplicate: return "duplicate";
-    case SeqClass::reordered: return "reordered";
-    case SeqClass::clock_jump: return "clock_jump";
-    case SeqClass::restart: return "restart";
-    case SeqClass::count: break;
+    case SeqClass::first:
+      return "first";
+    case SeqClass::in_order:
+      return "in_order";
+    case SeqClass::gap:
+      return "gap";
+    case SeqClass::duplicate:
+      return "duplicate";
+    case SeqClass::reordered:
+      return "reordered";
+    case SeqClass::clock_jump:
+      return "clock_jump";
+    case SeqClass::restart:
+      return "restart";
+    case SeqClass::count:
+      break;
   }
   return "unknown";
 }
@@ -80,8 +88,8 @@ SeqVerdict SequenceTracker::handle_behind(std::uint32_t back, std::uint32_t seq,
   }
   // Far behind: either a stray old datagram or a restarted glove. Only a run of consecutive frames
   // re-anchors, so one stray datagram cannot reset the stream.
-  const bool continues = state_.candidate_count > 0 && seq == state_.candidate_seq + 1u &&
-                         t_us >= state_.candidate_t_us;
+  const bool continues =
+      state_.candidate_count > 0 && seq == state_.candidate_seq + 1u && t_us >= state_.candidate_t_us;
   state_.candidate_count = continues ? state_.candidate_count + 1 : 1;
   state_.candidate_seq = seq;
   state_.candidate_t_us = t_us;

@@ -42,8 +42,7 @@ WristEstimator::WristEstimator(const WristEstimatorParams& params)
 
 Quat WristEstimator::update(const ImuSample& s, double dt_s) {
   if (auto* m = std::get_if<Madgwick>(&filter_)) {
-    madgwick_used_mag_ = m->params().use_mag && s.has_mag && is_finite(s.mag_uT) &&
-                         norm(s.mag_uT) > 0.0;
+    madgwick_used_mag_ = m->params().use_mag && s.has_mag && is_finite(s.mag_uT) && norm(s.mag_uT) > 0.0;
     return m->update(s, dt_s);
   }
   return std::get<RobustEstimator>(filter_).update(s, dt_s);
@@ -87,7 +86,8 @@ const EstimatorCounters& WristEstimator::counters() const {
 }
 
 MagStatus WristEstimator::mag_status() const {
-  if (std::holds_alternative<Madgwick>(filter_)) return madgwick_used_mag_ ? MagStatus::ok : MagStatus::absent;
+  if (std::holds_alternative<Madgwick>(filter_))
+    return madgwick_used_mag_ ? MagStatus::ok : MagStatus::absent;
   return std::get<RobustEstimator>(filter_).mag_status();
 }
 
@@ -124,7 +124,8 @@ void Reacquisition::restart_block(std::uint64_t t_us) {
   state_.block_n = 0;
 }
 
-ReacquisitionStep Reacquisition::update(std::uint64_t t_us, const ImuSample& s, Quat q, Vec3 bias_deg_s, bool gap) {
+ReacquisitionStep Reacquisition::update(std::uint64_t t_us, const ImuSample& s, Quat q, Vec3 bias_deg_s,
+                                        bool gap) {
   ReacquisitionState& st = state_;
   ReacquisitionStep out;
   if (!params_.enabled) {
@@ -132,7 +133,8 @@ ReacquisitionStep Reacquisition::update(std::uint64_t t_us, const ImuSample& s, 
     return out;
   }
   const bool had_frame = st.have_frame;
-  const double dt_s = had_frame && t_us > st.last_t_us ? static_cast<double>(t_us - st.last_t_us) * 1e-6 : 0.0;
+  const double dt_s =
+      had_frame && t_us > st.last_t_us ? static_cast<double>(t_us - st.last_t_us) * 1e-6 : 0.0;
   st.have_frame = true;
   st.last_t_us = t_us;
   if (!had_frame || t_us < st.block_since_us || gap) restart_block(t_us);
@@ -188,8 +190,9 @@ ReacquisitionStep Reacquisition::update(std::uint64_t t_us, const ImuSample& s, 
       }
     }
   }
-  if (st.reacquiring && (t_us < st.reacquiring_since_us ||
-                         static_cast<double>(t_us - st.reacquiring_since_us) >= params_.max_reacquire_ms * 1000.0)) {
+  if (st.reacquiring &&
+      (t_us < st.reacquiring_since_us ||
+       static_cast<double>(t_us - st.reacquiring_since_us) >= params_.max_reacquire_ms * 1000.0)) {
     st.reacquiring = false;
     ++st.timeouts;
   }

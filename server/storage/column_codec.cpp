@@ -27,7 +27,9 @@ double dequantize(std::int64_t q, double resolution) {
   return static_cast<double>(q) * resolution;
 }
 
-[[noreturn]] void malformed(const char* what) { throw std::runtime_error(std::string("malformed column block: ") + what); }
+[[noreturn]] void malformed(const char* what) {
+  throw std::runtime_error(std::string("malformed column block: ") + what);
+}
 
 }  // namespace
 
@@ -61,7 +63,8 @@ ColumnEncoder::ColumnEncoder(std::span<const ColSpec> cols) {
 void ColumnEncoder::set_i64(std::size_t col, std::int64_t v) {
   Col& c = cols_[col];
   const auto prev = static_cast<std::int64_t>(c.prev_bits);
-  put_varint(c.bytes, zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(v) - static_cast<std::uint64_t>(prev))));
+  put_varint(c.bytes, zigzag(static_cast<std::int64_t>(static_cast<std::uint64_t>(v) -
+                                                       static_cast<std::uint64_t>(prev))));
   c.prev_bits = static_cast<std::uint64_t>(v);
 }
 

@@ -22,9 +22,9 @@ enum class ColType : std::uint8_t {
 };
 
 struct ColSpec {
-  const char* name;           ///< column name (CSV header)
+  const char* name;  ///< column name (CSV header)
   ColType type;
-  double resolution = 0.0;    ///< quantized only: the step, in the column's unit
+  double resolution = 0.0;  ///< quantized only: the step, in the column's unit
 };
 
 /// Varint helpers (LEB128, unsigned) and zigzag for signed.

@@ -8,7 +8,8 @@
 namespace g2u::storage {
 
 std::vector<std::size_t> minmax_rows(const std::vector<std::int64_t>& t,
-                                     const std::vector<const std::vector<double>*>& columns, std::size_t buckets) {
+                                     const std::vector<const std::vector<double>*>& columns,
+                                     std::size_t buckets) {
   std::vector<std::size_t> keep;
   const std::size_t n = t.size();
   if (buckets == 0 || n <= 2 * buckets) {

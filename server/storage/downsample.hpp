@@ -12,6 +12,7 @@ namespace g2u::storage {
 /// holding each bucket's minimum and maximum (NaN ignored) are kept. Returns row indices in
 /// increasing order, at most 2 * buckets * columns.size(). With buckets == 0 returns every row.
 std::vector<std::size_t> minmax_rows(const std::vector<std::int64_t>& t,
-                                     const std::vector<const std::vector<double>*>& columns, std::size_t buckets);
+                                     const std::vector<const std::vector<double>*>& columns,
+                                     std::size_t buckets);
 
 }  // namespace g2u::storage

@@ -12,10 +12,10 @@ namespace {
 
 // Item header byte: kind in bits 0-1, mode in bits 2-3.
 enum Mode : std::uint8_t {
-  kRaw = 0,           // varint length + bytes
-  kXorPrev = 1,       // same length as the previous payload of this kind: bytes XOR previous
-  kTemplateOld = 2,   // datagram: varint template id, then the numbers
-  kTemplateNew = 3,   // datagram: varint literal count, literals, then the numbers
+  kRaw = 0,          // varint length + bytes
+  kXorPrev = 1,      // same length as the previous payload of this kind: bytes XOR previous
+  kTemplateOld = 2,  // datagram: varint template id, then the numbers
+  kTemplateNew = 3,  // datagram: varint literal count, literals, then the numbers
 };
 
 constexpr std::size_t kMaxDigits = 18;  // fits a uint64 below 10^18
@@ -121,7 +121,9 @@ void append_number(std::string& out, const InputCodecState::Slot& s) {
   }
 }
 
-[[noreturn]] void malformed(const char* what) { throw std::runtime_error(std::string("malformed input chunk: ") + what); }
+[[noreturn]] void malformed(const char* what) {
+  throw std::runtime_error(std::string("malformed input chunk: ") + what);
+}
 
 struct Reader {
   const char* p;
@@ -143,10 +145,14 @@ struct Reader {
 
 const char* to_string(InputKind k) {
   switch (k) {
-    case InputKind::glove_datagram: return "glove_datagram";
-    case InputKind::telemetry: return "telemetry";
-    case InputKind::tick: return "tick";
-    case InputKind::operator_input: return "operator_input";
+    case InputKind::glove_datagram:
+      return "glove_datagram";
+    case InputKind::telemetry:
+      return "telemetry";
+    case InputKind::tick:
+      return "tick";
+    case InputKind::operator_input:
+      return "operator_input";
   }
   return "unknown";
 }
@@ -166,7 +172,8 @@ void InputEncoder::add(InputKind kind, TimeUs now_us, std::string_view payload) 
     std::string& prev = st_.prev_payload[k];
     if (!payload.empty() && payload.size() == prev.size()) {
       mode = kXorPrev;
-      for (std::size_t i = 0; i < payload.size(); ++i) raw_.push_back(static_cast<char>(payload[i] ^ prev[i]));
+      for (std::size_t i = 0; i < payload.size(); ++i)
+        raw_.push_back(static_cast<char>(payload[i] ^ prev[i]));
     } else {
       put_varint(raw_, payload.size());
       raw_.append(payload);

@@ -55,7 +55,7 @@ class InputEncoder {
   std::uint8_t add_datagram(std::string_view payload);  // returns the item mode
   InputCodecState st_;
   std::vector<std::string_view> literals_;  // scratch
-  std::vector<NumberToken> numbers_;  // scratch
+  std::vector<NumberToken> numbers_;        // scratch
   std::unordered_map<std::string, std::size_t> template_ids_;
   std::string raw_;
   std::size_t items_ = 0;

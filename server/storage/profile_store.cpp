@@ -14,7 +14,8 @@ namespace g2u::storage {
 namespace {
 
 std::int64_t unix_ms_now() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -60,8 +61,9 @@ bool ProfileStore::import_profile_file(const std::string& name, const std::strin
   ss << in.rdbuf();
   const nlohmann::json j = nlohmann::json::parse(ss.str(), nullptr, false);
   if (j.is_discarded() || !j.is_object()) {
-    throw StartupError("the profile file " + abs.string() +
-                       " is not a JSON object: fix it, or move it away (profiles now live in the session database)");
+    throw StartupError(
+        "the profile file " + abs.string() +
+        " is not a JSON object: fix it, or move it away (profiles now live in the session database)");
   }
   const bool imported = !load_profile(name);
   sql::Transaction tx(*db_);

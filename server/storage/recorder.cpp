@@ -52,10 +52,12 @@ struct EventRec {
   std::string kind;
   std::string json;
 };
-using Record = std::variant<BeginRec, EndRec, InputRec, EstimateRec, CommandRec, Telemetry, HapticRec, EventRec>;
+using Record =
+    std::variant<BeginRec, EndRec, InputRec, EstimateRec, CommandRec, Telemetry, HapticRec, EventRec>;
 
 std::int64_t unix_ms_now() {
-  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -69,8 +71,9 @@ int take_lock(const std::string& db_path) {
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
-    throw StartupError("the session database " + db_path +
-                       " is in use (locked by another process): is another g2u serve running? Stop it, or pass --db PATH");
+    throw StartupError(
+        "the session database " + db_path +
+        " is in use (locked by another process): is another g2u serve running? Stop it, or pass --db PATH");
   }
   return fd;
 }
@@ -91,10 +94,10 @@ struct Recorder::Impl {
   std::unique_ptr<sql::Db> db;  // used by the writer thread only once it runs
 
   mutable std::mutex m;
-  std::condition_variable wake;      // the writer waits on it
-  std::condition_variable flushed;   // flush() waits on it
+  std::condition_variable wake;     // the writer waits on it
+  std::condition_variable flushed;  // flush() waits on it
   std::vector<Record> queue;
-  std::size_t data_in_queue = 0;     // records counted against the capacity
+  std::size_t data_in_queue = 0;  // records counted against the capacity
   bool stopping = false;
   std::uint64_t flush_requested = 0, flush_done = 0;
   std::optional<std::int64_t> current;
@@ -147,8 +150,9 @@ void Recorder::Impl::apply(Record& r) {
           if (session) finish_session(v.info.start_us, "new_session");
           session = std::make_unique<SessionWriter>(*db, v.id, v.info);
           session->insert_row();
-          sql::Statement s(*db, "INSERT INTO meta(key, value) VALUES('next_session_id', ?1) "
-                                "ON CONFLICT(key) DO UPDATE SET value = excluded.value");
+          sql::Statement s(*db,
+                           "INSERT INTO meta(key, value) VALUES('next_session_id', ?1) "
+                           "ON CONFLICT(key) DO UPDATE SET value = excluded.value");
           s.bind_text(1, std::to_string(v.id + 1)).run();
         } else if constexpr (std::is_same_v<T, EndRec>) {
           if (!session) return;
@@ -181,7 +185,8 @@ void Recorder::Impl::finish_session(TimeUs now_us, const std::string& reason) {
 
 void Recorder::Impl::process(std::vector<Record>& batch) {
   std::size_t data = 0;
-  for (const Record& r : batch) data += (std::holds_alternative<BeginRec>(r) || std::holds_alternative<EndRec>(r)) ? 0 : 1;
+  for (const Record& r : batch)
+    data += (std::holds_alternative<BeginRec>(r) || std::holds_alternative<EndRec>(r)) ? 0 : 1;
   std::int64_t drops = 0;
   {
     std::lock_guard lk(m);
@@ -270,8 +275,8 @@ Recorder::Recorder(const std::string& db_path, RecorderOptions options) : impl_(
   try {
     close_interrupted(*d.db);
     const std::int64_t max_id = d.db->scalar_int("SELECT coalesce(max(id), 0) FROM sessions");
-    const std::int64_t meta_next =
-        d.db->scalar_int("SELECT coalesce(CAST(value AS INTEGER), 1) FROM meta WHERE key = 'next_session_id'", 1);
+    const std::int64_t meta_next = d.db->scalar_int(
+        "SELECT coalesce(CAST(value AS INTEGER), 1) FROM meta WHERE key = 'next_session_id'", 1);
     d.next_id = std::max(max_id + 1, meta_next);
   } catch (const sql::Error& e) {
     ::close(d.lock_fd);
@@ -324,10 +329,16 @@ std::optional<std::int64_t> Recorder::session_id() const {
 bool Recorder::input(InputKind kind, TimeUs now_us, std::string_view payload) {
   return impl_->push_data(InputRec{kind, now_us, std::string(payload)});
 }
-bool Recorder::estimate(TimeUs now_us, const HandPose& pose) { return impl_->push_data(EstimateRec{now_us, pose}); }
-bool Recorder::command(TimeUs now_us, const FlightCommand& cmd) { return impl_->push_data(CommandRec{now_us, cmd}); }
+bool Recorder::estimate(TimeUs now_us, const HandPose& pose) {
+  return impl_->push_data(EstimateRec{now_us, pose});
+}
+bool Recorder::command(TimeUs now_us, const FlightCommand& cmd) {
+  return impl_->push_data(CommandRec{now_us, cmd});
+}
 bool Recorder::telemetry(const Telemetry& t) { return impl_->push_data(t); }
-bool Recorder::haptic(TimeUs now_us, const HapticCue& cue) { return impl_->push_data(HapticRec{now_us, cue}); }
+bool Recorder::haptic(TimeUs now_us, const HapticCue& cue) {
+  return impl_->push_data(HapticRec{now_us, cue});
+}
 bool Recorder::event(TimeUs now_us, std::string_view kind, std::string_view json) {
   return impl_->push_data(EventRec{now_us, std::string(kind), std::string(json)});
 }

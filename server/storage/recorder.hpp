@@ -15,18 +15,18 @@
 namespace g2u::storage {
 
 struct RecorderStats {
-  std::uint64_t enqueued = 0;     ///< records accepted into the queue
-  std::uint64_t written = 0;      ///< records committed to the database
-  std::uint64_t dropped = 0;      ///< records not kept: queue full, or lost in a failed write
-  std::uint64_t no_session = 0;   ///< records refused because no session was open (not an alarm)
-  std::uint64_t batches = 0;      ///< committed transactions
-  std::uint64_t write_errors = 0; ///< failed transactions
+  std::uint64_t enqueued = 0;          ///< records accepted into the queue
+  std::uint64_t written = 0;           ///< records committed to the database
+  std::uint64_t dropped = 0;           ///< records not kept: queue full, or lost in a failed write
+  std::uint64_t no_session = 0;        ///< records refused because no session was open (not an alarm)
+  std::uint64_t batches = 0;           ///< committed transactions
+  std::uint64_t write_errors = 0;      ///< failed transactions
   std::uint64_t sessions_removed = 0;  ///< by retention
-  double writer_cpu_s = 0.0;      ///< CPU time the writer thread has used, s
+  double writer_cpu_s = 0.0;           ///< CPU time the writer thread has used, s
   std::size_t queue_depth = 0;
   std::size_t queue_high_water = 0;
-  std::string last_error;         ///< last write error (kept after recovery)
-  bool healthy = true;            ///< false while the last write failed (disk full, I/O error)
+  std::string last_error;  ///< last write error (kept after recovery)
+  bool healthy = true;     ///< false while the last write failed (disk full, I/O error)
 };
 
 /// The recorder. All public calls are thread-safe; the record calls are meant for the event loop.

@@ -32,9 +32,11 @@ int apply_retention(sql::Db& db, const RecorderOptions& options, std::optional<s
   const std::int64_t keep = running.value_or(-1);
   int removed = 0;
   if (options.retention_max_age_days > 0) {
-    const std::int64_t cutoff = now_unix_ms - static_cast<std::int64_t>(options.retention_max_age_days) * 86'400'000;
+    const std::int64_t cutoff =
+        now_unix_ms - static_cast<std::int64_t>(options.retention_max_age_days) * 86'400'000;
     std::vector<std::int64_t> old;
-    sql::Statement st(db, "SELECT id FROM sessions WHERE end_us IS NOT NULL AND id != ?1 AND started_unix_ms < ?2");
+    sql::Statement st(
+        db, "SELECT id FROM sessions WHERE end_us IS NOT NULL AND id != ?1 AND started_unix_ms < ?2");
     st.bind(1, keep).bind(2, cutoff);
     while (st.step()) old.push_back(st.int64(0));
     for (std::int64_t id : old) removed += delete_session(db, id) ? 1 : 0;

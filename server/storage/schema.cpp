@@ -79,8 +79,9 @@ void ensure_directory(const std::string& path) {
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
   if (ec) {
-    throw StartupError("cannot create the directory " + parent.string() + " for the session database " + path +
-                       ": " + ec.message() + "; create it, or pass --db PATH to put the database elsewhere");
+    throw StartupError("cannot create the directory " + parent.string() + " for the session database " +
+                       path + ": " + ec.message() +
+                       "; create it, or pass --db PATH to put the database elsewhere");
   }
 }
 
@@ -113,8 +114,9 @@ void migrate(sql::Db& db, const std::string& path) {
     sql::Transaction tx(db);
     db.exec(migrations()[static_cast<std::size_t>(v)]);
     db.exec("PRAGMA user_version = " + std::to_string(v + 1));
-    sql::Statement st(db, "INSERT INTO meta(key, value) VALUES('schema_version', ?1) "
-                          "ON CONFLICT(key) DO UPDATE SET value = excluded.value");
+    sql::Statement st(db,
+                      "INSERT INTO meta(key, value) VALUES('schema_version', ?1) "
+                      "ON CONFLICT(key) DO UPDATE SET value = excluded.value");
     st.bind_text(1, std::to_string(v + 1)).run();
     tx.commit();
   }
@@ -133,7 +135,8 @@ void throw_startup_error(const std::string& path, const sql::Error& e) {
     case SQLITE_LOCKED:
       throw StartupError("the session database " + path +
                          " is locked: is another g2u serve running? Stop it, or pass --db PATH");
-    case SQLITE_READONLY: read_only_error(path);
+    case SQLITE_READONLY:
+      read_only_error(path);
     case SQLITE_CANTOPEN:
     case SQLITE_PERM:
       throw StartupError("cannot open the session database " + path + " (" + e.what() +
@@ -142,7 +145,8 @@ void throw_startup_error(const std::string& path, const sql::Error& e) {
       throw StartupError("the disk holding the session database " + path +
                          " is full: free some space, or pass --db PATH");
     default:
-      throw StartupError("cannot use the session database " + path + ": " + e.what() + "; pass --db PATH to use another file");
+      throw StartupError("cannot use the session database " + path + ": " + e.what() +
+                         "; pass --db PATH to use another file");
   }
 }
 
@@ -160,7 +164,8 @@ std::unique_ptr<sql::Db> open_database(const std::string& path) {
     migrate(*db, path);
     if (db->scalar_text("PRAGMA journal_mode") != "wal") {
       throw StartupError("the session database " + path +
-                         " cannot use write-ahead logging (is it on a network file system?): pass --db PATH on a local disk");
+                         " cannot use write-ahead logging (is it on a network file system?): pass --db PATH "
+                         "on a local disk");
     }
     return db;
   } catch (const sql::Error& e) {

@@ -108,7 +108,8 @@ template <class F>
 void SessionStore::for_each_chunk(std::int64_t id, Stream s, std::optional<TimeUs> from_us,
                                   std::optional<TimeUs> to_us, F&& f) const {
   sql::Statement st(*db_,
-                    "SELECT rows, raw_bytes, codec_reset, data, t0_us, t1_us FROM chunks WHERE session_id = ?1 AND stream = ?2 "
+                    "SELECT rows, raw_bytes, codec_reset, data, t0_us, t1_us FROM chunks WHERE session_id = "
+                    "?1 AND stream = ?2 "
                     "AND t0_us <= ?3 AND t1_us >= ?4 ORDER BY id");
   st.bind(1, id).bind(2, static_cast<int>(s));
   st.bind(3, to_us.value_or(std::numeric_limits<std::int64_t>::max()));
@@ -122,7 +123,8 @@ void SessionStore::for_each_chunk(std::int64_t id, Stream s, std::optional<TimeU
 json SessionStore::list() const {
   std::lock_guard lk(m_);
   json out = json::array();
-  sql::Statement st(*db_, std::string("SELECT ") + kSummaryColumns + " FROM sessions ORDER BY started_unix_ms DESC, id DESC");
+  sql::Statement st(*db_, std::string("SELECT ") + kSummaryColumns +
+                              " FROM sessions ORDER BY started_unix_ms DESC, id DESC");
   while (st.step()) out.push_back(summary_of(st));
   return out;
 }
@@ -156,7 +158,8 @@ std::optional<json> SessionStore::get(std::int64_t id) const {
   j["series_names"] = names;
 
   json events = json::array();
-  sql::Statement es(*db_, "SELECT t_us, kind, json FROM events WHERE session_id = ?1 ORDER BY t_us, id LIMIT 20000");
+  sql::Statement es(
+      *db_, "SELECT t_us, kind, json FROM events WHERE session_id = ?1 ORDER BY t_us, id LIMIT 20000");
   es.bind(1, id);
   while (es.step()) {
     json e = json::parse(es.text(2), nullptr, false);
@@ -172,12 +175,13 @@ std::optional<json> SessionStore::get(std::int64_t id) const {
 
 std::optional<SessionInfo> SessionStore::info(std::int64_t id) const {
   std::lock_guard lk(m_);
-  sql::Statement st(*db_,
-                    "SELECT glove_id, uav_link, config_json, software_version, started_unix_ms, start_us, notes, "
-                    "start_state FROM sessions WHERE id = ?1");
+  sql::Statement st(
+      *db_,
+      "SELECT glove_id, uav_link, config_json, software_version, started_unix_ms, start_us, notes, "
+      "start_state FROM sessions WHERE id = ?1");
   st.bind(1, id);
   if (!st.step()) return std::nullopt;
-  return SessionInfo{st.text(0), st.text(1), st.text(2),  st.text(3),
+  return SessionInfo{st.text(0),  st.text(1),  st.text(2), st.text(3),
                      st.int64(4), st.int64(5), st.text(6), std::string(st.blob(7))};
 }
 
@@ -233,9 +237,10 @@ std::optional<json> SessionStore::series(std::int64_t id, const std::vector<std:
     // Only the header and the needed columns are read from each chunk (incremental blob I/O).
     std::vector<std::pair<std::int64_t, bool>> chunk_ids;
     {
-      sql::Statement cq(*db_,
-                        "SELECT id, t0_us >= ?3 AND t1_us <= ?4 FROM chunks WHERE session_id = ?1 AND stream = ?2 "
-                        "AND t0_us <= ?4 AND t1_us >= ?3 ORDER BY id");
+      sql::Statement cq(
+          *db_,
+          "SELECT id, t0_us >= ?3 AND t1_us <= ?4 FROM chunks WHERE session_id = ?1 AND stream = ?2 "
+          "AND t0_us <= ?4 AND t1_us >= ?3 ORDER BY id");
       cq.bind(1, id).bind(2, static_cast<int>(stream));
       cq.bind(3, from_us.value_or(std::numeric_limits<std::int64_t>::min()));
       cq.bind(4, to_us.value_or(std::numeric_limits<std::int64_t>::max()));
@@ -289,7 +294,8 @@ std::optional<json> SessionStore::series(std::int64_t id, const std::vector<std:
   }
   // Downsample each stream so that the union stays within max_points.
   const bool down = max_points > 0 && total_rows > max_points;
-  const std::size_t buckets = down ? std::max<std::size_t>(1, max_points / (2 * std::max<std::size_t>(1, specs.size()))) : 0;
+  const std::size_t buckets =
+      down ? std::max<std::size_t>(1, max_points / (2 * std::max<std::size_t>(1, specs.size()))) : 0;
   std::map<std::int64_t, std::vector<std::pair<const SeriesSpec*, double>>> rows;  // t_us -> values
   for (auto& [stream, sd] : data) {
     std::vector<const std::vector<double>*> cols;
@@ -351,18 +357,21 @@ bool SessionStore::export_csv(std::int64_t id, const std::string& stream, std::o
     out << "t_s,now_us,kind,payload\n";
     InputDecoder dec;
     std::vector<InputRow> rows;
-    for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt, [&](std::size_t raw, bool reset, std::string_view blob, bool) {
-      if (reset) dec = InputDecoder{};
-      rows.clear();
-      dec.decode_chunk(blob, raw, rows);
-      for (const InputRow& r : rows) {
-        t_s(r.now_us);
-        out << ',' << r.now_us << ',' << to_string(r.kind) << ',';
-        if (r.kind == InputKind::telemetry) out << hex(r.payload);  // binary: see the telemetry stream
-        else put_quoted(out, r.payload);
-        out << '\n';
-      }
-    });
+    for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt,
+                   [&](std::size_t raw, bool reset, std::string_view blob, bool) {
+                     if (reset) dec = InputDecoder{};
+                     rows.clear();
+                     dec.decode_chunk(blob, raw, rows);
+                     for (const InputRow& r : rows) {
+                       t_s(r.now_us);
+                       out << ',' << r.now_us << ',' << to_string(r.kind) << ',';
+                       if (r.kind == InputKind::telemetry)
+                         out << hex(r.payload);  // binary: see the telemetry stream
+                       else
+                         put_quoted(out, r.payload);
+                       out << '\n';
+                     }
+                   });
     return true;
   }
   const auto cols = columns_of(*s);
@@ -376,16 +385,20 @@ bool SessionStore::export_csv(std::int64_t id, const std::string& stream, std::o
     std::vector<std::vector<double>> num(cols.size());
     std::vector<std::vector<std::string>> txt(cols.size());
     for (std::size_t c = 1; c < cols.size(); ++c) {
-      if (cols[c].type == ColType::text) d.read_text(c, txt[c]);
-      else d.read_f64(c, num[c]);
+      if (cols[c].type == ColType::text)
+        d.read_text(c, txt[c]);
+      else
+        d.read_f64(c, num[c]);
     }
     for (std::size_t r = 0; r < d.rows(); ++r) {
       t_s(t[r]);
       out << ',' << t[r];
       for (std::size_t c = 1; c < cols.size(); ++c) {
         out << ',';
-        if (cols[c].type == ColType::text) put_quoted(out, txt[c][r]);
-        else put_number(out, num[c][r]);
+        if (cols[c].type == ColType::text)
+          put_quoted(out, txt[c][r]);
+        else
+          put_number(out, num[c][r]);
       }
       out << '\n';
     }
@@ -397,28 +410,31 @@ std::vector<InputRow> SessionStore::inputs(std::int64_t id) const {
   std::lock_guard lk(m_);
   std::vector<InputRow> rows;
   InputDecoder dec;
-  for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt, [&](std::size_t raw, bool reset, std::string_view blob, bool) {
-    if (reset) dec = InputDecoder{};
-    dec.decode_chunk(blob, raw, rows);
-  });
+  for_each_chunk(id, Stream::inputs, std::nullopt, std::nullopt,
+                 [&](std::size_t raw, bool reset, std::string_view blob, bool) {
+                   if (reset) dec = InputDecoder{};
+                   dec.decode_chunk(blob, raw, rows);
+                 });
   return rows;
 }
 
 std::vector<CommandRow> SessionStore::commands(std::int64_t id) const {
   std::lock_guard lk(m_);
   std::vector<CommandRow> rows;
-  for_each_chunk(id, Stream::command, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob, bool) {
-    decode_commands(ColumnDecoder(columns_of(Stream::command), blob), rows);
-  });
+  for_each_chunk(id, Stream::command, std::nullopt, std::nullopt,
+                 [&](std::size_t, bool, std::string_view blob, bool) {
+                   decode_commands(ColumnDecoder(columns_of(Stream::command), blob), rows);
+                 });
   return rows;
 }
 
 std::vector<HapticRow> SessionStore::haptics(std::int64_t id) const {
   std::lock_guard lk(m_);
   std::vector<HapticRow> rows;
-  for_each_chunk(id, Stream::haptic, std::nullopt, std::nullopt, [&](std::size_t, bool, std::string_view blob, bool) {
-    decode_haptics(ColumnDecoder(columns_of(Stream::haptic), blob), rows);
-  });
+  for_each_chunk(id, Stream::haptic, std::nullopt, std::nullopt,
+                 [&](std::size_t, bool, std::string_view blob, bool) {
+                   decode_haptics(ColumnDecoder(columns_of(Stream::haptic), blob), rows);
+                 });
   return rows;
 }
 

@@ -17,9 +17,10 @@ SessionWriter::SessionWriter(sql::Db& db, std::int64_t id, const SessionInfo& in
 }
 
 void SessionWriter::insert_row() {
-  sql::Statement st(db_,
-                    "INSERT INTO sessions(id, started_unix_ms, start_us, last_us, glove_id, uav_link, config_json, "
-                    "software_version, notes, start_state) VALUES(?1, ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  sql::Statement st(
+      db_,
+      "INSERT INTO sessions(id, started_unix_ms, start_us, last_us, glove_id, uav_link, config_json, "
+      "software_version, notes, start_state) VALUES(?1, ?2, ?3, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
   st.bind(1, id_).bind(2, info_.started_unix_ms).bind(3, info_.start_us);
   st.bind_text(4, info_.glove_id).bind_text(5, info_.uav_link);
   st.bind_text(6, info_.config_json.empty() ? std::string("{}") : info_.config_json);
@@ -43,7 +44,7 @@ void SessionWriter::input(InputKind kind, TimeUs now_us, std::string_view payloa
   if (!info_.glove_id.empty() && f.glove_id != info_.glove_id) return;
   if (last_seq_) {
     const std::uint32_t d = f.seq - *last_seq_;  // wraps
-    if (d == 0 || d >= 0x80000000u) return;        // duplicate or late: not a loss, keep the newest
+    if (d == 0 || d >= 0x80000000u) return;      // duplicate or late: not a loss, keep the newest
     summary_.frames_lost += d - 1;
   }
   last_seq_ = f.seq;
@@ -96,11 +97,12 @@ void SessionWriter::event(TimeUs now_us, std::string_view kind, std::string_view
   touch(now_us);
 }
 
-void SessionWriter::write_chunk(Stream stream, TimeUs t0, TimeUs t1, std::size_t rows, std::size_t raw, bool reset,
-                                const std::string& data) {
-  sql::Statement st(db_,
-                    "INSERT INTO chunks(session_id, stream, t0_us, t1_us, rows, raw_bytes, codec_reset, data) "
-                    "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+void SessionWriter::write_chunk(Stream stream, TimeUs t0, TimeUs t1, std::size_t rows, std::size_t raw,
+                                bool reset, const std::string& data) {
+  sql::Statement st(
+      db_,
+      "INSERT INTO chunks(session_id, stream, t0_us, t1_us, rows, raw_bytes, codec_reset, data) "
+      "VALUES(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
   st.bind(1, id_).bind(2, static_cast<int>(stream)).bind(3, t0).bind(4, t1);
   st.bind(5, static_cast<std::int64_t>(rows)).bind(6, static_cast<std::int64_t>(raw)).bind(7, reset ? 1 : 0);
   st.bind_blob(8, data).run();
@@ -115,7 +117,8 @@ void SessionWriter::write_numeric(NumericStream& s) {
     write_chunk(s.stream, s.t0_us, s.t1_us, rows, block.size(), false, block);
     s.chunk_id = db_.last_insert_rowid();
   } else {
-    sql::Statement st(db_, "UPDATE chunks SET t0_us = ?2, t1_us = ?3, rows = ?4, raw_bytes = ?5, data = ?6 WHERE id = ?1");
+    sql::Statement st(
+        db_, "UPDATE chunks SET t0_us = ?2, t1_us = ?3, rows = ?4, raw_bytes = ?5, data = ?6 WHERE id = ?1");
     st.bind(1, s.chunk_id).bind(2, s.t0_us).bind(3, s.t1_us).bind(4, static_cast<std::int64_t>(rows));
     st.bind(5, static_cast<std::int64_t>(block.size())).bind_blob(6, block).run();
     summary_.bytes += static_cast<std::int64_t>(block.size()) - s.written_bytes;
@@ -139,9 +142,10 @@ void SessionWriter::write_pending() {
     inputs_reset_ = false;
   }
   for (NumericStream& s : numeric_) write_numeric(s);
-  sql::Statement st(db_,
-                    "UPDATE sessions SET last_us = ?2, frames = ?3, frames_lost = ?4, distance_m = ?5, "
-                    "max_speed_m_s = ?6, haptic_warnings = ?7, gestures = ?8, dropped = ?9, bytes = ?10 WHERE id = ?1");
+  sql::Statement st(
+      db_,
+      "UPDATE sessions SET last_us = ?2, frames = ?3, frames_lost = ?4, distance_m = ?5, "
+      "max_speed_m_s = ?6, haptic_warnings = ?7, gestures = ?8, dropped = ?9, bytes = ?10 WHERE id = ?1");
   st.bind(1, id_).bind(2, summary_.last_us).bind(3, summary_.frames).bind(4, summary_.frames_lost);
   st.bind(5, summary_.distance_m).bind(6, summary_.max_speed_m_s).bind(7, summary_.haptic_warnings);
   st.bind(8, summary_.gestures).bind(9, summary_.dropped).bind(10, summary_.bytes).run();
@@ -150,9 +154,10 @@ void SessionWriter::write_pending() {
 void SessionWriter::write_end(TimeUs now_us, const std::string& reason) {
   touch(now_us);
   write_pending();
-  sql::Statement st(db_,
-                    "UPDATE sessions SET end_us = ?2, ended_unix_ms = started_unix_ms + (?2 - start_us) / 1000, "
-                    "end_reason = ?3, last_us = ?2 WHERE id = ?1");
+  sql::Statement st(
+      db_,
+      "UPDATE sessions SET end_us = ?2, ended_unix_ms = started_unix_ms + (?2 - start_us) / 1000, "
+      "end_reason = ?3, last_us = ?2 WHERE id = ?1");
   st.bind(1, id_).bind(2, summary_.last_us).bind_text(3, reason).run();
 }
 

@@ -8,9 +8,15 @@ namespace g2u::storage::sql {
 Db::Db(const std::string& path, OpenMode mode) : path_(path) {
   int flags = SQLITE_OPEN_NOMUTEX;
   switch (mode) {
-    case OpenMode::read_write_create: flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE; break;
-    case OpenMode::read_write: flags |= SQLITE_OPEN_READWRITE; break;
-    case OpenMode::read_only: flags |= SQLITE_OPEN_READONLY; break;
+    case OpenMode::read_write_create:
+      flags |= SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+      break;
+    case OpenMode::read_write:
+      flags |= SQLITE_OPEN_READWRITE;
+      break;
+    case OpenMode::read_only:
+      flags |= SQLITE_OPEN_READONLY;
+      break;
   }
   const int rc = sqlite3_open_v2(path.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) {
@@ -124,7 +130,8 @@ std::size_t Blob::size() const { return static_cast<std::size_t>(sqlite3_blob_by
 void Blob::read(std::size_t offset, std::size_t n, std::string& out) {
   const std::size_t base = out.size();
   out.resize(base + n);
-  db_.check(sqlite3_blob_read(blob_, out.data() + base, static_cast<int>(n), static_cast<int>(offset)), "blob read");
+  db_.check(sqlite3_blob_read(blob_, out.data() + base, static_cast<int>(n), static_cast<int>(offset)),
+            "blob read");
 }
 
 Transaction::Transaction(Db& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }

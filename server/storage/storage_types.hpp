@@ -17,14 +17,14 @@ struct StartupError : std::runtime_error {
 
 /// What a session is recorded with (written once, when the session begins).
 struct SessionInfo {
-  std::string glove_id;            ///< the obeyed glove
-  std::string uav_link;            ///< "sim", "mavlink:udp://:14540", ...
-  std::string config_json;         ///< snapshot of the console config (JSON text; "{}" when empty)
-  std::string software_version;    ///< g2u version string
+  std::string glove_id;              ///< the obeyed glove
+  std::string uav_link;              ///< "sim", "mavlink:udp://:14540", ...
+  std::string config_json;           ///< snapshot of the console config (JSON text; "{}" when empty)
+  std::string software_version;      ///< g2u version string
   std::int64_t started_unix_ms = 0;  ///< wall clock at the start, ms since 1970 (for display)
-  TimeUs start_us = 0;             ///< console monotonic time at the start; series time is relative to it
+  TimeUs start_us = 0;               ///< console monotonic time at the start; series time is relative to it
   std::string notes;
-  std::string start_state;         ///< SessionCore::save_state() at the start (bytes); empty: fresh
+  std::string start_state;  ///< SessionCore::save_state() at the start (bytes); empty: fresh
 };
 
 /// Pipeline INPUTS, replayed in recorded order.

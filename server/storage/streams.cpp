@@ -8,13 +8,13 @@ namespace g2u::storage {
 namespace {
 
 using CT = ColType;
-constexpr double kDegRes = 1e-4;      // angles, deg
-constexpr double kRateRes = 1e-3;     // angular rates, deg/s
-constexpr double kFlexRateRes = 1e-2; // finger flex rates, deg/s (review only)
-constexpr double kQuatRes = 1e-6;     // quaternion components (about 1e-4 deg)
-constexpr double kUnitRes = 1e-5;     // closure 0..1
-constexpr double kPosRes = 1e-4;      // m
-constexpr double kVelRes = 1e-4;      // m/s
+constexpr double kDegRes = 1e-4;       // angles, deg
+constexpr double kRateRes = 1e-3;      // angular rates, deg/s
+constexpr double kFlexRateRes = 1e-2;  // finger flex rates, deg/s (review only)
+constexpr double kQuatRes = 1e-6;      // quaternion components (about 1e-4 deg)
+constexpr double kUnitRes = 1e-5;      // closure 0..1
+constexpr double kPosRes = 1e-4;       // m
+constexpr double kVelRes = 1e-4;       // m/s
 
 // Estimate: flags bit 0 reference_set, 1 quasi_static, 2 finger_lock, 3+i finger i present.
 const std::array<ColSpec, 32> kEstimateCols = {{
@@ -62,8 +62,8 @@ const std::array<ColSpec, 9> kCommandCols = {{
     {"down_m_s", CT::f64},
     {"yaw_rate_deg_s", CT::f64},
     {"altitude_target_m", CT::f64},
-    {"gripper", CT::i64},            // GripperAction
-    {"flags", CT::i64},              // bit 0 motion_enabled, 1 glove_fresh
+    {"gripper", CT::i64},  // GripperAction
+    {"flags", CT::i64},    // bit 0 motion_enabled, 1 glove_fresh
 }};
 
 // Telemetry, in the units of the series (the exact telemetry is in the inputs).
@@ -100,12 +100,9 @@ const std::array<ColSpec, 6> kHapticCols = {{
 
 std::vector<SeriesSpec> build_series() {
   std::vector<SeriesSpec> s = {
-      {"hand.tilt_forward_deg", Stream::estimate, 2},
-      {"hand.tilt_right_deg", Stream::estimate, 3},
-      {"hand.yaw_left_deg", Stream::estimate, 4},
-      {"hand.rate_x_deg_s", Stream::estimate, 5},
-      {"hand.rate_y_deg_s", Stream::estimate, 6},
-      {"hand.rate_z_deg_s", Stream::estimate, 7},
+      {"hand.tilt_forward_deg", Stream::estimate, 2}, {"hand.tilt_right_deg", Stream::estimate, 3},
+      {"hand.yaw_left_deg", Stream::estimate, 4},     {"hand.rate_x_deg_s", Stream::estimate, 5},
+      {"hand.rate_y_deg_s", Stream::estimate, 6},     {"hand.rate_z_deg_s", Stream::estimate, 7},
   };
   for (int f = 0; f < kFingerCount; ++f) {
     const std::string n = kImuNames[static_cast<std::size_t>(f + 1)];
@@ -115,21 +112,32 @@ std::vector<SeriesSpec> build_series() {
                  static_cast<int>(kEstFlags), 3 + f});
   }
   const std::vector<SeriesSpec> rest = {
-      {"cmd.forward_m_s", Stream::command, 2},      {"cmd.right_m_s", Stream::command, 3},
-      {"cmd.down_m_s", Stream::command, 4},         {"cmd.yaw_rate_deg_s", Stream::command, 5},
+      {"cmd.forward_m_s", Stream::command, 2},
+      {"cmd.right_m_s", Stream::command, 3},
+      {"cmd.down_m_s", Stream::command, 4},
+      {"cmd.yaw_rate_deg_s", Stream::command, 5},
       {"cmd.altitude_target_m", Stream::command, 6},
-      {"uav.north_m", Stream::telemetry, 1},        {"uav.east_m", Stream::telemetry, 2},
-      {"uav.altitude_m", Stream::telemetry, 3},     {"uav.vn_m_s", Stream::telemetry, 4},
-      {"uav.ve_m_s", Stream::telemetry, 5},         {"uav.vd_m_s", Stream::telemetry, 6},
-      {"uav.ground_speed_m_s", Stream::telemetry, 7}, {"uav.roll_deg", Stream::telemetry, 8},
-      {"uav.pitch_deg", Stream::telemetry, 9},      {"uav.yaw_deg", Stream::telemetry, 10},
+      {"uav.north_m", Stream::telemetry, 1},
+      {"uav.east_m", Stream::telemetry, 2},
+      {"uav.altitude_m", Stream::telemetry, 3},
+      {"uav.vn_m_s", Stream::telemetry, 4},
+      {"uav.ve_m_s", Stream::telemetry, 5},
+      {"uav.vd_m_s", Stream::telemetry, 6},
+      {"uav.ground_speed_m_s", Stream::telemetry, 7},
+      {"uav.roll_deg", Stream::telemetry, 8},
+      {"uav.pitch_deg", Stream::telemetry, 9},
+      {"uav.yaw_deg", Stream::telemetry, 10},
       {"uav.battery_v", Stream::telemetry, 11},
-      {"haptic.level", Stream::haptic, 1},          {"haptic.intensity", Stream::haptic, 2},
+      {"haptic.level", Stream::haptic, 1},
+      {"haptic.intensity", Stream::haptic, 2},
       // The dashboard's names (docs/api.md, "Dashboard additions"): aliases and body-frame speeds.
-      {"command.forward_m_s", Stream::command, 2},  {"command.right_m_s", Stream::command, 3},
-      {"uav.pos_n_m", Stream::telemetry, 1},        {"uav.pos_e_m", Stream::telemetry, 2},
+      {"command.forward_m_s", Stream::command, 2},
+      {"command.right_m_s", Stream::command, 3},
+      {"uav.pos_n_m", Stream::telemetry, 1},
+      {"uav.pos_e_m", Stream::telemetry, 2},
       {"uav.pos_d_m", Stream::telemetry, 3, -1, 0, -1.0},
-      {"uav.vel_forward_m_s", Stream::telemetry, 16}, {"uav.vel_right_m_s", Stream::telemetry, 17},
+      {"uav.vel_forward_m_s", Stream::telemetry, 16},
+      {"uav.vel_right_m_s", Stream::telemetry, 17},
   };
   s.insert(s.end(), rest.begin(), rest.end());
   return s;
@@ -139,11 +147,16 @@ std::vector<SeriesSpec> build_series() {
 
 const char* to_string(Stream s) {
   switch (s) {
-    case Stream::inputs: return "inputs";
-    case Stream::estimate: return "estimates";
-    case Stream::command: return "commands";
-    case Stream::telemetry: return "telemetry";
-    case Stream::haptic: return "haptics";
+    case Stream::inputs:
+      return "inputs";
+    case Stream::estimate:
+      return "estimates";
+    case Stream::command:
+      return "commands";
+    case Stream::telemetry:
+      return "telemetry";
+    case Stream::haptic:
+      return "haptics";
   }
   return "unknown";
 }
@@ -157,11 +170,16 @@ std::optional<Stream> stream_from_string(std::string_view s) {
 
 std::span<const ColSpec> columns_of(Stream s) {
   switch (s) {
-    case Stream::estimate: return kEstimateCols;
-    case Stream::command: return kCommandCols;
-    case Stream::telemetry: return kTelemetryCols;
-    case Stream::haptic: return kHapticCols;
-    case Stream::inputs: break;
+    case Stream::estimate:
+      return kEstimateCols;
+    case Stream::command:
+      return kCommandCols;
+    case Stream::telemetry:
+      return kTelemetryCols;
+    case Stream::haptic:
+      return kHapticCols;
+    case Stream::inputs:
+      break;
   }
   return {};
 }

@@ -50,7 +50,7 @@ struct SeriesSpec {
   std::size_t column;
   int mask_column = -1;  ///< -1: none
   int mask_bit = 0;
-  double scale = 1.0;    ///< applied to the stored value (uav.pos_d_m is -altitude)
+  double scale = 1.0;  ///< applied to the stored value (uav.pos_d_m is -altitude)
 };
 const std::vector<SeriesSpec>& series_specs();
 const SeriesSpec* find_series(std::string_view name);

@@ -36,12 +36,23 @@ std::string pack_telemetry(const Telemetry& t) {
   out.reserve(kFixedBytes + t.mode.size());
   put<std::uint8_t>(out, kVersion);
   put<std::int64_t>(out, t.now_us);
-  const auto flags = static_cast<std::uint8_t>((t.link_ok ? 1 : 0) | (t.armed ? 2 : 0) | (t.gripper_closed ? 4 : 0));
+  const auto flags =
+      static_cast<std::uint8_t>((t.link_ok ? 1 : 0) | (t.armed ? 2 : 0) | (t.gripper_closed ? 4 : 0));
   put<std::uint8_t>(out, flags);
   put<std::uint8_t>(out, static_cast<std::uint8_t>(t.landed));
-  const double d[kDoubles] = {t.pos_ned_m.x,   t.pos_ned_m.y,   t.pos_ned_m.z,   t.vel_ned_m_s.x, t.vel_ned_m_s.y,
-                              t.vel_ned_m_s.z, t.roll_rad,      t.pitch_rad,     t.yaw_rad,       t.battery_v,
-                              t.battery_pct,   0.0,             0.0};
+  const double d[kDoubles] = {t.pos_ned_m.x,
+                              t.pos_ned_m.y,
+                              t.pos_ned_m.z,
+                              t.vel_ned_m_s.x,
+                              t.vel_ned_m_s.y,
+                              t.vel_ned_m_s.z,
+                              t.roll_rad,
+                              t.pitch_rad,
+                              t.yaw_rad,
+                              t.battery_v,
+                              t.battery_pct,
+                              0.0,
+                              0.0};
   for (double v : d) put<double>(out, v);
   const std::size_t n = t.mode.size() > 255 ? 255 : t.mode.size();
   put<std::uint8_t>(out, static_cast<std::uint8_t>(n));

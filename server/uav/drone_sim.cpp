@@ -22,11 +22,16 @@ TimeUs period_us(double rate_hz) {
 
 const char* landed_name(std::uint8_t s) {
   switch (s) {
-    case kLandedOnGround: return "on_ground";
-    case kLandedInAir: return "in_air";
-    case 3: return "taking_off";
-    case 4: return "landing";
-    default: return "undefined";
+    case kLandedOnGround:
+      return "on_ground";
+    case kLandedInAir:
+      return "in_air";
+    case 3:
+      return "taking_off";
+    case 4:
+      return "landing";
+    default:
+      return "undefined";
   }
 }
 
@@ -37,8 +42,10 @@ std::int16_t cm_s(double v_m_s) {
 /// A local NED position (origin at home_lat/lon) as latitude/longitude degE7.
 std::pair<std::int32_t, std::int32_t> to_degE7(const DroneSimParams& p, Vec3 ned_m) {
   const double lat = p.home_lat_deg + ned_m.x / kEarthRadiusM * 180.0 / kPi;
-  const double lon = p.home_lon_deg + ned_m.y / (kEarthRadiusM * std::cos(p.home_lat_deg * kPi / 180.0)) * 180.0 / kPi;
-  return {static_cast<std::int32_t>(std::llround(lat * 1e7)), static_cast<std::int32_t>(std::llround(lon * 1e7))};
+  const double lon =
+      p.home_lon_deg + ned_m.y / (kEarthRadiusM * std::cos(p.home_lat_deg * kPi / 180.0)) * 180.0 / kPi;
+  return {static_cast<std::int32_t>(std::llround(lat * 1e7)),
+          static_cast<std::int32_t>(std::llround(lon * 1e7))};
 }
 
 std::int32_t amsl_mm(const DroneSimParams& p, double altitude_m) {
@@ -119,8 +126,8 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
       return;
     }
     ++counters_.setpoints;
-    const sim::VelocityTarget vt{sp->coordinate_frame, sp->type_mask, sp->vx_m_s, sp->vy_m_s, sp->vz_m_s,
-                                 sp->yaw_rate_rad_s};
+    const sim::VelocityTarget vt{sp->coordinate_frame, sp->type_mask, sp->vx_m_s,
+                                 sp->vy_m_s,           sp->vz_m_s,    sp->yaw_rate_rad_s};
     if (facade_->on_setpoint(vt, now_us) != sim::SetpointResult::accepted) ++counters_.setpoints_rejected;
     return;
   }
@@ -130,9 +137,11 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
 void DroneSim::on_command(const Frame& f, const CommandLong& c, TimeUs now_us, DroneSimOutput& out) {
   ++counters_.commands;
   sim::CommandLong in{c.command, c.param};
-  if (c.command == sim::kCmdNavTakeoff && px4_) in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
+  if (c.command == sim::kCmdNavTakeoff && px4_)
+    in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
   const bool requested = c.command == sim::kCmdRequestMessage;
-  const auto requested_id = static_cast<std::uint32_t>(std::isfinite(c.param[0]) && c.param[0] >= 0 ? c.param[0] : 0);
+  const auto requested_id =
+      static_cast<std::uint32_t>(std::isfinite(c.param[0]) && c.param[0] >= 0 ? c.param[0] : 0);
   // A message we never send cannot be requested (ArduPilot: FAILED); the facade decides the rest.
   const sim::CommandAck ack = requested && !can_emit(requested_id)
                                   ? sim::CommandAck{c.command, sim::MavResult::failed}
@@ -191,7 +200,8 @@ void DroneSim::poll(TimeUs now_us, DroneSimOutput& out) {
   report_changes(now_us, out);
 }
 
-std::vector<Statustext> DroneSim::statustext_chunks(const sim::AutopilotNotice& n, bool chunked, std::uint16_t id) {
+std::vector<Statustext> DroneSim::statustext_chunks(const sim::AutopilotNotice& n, bool chunked,
+                                                    std::uint16_t id) {
   constexpr std::size_t kChunk = std::tuple_size_v<decltype(Statustext::text)>;  // 50
   std::vector<Statustext> out;
   if (!chunked || n.text.size() <= kChunk) {
@@ -298,8 +308,10 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
       s.sensors_health = (kSensors & ~kGps) | (st.gps_fix_type >= kGpsFix3d ? kGps : 0) |
                          (st.prearm_ok ? kSensorPrearmCheck : 0);
       s.load_permille = 250;
-      s.voltage_battery_mV = static_cast<std::uint16_t>(std::clamp(std::lround(t.battery_v * 1000.0), 0L, 65534L));
-      s.current_battery_cA = static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
+      s.voltage_battery_mV =
+          static_cast<std::uint16_t>(std::clamp(std::lround(t.battery_v * 1000.0), 0L, 65534L));
+      s.current_battery_cA =
+          static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
       s.battery_remaining_pct = static_cast<std::int8_t>(std::clamp(std::lround(t.battery_pct), 0L, 100L));
       send(s, out);
       break;
@@ -309,8 +321,10 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
       const int cells = std::clamp(facade_->vehicle().params().battery.cells, 1, 10);
       b.voltages_mV.fill(BatteryStatus::kCellUnused);
       const long cell_mv = std::clamp(std::lround(t.battery_v * 1000.0 / cells), 0L, 65534L);
-      for (int i = 0; i < cells; ++i) b.voltages_mV[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cell_mv);
-      b.current_battery_cA = static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
+      for (int i = 0; i < cells; ++i)
+        b.voltages_mV[static_cast<std::size_t>(i)] = static_cast<std::uint16_t>(cell_mv);
+      b.current_battery_cA =
+          static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
       b.current_consumed_mAh = static_cast<std::int32_t>(std::lround(vs.battery.consumed_mah));
       b.battery_function = 1;  // MAV_BATTERY_FUNCTION_ALL
       b.type = 1;              // MAV_BATTERY_TYPE_LIPO
@@ -324,7 +338,8 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
       send(e, out);
       break;
     }
-    default: break;
+    default:
+      break;
   }
 }
 
@@ -377,15 +392,18 @@ void DroneSim::emit_readiness(std::uint32_t msgid, TimeUs now_us, DroneSimOutput
 void DroneSim::report_changes(TimeUs now_us, DroneSimOutput& out) {
   const sim::AutopilotStatus st = facade_->status();
   const bool gripper = facade_->vehicle().state().gripper_closed;
-  if (!reported_ || st.armed != last_status_.armed) out.notes.push_back({now_us, st.armed ? "armed" : "disarmed"});
-  if (!reported_ || st.mode_name != last_status_.mode_name) out.notes.push_back({now_us, "mode " + st.mode_name});
+  if (!reported_ || st.armed != last_status_.armed)
+    out.notes.push_back({now_us, st.armed ? "armed" : "disarmed"});
+  if (!reported_ || st.mode_name != last_status_.mode_name)
+    out.notes.push_back({now_us, "mode " + st.mode_name});
   if (!reported_ || st.landed_state != last_status_.landed_state) {
     out.notes.push_back({now_us, std::string("landed ") + landed_name(st.landed_state)});
   }
   if (reported_ ? st.gcs_link_ok != last_status_.gcs_link_ok : st.gcs_link_ok) {
     out.notes.push_back({now_us, st.gcs_link_ok ? "gcs connected" : "gcs lost"});
   }
-  if (reported_ && gripper != last_gripper_closed_) out.notes.push_back({now_us, gripper ? "gripper closed" : "gripper open"});
+  if (reported_ && gripper != last_gripper_closed_)
+    out.notes.push_back({now_us, gripper ? "gripper closed" : "gripper open"});
   reported_ = true;
   last_status_ = st;
   last_gripper_closed_ = gripper;

@@ -34,8 +34,9 @@ ActionResult result_of(const mavlink::CommandResult& r, Action action) {
   a.code = mavlink::to_string(r.outcome);
   a.message = mavlink::describe(r, to_string(action));
   const bool gripper = action == Action::gripper_close || action == Action::gripper_open;
-  if (gripper && (r.outcome == mavlink::CommandOutcome::unsupported ||
-                  r.outcome == mavlink::CommandOutcome::denied || r.outcome == mavlink::CommandOutcome::failed)) {
+  if (gripper &&
+      (r.outcome == mavlink::CommandOutcome::unsupported || r.outcome == mavlink::CommandOutcome::denied ||
+       r.outcome == mavlink::CommandOutcome::failed)) {
     a.message += ": the vehicle has no gripper, or none is configured (MAV_CMD_DO_GRIPPER)";
   } else if (gripper && r.outcome == mavlink::CommandOutcome::timeout) {
     // PX4 v1.15.4 SITL (SIH) never answers MAV_CMD_DO_GRIPPER: no gripper there either.
@@ -46,10 +47,14 @@ ActionResult result_of(const mavlink::CommandResult& r, Action action) {
 
 LinkEvent::Kind kind_of(mavlink::FlowEventKind k) {
   switch (k) {
-    case mavlink::FlowEventKind::takeoff_climbing: return LinkEvent::Kind::takeoff_climbing;
-    case mavlink::FlowEventKind::takeoff_complete: return LinkEvent::Kind::takeoff_complete;
-    case mavlink::FlowEventKind::takeoff_failed: return LinkEvent::Kind::takeoff_failed;
-    case mavlink::FlowEventKind::landed: return LinkEvent::Kind::landed;
+    case mavlink::FlowEventKind::takeoff_climbing:
+      return LinkEvent::Kind::takeoff_climbing;
+    case mavlink::FlowEventKind::takeoff_complete:
+      return LinkEvent::Kind::takeoff_complete;
+    case mavlink::FlowEventKind::takeoff_failed:
+      return LinkEvent::Kind::takeoff_failed;
+    case mavlink::FlowEventKind::landed:
+      return LinkEvent::Kind::landed;
   }
   return LinkEvent::Kind::autopilot_text;
 }
@@ -73,20 +78,26 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs, bool link_ok) {
     v.prearm = v.estimator = v.home = v.gps = {Check::unknown, "no link"};
     return v;
   }
-  if (gcs.telemetry().armed) v.prearm = {Check::ok, "armed"};
-  else if (!r.prearm_ok && !r.last_arm_refusal.empty()) v.prearm = {Check::fail, r.last_arm_refusal};
-  else if (!r.prearm_ok) v.prearm = {Check::unknown, "not reported (SYS_STATUS): arming will tell"};
-  else if (*r.prearm_ok) v.prearm = {Check::ok, "pre-arm checks pass"};
-  else v.prearm = {Check::fail, warning.empty() ? "pre-arm checks fail" : warning};
+  if (gcs.telemetry().armed)
+    v.prearm = {Check::ok, "armed"};
+  else if (!r.prearm_ok && !r.last_arm_refusal.empty())
+    v.prearm = {Check::fail, r.last_arm_refusal};
+  else if (!r.prearm_ok)
+    v.prearm = {Check::unknown, "not reported (SYS_STATUS): arming will tell"};
+  else if (*r.prearm_ok)
+    v.prearm = {Check::ok, "pre-arm checks pass"};
+  else
+    v.prearm = {Check::fail, warning.empty() ? "pre-arm checks fail" : warning};
   if (gcs.autopilot() != kAutopilotArdupilot) {
     v.estimator = {Check::na, "part of the autopilot's pre-arm checks"};
   } else if (!r.ekf_flags) {
     v.estimator = {Check::unknown, "no EKF_STATUS_REPORT yet"};
   } else {
-    constexpr std::uint16_t kNeed = ekf_flags::kAttitude | ekf_flags::kVelocityHoriz |
-                                    ekf_flags::kPosHorizAbs | ekf_flags::kPosVertAbs;
+    constexpr std::uint16_t kNeed =
+        ekf_flags::kAttitude | ekf_flags::kVelocityHoriz | ekf_flags::kPosHorizAbs | ekf_flags::kPosVertAbs;
     const bool ok = (*r.ekf_flags & kNeed) == kNeed && (*r.ekf_flags & ekf_flags::kConstPosMode) == 0;
-    v.estimator = {ok ? Check::ok : Check::fail, ok ? "EKF has a position" : "EKF has no position estimate yet"};
+    v.estimator = {ok ? Check::ok : Check::fail,
+                   ok ? "EKF has a position" : "EKF has no position estimate yet"};
   }
   char b[64];
   if (r.home_set) {
@@ -110,9 +121,9 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs, bool link_ok) {
 
 class MavlinkLink final : public UavLink {
  public:
-  MavlinkLink(asio::io_context& io, MavlinkEndpoint ep)
-      : io_(io), ep_(std::move(ep)), udp_(io), timer_(io) {
-    if (ep_.kind == MavlinkEndpoint::Kind::serial) serial_ = std::make_unique<SerialTransport>(io, ep_.device, ep_.baud);
+  MavlinkLink(asio::io_context& io, MavlinkEndpoint ep) : io_(io), ep_(std::move(ep)), udp_(io), timer_(io) {
+    if (ep_.kind == MavlinkEndpoint::Kind::serial)
+      serial_ = std::make_unique<SerialTransport>(io, ep_.device, ep_.baud);
   }
 
   std::string kind() const override { return "mavlink"; }
@@ -147,9 +158,15 @@ class MavlinkLink final : public UavLink {
         pump(now);
         ticket = gcs_.arm(now);
         break;
-      case Action::disarm: ticket = gcs_.disarm(now); break;
-      case Action::takeoff: ticket = gcs_.takeoff(param, now); break;
-      case Action::land: ticket = gcs_.land(now); break;
+      case Action::disarm:
+        ticket = gcs_.disarm(now);
+        break;
+      case Action::takeoff:
+        ticket = gcs_.takeoff(param, now);
+        break;
+      case Action::land:
+        ticket = gcs_.land(now);
+        break;
       case Action::hold: {
         // Hold is zero velocity in the control mode: the pipeline latches it; re-engage the mode
         // in case the autopilot left it. A takeoff runs on (it ends in a hover); a landing ends.
@@ -163,8 +180,12 @@ class MavlinkLink final : public UavLink {
         pump(now);
         return;
       }
-      case Action::gripper_close: ticket = gcs_.set_gripper(true, now); break;
-      case Action::gripper_open: ticket = gcs_.set_gripper(false, now); break;
+      case Action::gripper_close:
+        ticket = gcs_.set_gripper(true, now);
+        break;
+      case Action::gripper_open:
+        ticket = gcs_.set_gripper(false, now);
+        break;
     }
     pending_[ticket] = {action, std::move(done)};
     pump(now);
@@ -182,7 +203,9 @@ class MavlinkLink final : public UavLink {
     h.errors_in = gcs_.parser().counters().bad_crc + serial_parser_.counters().bad_crc;
     h.reconnects = c.link_losses;
     h.setpoint_rate_hz = setpoint_rate_hz_;
-    h.detail = std::string(gcs_.autopilot() == 12 ? "PX4" : gcs_.autopilot() == 3 ? "ArduPilot" : "no autopilot yet") +
+    h.detail = std::string(gcs_.autopilot() == 12  ? "PX4"
+                           : gcs_.autopilot() == 3 ? "ArduPilot"
+                                                   : "no autopilot yet") +
                (gcs_.vehicle_known() ? " sys " + std::to_string(gcs_.vehicle_sysid()) : "");
     if (serial_) h.detail = serial_detail(h.detail);
     return h;
@@ -197,7 +220,8 @@ class MavlinkLink final : public UavLink {
   /// "serial /dev/ttyUSB0: input/output error, reopening in 2 s; PX4 sys 1".
   std::string serial_detail(const std::string& vehicle) const {
     const SerialCounters& c = serial_->counters();
-    std::string d = serial_->is_open() ? vehicle + ", " + serial_->status() : serial_->status() + "; " + vehicle;
+    std::string d =
+        serial_->is_open() ? vehicle + ", " + serial_->status() : serial_->status() + "; " + vehicle;
     if (c.dropped_full > 0) d += ", " + std::to_string(c.dropped_full) + " frames dropped (write queue full)";
     if (c.losses > 0) d += ", device lost " + std::to_string(c.losses) + "x";
     return d;
@@ -220,7 +244,9 @@ class MavlinkLink final : public UavLink {
       udp_.open(asio::ip::udp::v4(), ec);
       if (!ec) udp_.set_option(asio::socket_base::reuse_address(true), ec);
       if (!ec) udp_.bind({addr, ep_.port}, ec);
-      if (ec) throw std::runtime_error("mavlink: cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) + ": " + ec.message());
+      if (ec)
+        throw std::runtime_error("mavlink: cannot listen on udp://" + ep_.host + ":" +
+                                 std::to_string(ep_.port) + ": " + ec.message());
     } else {
       udp_.open(asio::ip::udp::v4(), ec);
       if (!ec) udp_.bind({asio::ip::address_v4::any(), 0}, ec);
@@ -271,7 +297,8 @@ class MavlinkLink final : public UavLink {
       emit_event({LinkEvent::Kind::autopilot_text, t.severity, t.text});
     }
     for (const mavlink::FlowEvent& e : out.flow) {
-      emit_event({kind_of(e.kind), e.kind == mavlink::FlowEventKind::takeoff_failed ? std::uint8_t{4} : std::uint8_t{6},
+      emit_event({kind_of(e.kind),
+                  e.kind == mavlink::FlowEventKind::takeoff_failed ? std::uint8_t{4} : std::uint8_t{6},
                   e.message});
     }
     for (const mavlink::CommandResult& r : out.results) {
@@ -299,7 +326,8 @@ class MavlinkLink final : public UavLink {
     if (window_start_us_ == 0) window_start_us_ = now_us;
     window_count_ += n;
     if (now_us - window_start_us_ >= 1'000'000) {
-      setpoint_rate_hz_ = static_cast<double>(window_count_) * 1e6 / static_cast<double>(now_us - window_start_us_);
+      setpoint_rate_hz_ =
+          static_cast<double>(window_count_) * 1e6 / static_cast<double>(now_us - window_start_us_);
       window_start_us_ = now_us;
       window_count_ = 0;
     }
@@ -367,12 +395,14 @@ MavlinkEndpoint parse_connection(const std::string& text) {
       const std::string bs = rest.substr(colon + 1);
       const auto [p, ec] = std::from_chars(bs.data(), bs.data() + bs.size(), b);
       if (ec != std::errc() || p != bs.data() + bs.size() || bs.empty()) {
-        throw std::invalid_argument("bad baud rate '" + bs + "' for serial " + ep.device + " in '" + text + "'");
+        throw std::invalid_argument("bad baud rate '" + bs + "' for serial " + ep.device + " in '" + text +
+                                    "'");
       }
       ep.baud = b;
     }
     if (const std::string problem = SerialTransport::baud_problem(ep.baud); !problem.empty()) {
-      throw std::invalid_argument("serial " + ep.device + " at " + std::to_string(ep.baud) + " baud: " + problem);
+      throw std::invalid_argument("serial " + ep.device + " at " + std::to_string(ep.baud) +
+                                  " baud: " + problem);
     }
   } else {
     throw std::invalid_argument("unknown UAV link '" + text +

@@ -4,8 +4,8 @@
 #include <termios.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
 #include <stdexcept>
 
@@ -19,10 +19,12 @@ namespace {
 std::string describe(const std::error_code& ec) {
   if (ec == asio::error::eof) return "end of file (the device was closed or unplugged)";
   std::string m = ec.message();
-  if (m.size() > 1 && std::isupper(static_cast<unsigned char>(m[0])) && std::islower(static_cast<unsigned char>(m[1]))) {
+  if (m.size() > 1 && std::isupper(static_cast<unsigned char>(m[0])) &&
+      std::islower(static_cast<unsigned char>(m[1]))) {
     m[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(m[0])));
   }
-  if (ec.value() == ENOTTY && ec.category() == asio::error::get_system_category()) m += " (not a serial device)";
+  if (ec.value() == ENOTTY && ec.category() == asio::error::get_system_category())
+    m += " (not a serial device)";
   return m;
 }
 
@@ -207,8 +209,8 @@ void SerialTransport::try_reopen() {
 std::string SerialTransport::status() const {
   if (open_) return "serial " + device_ + " " + std::to_string(baud_) + " baud";
   if (!running_) return "serial " + device_ + " closed";
-  const auto left = std::chrono::duration_cast<std::chrono::microseconds>(reopen_timer_.expiry() -
-                                                                          asio::steady_timer::clock_type::now());
+  const auto left = std::chrono::duration_cast<std::chrono::microseconds>(
+      reopen_timer_.expiry() - asio::steady_timer::clock_type::now());
   return "serial " + device_ + ": " + error_ + ", reopening in " + seconds(std::max<TimeUs>(0, left.count()));
 }
 

@@ -32,12 +32,12 @@ struct SerialParams {
 
 struct SerialCounters {
   std::uint64_t bytes_in = 0, bytes_out = 0;
-  std::uint64_t frames_out = 0;        ///< frames written completely
-  std::uint64_t dropped_full = 0;      ///< frames dropped: the write queue was full
-  std::uint64_t dropped_closed = 0;    ///< frames dropped: the port was closed (reopening)
-  std::uint64_t losses = 0;            ///< times the open port failed (error or end of file)
-  std::uint64_t reopens = 0;           ///< successful reopens after a loss
-  std::uint64_t open_failures = 0;     ///< reopen attempts that failed
+  std::uint64_t frames_out = 0;      ///< frames written completely
+  std::uint64_t dropped_full = 0;    ///< frames dropped: the write queue was full
+  std::uint64_t dropped_closed = 0;  ///< frames dropped: the port was closed (reopening)
+  std::uint64_t losses = 0;          ///< times the open port failed (error or end of file)
+  std::uint64_t reopens = 0;         ///< successful reopens after a loss
+  std::uint64_t open_failures = 0;   ///< reopen attempts that failed
 };
 
 class SerialTransport {

@@ -14,7 +14,8 @@ ActionResult result_of(sim::Result r, Action a) {
   ActionResult out;
   out.ok = r == sim::Result::accepted;
   out.code = out.ok ? "accepted" : "denied";
-  out.message = std::string(to_string(a)) + (out.ok ? " accepted" : std::string(" refused: ") + sim::to_string(r));
+  out.message =
+      std::string(to_string(a)) + (out.ok ? " accepted" : std::string(" refused: ") + sim::to_string(r));
   return out;
 }
 
@@ -75,7 +76,8 @@ void SimLink::follow_phase() {
   char b[96];
   if (last_phase_ == sim::Phase::taking_off && ph == sim::Phase::in_air) {
     takeoff_state_ = "complete";
-    std::snprintf(b, sizeof b, "takeoff complete at %.1f m (target %.1f m)", last_.altitude_m(), takeoff_target_m_);
+    std::snprintf(b, sizeof b, "takeoff complete at %.1f m (target %.1f m)", last_.altitude_m(),
+                  takeoff_target_m_);
     emit_event({LinkEvent::Kind::takeoff_complete, 6, b});
   } else if (last_phase_ == sim::Phase::taking_off && ph == sim::Phase::on_ground) {
     takeoff_state_ = "failed";
@@ -89,10 +91,18 @@ void SimLink::follow_phase() {
 VehicleStatus SimLink::vehicle_status() const {
   VehicleStatus v;
   switch (model_.state().phase) {
-    case sim::Phase::on_ground: v.flight_phase = "ground"; break;
-    case sim::Phase::taking_off: v.flight_phase = "taking_off"; break;
-    case sim::Phase::in_air: v.flight_phase = "flying"; break;
-    case sim::Phase::landing: v.flight_phase = "landing"; break;
+    case sim::Phase::on_ground:
+      v.flight_phase = "ground";
+      break;
+    case sim::Phase::taking_off:
+      v.flight_phase = "taking_off";
+      break;
+    case sim::Phase::in_air:
+      v.flight_phase = "flying";
+      break;
+    case sim::Phase::landing:
+      v.flight_phase = "landing";
+      break;
   }
   v.takeoff_state = model_.state().phase == sim::Phase::taking_off ? "climbing" : takeoff_state_;
   v.takeoff_target_m = takeoff_target_m_;
@@ -125,8 +135,12 @@ void SimLink::set_setpoint(const FlightCommand& cmd, TimeUs now_us) {
 void SimLink::request(Action action, double param, ActionDone done) {
   sim::Result r = sim::Result::accepted;
   switch (action) {
-    case Action::arm: r = model_.arm(); break;
-    case Action::disarm: r = model_.disarm(false); break;
+    case Action::arm:
+      r = model_.arm();
+      break;
+    case Action::disarm:
+      r = model_.disarm(false);
+      break;
     case Action::takeoff:
       r = model_.takeoff(param);
       if (r == sim::Result::accepted) {
@@ -134,10 +148,18 @@ void SimLink::request(Action action, double param, ActionDone done) {
         takeoff_state_ = "climbing";
       }
       break;
-    case Action::land: r = model_.land(); break;
-    case Action::hold: r = model_.hold(); break;
-    case Action::gripper_close: r = model_.gripper(GripperAction::close); break;
-    case Action::gripper_open: r = model_.gripper(GripperAction::open); break;
+    case Action::land:
+      r = model_.land();
+      break;
+    case Action::hold:
+      r = model_.hold();
+      break;
+    case Action::gripper_close:
+      r = model_.gripper(GripperAction::close);
+      break;
+    case Action::gripper_open:
+      r = model_.gripper(GripperAction::open);
+      break;
   }
   if (done) done(result_of(r, action));
 }

@@ -16,13 +16,20 @@ enum class Action : std::uint8_t { arm, disarm, takeoff, land, hold, gripper_clo
 
 inline const char* to_string(Action a) {
   switch (a) {
-    case Action::arm: return "arm";
-    case Action::disarm: return "disarm";
-    case Action::takeoff: return "takeoff";
-    case Action::land: return "land";
-    case Action::hold: return "hold";
-    case Action::gripper_close: return "gripper_close";
-    case Action::gripper_open: return "gripper_open";
+    case Action::arm:
+      return "arm";
+    case Action::disarm:
+      return "disarm";
+    case Action::takeoff:
+      return "takeoff";
+    case Action::land:
+      return "land";
+    case Action::hold:
+      return "hold";
+    case Action::gripper_close:
+      return "gripper_close";
+    case Action::gripper_open:
+      return "gripper_open";
   }
   return "unknown";
 }
@@ -39,20 +46,24 @@ struct LinkHealth {
   bool connected = false;
   std::uint64_t messages_in = 0;
   std::uint64_t messages_out = 0;
-  std::uint64_t errors_in = 0;      ///< bad CRC, undecodable input
+  std::uint64_t errors_in = 0;  ///< bad CRC, undecodable input
   std::uint64_t reconnects = 0;
-  double setpoint_rate_hz = 0.0;    ///< measured over the last second
-  std::string detail;               ///< e.g. "PX4 sys 1 comp 1", "sim"
+  double setpoint_rate_hz = 0.0;  ///< measured over the last second
+  std::string detail;             ///< e.g. "PX4 sys 1 comp 1", "sim"
 };
 
 /// A readiness fact: passes, fails, not reported (does not block), or does not apply.
 enum class Check : std::uint8_t { ok, fail, unknown, na };
 inline const char* to_string(Check c) {
   switch (c) {
-    case Check::ok: return "ok";
-    case Check::fail: return "fail";
-    case Check::unknown: return "unknown";
-    case Check::na: return "na";
+    case Check::ok:
+      return "ok";
+    case Check::fail:
+      return "fail";
+    case Check::unknown:
+      return "unknown";
+    case Check::na:
+      return "na";
   }
   return "unknown";
 }
@@ -76,7 +87,13 @@ struct VehicleStatus {
 
 /// Something the vehicle said or did, for the operator (recorded and streamed as events).
 struct LinkEvent {
-  enum class Kind : std::uint8_t { autopilot_text, takeoff_climbing, takeoff_complete, takeoff_failed, landed };
+  enum class Kind : std::uint8_t {
+    autopilot_text,
+    takeoff_climbing,
+    takeoff_complete,
+    takeoff_failed,
+    landed
+  };
   Kind kind = Kind::autopilot_text;
   std::uint8_t severity = 6;  ///< MAV_SEVERITY for autopilot_text (0 emergency .. 7 debug)
   std::string text;

@@ -78,9 +78,10 @@ const std::vector<Trial>& trials() {
   return loaded;
 }
 
-#define REQUIRE_BROAD()                                                                        \
-  if (trials().empty()) GTEST_SKIP() << "BROAD trials not found in " G2U_BROAD_DIR             \
-                                        " (the steering folder ../shared/broad is absent)"
+#define REQUIRE_BROAD()                                      \
+  if (trials().empty())                                      \
+  GTEST_SKIP() << "BROAD trials not found in " G2U_BROAD_DIR \
+                  " (the steering folder ../shared/broad is absent)"
 
 std::vector<Score> run_all(const WristEstimatorParams& p, const char* label) {
   std::vector<Score> out;
@@ -134,10 +135,12 @@ TEST(BroadAccuracy, RobustHoldsAtGloveRates) {
     for (const Trial& t : trials()) {
       std::vector<app::ImuCsvRow> imu;
       std::vector<app::TruthCsvRow> truth;
-      for (std::size_t i = static_cast<std::size_t>(n) - 1; i < t.imu.size(); i += static_cast<std::size_t>(n)) {
+      for (std::size_t i = static_cast<std::size_t>(n) - 1; i < t.imu.size();
+           i += static_cast<std::size_t>(n)) {
         app::ImuCsvRow r = t.imu[i];
         Vec3 g{};
-        for (std::size_t k = i + 1 - static_cast<std::size_t>(n); k <= i; ++k) g = g + t.imu[k].sample.gyr_deg_s;
+        for (std::size_t k = i + 1 - static_cast<std::size_t>(n); k <= i; ++k)
+          g = g + t.imu[k].sample.gyr_deg_s;
         r.sample.gyr_deg_s = g / n;
         imu.push_back(r);
         truth.push_back(t.truth[i]);
@@ -187,7 +190,8 @@ TEST(BroadAccuracy, MadgwickCorrectedMathsLandsNearTheReadme) {
   const std::vector<Score> s = run_all(madgwick(0.12, true, false), "madgwick 0.12 9D, corrected");
   EXPECT_NEAR(s[4].total_deg, 8.64, 0.15 * 8.64);
   EXPECT_NEAR(s[4].inclination_deg, 3.22, 0.15 * 3.22 + 0.2);
-  for (int i = 0; i < 4; ++i) EXPECT_NEAR(s[i].total_deg, readme_total[i], 0.4 * readme_total[i]) << kTrials[i];
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR(s[i].total_deg, readme_total[i], 0.4 * readme_total[i]) << kTrials[i];
   // And the robust estimator is far better than either.
   WristEstimatorParams r;
   EXPECT_LT(run_all(r, "robust 9D (for comparison)")[4].total_deg, 0.5 * s[4].total_deg);

@@ -56,8 +56,13 @@ struct Loop {
 };
 
 TEST(DroneSim, TakeoffParam7IsAmslLikePx4) {
-  struct Row { float p7; double home; float want; };
-  for (const Row r : {Row{36.5f, 34.0, 2.5f}, Row{35.0f, 34.0, 1.0f}, Row{1.5f, 34.0, -32.5f}, Row{101.0f, 100.0, 1.0f}}) {
+  struct Row {
+    float p7;
+    double home;
+    float want;
+  };
+  for (const Row r :
+       {Row{36.5f, 34.0, 2.5f}, Row{35.0f, 34.0, 1.0f}, Row{1.5f, 34.0, -32.5f}, Row{101.0f, 100.0, 1.0f}}) {
     EXPECT_FLOAT_EQ(DroneSim::takeoff_p7_to_relative(r.p7, r.home), r.want) << r.p7;
   }
   EXPECT_TRUE(std::isnan(DroneSim::takeoff_p7_to_relative(NAN, 34.0)));
@@ -238,7 +243,8 @@ TEST(DroneSim, ArduPilotHeartbeatShowsTheModeAfterTheAck) {
   EXPECT_EQ(hbs.back().autopilot, kAutopilotArdupilot);
   EXPECT_EQ(hbs.back().type, kMavTypeQuadrotor);
   EXPECT_EQ(hbs.back().custom_mode, 0u);  // STABILIZE
-  EXPECT_EQ(hbs.back().base_mode & (kModeFlagCustomModeEnabled | kModeFlagSafetyArmed), kModeFlagCustomModeEnabled);
+  EXPECT_EQ(hbs.back().base_mode & (kModeFlagCustomModeEnabled | kModeFlagSafetyArmed),
+            kModeFlagCustomModeEnabled);
   EXPECT_EQ(hbs.back().system_status, kStateStandby);
   // GUIDED before the EKF has a position: FAILED, with ArduCopter's text.
   EXPECT_EQ(r.command(kCmdDoSetMode, {1, 4}), kResultFailed);
@@ -294,7 +300,7 @@ TEST(DroneSim, ArduPilotPrearmBitEkfReportHomeAndGpsFollowReadiness) {
   EXPECT_EQ(gps.back().satellites_visible, 10);
   EXPECT_EQ(gps.back().lat_degE7, 525163000);
   EXPECT_EQ(r.command(kCmdRequestMessage, {static_cast<float>(HomePosition::kId)}), kResultAccepted);
-  EXPECT_EQ(r.all<HomePosition>().size(), 1u);  // sent at once with the ack
+  EXPECT_EQ(r.all<HomePosition>().size(), 1u);                       // sent at once with the ack
   EXPECT_EQ(r.command(kCmdRequestMessage, {12345}), kResultFailed);  // a message we never send
 }
 
@@ -328,7 +334,8 @@ TEST(DroneSim, Px4StatustextOver50CharactersComesInChunks) {
   EXPECT_EQ(texts[1].chunk_seq, 0);
   EXPECT_EQ(texts[2].chunk_seq, 1);
   EXPECT_EQ(texts[1].text_string().size(), 50u);
-  EXPECT_EQ(texts[1].text_string() + texts[2].text_string(), "Arming denied: Resolve system health failures first");
+  EXPECT_EQ(texts[1].text_string() + texts[2].text_string(),
+            "Arming denied: Resolve system health failures first");
   EXPECT_EQ(texts[2].text[1], '\0');  // the last chunk is shorter: NUL-terminated
   const std::uint16_t first_id = texts[1].id;
   // Ready, but no GCS heartbeat: TEMPORARILY_REJECTED with the summary alone, under a new id.
@@ -337,7 +344,8 @@ TEST(DroneSim, Px4StatustextOver50CharactersComesInChunks) {
   texts = r.all<Statustext>();
   ASSERT_EQ(texts.size(), 2u);
   EXPECT_NE(texts[0].id, first_id);
-  EXPECT_EQ(texts[0].text_string() + texts[1].text_string(), "Arming denied: Resolve system health failures first");
+  EXPECT_EQ(texts[0].text_string() + texts[1].text_string(),
+            "Arming denied: Resolve system health failures first");
 }
 
 TEST(DroneSim, StatustextChunkBoundaries) {

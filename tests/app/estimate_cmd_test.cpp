@@ -81,8 +81,8 @@ TEST_F(EstimateCmd, WritesOneFiniteUnitRowPerInputRow) {
   struct Case {
     const char* args;
   };
-  const Case cases[] = {{""}, {"--filter robust --no-mag"}, {"--filter madgwick"},
-                        {"--filter=madgwick --no-mag --beta=0.12"}};
+  const Case cases[] = {
+      {""}, {"--filter robust --no-mag"}, {"--filter madgwick"}, {"--filter=madgwick --no-mag --beta=0.12"}};
   for (const auto& c : cases) {
     const RunResult r = run("--input '" + in + "' --rate 100 " + c.args);
     ASSERT_EQ(r.code, 0) << c.args << r.err;
@@ -156,11 +156,11 @@ TEST_F(EstimateCmd, BadFilesNameTheLine) {
 
 TEST_F(EstimateCmd, NaNRowsAndGapsAreScreenedNotFatal) {
   std::string text = kHeader;
-  text += "0,0,0,0,0,0,1,,,\n";                 // no magnetometer on this row
-  text += "0.01,nan,0,0,0,0,1,20,0,-40\n";      // skipped and counted
-  text += "0.02,0,0,0,0,0,1,20,0,-40\r\n";      // CRLF is fine
-  text += "5.00,0,0,0,0,0,1,20,0,-40\n";        // clock jump: no integration
-  text += "5.01,+1.5,0,0,0,0,1,20,0,-40\n\n";   // explicit sign, trailing blank line
+  text += "0,0,0,0,0,0,1,,,\n";                // no magnetometer on this row
+  text += "0.01,nan,0,0,0,0,1,20,0,-40\n";     // skipped and counted
+  text += "0.02,0,0,0,0,0,1,20,0,-40\r\n";     // CRLF is fine
+  text += "5.00,0,0,0,0,0,1,20,0,-40\n";       // clock jump: no integration
+  text += "5.01,+1.5,0,0,0,0,1,20,0,-40\n\n";  // explicit sign, trailing blank line
   const RunResult r = run("--input '" + file("nan.csv", text) + "' --rate 100");
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 6);

@@ -37,8 +37,9 @@ const PreflightItem& item(const Preflight& p, const std::string& id) {
 TEST(Preflight, ReadyVehicleIsGoAndItemsComeInOrder) {
   const Preflight p = assess_preflight(ready());
   EXPECT_TRUE(p.go);
-  const char* ids[] = {"glove_fresh", "glove_calibrated", "reference_set", "uav_link", "prearm",
-                       "estimator",   "home",             "gps",           "battery",  "armed"};
+  const char* ids[] = {
+      "glove_fresh", "glove_calibrated", "reference_set", "uav_link", "prearm", "estimator", "home",
+      "gps",         "battery",          "armed"};
   ASSERT_EQ(p.items.size(), std::size(ids));
   for (std::size_t i = 0; i < std::size(ids); ++i) EXPECT_EQ(p.items[i].id, ids[i]);
   EXPECT_EQ(item(p, "armed").state, Check::unknown) << "disarmed does not block: it is the next step";
@@ -56,9 +57,15 @@ TEST(Preflight, EachFailingFactBlocksWithItsReason) {
       {"reference_set", [](PreflightInputs& in) { in.reference_set = false; },
        "press Reset pose with the hand in its neutral pose"},
       {"uav_link", [](PreflightInputs& in) { in.link_ok = false; }, "no telemetry from the UAV"},
-      {"prearm", [](PreflightInputs& in) { in.vehicle.prearm = {Check::fail, "PreArm: Need Position Estimate"}; },
+      {"prearm",
+       [](PreflightInputs& in) {
+         in.vehicle.prearm = {Check::fail, "PreArm: Need Position Estimate"};
+       },
        "PreArm: Need Position Estimate"},
-      {"home", [](PreflightInputs& in) { in.vehicle.home = {Check::fail, "no home position yet"}; },
+      {"home",
+       [](PreflightInputs& in) {
+         in.vehicle.home = {Check::fail, "no home position yet"};
+       },
        "no home position yet"},
       {"battery", [](PreflightInputs& in) { in.battery_pct = 19; }, "19 % (below 20 %)"},
   };

@@ -76,7 +76,8 @@ TEST(SerialTransport, StartErrorsNameTheDeviceAndTheRate) {
   asio::io_context io;
   EXPECT_EQ(start_error(io, "/nonexistent/ttyUSB9", 57600),
             "cannot open serial /nonexistent/ttyUSB9 at 57600 baud: no such file or directory");
-  EXPECT_NE(start_error(io, "/dev/null", 57600).find("serial /dev/null at 57600 baud: inappropriate ioctl for device (not a serial device)"),
+  EXPECT_NE(start_error(io, "/dev/null", 57600)
+                .find("serial /dev/null at 57600 baud: inappropriate ioctl for device (not a serial device)"),
             std::string::npos);
   Pty pty;
   const std::string bad = start_error(io, pty.slave, 12345);
@@ -155,7 +156,8 @@ TEST(SerialTransport, AFloodIsDroppedNotQueuedAndNeverBlocks) {
   const SerialCounters& c = serial.counters();
   EXPECT_LE(max_queued, serial.queue_max_bytes());
   EXPECT_GT(c.dropped_full, static_cast<std::uint64_t>(kFrames) / 2);
-  EXPECT_EQ(c.frames_out + c.dropped_full + serial.queued_bytes() / frame.size(), static_cast<std::uint64_t>(kFrames));
+  EXPECT_EQ(c.frames_out + c.dropped_full + serial.queued_bytes() / frame.size(),
+            static_cast<std::uint64_t>(kFrames));
   EXPECT_LT(elapsed_s, 2.0) << "sending must not block on a stuck line";
   EXPECT_TRUE(serial.is_open());
   // The line clears: the queue drains and frames are accepted again.
@@ -167,7 +169,8 @@ TEST(SerialTransport, AFloodIsDroppedNotQueuedAndNeverBlocks) {
 }
 
 TEST(SerialTransport, LostDeviceReopensWithBackoffIndefinitely) {
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("g2u-serial-" + std::to_string(::getpid()));
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("g2u-serial-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::filesystem::path link = dir / "tty";
   auto point_link_at = [&](const std::string& target) {
@@ -202,7 +205,8 @@ TEST(SerialTransport, LostDeviceReopensWithBackoffIndefinitely) {
   // The link dangles: each attempt fails and the delay doubles 20, 40, 80 ms, then stays at 80.
   ASSERT_TRUE(run_until(io, [&] { return serial.counters().open_failures >= 4; }));
   EXPECT_EQ(serial.next_reopen_delay_us(), 80'000);
-  EXPECT_NE(serial.status().find("no such file or directory, reopening in "), std::string::npos) << serial.status();
+  EXPECT_NE(serial.status().find("no such file or directory, reopening in "), std::string::npos)
+      << serial.status();
 
   Pty second;  // plugged back in
   point_link_at(second.slave);

@@ -108,7 +108,8 @@ TEST(SessionCore, SameInputsGiveBitIdenticalOutputs) {
 TEST(SessionCore, SavedStateContinuesExactlyLikeTheLiveCore) {
   const auto datagrams = test::scenario_datagrams("flight", 30.0);
   const Output whole = run(datagrams, default_config());
-  for (const std::size_t split : {std::size_t{1}, std::size_t{401}, datagrams.size() / 2, datagrams.size() - 3}) {
+  for (const std::size_t split :
+       {std::size_t{1}, std::size_t{401}, datagrams.size() / 2, datagrams.size() - 3}) {
     SCOPED_TRACE("split at datagram " + std::to_string(split));
     expect_identical(whole, run(datagrams, default_config(), split));
   }
@@ -197,7 +198,8 @@ std::vector<GestureKind> gestures_of(const std::string& scenario, double seconds
   for (std::size_t i = 0; i < datagrams.size(); ++i) {
     if (i == 100) core.on_operator({{"op", "reset_pose"}}, datagrams[i].now_us);
     EXPECT_EQ(decoder.decode(datagrams[i].bytes, frame), RejectReason::none);
-    for (const GestureEvent& g : core.on_frame(frame, datagrams[i].now_us).frame.gestures) kinds.push_back(g.kind);
+    for (const GestureEvent& g : core.on_frame(frame, datagrams[i].now_us).frame.gestures)
+      kinds.push_back(g.kind);
   }
   return kinds;
 }
@@ -233,7 +235,8 @@ TEST(SessionCoreGestures, AGloveRebootDoesNotFreezeGestures) {
   for (std::size_t i = 0; i < before.size(); ++i) {
     if (i == 100) core.on_operator({{"op", "reset_pose"}}, before[i].now_us);
     ASSERT_EQ(decoder.decode(before[i].bytes, frame), RejectReason::none);
-    for (const GestureEvent& g : core.on_frame(frame, before[i].now_us).frame.gestures) kinds.push_back(g.kind);
+    for (const GestureEvent& g : core.on_frame(frame, before[i].now_us).frame.gestures)
+      kinds.push_back(g.kind);
   }
   const std::vector<GestureKind> expected = {GestureKind::gripper_close, GestureKind::gripper_open,
                                              GestureKind::gripper_close, GestureKind::gripper_open,

@@ -37,18 +37,20 @@ std::vector<std::uint8_t> telemetry(int frames, int* count) {
     std::vector<std::uint8_t> f;
     const auto fi = static_cast<float>(i);
     switch (i % 8) {
-      case 0: f = e.encode(Heartbeat{0x00060000, 2, 12, 157, 4, 3}); break;
+      case 0:
+        f = e.encode(Heartbeat{0x00060000, 2, 12, 157, 4, 3});
+        break;
       case 1:
       case 4:
-        f = e.encode(
-            Attitude{static_cast<std::uint32_t>(i), 0.01f * fi, -0.2f, 3.0f, 0.1f, 0.2f, 0.3f});
+        f = e.encode(Attitude{static_cast<std::uint32_t>(i), 0.01f * fi, -0.2f, 3.0f, 0.1f, 0.2f, 0.3f});
         break;
       case 2:
       case 5:
-        f = e.encode(
-            LocalPositionNed{static_cast<std::uint32_t>(i), fi, 2, -10, 0.5f, -0.5f, 0.1f});
+        f = e.encode(LocalPositionNed{static_cast<std::uint32_t>(i), fi, 2, -10, 0.5f, -0.5f, 0.1f});
         break;
-      case 3: f = e.encode(ExtendedSysState{0, kLandedInAir}); break;
+      case 3:
+        f = e.encode(ExtendedSysState{0, kLandedInAir});
+        break;
       case 6: {
         BatteryStatus b;
         b.voltages_mV = {4100, 4100, 4100, 4100, 0xFFFF, 0xFFFF, 0xFFFF, 0xFFFF, 0xFFFF, 0xFFFF};
@@ -85,8 +87,7 @@ void BM_MavlinkParseTelemetry(benchmark::State& state) {
       }
     }
   }
-  if (frames != static_cast<std::size_t>(count) * state.iterations())
-    state.SkipWithError("lost frames");
+  if (frames != static_cast<std::size_t>(count) * state.iterations()) state.SkipWithError("lost frames");
   state.SetBytesProcessed(static_cast<std::int64_t>(stream.size()) * state.iterations());
   state.SetItemsProcessed(static_cast<std::int64_t>(count) * state.iterations());
 }

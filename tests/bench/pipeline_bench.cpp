@@ -34,7 +34,9 @@ void run_pipeline(benchmark::State& state, const char* scenario, WristFilterKind
 }
 
 void BM_DecodeAndPipeline_Robust(benchmark::State& s) { run_pipeline(s, "flight", WristFilterKind::robust); }
-void BM_DecodeAndPipeline_Madgwick(benchmark::State& s) { run_pipeline(s, "flight", WristFilterKind::madgwick); }
+void BM_DecodeAndPipeline_Madgwick(benchmark::State& s) {
+  run_pipeline(s, "flight", WristFilterKind::madgwick);
+}
 
 BENCHMARK(BM_DecodeAndPipeline_Robust)->Repetitions(5)->ReportAggregatesOnly(true);
 BENCHMARK(BM_DecodeAndPipeline_Madgwick)->Repetitions(5)->ReportAggregatesOnly(true);

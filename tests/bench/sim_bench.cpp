@@ -62,8 +62,7 @@ void BM_SimForwardFlightWithGusts(benchmark::State& state) {
 BENCHMARK(BM_SimForwardFlightWithGusts);
 
 void BM_SimWarehouse(benchmark::State& state) {
-  const auto load =
-      g2u::sim::load_world_file(std::string(G2U_SOURCE_DIR) + "/data/worlds/warehouse.json");
+  const auto load = g2u::sim::load_world_file(std::string(G2U_SOURCE_DIR) + "/data/worlds/warehouse.json");
   if (!load.world) {
     state.SkipWithError(load.error.c_str());
     return;

@@ -77,7 +77,8 @@ Fed feed(Recorder& r, int seconds, int rate_hz, bool full, std::size_t capacity)
       }
     }
     if ((i & 255) == 0) {
-      while (r.stats().queue_depth > capacity / 2) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      while (r.stats().queue_depth > capacity / 2)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   }
   r.end_session(start + step * frames, "stop");
@@ -139,7 +140,8 @@ struct HourSession {
     sqlite3* db = nullptr;
     sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
     sqlite3_stmt* st = nullptr;
-    sqlite3_prepare_v2(db, "SELECT stream, sum(length(data)), count(*) FROM chunks GROUP BY stream", -1, &st, nullptr);
+    sqlite3_prepare_v2(db, "SELECT stream, sum(length(data)), count(*) FROM chunks GROUP BY stream", -1, &st,
+                       nullptr);
     while (sqlite3_step(st) == SQLITE_ROW) {
       stream_bytes[sqlite3_column_int(st, 0)] = sqlite3_column_int64(st, 1);
       stream_chunks[sqlite3_column_int(st, 0)] = sqlite3_column_int64(st, 2);

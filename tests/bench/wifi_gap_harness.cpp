@@ -238,11 +238,12 @@ PipelineRun run_pipeline(const std::vector<std::string>& bytes, const std::vecto
 
 void print_rule(const char* name, const GapTracker::Result& r) {
   const auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
-  std::printf("| %-30s | %llu | %llu | %llu | %llu | %.1f | %.1f | %.1f | %llu |\n", name, u(r.false_zero_gaps),
-              u(r.hist[1] + r.hist[2]), u(r.ramped_gaps), u(r.zero_gaps), percentile(r.to_zero_ms, 0.5),
-              percentile(r.to_zero_ms, 0.99),
-              r.to_zero_ms.empty() ? std::nan("") : *std::max_element(r.to_zero_ms.begin(), r.to_zero_ms.end()),
-              u(r.not_restored));
+  std::printf(
+      "| %-30s | %llu | %llu | %llu | %llu | %.1f | %.1f | %.1f | %llu |\n", name, u(r.false_zero_gaps),
+      u(r.hist[1] + r.hist[2]), u(r.ramped_gaps), u(r.zero_gaps), percentile(r.to_zero_ms, 0.5),
+      percentile(r.to_zero_ms, 0.99),
+      r.to_zero_ms.empty() ? std::nan("") : *std::max_element(r.to_zero_ms.begin(), r.to_zero_ms.end()),
+      u(r.not_restored));
 }
 
 bool parse(int argc, char** argv, Options& o) {
@@ -256,25 +257,37 @@ bool parse(int argc, char** argv, Options& o) {
       if (i + 1 >= argc) throw std::runtime_error(a + ": missing value");
       char* end = nullptr;
       const double v = std::strtod(argv[++i], &end);
-      if (end == nullptr || *end != '\0' || !std::isfinite(v)) throw std::runtime_error(a + ": expected a number");
+      if (end == nullptr || *end != '\0' || !std::isfinite(v))
+        throw std::runtime_error(a + ": expected a number");
       return v;
     };
-    if (a == "--minutes") o.minutes = next();
-    else if (a == "--seed") o.seed = static_cast<std::uint64_t>(next());
-    else if (a == "--burst-ms") o.net.burst_ms = next();
-    else if (a == "--burst-every") o.net.burst_every_s = next();
-    else if (a == "--loss") o.net.loss = next();
-    else if (a == "--spike-rate") o.net.wifi.spike_rate_hz = next();
-    else if (a == "--short-hold-rate") o.net.wifi.short_hold_rate_hz = next();
-    else if (a == "--no-pipeline") o.pipeline = false;
-    else if (a == "--check") o.check = true;
+    if (a == "--minutes")
+      o.minutes = next();
+    else if (a == "--seed")
+      o.seed = static_cast<std::uint64_t>(next());
+    else if (a == "--burst-ms")
+      o.net.burst_ms = next();
+    else if (a == "--burst-every")
+      o.net.burst_every_s = next();
+    else if (a == "--loss")
+      o.net.loss = next();
+    else if (a == "--spike-rate")
+      o.net.wifi.spike_rate_hz = next();
+    else if (a == "--short-hold-rate")
+      o.net.wifi.short_hold_rate_hz = next();
+    else if (a == "--no-pipeline")
+      o.pipeline = false;
+    else if (a == "--check")
+      o.check = true;
     else if (a == "--help") {
-      std::printf("usage: g2u_wifi_gap_bench [--minutes 10] [--seed 1] [--burst-ms 30] [--burst-every 10]\n"
-                  "       [--loss 0.002] [--spike-rate 0.2] [--short-hold-rate 1] [--no-pipeline] [--check]\n"
-                  "--check: exit 1 unless the default rule has 0 false zeros, every zero within 150 ms and\n"
-                  "every returning frame restoring the command at once.\n");
+      std::printf(
+          "usage: g2u_wifi_gap_bench [--minutes 10] [--seed 1] [--burst-ms 30] [--burst-every 10]\n"
+          "       [--loss 0.002] [--spike-rate 0.2] [--short-hold-rate 1] [--no-pipeline] [--check]\n"
+          "--check: exit 1 unless the default rule has 0 false zeros, every zero within 150 ms and\n"
+          "every returning frame restoring the command at once.\n");
       return false;
-    } else throw std::runtime_error("unknown option " + a);
+    } else
+      throw std::runtime_error("unknown option " + a);
   }
   const std::string why = glove::validate(o.net, o.rate_hz);
   if (!why.empty()) throw std::runtime_error(why);
@@ -284,12 +297,14 @@ bool parse(int argc, char** argv, Options& o) {
 
 int run(const Options& o) {
   const auto n = static_cast<std::uint64_t>(o.minutes * 60.0 * o.rate_hz);
-  glove::ScenarioSpec spec = glove::load_scenario_file(glove::resolve_scenario("flight", glove::default_scenario_dir()));
+  glove::ScenarioSpec spec =
+      glove::load_scenario_file(glove::resolve_scenario("flight", glove::default_scenario_dir()));
   spec.loop = true;
   glove::GloveModelParams gp;
   gp.seed = o.seed;
   gp.rate_hz = o.rate_hz;
-  glove::GloveModel model(gp, glove::imu_params_for(spec, gp.layout_mask), std::make_shared<glove::Scenario>(spec, o.seed));
+  glove::GloveModel model(gp, glove::imu_params_for(spec, gp.layout_mask),
+                          std::make_shared<glove::Scenario>(spec, o.seed));
   glove::NetworkModel net(o.net, o.rate_hz, o.seed);
   std::vector<std::string> bytes(n);
   std::vector<Arrival> ideal, wifi;
@@ -302,23 +317,29 @@ int run(const Options& o) {
     net.send(k, f.t_us, f.bytes, out);
     for (const glove::Datagram& d : out) wifi.push_back({static_cast<TimeUs>(d.at_us), d.k});
   }
-  std::stable_sort(wifi.begin(), wifi.end(), [](const Arrival& a, const Arrival& b) { return a.at_us < b.at_us; });
+  std::stable_sort(wifi.begin(), wifi.end(),
+                   [](const Arrival& a, const Arrival& b) { return a.at_us < b.at_us; });
   // The tick's phase against the glove clock, from the seed (the console's timer is not synchronised).
   glove::DetRng phase_rng(glove::DetRng::derive(o.seed, 99));
-  const TimeUs first_tick = static_cast<TimeUs>(gp.t0_us) + static_cast<TimeUs>(phase_rng.uniform(0.0, kTickUs));
+  const TimeUs first_tick =
+      static_cast<TimeUs>(gp.t0_us) + static_cast<TimeUs>(phase_rng.uniform(0.0, kTickUs));
   const TimeUs end_us = static_cast<TimeUs>(model.t_us_of(n));
 
   const glove::NetStats& s = net.stats();
-  std::printf("g2u_wifi_gap_bench: %.1f simulated min at %g Hz, seed %llu, glove-sim options --jitter-profile %s "
-              "--burst-ms %g --burst-every %g --loss %g (spike rate %g/s, short holds %g/s)\n",
-              o.minutes, o.rate_hz, static_cast<unsigned long long>(o.seed), glove::to_string(o.net.jitter_profile),
-              o.net.burst_ms, o.net.burst_every_s, o.net.loss, o.net.wifi.spike_rate_hz, o.net.wifi.short_hold_rate_hz);
-  std::printf("network: frames %llu, delivered %zu, lost %llu (bursts %llu with %llu frames), spikes %llu, "
-              "short holds %llu, datagrams held %llu; 50 Hz tick phase %.2f ms\n",
-              static_cast<unsigned long long>(n), wifi.size(), static_cast<unsigned long long>(s.lost),
-              static_cast<unsigned long long>(s.bursts), static_cast<unsigned long long>(s.burst_lost),
-              static_cast<unsigned long long>(s.spikes), static_cast<unsigned long long>(s.short_holds),
-              static_cast<unsigned long long>(s.held), static_cast<double>(first_tick - static_cast<TimeUs>(gp.t0_us)) * 1e-3);
+  std::printf(
+      "g2u_wifi_gap_bench: %.1f simulated min at %g Hz, seed %llu, glove-sim options --jitter-profile %s "
+      "--burst-ms %g --burst-every %g --loss %g (spike rate %g/s, short holds %g/s)\n",
+      o.minutes, o.rate_hz, static_cast<unsigned long long>(o.seed), glove::to_string(o.net.jitter_profile),
+      o.net.burst_ms, o.net.burst_every_s, o.net.loss, o.net.wifi.spike_rate_hz,
+      o.net.wifi.short_hold_rate_hz);
+  std::printf(
+      "network: frames %llu, delivered %zu, lost %llu (bursts %llu with %llu frames), spikes %llu, "
+      "short holds %llu, datagrams held %llu; 50 Hz tick phase %.2f ms\n",
+      static_cast<unsigned long long>(n), wifi.size(), static_cast<unsigned long long>(s.lost),
+      static_cast<unsigned long long>(s.bursts), static_cast<unsigned long long>(s.burst_lost),
+      static_cast<unsigned long long>(s.spikes), static_cast<unsigned long long>(s.short_holds),
+      static_cast<unsigned long long>(s.held),
+      static_cast<double>(first_tick - static_cast<TimeUs>(gp.t0_us)) * 1e-3);
 
   SafetyArbiterParams def;
   SafetyArbiterParams late = def;
@@ -328,36 +349,42 @@ int run(const Options& o) {
   const GapTracker::Result r_def = run_arbiter(wifi, first_tick, end_us, def);
   const GapTracker::Result r_late = run_arbiter(wifi, first_tick, end_us, late);
   const GapTracker::Result r_legacy = run_arbiter(wifi, first_tick, end_us, legacy);
-  std::printf("gaps between accepted frames: %llu; < 10 ms %llu, 10-30 %llu, 30-60 %llu, 60-130 %llu, 130-250 %llu, "
-              ">= 250 %llu; longest %.1f ms\n",
-              static_cast<unsigned long long>(r_def.gaps), static_cast<unsigned long long>(r_def.hist[0]),
-              static_cast<unsigned long long>(r_def.hist[1]), static_cast<unsigned long long>(r_def.hist[2]),
-              static_cast<unsigned long long>(r_def.hist[3]), static_cast<unsigned long long>(r_def.hist[4]),
-              static_cast<unsigned long long>(r_def.hist[5]), r_def.max_gap_ms);
-  std::printf("\n| rule | false zeros (gaps < 60 ms) | gaps 10-60 ms | ramped gaps | zeroed gaps | "
-              "last frame -> zero p50 ms | p99 ms | max ms | not restored |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::printf(
+      "gaps between accepted frames: %llu; < 10 ms %llu, 10-30 %llu, 30-60 %llu, 60-130 %llu, 130-250 %llu, "
+      ">= 250 %llu; longest %.1f ms\n",
+      static_cast<unsigned long long>(r_def.gaps), static_cast<unsigned long long>(r_def.hist[0]),
+      static_cast<unsigned long long>(r_def.hist[1]), static_cast<unsigned long long>(r_def.hist[2]),
+      static_cast<unsigned long long>(r_def.hist[3]), static_cast<unsigned long long>(r_def.hist[4]),
+      static_cast<unsigned long long>(r_def.hist[5]), r_def.max_gap_ms);
+  std::printf(
+      "\n| rule | false zeros (gaps < 60 ms) | gaps 10-60 ms | ramped gaps | zeroed gaps | "
+      "last frame -> zero p50 ms | p99 ms | max ms | not restored "
+      "|\n|---|---|---|---|---|---|---|---|---|\n");
   print_rule("arbiter, ramp 60 -> 130 ms", r_def);
   print_rule("arbiter, ramp 60 -> 150 ms", r_late);
   print_rule("arbiter, old: hover after 250", r_legacy);
   bool ok = r_def.false_zero_gaps == 0 && r_def.not_restored == 0 &&
-            (r_def.to_zero_ms.empty() || *std::max_element(r_def.to_zero_ms.begin(), r_def.to_zero_ms.end()) <= 150.0);
+            (r_def.to_zero_ms.empty() ||
+             *std::max_element(r_def.to_zero_ms.begin(), r_def.to_zero_ms.end()) <= 150.0);
   if (o.pipeline) {
     std::vector<Velocity> reference;
     run_pipeline(bytes, ideal, first_tick, end_us, reference);
     const PipelineRun p = run_pipeline(bytes, wifi, first_tick, end_us, reference);
     print_rule("pipeline, ramp 60 -> 130 ms", p.gaps);
     const auto u = [](std::uint64_t x) { return static_cast<unsigned long long>(x); };
-    std::printf("\n(arbiter: a constant intent from every frame; pipeline: the flight scenario looped, default "
-                "config.)\npipeline: frames used %llu. Commands zero although the gap-free run's moved (>= 0.2 m/s "
-                "or 2 deg/s), from anywhere in the pipeline (not in the goal below):\n"
-                "  within 1 s after a 10-60 ms gap: %llu frames, after %llu of the %llu such gaps\n"
-                "  within 1 s after a longer gap: %llu frames, after %llu gaps; with no gap before: %llu frames\n",
-                u(p.frames_used), u(p.zeroed[1]), u(p.zeroed_gaps[1]), u(p.gaps.hist[1] + p.gaps.hist[2]),
-                u(p.zeroed[2]), u(p.zeroed_gaps[2]), u(p.zeroed[0]));
+    std::printf(
+        "\n(arbiter: a constant intent from every frame; pipeline: the flight scenario looped, default "
+        "config.)\npipeline: frames used %llu. Commands zero although the gap-free run's moved (>= 0.2 m/s "
+        "or 2 deg/s), from anywhere in the pipeline (not in the goal below):\n"
+        "  within 1 s after a 10-60 ms gap: %llu frames, after %llu of the %llu such gaps\n"
+        "  within 1 s after a longer gap: %llu frames, after %llu gaps; with no gap before: %llu frames\n",
+        u(p.frames_used), u(p.zeroed[1]), u(p.zeroed_gaps[1]), u(p.gaps.hist[1] + p.gaps.hist[2]),
+        u(p.zeroed[2]), u(p.zeroed_gaps[2]), u(p.zeroed[0]));
     ok = ok && p.gaps.false_zero_gaps == 0 && p.gaps.not_restored == 0;
   }
-  std::printf("\ngoals (default rule): 0 false zeros for gaps < 60 ms, zero within 150 ms of the last frame: %s\n",
-              ok ? "met" : "NOT met");
+  std::printf(
+      "\ngoals (default rule): 0 false zeros for gaps < 60 ms, zero within 150 ms of the last frame: %s\n",
+      ok ? "met" : "NOT met");
   return o.check && !ok ? 1 : 0;
 }
 

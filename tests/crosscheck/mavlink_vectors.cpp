@@ -78,12 +78,8 @@ json fields(const ManualControl& m) {
   return j;
 }
 json fields(const VfrHud& m) {
-  return {{"airspeed", m.airspeed_m_s},
-          {"groundspeed", m.groundspeed_m_s},
-          {"alt", m.alt_m},
-          {"climb", m.climb_m_s},
-          {"heading", m.heading_deg},
-          {"throttle", m.throttle_pct}};
+  return {{"airspeed", m.airspeed_m_s}, {"groundspeed", m.groundspeed_m_s}, {"alt", m.alt_m},
+          {"climb", m.climb_m_s},       {"heading", m.heading_deg},         {"throttle", m.throttle_pct}};
 }
 json fields(const CommandLong& m) {
   json j = {{"command", m.command},
@@ -144,32 +140,44 @@ json fields(const ExtendedSysState& m) {
   return {{"vtolState", m.vtol_state}, {"landedState", m.landed_state}};
 }
 json fields(const GpsRawInt& m) {
-  return {{"timeUsec", m.time_usec},     {"lat", m.lat_degE7},
-          {"lon", m.lon_degE7},          {"alt", m.alt_mm},
-          {"eph", m.eph},                {"epv", m.epv},
-          {"vel", m.vel_cm_s},           {"cog", m.cog_cdeg},
-          {"fixType", m.fix_type},       {"satellitesVisible", m.satellites_visible},
-          {"altEllipsoid", m.alt_ellipsoid_mm}, {"hAcc", m.h_acc_mm},
-          {"vAcc", m.v_acc_mm},          {"velAcc", m.vel_acc_mm_s},
-          {"hdgAcc", m.hdg_acc_degE5},   {"yaw", m.yaw_cdeg}};
+  return {{"timeUsec", m.time_usec},
+          {"lat", m.lat_degE7},
+          {"lon", m.lon_degE7},
+          {"alt", m.alt_mm},
+          {"eph", m.eph},
+          {"epv", m.epv},
+          {"vel", m.vel_cm_s},
+          {"cog", m.cog_cdeg},
+          {"fixType", m.fix_type},
+          {"satellitesVisible", m.satellites_visible},
+          {"altEllipsoid", m.alt_ellipsoid_mm},
+          {"hAcc", m.h_acc_mm},
+          {"vAcc", m.v_acc_mm},
+          {"velAcc", m.vel_acc_mm_s},
+          {"hdgAcc", m.hdg_acc_degE5},
+          {"yaw", m.yaw_cdeg}};
 }
 json fields(const EkfStatusReport& m) {
-  return {{"velocityVariance", m.velocity_variance},   {"posHorizVariance", m.pos_horiz_variance},
-          {"posVertVariance", m.pos_vert_variance},    {"compassVariance", m.compass_variance},
+  return {{"velocityVariance", m.velocity_variance},      {"posHorizVariance", m.pos_horiz_variance},
+          {"posVertVariance", m.pos_vert_variance},       {"compassVariance", m.compass_variance},
           {"terrainAltVariance", m.terrain_alt_variance}, {"flags", m.flags},
           {"airspeedVariance", m.airspeed_variance}};
 }
 json fields(const HomePosition& m) {
-  return {{"latitude", m.latitude_degE7}, {"longitude", m.longitude_degE7},
-          {"altitude", m.altitude_mm},    {"x", m.x_m},
-          {"y", m.y_m},                   {"z", m.z_m},
-          {"q", m.q},                     {"approachX", m.approach_x_m},
-          {"approachY", m.approach_y_m},  {"approachZ", m.approach_z_m},
+  return {{"latitude", m.latitude_degE7},
+          {"longitude", m.longitude_degE7},
+          {"altitude", m.altitude_mm},
+          {"x", m.x_m},
+          {"y", m.y_m},
+          {"z", m.z_m},
+          {"q", m.q},
+          {"approachX", m.approach_x_m},
+          {"approachY", m.approach_y_m},
+          {"approachZ", m.approach_z_m},
           {"timeUsec", m.time_usec}};
 }
 json fields(const Statustext& m) {
-  return {
-      {"severity", m.severity}, {"text", m.text_string()}, {"id", m.id}, {"chunkSeq", m.chunk_seq}};
+  return {{"severity", m.severity}, {"text", m.text_string()}, {"id", m.id}, {"chunkSeq", m.chunk_seq}};
 }
 
 std::string to_hex(const std::vector<std::uint8_t>& v) {

@@ -19,7 +19,7 @@ TEST(SampleScheduler, DeadlinesAreDriftFreeAndLateTicksSkipAhead) {
   EXPECT_EQ(s.deadline_us(0), 1000u);
   EXPECT_EQ(s.deadline_us(1), 6000u);
   EXPECT_EQ(s.deadline_us(200000), 1000u + 1000000000u);  // no accumulated rounding
-  SampleScheduler odd({300.0, 2});                          // 3333.33 us period
+  SampleScheduler odd({300.0, 2});                        // 3333.33 us period
   odd.start(0);
   EXPECT_EQ(odd.deadline_us(3), 10000u);
   EXPECT_EQ(odd.deadline_us(300), 1000000u);
@@ -29,7 +29,7 @@ TEST(SampleScheduler, DeadlinesAreDriftFreeAndLateTicksSkipAhead) {
     bool due;
     std::uint64_t k;
     std::uint32_t skipped;
-  } steps[] = {{1000, true, 0, 0},  {5999, false, 0, 0}, {6000, true, 1, 0}, {6500, false, 0, 0},
+  } steps[] = {{1000, true, 0, 0},  {5999, false, 0, 0},  {6000, true, 1, 0},   {6500, false, 0, 0},
                {16500, true, 2, 0},  // two periods late: still in tolerance, no skip
                {17000, true, 3, 0}, {51000, true, 10, 6}, {52000, false, 0, 0}, {56000, true, 11, 0}};
   for (const Step& st : steps) {
@@ -103,10 +103,9 @@ TEST(Debouncer, ChangesOnlyAfterTheLevelHolds) {
     std::uint64_t t_us;
     bool raw;
     bool want;
-  } steps[] = {{0, false, false},     {1000, true, false},  {5000, false, false},  // bounce
-               {6000, true, false},   {25999, true, false}, {26000, true, true},
-               {30000, false, true},  {31000, true, true},  {60000, false, true},
-               {80000, false, false}};
+  } steps[] = {{0, false, false},   {1000, true, false},  {5000, false, false},  // bounce
+               {6000, true, false}, {25999, true, false}, {26000, true, true},  {30000, false, true},
+               {31000, true, true}, {60000, false, true}, {80000, false, false}};
   for (const Step& s : steps) EXPECT_EQ(d.update(s.raw, s.t_us), s.want) << s.t_us;
 }
 
@@ -146,7 +145,7 @@ TEST(GloveCore, SpikesNeverReachAFrameAndBiasIsRemoved) {
       r.mag_uT = {0.0, 19.0, -45.0};
       r.has_mag = true;
     }
-    if (k % 37 == 20) raw[static_cast<std::size_t>(k % 4)].acc_g[2] = 8.0;    // spikes
+    if (k % 37 == 20) raw[static_cast<std::size_t>(k % 4)].acc_g[2] = 8.0;  // spikes
     if (k % 53 == 30) raw[static_cast<std::size_t>(k % 4)].gyr_dps[0] = -900.0;
     if (k % 41 == 10) raw[0].mag_uT[1] = 3000.0;
     const bool button = k >= 400 && k < 450;

@@ -32,7 +32,8 @@ TEST(HapticDecode, ToleratesWhitespaceUnknownKeysAndOrder) {
   HapticCommand c;
   const std::string s =
       " {\n \"ttl_ms\" : 300, \"extra\": {\"a\":[1,2,{\"b\":null}],\"s\":\"x\\\"y\"}, \"type\":\"haptic\","
-      "\"v\":1, \"seq\":4294967295, \"level\":9, \"pattern\":\"continuous\", \"intensity\":1e0, \"ok\":true } ";
+      "\"v\":1, \"seq\":4294967295, \"level\":9, \"pattern\":\"continuous\", \"intensity\":1e0, \"ok\":true "
+      "} ";
   const HapticDecodeResult r = decode(s, &c);
   ASSERT_TRUE(r.ok()) << to_string(r.error) << " " << r.field;
   EXPECT_EQ(c.seq, 4294967295u);
@@ -152,7 +153,8 @@ TEST(HapticPlayer, TtlExpiryStopsTheMotorAndRefreshExtendsIt) {
 
 TEST(HapticPlayer, MalformedCommandsNeverLeaveAMotorOn) {
   const std::string bad[] = {
-      "garbage", "{}", R"({"v":1,"type":"haptic","seq":9,"level":2,"intensity":2,"pattern":"pulse","period_ms":250,"ttl_ms":600})",
+      "garbage", "{}",
+      R"({"v":1,"type":"haptic","seq":9,"level":2,"intensity":2,"pattern":"pulse","period_ms":250,"ttl_ms":600})",
       std::string(1000, '{')};
   for (const std::string& b : bad) {
     HapticPlayer p;

@@ -67,7 +67,8 @@ struct Child {
     char buf[4096];
     for (int fd : {out_fd, err_fd}) {
       ssize_t n = 0;
-      while ((n = read(fd, buf, sizeof buf)) > 0) (fd == out_fd ? out : err).append(buf, static_cast<std::size_t>(n));
+      while ((n = read(fd, buf, sizeof buf)) > 0)
+        (fd == out_fd ? out : err).append(buf, static_cast<std::size_t>(n));
     }
   }
   /// True once the child has exited (exit_code set).
@@ -176,16 +177,20 @@ TEST(GloveSimProcess, StreamsAtRateWithConfiguredImpairmentsAndPlaysHaptics) {
     // Haptics: a pulse cue with a 600 ms ttl at ~2 s that is left to expire; at ~5 s a continuous
     // cue refreshed once, then a malformed command that must switch it off at once.
     if (!sent_pulse && now_s > 2.0) {
-      console.send(R"({"v":1,"type":"haptic","seq":17,"level":2,"intensity":0.7,"pattern":"pulse","period_ms":250,"ttl_ms":600})");
+      console.send(
+          R"({"v":1,"type":"haptic","seq":17,"level":2,"intensity":0.7,"pattern":"pulse","period_ms":250,"ttl_ms":600})");
       sent_pulse = true;
     }
     if (!sent_refresh && now_s > 5.0) {
-      console.send(R"({"v":1,"type":"haptic","seq":18,"level":3,"intensity":1.0,"pattern":"continuous","ttl_ms":2000})");
-      console.send(R"({"v":1,"type":"haptic","seq":19,"level":3,"intensity":1.0,"pattern":"continuous","ttl_ms":2000})");
+      console.send(
+          R"({"v":1,"type":"haptic","seq":18,"level":3,"intensity":1.0,"pattern":"continuous","ttl_ms":2000})");
+      console.send(
+          R"({"v":1,"type":"haptic","seq":19,"level":3,"intensity":1.0,"pattern":"continuous","ttl_ms":2000})");
       sent_refresh = true;
     }
     if (!sent_bad && now_s > 5.5) {
-      console.send(R"({"v":1,"type":"haptic","seq":20,"level":"3","intensity":1.0,"pattern":"continuous","ttl_ms":2000})");
+      console.send(
+          R"({"v":1,"type":"haptic","seq":20,"level":"3","intensity":1.0,"pattern":"continuous","ttl_ms":2000})");
       sent_bad = true;
     }
     if (child.poll_exit() && d.empty()) break;
@@ -210,8 +215,8 @@ TEST(GloveSimProcess, StreamsAtRateWithConfiguredImpairmentsAndPlaysHaptics) {
   for (const auto& [seq, n] : copies) duplicates += static_cast<std::size_t>(n - 1);
   const double lost_frac = 1.0 - static_cast<double>(copies.size()) / generated;
   const double dup_frac = static_cast<double>(duplicates) / static_cast<double>(copies.size());
-  EXPECT_NEAR(lost_frac, loss, 0.02) << "loss fraction";   // binomial sd 0.5 %
-  EXPECT_NEAR(dup_frac, dup, 0.02) << "duplicate fraction"; // binomial sd 0.45 %
+  EXPECT_NEAR(lost_frac, loss, 0.02) << "loss fraction";     // binomial sd 0.5 %
+  EXPECT_NEAR(dup_frac, dup, 0.02) << "duplicate fraction";  // binomial sd 0.45 %
   // In order (no reordering requested): seq never decreases.
   for (std::size_t i = 1; i < arrivals.size(); ++i) EXPECT_GE(arrivals[i].seq, arrivals[i - 1].seq);
 
@@ -245,8 +250,9 @@ TEST(GloveSimProcess, SameSeedSameBytes) {
   std::vector<std::string> runs[2];
   for (auto& r : runs) {
     Console console;
-    Child child = Child::spawn({"glove-sim", "--to", "127.0.0.1:" + std::to_string(console.port), "--scenario",
-                                "grip", "--duration", "0.5", "--seed", "3", "--fingers", "index,middle"});
+    Child child =
+        Child::spawn({"glove-sim", "--to", "127.0.0.1:" + std::to_string(console.port), "--scenario", "grip",
+                      "--duration", "0.5", "--seed", "3", "--fingers", "index,middle"});
     while (true) {
       const std::string d = console.receive(50);
       if (!d.empty()) r.push_back(d);
@@ -263,8 +269,8 @@ TEST(GloveSimProcess, SameSeedSameBytes) {
 TEST(GloveSimProcess, WifiProfileAndBurstsOverUdp) {
   Console console;
   Child child = Child::spawn({"glove-sim", "--to", "127.0.0.1:" + std::to_string(console.port), "--scenario",
-                              "still", "--duration", "4", "--seed", "3", "--jitter-profile", "wifi", "--burst-ms",
-                              "30", "--burst-every", "0.5"});
+                              "still", "--duration", "4", "--seed", "3", "--jitter-profile", "wifi",
+                              "--burst-ms", "30", "--burst-every", "0.5"});
   ASSERT_GT(child.pid, 0);
   g2u::FrameDecoder decoder;
   std::vector<std::uint32_t> seqs;
@@ -284,8 +290,10 @@ TEST(GloveSimProcess, WifiProfileAndBurstsOverUdp) {
   unsigned long long frames = 0, datagrams = 0, lost = 0, bursts = 0, burst_lost = 0;
   const auto at = child.out.find("glove-sim: done");
   ASSERT_NE(at, std::string::npos) << child.out;
-  ASSERT_EQ(std::sscanf(child.out.c_str() + at, "glove-sim: done frames=%llu datagrams=%llu lost=%llu", &frames,
-                        &datagrams, &lost), 3) << child.out;
+  ASSERT_EQ(std::sscanf(child.out.c_str() + at, "glove-sim: done frames=%llu datagrams=%llu lost=%llu",
+                        &frames, &datagrams, &lost),
+            3)
+      << child.out;
   const auto b = child.out.find("bursts=", at);
   ASSERT_NE(b, std::string::npos);
   ASSERT_EQ(std::sscanf(child.out.c_str() + b, "bursts=%llu burst_lost=%llu", &bursts, &burst_lost), 2);
@@ -310,13 +318,23 @@ TEST(GloveSimProcess, BadInputGivesAClearMessageAndNonZeroExit) {
       {{"glove-sim", "--to", "127.0.0.1:9750", "--loss", "1.5"}, 2, "--loss"},
       {{"glove-sim", "--to", "127.0.0.1:9750", "--fingers", "thumb,pinky"}, 2, "unknown finger 'pinky'"},
       {{"glove-sim", "--to", "127.0.0.1:9750", "--bogus"}, 2, "unknown option '--bogus'"},
-      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "40"}, 2, "--burst-ms and --burst-every go together"},
-      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "2", "--burst-every", "5"}, 2,
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "40"},
+       2,
+       "--burst-ms and --burst-every go together"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "2", "--burst-every", "5"},
+       2,
        "--burst-ms: a burst lasts at least one frame period (5 ms at 200 Hz)"},
-      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "40", "--burst-every", "0.01"}, 2, "--burst-every: the mean time"},
-      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "-3", "--burst-every", "1"}, 2, "--burst-ms: expected a number"},
-      {{"glove-sim", "--to", "127.0.0.1:9750", "--jitter-profile", "lte"}, 2, "--jitter-profile: expected none or wifi, got 'lte'"},
-      {{"glove-sim", "--to", "127.0.0.1:9750", "--jitter-profile", "wifi", "--jitter-ms", "5"}, 2,
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "40", "--burst-every", "0.01"},
+       2,
+       "--burst-every: the mean time"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--burst-ms", "-3", "--burst-every", "1"},
+       2,
+       "--burst-ms: expected a number"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--jitter-profile", "lte"},
+       2,
+       "--jitter-profile: expected none or wifi, got 'lte'"},
+      {{"glove-sim", "--to", "127.0.0.1:9750", "--jitter-profile", "wifi", "--jitter-ms", "5"},
+       2,
        "--jitter-ms and --jitter-profile wifi exclude each other"},
       {{"glove-sim", "--to", "127.0.0.1:9750", "--scenario", "nope"}, 1, "unknown scenario 'nope'"},
       {{"glove-sim", "--to", "no-such-host.invalid:9750", "--duration", "1"}, 1, "cannot resolve"},

@@ -18,7 +18,8 @@ constexpr std::uint64_t kPeriodUs = 5000;
 constexpr std::uint64_t kT0 = 1'000'000;
 
 /// Every datagram of `seconds` of frames at 200 Hz (frame k sent at kT0 + 5 ms * k), in sending order.
-std::vector<Datagram> simulate(const Impairments& p, double seconds, std::uint64_t seed, NetStats* stats = nullptr) {
+std::vector<Datagram> simulate(const Impairments& p, double seconds, std::uint64_t seed,
+                               NetStats* stats = nullptr) {
   NetworkModel net(p, kRate, seed);
   std::vector<Datagram> out;
   const auto n = static_cast<std::uint64_t>(seconds * kRate);
@@ -29,8 +30,8 @@ std::vector<Datagram> simulate(const Impairments& p, double seconds, std::uint64
 
 struct Runs {
   std::size_t count = 0;
-  double mean_len_ms = 0.0;    ///< mean run of consecutive lost frames, in frame periods * 5 ms
-  double mean_every_s = 0.0;   ///< mean time between the starts of two runs
+  double mean_len_ms = 0.0;   ///< mean run of consecutive lost frames, in frame periods * 5 ms
+  double mean_every_s = 0.0;  ///< mean time between the starts of two runs
 };
 
 /// Runs of lost frames (sample indices missing from the deliveries).
@@ -52,12 +53,15 @@ Runs loss_runs(const std::vector<Datagram>& d, std::uint64_t n) {
   double sum = 0;
   for (auto l : lengths) sum += static_cast<double>(l);
   r.mean_len_ms = sum / static_cast<double>(r.count) * 5.0;
-  r.mean_every_s = static_cast<double>(starts.back() - starts.front()) / static_cast<double>(r.count - 1) * 0.005;
+  r.mean_every_s =
+      static_cast<double>(starts.back() - starts.front()) / static_cast<double>(r.count - 1) * 0.005;
   return r;
 }
 
 TEST(NetworkModel, BurstLossMatchesTheRequestedMeans) {
-  struct Case { double burst_ms, every_s; };
+  struct Case {
+    double burst_ms, every_s;
+  };
   for (const Case c : {Case{40.0, 5.0}, Case{20.0, 2.0}, Case{100.0, 10.0}}) {
     for (std::uint64_t seed : {1u, 2u, 3u}) {
       Impairments p;
@@ -92,7 +96,8 @@ TEST(NetworkModel, BurstsAddToIidLoss) {
 
 std::vector<double> arrival_gaps_ms(const std::vector<Datagram>& d) {
   std::vector<double> g;
-  for (std::size_t i = 1; i < d.size(); ++i) g.push_back(static_cast<double>(d[i].at_us - d[i - 1].at_us) * 1e-3);
+  for (std::size_t i = 1; i < d.size(); ++i)
+    g.push_back(static_cast<double>(d[i].at_us - d[i - 1].at_us) * 1e-3);
   return g;
 }
 
@@ -103,7 +108,7 @@ TEST(NetworkModel, WifiSpikesHaveTheDocumentedRateLengthAndBunching) {
   const double seconds = 3600.0;
   NetStats st;
   const auto d = simulate(p, seconds, 5, &st);
-  ASSERT_EQ(d.size(), static_cast<std::size_t>(seconds * kRate));  // nothing lost
+  ASSERT_EQ(d.size(), static_cast<std::size_t>(seconds * kRate));    // nothing lost
   EXPECT_NEAR(static_cast<double>(st.spikes) / seconds, 0.2, 0.02);  // 720 expected, sd 27
   // Order is kept (one radio queue) and latency is 1..4 ms outside holds.
   std::size_t bunches = 0, bunched = 0, long_gaps = 0;
@@ -125,8 +130,10 @@ TEST(NetworkModel, WifiSpikesHaveTheDocumentedRateLengthAndBunching) {
     bunched += j - i;
   }
   // Every spike makes one long gap, except the ~2 % that start inside the previous one.
-  EXPECT_NEAR(static_cast<double>(long_gaps), static_cast<double>(st.spikes), 0.05 * static_cast<double>(st.spikes));
-  EXPECT_NEAR(sum_gap / static_cast<double>(long_gaps), 100.0 + 2.5, 5.0);  // uniform 50..150 plus half a frame
+  EXPECT_NEAR(static_cast<double>(long_gaps), static_cast<double>(st.spikes),
+              0.05 * static_cast<double>(st.spikes));
+  EXPECT_NEAR(sum_gap / static_cast<double>(long_gaps), 100.0 + 2.5,
+              5.0);  // uniform 50..150 plus half a frame
   // A 100 ms hold queues 20 frames on average; all but the last few leave back to back.
   EXPECT_NEAR(static_cast<double>(bunched) / static_cast<double>(bunches), 20.0, 3.0);
   EXPECT_NEAR(static_cast<double>(st.held) / static_cast<double>(d.size()), 0.2 * 0.100, 0.003);
@@ -143,7 +150,9 @@ TEST(NetworkModel, WifiProfileDefaultsGiveShortHoldsAndSpikes) {
   // Held share of the time: 1/s * 27.5 ms + 0.2/s * 100 ms = 4.75 % (less the overlaps).
   EXPECT_NEAR(static_cast<double>(st.held) / static_cast<double>(d.size()), 0.0475, 0.006);
   const auto gaps = arrival_gaps_ms(d);
-  const auto over = [&](double ms) { return std::count_if(gaps.begin(), gaps.end(), [ms](double g) { return g > ms; }); };
+  const auto over = [&](double ms) {
+    return std::count_if(gaps.begin(), gaps.end(), [ms](double g) { return g > ms; });
+  };
   EXPECT_GT(over(60.0), 0.2 * seconds * 0.8);  // most spikes make a gap over 60 ms
   EXPECT_LT(over(60.0), 0.2 * seconds * 1.05);
   EXPECT_EQ(over(210.0), 0);
@@ -163,7 +172,8 @@ TEST(NetworkModel, IidImpairmentsAndUniformJitterAsBefore) {
   EXPECT_NEAR(static_cast<double>(st.duplicated) / (frames - static_cast<double>(st.lost)), 0.04, 0.003);
   EXPECT_NEAR(static_cast<double>(st.reordered) / frames, 0.02 * 0.95, 0.003);
   // Every frame not lost goes out (the last one may still be held back when the run ends).
-  EXPECT_NEAR(static_cast<double>(d.size()), frames - static_cast<double>(st.lost) + static_cast<double>(st.duplicated), 1.0);
+  EXPECT_NEAR(static_cast<double>(d.size()),
+              frames - static_cast<double>(st.lost) + static_cast<double>(st.duplicated), 1.0);
   std::size_t late = 0;
   for (const Datagram& x : d) {
     const std::uint64_t sent = kT0 + x.k * kPeriodUs;
@@ -171,7 +181,8 @@ TEST(NetworkModel, IidImpairmentsAndUniformJitterAsBefore) {
     ASSERT_LE(x.at_us, sent + 10 * kPeriodUs);  // a reordered frame leaves with the next one sent
     late += x.at_us > sent + 3000 ? 1 : 0;
   }
-  EXPECT_LE(static_cast<double>(late), 1.1 * static_cast<double>(st.reordered));  // only those exceed the jitter
+  EXPECT_LE(static_cast<double>(late),
+            1.1 * static_cast<double>(st.reordered));  // only those exceed the jitter
 }
 
 TEST(NetworkModel, SameSeedSameDeliveries) {
@@ -186,12 +197,16 @@ TEST(NetworkModel, SameSeedSameDeliveries) {
     ASSERT_EQ(a[i].k, b[i].k);
     ASSERT_EQ(a[i].at_us, b[i].at_us);
   }
-  EXPECT_TRUE(a.size() != c.size() || !std::equal(a.begin(), a.end(), c.begin(),
-                                                   [](const Datagram& x, const Datagram& y) { return x.at_us == y.at_us; }));
+  EXPECT_TRUE(a.size() != c.size() ||
+              !std::equal(a.begin(), a.end(), c.begin(),
+                          [](const Datagram& x, const Datagram& y) { return x.at_us == y.at_us; }));
 }
 
 TEST(NetworkModel, BadValuesAreRefusedWithTheOptionNamed) {
-  struct Case { Impairments p; const char* message; };
+  struct Case {
+    Impairments p;
+    const char* message;
+  };
   std::vector<Case> cases;
   Impairments p;
   p.burst_ms = 40.0;

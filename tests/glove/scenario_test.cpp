@@ -46,8 +46,10 @@ TEST(Scenario, SchemaErrorsNameTheFieldPath) {
   struct Case {
     std::string text, want;
   } cases[] = {
-      {R"({"keyframes":[{"t_s":0},{"t_s":1,"pitch_deg":"up"}]})", "keyframes[1].pitch_deg: expected a number"},
-      {R"({"keyframes":[{"t_s":0},{"t_s":1},{"t_s":2},{"t_s":3,"pitch_deg":95}]})", "keyframes[3].pitch_deg: value 95 outside"},
+      {R"({"keyframes":[{"t_s":0},{"t_s":1,"pitch_deg":"up"}]})",
+       "keyframes[1].pitch_deg: expected a number"},
+      {R"({"keyframes":[{"t_s":0},{"t_s":1},{"t_s":2},{"t_s":3,"pitch_deg":95}]})",
+       "keyframes[3].pitch_deg: value 95 outside"},
       {R"({"keyframes":[{"t_s":0},{"t_s":0}]})", "keyframes[1].t_s: must be greater"},
       {R"({"keyframes":[{"t_s":0,"fingers":{"pinky":3}}]})", "keyframes[0].fingers.pinky: unknown finger"},
       {R"({"keyframes":[{"t_s":0,"pos_m":[0,0]}]})", "keyframes[0].pos_m: expected an array of 3 numbers"},
@@ -56,7 +58,8 @@ TEST(Scenario, SchemaErrorsNameTheFieldPath) {
       {R"({"description":"x"})", "keyframes: missing"},
       {R"({"keyframe":[]})", "keyframe: unknown field"},
       {R"({"sensor":{"noise":1},"keyframes":[{"t_s":0}]})", "sensor.noise: unknown field"},
-      {R"({"tremor":{"amplitude_deg":-1},"keyframes":[{"t_s":0}]})", "tremor.amplitude_deg: value -1 outside"},
+      {R"({"tremor":{"amplitude_deg":-1},"keyframes":[{"t_s":0}]})",
+       "tremor.amplitude_deg: value -1 outside"},
       {R"({"interpolation":"cubic","keyframes":[{"t_s":0}]})", "interpolation: expected"},
       {R"([1,2])", "document: expected an object"},
   };
@@ -91,9 +94,10 @@ TEST(Scenario, InterpolatesSmoothlyAndHoldsOmittedFields) {
   struct Step {
     double t, pitch, yaw, index, thumb;
     bool button;
-  } steps[] = {{-1, 0, 10, 0, 0, false}, {0, 0, 10, 0, 0, false}, {0.5, 40 * 0.15625, 10, 80 * 0.15625, 0, false},
-               {1, 20, 10, 40, 0, false}, {2, 40, 10, 80, 0, true}, {3, 40, 10, 80, 0, true},
-               {9, 40, 10, 80, 0, true}};
+  } steps[] = {
+      {-1, 0, 10, 0, 0, false},  {0, 0, 10, 0, 0, false},  {0.5, 40 * 0.15625, 10, 80 * 0.15625, 0, false},
+      {1, 20, 10, 40, 0, false}, {2, 40, 10, 80, 0, true}, {3, 40, 10, 80, 0, true},
+      {9, 40, 10, 80, 0, true}};
   for (const Step& st : steps) {
     const HandState h = s.at(st.t);
     const Euler e = to_euler(h.wrist_q);
@@ -122,7 +126,8 @@ TEST(Scenario, LoopsAndAddsBoundedTremor) {
   }
   EXPECT_GT(max_dev, 0.1);
   EXPECT_LT(max_dev, 0.51);
-  EXPECT_NEAR(to_euler(s.at(5.0).wrist_q).roll_rad * kRadToDeg, to_euler(s.at(1.0).wrist_q).roll_rad * kRadToDeg, 1.0);
+  EXPECT_NEAR(to_euler(s.at(5.0).wrist_q).roll_rad * kRadToDeg,
+              to_euler(s.at(1.0).wrist_q).roll_rad * kRadToDeg, 1.0);
 }
 
 }  // namespace

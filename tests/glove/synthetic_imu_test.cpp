@@ -184,8 +184,9 @@ TEST(SyntheticImu, SpikesAreRemovedByTheFirmwareMedianFilter) {
                       std::fabs(mag[1] - truth.mag_uT.y) > 5;
       filters[i].update(acc, gyr, mag);
       if (k < 2) continue;
-      filtered_outliers += std::fabs(acc[0] - truth.acc_g.x) > 0.1 || std::fabs(acc[2] - truth.acc_g.z) > 0.1 ||
-                           std::fabs(gyr[0]) > 5 || std::fabs(gyr[2]) > 5 || std::fabs(mag[1] - truth.mag_uT.y) > 5;
+      filtered_outliers += std::fabs(acc[0] - truth.acc_g.x) > 0.1 ||
+                           std::fabs(acc[2] - truth.acc_g.z) > 0.1 || std::fabs(gyr[0]) > 5 ||
+                           std::fabs(gyr[2]) > 5 || std::fabs(mag[1] - truth.mag_uT.y) > 5;
     }
   }
   EXPECT_GT(imu.state().spikes, 120u);
@@ -215,7 +216,7 @@ TEST(SyntheticImu, ScriptedMagneticDisturbanceAddsItsField) {
   const FunctionMotion flat([](double) { return HandState{}; });
   SyntheticImu imu(p, 1);
   EXPECT_NEAR(imu.sample(flat, 5.0)[0].mag_uT.x, 0.0, 1e-9);
-  EXPECT_NEAR(imu.sample(flat, 12.5)[0].mag_uT.x, 20.0, 1e-9);   // plateau
+  EXPECT_NEAR(imu.sample(flat, 12.5)[0].mag_uT.x, 20.0, 1e-9);  // plateau
   EXPECT_NEAR(imu.sample(flat, 16.0)[0].mag_uT.x, 0.0, 1e-9);
 
   ImuErrorParams random = ImuErrorParams::ideal();

@@ -15,7 +15,8 @@ using g2u::Vec3;
 
 // ---- gyro bias ----
 
-std::vector<ImuSample> still_window(std::size_t n, Vec3 bias, double gyro_noise, double acc_noise, unsigned seed) {
+std::vector<ImuSample> still_window(std::size_t n, Vec3 bias, double gyro_noise, double acc_noise,
+                                    unsigned seed) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> g(0.0, gyro_noise), a(0.0, acc_noise);
   std::vector<ImuSample> out(n);
@@ -45,9 +46,11 @@ TEST(GyroBiasSolver, RefusesWithReason) {
     const char* reason;
   };
   auto rotating = still_window(300, {0, 0, 0}, 0.1, 0.003, 2);
-  for (std::size_t i = 0; i < rotating.size(); ++i) rotating[i].gyr_deg_s.z += 20.0 * std::sin(0.05 * static_cast<double>(i));
+  for (std::size_t i = 0; i < rotating.size(); ++i)
+    rotating[i].gyr_deg_s.z += 20.0 * std::sin(0.05 * static_cast<double>(i));
   auto shaken = still_window(300, {0, 0, 0}, 0.1, 0.003, 3);  // 0.2 g at 0.8 Hz (100 Hz samples)
-  for (std::size_t i = 0; i < shaken.size(); ++i) shaken[i].acc_g.x += 0.2 * std::sin(0.05 * static_cast<double>(i));
+  for (std::size_t i = 0; i < shaken.size(); ++i)
+    shaken[i].acc_g.x += 0.2 * std::sin(0.05 * static_cast<double>(i));
   // A slow sway over 20 s: 1 deg/s peak (below the std-dev limit) but the hand turns 6.4 deg.
   auto swaying = still_window(2000, {0.5, 0, 0}, 0.1, 0.003, 7);
   for (std::size_t i = 0; i < swaying.size(); ++i)
@@ -155,10 +158,13 @@ template <class Keep>
 std::vector<Vec3> mag_samples(const MagTruth& t, std::size_t n, double noise_uT, unsigned seed, Keep keep) {
   // Invert the 3x3 soft iron (cofactors).
   const auto& m = t.soft;
-  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
-  const std::array<double, 9> inv{(m[4] * m[8] - m[5] * m[7]) / det, (m[2] * m[7] - m[1] * m[8]) / det, (m[1] * m[5] - m[2] * m[4]) / det,
-                                  (m[5] * m[6] - m[3] * m[8]) / det, (m[0] * m[8] - m[2] * m[6]) / det, (m[2] * m[3] - m[0] * m[5]) / det,
-                                  (m[3] * m[7] - m[4] * m[6]) / det, (m[1] * m[6] - m[0] * m[7]) / det, (m[0] * m[4] - m[1] * m[3]) / det};
+  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+                     m[2] * (m[3] * m[7] - m[4] * m[6]);
+  const std::array<double, 9> inv{(m[4] * m[8] - m[5] * m[7]) / det, (m[2] * m[7] - m[1] * m[8]) / det,
+                                  (m[1] * m[5] - m[2] * m[4]) / det, (m[5] * m[6] - m[3] * m[8]) / det,
+                                  (m[0] * m[8] - m[2] * m[6]) / det, (m[2] * m[3] - m[0] * m[5]) / det,
+                                  (m[3] * m[7] - m[4] * m[6]) / det, (m[1] * m[6] - m[0] * m[7]) / det,
+                                  (m[0] * m[4] - m[1] * m[3]) / det};
   std::mt19937 rng(seed);
   std::normal_distribution<double> gauss(0.0, 1.0), noise(0.0, noise_uT);
   std::vector<Vec3> out;
@@ -202,7 +208,8 @@ TEST(MagEllipsoidSolver, FieldFromFitKeepsVolume) {
   // Without the field given, soft = true soft / cbrt(det(true soft)), field = 48 * cbrt(det) ... so
   // |soft (raw - hard)| = field still holds with the fitted values; check the product directly.
   const auto& m = t.soft;
-  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) + m[2] * (m[3] * m[7] - m[4] * m[6]);
+  const double det = m[0] * (m[4] * m[8] - m[5] * m[7]) - m[1] * (m[3] * m[8] - m[5] * m[6]) +
+                     m[2] * (m[3] * m[7] - m[4] * m[6]);
   const double s = std::cbrt(det);
   EXPECT_NEAR(r.value.field_uT, t.field / s, 1e-6 * t.field);
   for (std::size_t i = 0; i < 9; ++i) EXPECT_NEAR(r.value.soft_iron[i], t.soft[i] / s, 1e-6);
@@ -221,7 +228,8 @@ TEST(MagEllipsoidSolver, RefusesPoorCoverageAndBadData) {
   p.min_eigen_ratio = 0.0;  // let it through to the coverage check
   const auto rc = g2u::solve_mag_ellipsoid(cap, p);
   EXPECT_EQ(rc.reason, "insufficient_coverage") << rc.detail;
-  EXPECT_EQ(g2u::solve_mag_ellipsoid(mag_samples(t, 50, 0.2, 15, [](Vec3) { return true; })).reason, "too_few_samples");
+  EXPECT_EQ(g2u::solve_mag_ellipsoid(mag_samples(t, 50, 0.2, 15, [](Vec3) { return true; })).reason,
+            "too_few_samples");
   auto with_inf = mag_samples(t, 300, 0.2, 16, [](Vec3) { return true; });
   with_inf[5].y = INFINITY;
   EXPECT_EQ(g2u::solve_mag_ellipsoid(with_inf).reason, "non_finite");

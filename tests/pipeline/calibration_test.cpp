@@ -53,7 +53,8 @@ TEST(Calibration, KnownMountingRotationMapsSensorAxesToHandAxes) {
   const ImuSample raw{{0.0, -0.3, 1.0}, {10.5, 0.0, 0.0}, {30.0, 0.0, -40.0}, true};
   const ImuSample out = g2u::apply(cal, raw);
   expect_vec_near(out.acc_g, {0.3, 0.0, 1.0}, 1e-12, "acc in hand frame");
-  expect_vec_near(out.gyr_deg_s, {0.0, 10.0, 0.0}, 1e-12, "gyr: bias removed in the sensor frame, then rotated");
+  expect_vec_near(out.gyr_deg_s, {0.0, 10.0, 0.0}, 1e-12,
+                  "gyr: bias removed in the sensor frame, then rotated");
   expect_vec_near(out.mag_uT, {0.0, 30.0, -40.0}, 1e-12, "mag in hand frame");
 }
 
@@ -101,7 +102,11 @@ TEST(Calibration, ValidateRejectsBadCalibrations) {
   const Case cases[] = {
       {"nan bias", [](ImuCalibration& c) { c.gyro_bias_deg_s.x = std::nan(""); }, "non-finite"},
       {"inf soft", [](ImuCalibration& c) { c.mag_soft_iron[4] = INFINITY; }, "non-finite"},
-      {"non-unit mounting", [](ImuCalibration& c) { c.mounting = {1, 1, 0, 0}; }, "unit"},
+      {"non-unit mounting",
+       [](ImuCalibration& c) {
+         c.mounting = {1, 1, 0, 0};
+       },
+       "unit"},
       {"zero scale", [](ImuCalibration& c) { c.acc_scale.y = 0.0; }, "acc_scale"},
       {"singular soft", [](ImuCalibration& c) { c.mag_soft_iron = {1, 2, 3, 2, 4, 6, 0, 0, 1}; }, "singular"},
   };

@@ -23,19 +23,30 @@ HandPose attitude(double forward, double right, double yaw_left, bool ref = true
 
 TEST(ControlMapping, ShapeHasDeadzoneExpoAndSaturation) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
-  struct Case { double angle; AxisShape axis; double out; };
+  struct Case {
+    double angle;
+    AxisShape axis;
+    double out;
+  };
   const Case cases[] = {
-      {0, {5, 30, 0.0}, 0},        {5, {5, 30, 0.0}, 0},           {-5, {5, 30, 0.0}, 0},
-      {17.5, {5, 30, 0.0}, 0.5},   {-17.5, {5, 30, 0.0}, -0.5},    {30, {5, 30, 0.0}, 1},
-      {80, {5, 30, 0.0}, 1},       {-80, {5, 30, 0.0}, -1},        {17.5, {5, 30, 1.0}, 0.125},
-      {17.5, {5, 30, 0.3}, 0.7 * 0.5 + 0.3 * 0.125},              {30, {5, 30, 0.3}, 1},
-      {nan, {5, 30, 0.3}, 0},      {10, {10, 10, 0.0}, 0},         {10.1, {10, 10, 0.0}, 1},
+      {0, {5, 30, 0.0}, 0},        {5, {5, 30, 0.0}, 0},
+      {-5, {5, 30, 0.0}, 0},       {17.5, {5, 30, 0.0}, 0.5},
+      {-17.5, {5, 30, 0.0}, -0.5}, {30, {5, 30, 0.0}, 1},
+      {80, {5, 30, 0.0}, 1},       {-80, {5, 30, 0.0}, -1},
+      {17.5, {5, 30, 1.0}, 0.125}, {17.5, {5, 30, 0.3}, 0.7 * 0.5 + 0.3 * 0.125},
+      {30, {5, 30, 0.3}, 1},       {nan, {5, 30, 0.3}, 0},
+      {10, {10, 10, 0.0}, 0},      {10.1, {10, 10, 0.0}, 1},
   };
   for (const Case& c : cases) EXPECT_NEAR(ControlMapping::shape(c.angle, c.axis), c.out, 1e-12) << c.angle;
 }
 
 TEST(ControlMapping, SignsFollowTheMappingSemantics) {
-  struct Case { const char* what; HandPose pose; double forward, right, yaw_rate; bool motion; };
+  struct Case {
+    const char* what;
+    HandPose pose;
+    double forward, right, yaw_rate;
+    bool motion;
+  };
   const Case cases[] = {
       {"fingertips down -> forward", attitude(30, 0, 0), 4, 0, 0, true},
       {"fingertips up -> backward", attitude(-30, 0, 0), -4, 0, 0, true},
@@ -73,7 +84,11 @@ TEST(ControlMapping, HorizontalSpeedNeverExceedsTheMaximum) {
 }
 
 TEST(ControlMapping, GestureEventsBecomeStepsAndGripperActions) {
-  struct Case { std::vector<GestureKind> kinds; double step; GripperAction gripper; };
+  struct Case {
+    std::vector<GestureKind> kinds;
+    double step;
+    GripperAction gripper;
+  };
   const Case cases[] = {{{}, 0, GripperAction::none},
                         {{GestureKind::altitude_up}, 0.5, GripperAction::none},
                         {{GestureKind::altitude_down}, -0.5, GripperAction::none},

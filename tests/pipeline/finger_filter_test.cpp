@@ -30,8 +30,10 @@ Quat tilted(double pitch_deg, double roll_deg, double yaw_deg) {
 }
 
 TEST(FingerFilter, AccFlexHasClosingPositiveForAnyHandTilt) {
-  struct Case { double pitch, roll, yaw, flex; };
-  const Case cases[] = {{0, 0, 0, 30},   {0, 0, 0, -10},  {25, 0, 40, 60}, {-30, 15, -90, 45},
+  struct Case {
+    double pitch, roll, yaw, flex;
+  };
+  const Case cases[] = {{0, 0, 0, 30},      {0, 0, 0, -10},  {25, 0, 40, 60}, {-30, 15, -90, 45},
                         {10, -40, 170, 90}, {60, 10, 0, 20}, {-70, 0, 0, 100}};
   GloveSynth synth(1, SynthNoise{0, 0, {}, 0.0});
   for (const Case& c : cases) {
@@ -47,7 +49,8 @@ TEST(FingerFilter, TiltedHandWithStraightFingersReadsZero) {
     FingerFilter ff;
     GloveSynth synth(2, SynthNoise{0.3, 0.01, {}, 0.03});
     std::array<FingerState, kFingerCount> out{};
-    for (int k = 0; k <= 300; ++k) out = ff.update(synth.frame(10'000u * k, pose(q, 0.0), test::kIndexMiddle));
+    for (int k = 0; k <= 300; ++k)
+      out = ff.update(synth.frame(10'000u * k, pose(q, 0.0), test::kIndexMiddle));
     EXPECT_TRUE(out[kIndex].present);
     EXPECT_FALSE(out[0].present);  // no thumb IMU
     EXPECT_NEAR(out[kIndex].flex_deg, 0.0, 0.5);
@@ -55,7 +58,11 @@ TEST(FingerFilter, TiltedHandWithStraightFingersReadsZero) {
   }
 }
 
-struct FlexionCase { double freq_hz; double rate_hz; double lever_m; };
+struct FlexionCase {
+  double freq_hz;
+  double rate_hz;
+  double lever_m;
+};
 
 class FingerFilterFlexion : public ::testing::TestWithParam<FlexionCase> {};
 
@@ -131,12 +138,20 @@ TEST(FingerFilter, DriftAtRestAfterStillWindowBiasRemoval) {
 TEST(FingerFilter, MissingFingerTimesOutAndReinitialisesOnReturn) {
   FingerFilter ff;
   GloveSynth synth(5);
-  for (std::uint64_t t = 0; t <= 1'000'000u; t += 10'000) ff.update(synth.frame(t, pose(Quat{}, 20.0), test::kIndexMiddle));
-  struct Step { std::uint64_t t_us; unsigned mask; bool index_present; };
+  for (std::uint64_t t = 0; t <= 1'000'000u; t += 10'000)
+    ff.update(synth.frame(t, pose(Quat{}, 20.0), test::kIndexMiddle));
+  struct Step {
+    std::uint64_t t_us;
+    unsigned mask;
+    bool index_present;
+  };
   // Index (last seen at 1.0 s) drops out while middle stays: present up to 200 ms, then not;
   // it comes back at 60 deg and is re-initialised there at once.
-  const Step steps[] = {{1'100'000, 1u << 2, true}, {1'200'000, 1u << 2, true}, {1'210'000, 1u << 2, false},
-                        {1'260'000, 1u << 2, false}, {1'270'000, test::kIndexMiddle, true}};
+  const Step steps[] = {{1'100'000, 1u << 2, true},
+                        {1'200'000, 1u << 2, true},
+                        {1'210'000, 1u << 2, false},
+                        {1'260'000, 1u << 2, false},
+                        {1'270'000, test::kIndexMiddle, true}};
   for (const Step& s : steps) {
     const double flex = s.mask == test::kIndexMiddle ? 60.0 : 20.0;
     const auto out = ff.update(synth.frame(s.t_us, pose(Quat{}, flex), s.mask));
@@ -153,7 +168,8 @@ TEST(FingerFilter, NonPositiveDtAndClockJumpsDoNotIntegrate) {
   FingerFilter ff;
   GloveSynth synth(6, SynthNoise{0, 0, {}, 0.0});
   std::uint64_t t = 1'000'000;
-  for (int k = 0; k < 100; ++k, t += 10'000) ff.update(synth.frame(t, pose(Quat{}, 10.0), test::kIndexMiddle));
+  for (int k = 0; k < 100; ++k, t += 10'000)
+    ff.update(synth.frame(t, pose(Quat{}, 10.0), test::kIndexMiddle));
   const double before = ff.state().fingers[kIndex].flex_deg;
   // Duplicate and reordered stamps carrying a huge rate: ignored.
   HandTruth spin = pose(Quat{}, 10.0);
@@ -207,10 +223,13 @@ TEST(FingerFilter, SaturatedGyroFallsBackToAccelerometer) {
 }
 
 TEST(FingerFilter, ClosureMapsCalibratedRange) {
-  struct Case { double flex, open, closed, closure; };
-  const Case cases[] = {{0, 0, 70, 0}, {35, 0, 70, 0.5}, {70, 0, 70, 1}, {90, 0, 70, 1}, {-5, 0, 70, 0},
-                        {20, 10, 60, 0.2}, {30, 30, 30, 0}};
-  for (const Case& c : cases) EXPECT_NEAR(FingerFilter::closure_of(c.flex, c.open, c.closed), c.closure, 1e-12);
+  struct Case {
+    double flex, open, closed, closure;
+  };
+  const Case cases[] = {{0, 0, 70, 0},  {35, 0, 70, 0.5},  {70, 0, 70, 1}, {90, 0, 70, 1},
+                        {-5, 0, 70, 0}, {20, 10, 60, 0.2}, {30, 30, 30, 0}};
+  for (const Case& c : cases)
+    EXPECT_NEAR(FingerFilter::closure_of(c.flex, c.open, c.closed), c.closure, 1e-12);
 }
 
 }  // namespace

@@ -87,11 +87,11 @@ TEST(FrameDecoder, OptionalFieldsDefaultAndUnknownFieldsAreIgnored) {
 TEST(FrameDecoder, AcceptsValuesAtTheLimits) {
   FrameDecoder dec;
   GloveFrame f;
-  const std::string s = frame_with(
-      R"("wrist":{"acc":[16,-16,16.0],"gyr":[2000,-2000,0],"mag":[4912,-4912,0]},)"
-      R"("thumb":{"acc":[0,0,1],"gyr":[0,0,0]},"ring":{"acc":[0,0,1],"gyr":[0,0,0]},)"
-      R"("little":{"acc":[1e0,-0.0,1E-3],"gyr":[0,0,0]})",
-      R"(,"bat_v":10,"btn":4294967295)");
+  const std::string s =
+      frame_with(R"("wrist":{"acc":[16,-16,16.0],"gyr":[2000,-2000,0],"mag":[4912,-4912,0]},)"
+                 R"("thumb":{"acc":[0,0,1],"gyr":[0,0,0]},"ring":{"acc":[0,0,1],"gyr":[0,0,0]},)"
+                 R"("little":{"acc":[1e0,-0.0,1E-3],"gyr":[0,0,0]})",
+                 R"(,"bat_v":10,"btn":4294967295)");
   ASSERT_EQ(dec.decode(s, f), RejectReason::none) << dec.last_detail();
   EXPECT_EQ(f.present_mask, 0b110011u);
   EXPECT_EQ(f.btn, 4294967295u);
@@ -109,16 +109,20 @@ struct RejectCase {
 std::vector<RejectCase> reject_cases() {
   const std::string w = kWrist;
   return {
-      {"oversized", frame_with(w, R"(,"pad":")" + std::string(1400, 'x') + "\""), RejectReason::oversized, "longer"},
+      {"oversized", frame_with(w, R"(,"pad":")" + std::string(1400, 'x') + "\""), RejectReason::oversized,
+       "longer"},
       {"empty", "", RejectReason::malformed_json, "empty"},
       {"truncated", frame_with(w).substr(0, 40), RejectReason::malformed_json, "frame"},
       {"trailing bytes", frame_with(w) + " {}", RejectReason::malformed_json, "trailing"},
       {"trailing garbage", frame_with(w) + "x", RejectReason::malformed_json, "frame"},
       {"bad syntax", R"({"v":1 "glove":"g"})", RejectReason::malformed_json, "frame"},
       {"not an object", "[1,2,3]", RejectReason::wrong_type, "expected an object"},
-      {"version 2", R"({"v":2,"glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_version, "v"},
-      {"version negative", R"({"v":-1,"glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_version, "v"},
-      {"version string", R"({"v":"1","glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_type, "v"},
+      {"version 2", R"({"v":2,"glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_version,
+       "v"},
+      {"version negative", R"({"v":-1,"glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::wrong_version, "v"},
+      {"version string", R"({"v":"1","glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::wrong_type, "v"},
       {"no v", R"({"glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::missing_field, "v"},
       {"no seq", R"({"v":1,"glove":"g","t_us":1,"imu":{)" + w + "}}", RejectReason::missing_field, "seq"},
       {"no t_us", R"({"v":1,"glove":"g","seq":1,"imu":{)" + w + "}}", RejectReason::missing_field, "t_us"},
@@ -126,45 +130,75 @@ std::vector<RejectCase> reject_cases() {
       {"no imu", R"({"v":1,"glove":"g","seq":1,"t_us":1})", RejectReason::missing_field, "imu"},
       {"no gyr", frame_with(R"("wrist":{"acc":[0,0,1]})"), RejectReason::missing_field, "imu.wrist.gyr"},
       {"no acc", frame_with(R"("wrist":{"gyr":[0,0,1]})"), RejectReason::missing_field, "imu.wrist.acc"},
-      {"seq string", R"({"v":1,"glove":"g","seq":"1","t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_type, "seq"},
-      {"seq fraction", R"({"v":1,"glove":"g","seq":1.5,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_type, "seq"},
-      {"glove number", R"({"v":1,"glove":7,"seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_type, "glove"},
+      {"seq string", R"({"v":1,"glove":"g","seq":"1","t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_type,
+       "seq"},
+      {"seq fraction", R"({"v":1,"glove":"g","seq":1.5,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::wrong_type, "seq"},
+      {"glove number", R"({"v":1,"glove":7,"seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::wrong_type,
+       "glove"},
       {"imu array", R"({"v":1,"glove":"g","seq":1,"t_us":1,"imu":[]})", RejectReason::wrong_type, "imu"},
       {"wrist not object", frame_with(R"("wrist":[0,0,1])"), RejectReason::wrong_type, "imu.wrist"},
-      {"acc not array", frame_with(R"("wrist":{"acc":1,"gyr":[0,0,0]})"), RejectReason::wrong_type, "imu.wrist.acc"},
-      {"acc element string", frame_with(R"("wrist":{"acc":[0,"0",1],"gyr":[0,0,0]})"), RejectReason::wrong_type, "imu.wrist.acc"},
-      {"mag null", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":null})"), RejectReason::wrong_type, "imu.wrist.mag"},
+      {"acc not array", frame_with(R"("wrist":{"acc":1,"gyr":[0,0,0]})"), RejectReason::wrong_type,
+       "imu.wrist.acc"},
+      {"acc element string", frame_with(R"("wrist":{"acc":[0,"0",1],"gyr":[0,0,0]})"),
+       RejectReason::wrong_type, "imu.wrist.acc"},
+      {"mag null", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":null})"),
+       RejectReason::wrong_type, "imu.wrist.mag"},
       {"bat_v string", frame_with(w, R"(,"bat_v":"3.9")"), RejectReason::wrong_type, "bat_v"},
       {"btn bool", frame_with(w, R"(,"btn":true)"), RejectReason::wrong_type, "btn"},
-      {"no wrist", frame_with(R"("index":{"acc":[0,0,1],"gyr":[0,0,0]})"), RejectReason::missing_wrist, "wrist"},
+      {"no wrist", frame_with(R"("index":{"acc":[0,0,1],"gyr":[0,0,0]})"), RejectReason::missing_wrist,
+       "wrist"},
       {"empty imu", frame_with(""), RejectReason::missing_wrist, "wrist"},
-      {"unknown imu", frame_with(w + R"(,"pinky":{"acc":[0,0,1],"gyr":[0,0,0]})"), RejectReason::unknown_imu, "pinky"},
-      {"acc 2 numbers", frame_with(R"("wrist":{"acc":[0,1],"gyr":[0,0,0]})"), RejectReason::wrong_array_length, "imu.wrist.acc: expected 3 numbers"},
-      {"gyr 4 numbers", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0,0]})"), RejectReason::wrong_array_length, "imu.wrist.gyr"},
-      {"mag empty", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":[]})"), RejectReason::wrong_array_length, "imu.wrist.mag"},
-      {"finger acc 2", frame_with(w + R"(,"index":{"acc":[0,1],"gyr":[0,0,0]})"), RejectReason::wrong_array_length, "imu.index.acc: expected 3 numbers"},
-      {"acc overflow", frame_with(R"("wrist":{"acc":[0,0,1e400],"gyr":[0,0,0]})"), RejectReason::non_finite, "imu.wrist.acc"},
-      {"gyr nan", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[nan,0,0]})"), RejectReason::non_finite, "imu.wrist.gyr"},
-      {"gyr -inf", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,-inf,0]})"), RejectReason::non_finite, "imu.wrist.gyr"},
-      {"mag Infinity", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":[Infinity,0,0]})"), RejectReason::non_finite, "mag"},
+      {"unknown imu", frame_with(w + R"(,"pinky":{"acc":[0,0,1],"gyr":[0,0,0]})"), RejectReason::unknown_imu,
+       "pinky"},
+      {"acc 2 numbers", frame_with(R"("wrist":{"acc":[0,1],"gyr":[0,0,0]})"),
+       RejectReason::wrong_array_length, "imu.wrist.acc: expected 3 numbers"},
+      {"gyr 4 numbers", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0,0]})"),
+       RejectReason::wrong_array_length, "imu.wrist.gyr"},
+      {"mag empty", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":[]})"),
+       RejectReason::wrong_array_length, "imu.wrist.mag"},
+      {"finger acc 2", frame_with(w + R"(,"index":{"acc":[0,1],"gyr":[0,0,0]})"),
+       RejectReason::wrong_array_length, "imu.index.acc: expected 3 numbers"},
+      {"acc overflow", frame_with(R"("wrist":{"acc":[0,0,1e400],"gyr":[0,0,0]})"), RejectReason::non_finite,
+       "imu.wrist.acc"},
+      {"gyr nan", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[nan,0,0]})"), RejectReason::non_finite,
+       "imu.wrist.gyr"},
+      {"gyr -inf", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,-inf,0]})"), RejectReason::non_finite,
+       "imu.wrist.gyr"},
+      {"mag Infinity", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":[Infinity,0,0]})"),
+       RejectReason::non_finite, "mag"},
       {"bat_v NaN", frame_with(w, R"(,"bat_v":NaN)"), RejectReason::non_finite, "bat_v"},
-      {"acc 16.001", frame_with(R"("wrist":{"acc":[0,0,16.001],"gyr":[0,0,0]})"), RejectReason::out_of_range, "imu.wrist.acc"},
-      {"acc -17", frame_with(R"("wrist":{"acc":[-17,0,1],"gyr":[0,0,0]})"), RejectReason::out_of_range, "imu.wrist.acc"},
-      {"gyr 2000.5", frame_with(w + R"(,"ring":{"acc":[0,0,1],"gyr":[0,2000.5,0]})"), RejectReason::out_of_range, "imu.ring.gyr"},
-      {"mag 5000", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":[0,0,-5000]})"), RejectReason::out_of_range, "imu.wrist.mag"},
-      {"seq 2^32", R"({"v":1,"glove":"g","seq":4294967296,"t_us":1,"imu":{)" + w + "}}", RejectReason::out_of_range, "seq"},
-      {"seq negative", R"({"v":1,"glove":"g","seq":-1,"t_us":1,"imu":{)" + w + "}}", RejectReason::out_of_range, "seq"},
-      {"t_us 2^64", R"({"v":1,"glove":"g","seq":1,"t_us":18446744073709551616,"imu":{)" + w + "}}", RejectReason::out_of_range, "t_us"},
+      {"acc 16.001", frame_with(R"("wrist":{"acc":[0,0,16.001],"gyr":[0,0,0]})"), RejectReason::out_of_range,
+       "imu.wrist.acc"},
+      {"acc -17", frame_with(R"("wrist":{"acc":[-17,0,1],"gyr":[0,0,0]})"), RejectReason::out_of_range,
+       "imu.wrist.acc"},
+      {"gyr 2000.5", frame_with(w + R"(,"ring":{"acc":[0,0,1],"gyr":[0,2000.5,0]})"),
+       RejectReason::out_of_range, "imu.ring.gyr"},
+      {"mag 5000", frame_with(R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0],"mag":[0,0,-5000]})"),
+       RejectReason::out_of_range, "imu.wrist.mag"},
+      {"seq 2^32", R"({"v":1,"glove":"g","seq":4294967296,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::out_of_range, "seq"},
+      {"seq negative", R"({"v":1,"glove":"g","seq":-1,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::out_of_range, "seq"},
+      {"t_us 2^64", R"({"v":1,"glove":"g","seq":1,"t_us":18446744073709551616,"imu":{)" + w + "}}",
+       RejectReason::out_of_range, "t_us"},
       {"btn 2^32", frame_with(w, R"(,"btn":4294967296)"), RejectReason::out_of_range, "btn"},
       {"bat_v negative", frame_with(w, R"(,"bat_v":-0.1)"), RejectReason::out_of_range, "bat_v"},
       {"bat_v 12", frame_with(w, R"(,"bat_v":12)"), RejectReason::out_of_range, "bat_v"},
-      {"duplicate seq", R"({"v":1,"glove":"g","seq":1,"seq":2,"t_us":1,"imu":{)" + w + "}}", RejectReason::duplicate_field, "seq"},
+      {"duplicate seq", R"({"v":1,"glove":"g","seq":1,"seq":2,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::duplicate_field, "seq"},
       {"duplicate wrist", frame_with(w + "," + w), RejectReason::duplicate_field, "imu.wrist"},
-      {"duplicate acc", frame_with(R"("wrist":{"acc":[0,0,1],"acc":[0,0,1],"gyr":[0,0,0]})"), RejectReason::duplicate_field, "imu.wrist.acc"},
-      {"glove empty", R"({"v":1,"glove":"","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::bad_glove_id, "glove"},
-      {"glove space", R"({"v":1,"glove":"G 1","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::bad_glove_id, "glove"},
-      {"glove escape", R"({"v":1,"glove":"G\u0000","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::bad_glove_id, "glove"},
-      {"glove too long", R"({"v":1,"glove":")" + std::string(33, 'g') + R"(","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::bad_glove_id, "glove"},
+      {"duplicate acc", frame_with(R"("wrist":{"acc":[0,0,1],"acc":[0,0,1],"gyr":[0,0,0]})"),
+       RejectReason::duplicate_field, "imu.wrist.acc"},
+      {"glove empty", R"({"v":1,"glove":"","seq":1,"t_us":1,"imu":{)" + w + "}}", RejectReason::bad_glove_id,
+       "glove"},
+      {"glove space", R"({"v":1,"glove":"G 1","seq":1,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::bad_glove_id, "glove"},
+      {"glove escape", R"({"v":1,"glove":"G\u0000","seq":1,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::bad_glove_id, "glove"},
+      {"glove too long",
+       R"({"v":1,"glove":")" + std::string(33, 'g') + R"(","seq":1,"t_us":1,"imu":{)" + w + "}}",
+       RejectReason::bad_glove_id, "glove"},
   };
 }
 
@@ -198,7 +232,8 @@ TEST(FrameDecoder, CustomLimits) {
   lim.max_datagram_bytes = 100;
   FrameDecoder dec(lim);
   GloveFrame f;
-  EXPECT_EQ(dec.decode(frame_with(R"("wrist":{"acc":[0,0,8.5],"gyr":[0,0,0]})"), f), RejectReason::out_of_range);
+  EXPECT_EQ(dec.decode(frame_with(R"("wrist":{"acc":[0,0,8.5],"gyr":[0,0,0]})"), f),
+            RejectReason::out_of_range);
   EXPECT_EQ(dec.decode(frame_with(R"("wrist":{"acc":[0,0,8],"gyr":[0,0,0]})"), f), RejectReason::none);
   EXPECT_EQ(dec.decode(kDesignExample, f), RejectReason::oversized);
 }
@@ -236,7 +271,8 @@ void expect_frame_sane(const GloveFrame& f, const g2u::DecoderLimits& lim) {
     const auto& s = f.imu[static_cast<std::size_t>(i)];
     ASSERT_TRUE(g2u::is_finite(s.acc_g) && g2u::is_finite(s.gyr_deg_s) && g2u::is_finite(s.mag_uT));
     for (double v : {s.acc_g.x, s.acc_g.y, s.acc_g.z}) ASSERT_LE(std::fabs(v), lim.max_abs_acc_g);
-    for (double v : {s.gyr_deg_s.x, s.gyr_deg_s.y, s.gyr_deg_s.z}) ASSERT_LE(std::fabs(v), lim.max_abs_gyr_deg_s);
+    for (double v : {s.gyr_deg_s.x, s.gyr_deg_s.y, s.gyr_deg_s.z})
+      ASSERT_LE(std::fabs(v), lim.max_abs_gyr_deg_s);
     for (double v : {s.mag_uT.x, s.mag_uT.y, s.mag_uT.z}) ASSERT_LE(std::fabs(v), lim.max_abs_mag_uT);
   }
   ASSERT_TRUE(std::isnan(f.bat_v) || (f.bat_v >= 0.0 && f.bat_v <= lim.max_bat_v));
@@ -279,10 +315,18 @@ TEST(FrameDecoder, FuzzMutationsOfAValidFrameNeverEmitGarbage) {
       std::uniform_int_distribution<std::size_t> pos(0, s.size() - 1);
       const std::size_t p = pos(rng);
       switch (op(rng)) {
-        case 0: s[p] = alphabet[pick(rng)]; break;                      // replace
-        case 1: s.insert(p, 1, alphabet[pick(rng)]); break;             // insert
-        case 2: s.erase(p, 1); break;                                   // delete
-        default: s.insert(p, s.substr(p, std::min<std::size_t>(8, s.size() - p))); break;  // repeat
+        case 0:
+          s[p] = alphabet[pick(rng)];
+          break;  // replace
+        case 1:
+          s.insert(p, 1, alphabet[pick(rng)]);
+          break;  // insert
+        case 2:
+          s.erase(p, 1);
+          break;  // delete
+        default:
+          s.insert(p, s.substr(p, std::min<std::size_t>(8, s.size() - p)));
+          break;  // repeat
       }
     }
     GloveFrame f;

@@ -26,11 +26,27 @@ struct Script {
   double now() const { return keys.back().first; }
   void to(double dt_s, double closure) { keys.emplace_back(now() + dt_s, closure); }
   void rest(double s) { to(s, 0.05); }
-  void flick() { to(0.05, 0.85); to(0.1, 0.85); to(0.05, 0.05); }
-  void up() { flick(); expected.push_back(GestureKind::altitude_up); rest(1.2); }
-  void down() { flick(); rest(0.15); flick(); expected.push_back(GestureKind::altitude_down); rest(1.2); }
+  void flick() {
+    to(0.05, 0.85);
+    to(0.1, 0.85);
+    to(0.05, 0.05);
+  }
+  void up() {
+    flick();
+    expected.push_back(GestureKind::altitude_up);
+    rest(1.2);
+  }
+  void down() {
+    flick();
+    rest(0.15);
+    flick();
+    expected.push_back(GestureKind::altitude_down);
+    rest(1.2);
+  }
   void grip(double hold_s = 1.5) {
-    to(0.15, 0.9); to(hold_s, 0.9); to(0.15, 0.05);
+    to(0.15, 0.9);
+    to(hold_s, 0.9);
+    to(0.15, 0.05);
     expected.push_back(GestureKind::gripper_close);
     expected.push_back(GestureKind::gripper_open);
     rest(1.2);
@@ -49,16 +65,19 @@ struct Script {
 
 /// Sensor-like disturbances added to the scripted closure (closure units; 70 deg = 1).
 struct Disturbance {
-  double noise_sigma = 0.0;     ///< white noise
-  double tremor_amp = 0.0;      ///< 8-12 Hz oscillation amplitude
-  double spike_prob = 0.0;      ///< per sample per finger: a one-sample jump to 0 or 1
+  double noise_sigma = 0.0;  ///< white noise
+  double tremor_amp = 0.0;   ///< 8-12 Hz oscillation amplitude
+  double spike_prob = 0.0;   ///< per sample per finger: a one-sample jump to 0 or 1
 };
 
 class FingerSignal {
  public:
   FingerSignal(std::uint64_t seed, Disturbance d) : rng_(seed), d_(d) {
     std::uniform_real_distribution<double> hz(8.0, 12.0), ph(0.0, 2 * kPi);
-    for (int f = 0; f < 2; ++f) { tremor_hz_[f] = hz(rng_); tremor_ph_[f] = ph(rng_); }
+    for (int f = 0; f < 2; ++f) {
+      tremor_hz_[f] = hz(rng_);
+      tremor_ph_[f] = ph(rng_);
+    }
   }
   double sample(int f, double t_s, double clean) {
     double c = clean + d_.tremor_amp * std::sin(2 * kPi * tremor_hz_[f] * t_s + tremor_ph_[f]);
@@ -116,7 +135,10 @@ std::vector<GestureKind> kinds_of(const std::vector<GestureEvent>& events) {
 }
 
 TEST(Gestures, EachIntendedGestureExactlyOnceWithNoiseTremorAndSpikes) {
-  struct Case { const char* what; Disturbance d; };
+  struct Case {
+    const char* what;
+    Disturbance d;
+  };
   const Case cases[] = {{"clean", {0, 0, 0}},
                         {"noise", {0.03, 0, 0}},
                         {"tremor 8-12 Hz", {0.0, 0.04, 0}},
@@ -129,9 +151,15 @@ TEST(Gestures, EachIntendedGestureExactlyOnceWithNoiseTremorAndSpikes) {
       std::mt19937_64 pick(seed);
       for (int k = 0; k < 24; ++k) {
         switch (pick() % 3) {
-          case 0: s.up(); break;
-          case 1: s.down(); break;
-          default: s.grip(0.8 + 0.1 * static_cast<double>(pick() % 10)); break;
+          case 0:
+            s.up();
+            break;
+          case 1:
+            s.down();
+            break;
+          default:
+            s.grip(0.8 + 0.1 * static_cast<double>(pick() % 10));
+            break;
         }
       }
       const auto events = run(s, c.d, seed * 7);
@@ -141,10 +169,16 @@ TEST(Gestures, EachIntendedGestureExactlyOnceWithNoiseTremorAndSpikes) {
 }
 
 TEST(Gestures, TimingOfSingleDoubleAndGrip) {
-  struct Case { const char* what; void (Script::*make)(); GestureKind first; double min_s, max_s; };
+  struct Case {
+    const char* what;
+    void (Script::*make)();
+    GestureKind first;
+    double min_s, max_s;
+  };
   // Script starts with 1 s rest; the gesture starts there. Latency bounds from the parameters.
   const Case cases[] = {
-      {"single flick: up after the double window", &Script::up, GestureKind::altitude_up, 1.2 + 0.4, 1.2 + 0.5},
+      {"single flick: up after the double window", &Script::up, GestureKind::altitude_up, 1.2 + 0.4,
+       1.2 + 0.5},
       {"double flick: down when the second reopens", &Script::down, GestureKind::altitude_down, 1.55, 1.65},
   };
   for (const Case& c : cases) {
@@ -169,26 +203,50 @@ TEST(Gestures, TimingOfSingleDoubleAndGrip) {
 }
 
 TEST(Gestures, AmbiguousClosuresGiveNothingOrOnlyTheGrip) {
-  struct Case { const char* what; Script s; std::vector<GestureKind> expected; };
+  struct Case {
+    const char* what;
+    Script s;
+    std::vector<GestureKind> expected;
+  };
   std::vector<Case> cases;
   {
     Script s;  // closed about 500 ms: too long for a flick, too short for a grip
-    s.rest(1.0); s.to(0.05, 0.85); s.to(0.4, 0.85); s.to(0.05, 0.05); s.rest(1.5);
+    s.rest(1.0);
+    s.to(0.05, 0.85);
+    s.to(0.4, 0.85);
+    s.to(0.05, 0.05);
+    s.rest(1.5);
     cases.push_back({"half-second closure", s, {}});
   }
   {
     Script s;  // a partial closure to 0.5: never reaches the flick or grip levels
-    s.rest(1.0); s.to(0.1, 0.5); s.to(0.1, 0.5); s.to(0.1, 0.05); s.rest(1.5);
+    s.rest(1.0);
+    s.to(0.1, 0.5);
+    s.to(0.1, 0.5);
+    s.to(0.1, 0.05);
+    s.rest(1.5);
     cases.push_back({"partial closure", s, {}});
   }
   {
     Script s;  // a flick followed at once by a grip: the pending flick is dropped, the grip counts
-    s.rest(1.0); s.flick(); s.rest(0.15); s.to(0.1, 0.9); s.to(1.0, 0.9); s.to(0.1, 0.05); s.rest(1.5);
+    s.rest(1.0);
+    s.flick();
+    s.rest(0.15);
+    s.to(0.1, 0.9);
+    s.to(1.0, 0.9);
+    s.to(0.1, 0.05);
+    s.rest(1.5);
     cases.push_back({"flick then grip", s, {GestureKind::gripper_close, GestureKind::gripper_open}});
   }
   {
     Script s;  // a quick flick with no rest before it (right after reopening from a grip)
-    s.rest(1.0); s.to(0.1, 0.9); s.to(1.0, 0.9); s.to(0.1, 0.05); s.rest(0.1); s.flick(); s.rest(1.5);
+    s.rest(1.0);
+    s.to(0.1, 0.9);
+    s.to(1.0, 0.9);
+    s.to(0.1, 0.05);
+    s.rest(0.1);
+    s.flick();
+    s.rest(1.5);
     cases.push_back({"flick without rest", s, {GestureKind::gripper_close, GestureKind::gripper_open}});
   }
   for (const Case& c : cases) EXPECT_EQ(names(kinds_of(run(c.s, {}, 3))), names(c.expected)) << c.what;
@@ -231,15 +289,18 @@ TEST(Gestures, TenMinutesOfFingerWiggleGiveNoEvent) {
   std::mt19937_64 rng(11);
   std::uniform_real_distribution<double> hz(0.2, 2.0), ph(0, 2 * kPi);
   double f[2][3], p[2][3];
-  for (auto& row : f) for (double& v : row) v = hz(rng);
-  for (auto& row : p) for (double& v : row) v = ph(rng);
+  for (auto& row : f)
+    for (double& v : row) v = hz(rng);
+  for (auto& row : p)
+    for (double& v : row) v = ph(rng);
   FingerSignal sig(12, {0.02, 0.04, 0.002});
   int events = 0;
   for (std::uint64_t t = 0; t < 600'000'000u; t += kDtUs) {
     const double ts = static_cast<double>(t) * 1e-6;
     double c[2];
     for (int k = 0; k < 2; ++k) {
-      const double w = std::sin(2 * kPi * f[k][0] * ts + p[k][0]) + 0.6 * std::sin(2 * kPi * f[k][1] * ts + p[k][1]) +
+      const double w = std::sin(2 * kPi * f[k][0] * ts + p[k][0]) +
+                       0.6 * std::sin(2 * kPi * f[k][1] * ts + p[k][1]) +
                        0.4 * std::sin(2 * kPi * f[k][2] * ts + p[k][2]);
       c[k] = sig.sample(k, ts, (10.0 + 15.0 * w / 2.0) / 70.0);  // 10 +- 15 deg
     }
@@ -258,7 +319,10 @@ TEST(Gestures, TenMinutesThroughFilterAndReferencePoseGiveNoEvent) {
   std::mt19937_64 rng(22);
   std::uniform_real_distribution<double> hz(0.2, 1.5), ph(0, 2 * kPi);
   double f[5], p[5];
-  for (int k = 0; k < 5; ++k) { f[k] = hz(rng); p[k] = ph(rng); }
+  for (int k = 0; k < 5; ++k) {
+    f[k] = hz(rng);
+    p[k] = ph(rng);
+  }
   int events = 0, locked = 0;
   for (std::uint64_t t = 0; t < 600'000'000u; t += kDtUs) {
     const double ts = static_cast<double>(t) * 1e-6;
@@ -284,7 +348,7 @@ TEST(Gestures, TenMinutesThroughFilterAndReferencePoseGiveNoEvent) {
     events += static_cast<int>(g.update(pose).count);
   }
   EXPECT_EQ(events, 0);
-  EXPECT_GT(locked, 10'000);  // the wrist did command motion
+  EXPECT_GT(locked, 10'000);           // the wrist did command motion
   EXPECT_LT(locked, 60'000 - 10'000);  // and the fingers were free a good part of the time
 }
 

@@ -21,7 +21,9 @@ constexpr std::uint64_t kDtUs = 10'000;
 constexpr std::uint64_t kEndUs = 16'000'000;
 
 /// Raised-cosine bump: 0 before t0, up over rise_s, held hold_s, down over fall_s; value and rate.
-struct Bump { double t0, rise, hold, fall, amp; };
+struct Bump {
+  double t0, rise, hold, fall, amp;
+};
 void bump(const Bump& b, double t, double& v, double& rate) {
   const double t1 = b.t0 + b.rise, t2 = t1 + b.hold, t3 = t2 + b.fall;
   if (t <= b.t0 || t >= t3) return;
@@ -41,9 +43,9 @@ void bump(const Bump& b, double t, double& v, double& rate) {
 test::HandTruth truth_at(double t) {
   test::HandTruth h;
   double pitch = 0, roll = 0, yaw = 0, r = 0;
-  bump({2.0, 0.5, 1.5, 0.5, 20.0}, t, pitch, r);   // fingertips down: forward
-  bump({11.0, 0.5, 1.0, 0.5, 25.0}, t, roll, r);   // right side down: right
-  bump({13.5, 0.5, 1.0, 0.5, 30.0}, t, yaw, r);    // counter-clockwise: yaw left
+  bump({2.0, 0.5, 1.5, 0.5, 20.0}, t, pitch, r);  // fingertips down: forward
+  bump({11.0, 0.5, 1.0, 0.5, 25.0}, t, roll, r);  // right side down: right
+  bump({13.5, 0.5, 1.0, 0.5, 30.0}, t, yaw, r);   // counter-clockwise: yaw left
   h.wrist_q = from_euler({roll * kDegToRad, pitch * kDegToRad, (yaw + 35.0) * kDegToRad});
   for (int f : {1, 2}) {
     double flex = 5.0, rate = 0.0;
@@ -121,7 +123,8 @@ struct Chain {
     put(log, pose.tilt_forward_deg), put(log, pose.tilt_right_deg), put(log, pose.yaw_left_deg);
     put(log, pose.finger_lock), put(log, ev.count);
     put(log, out.command.forward_m_s), put(log, out.command.right_m_s), put(log, out.command.down_m_s);
-    put(log, out.command.yaw_rate_deg_s), put(log, out.command.altitude_target_m), put(log, out.command.gripper);
+    put(log, out.command.yaw_rate_deg_s), put(log, out.command.altitude_target_m),
+        put(log, out.command.gripper);
     put(log, hd.cue.level), put(log, hd.cue.intensity), put(log, hd.send);
   }
 };
@@ -144,10 +147,10 @@ TEST(HandChain, ScriptedSessionDoesWhatTheHandSays) {
     const double u = (deg - dz) / (fs - dz);
     return 0.7 * u + 0.3 * u * u * u;
   };
-  EXPECT_NEAR(c.max_forward, 4.0 * shaped(20, 5, 30), 0.03);       // 20 deg forward tilt
-  EXPECT_NEAR(c.max_right, 4.0 * shaped(25, 5, 30), 0.03);         // 25 deg right tilt
-  EXPECT_NEAR(c.min_yaw_rate, -45.0 * shaped(30, 8, 45), 0.2);     // counter-clockwise -> yaw left
-  EXPECT_NEAR(c.max_climb, 0.5, 0.02);                             // the altitude step of 0.5 m
+  EXPECT_NEAR(c.max_forward, 4.0 * shaped(20, 5, 30), 0.03);    // 20 deg forward tilt
+  EXPECT_NEAR(c.max_right, 4.0 * shaped(25, 5, 30), 0.03);      // 25 deg right tilt
+  EXPECT_NEAR(c.min_yaw_rate, -45.0 * shaped(30, 8, 45), 0.2);  // counter-clockwise -> yaw left
+  EXPECT_NEAR(c.max_climb, 0.5, 0.02);                          // the altitude step of 0.5 m
   EXPECT_EQ(c.max_haptic, 2);  // 1.94 m/s forward passes 1.5, 2.85 m/s right passes 2.5
   EXPECT_NEAR(c.tel.altitude_m(), 2.5, 0.05);
 }
@@ -181,7 +184,8 @@ TEST(HandChain, StateSnapshotResumesBitIdentically) {
   Chain cold;
   cold.synth = whole.synth;
   const auto tail_cold = run_session(7'000'000, kEndUs, cold);
-  EXPECT_NE(std::memcmp(tail_whole.data(), tail_cold.data(), std::min(tail_whole.size(), tail_cold.size())), 0);
+  EXPECT_NE(std::memcmp(tail_whole.data(), tail_cold.data(), std::min(tail_whole.size(), tail_cold.size())),
+            0);
 }
 
 }  // namespace

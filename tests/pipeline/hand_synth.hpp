@@ -11,12 +11,12 @@ namespace g2u::test {
 
 /// Ground truth of the hand at one instant.
 struct HandTruth {
-  Quat wrist_q;                         ///< hand-to-earth (ENU)
-  Vec3 wrist_rate_deg_s;                ///< hand frame
-  std::array<double, kFingerCount> flex_deg{};      ///< + closing, about hand +y
+  Quat wrist_q;                                 ///< hand-to-earth (ENU)
+  Vec3 wrist_rate_deg_s;                        ///< hand frame
+  std::array<double, kFingerCount> flex_deg{};  ///< + closing, about hand +y
   std::array<double, kFingerCount> flex_rate_deg_s{};
   std::array<double, kFingerCount> flex_acc_deg_s2{};
-  Vec3 lin_acc_hand_g;                  ///< linear acceleration of the hand, hand frame (all IMUs)
+  Vec3 lin_acc_hand_g;  ///< linear acceleration of the hand, hand frame (all IMUs)
 };
 
 /// Sensor imperfections of the synthetic glove.
@@ -24,7 +24,7 @@ struct SynthNoise {
   double gyro_sigma_deg_s = 0.0;
   double acc_sigma_g = 0.0;
   std::array<Vec3, kImuCount> gyro_bias_deg_s{};
-  double lever_m = 0.03;  ///< finger IMU distance from the knuckle (adds tangential/centripetal acc)
+  double lever_m = 0.03;   ///< finger IMU distance from the knuckle (adds tangential/centripetal acc)
   bool wrist_mag = false;  ///< the wrist IMU carries a magnetometer reading of field_enu_uT
   Vec3 field_enu_uT{0.0, 19.0, -45.0};
   double mag_sigma_uT = 0.0;
@@ -44,8 +44,9 @@ class GloveSynth {
     f.imu[0].gyr_deg_s = h.wrist_rate_deg_s + noise_.gyro_bias_deg_s[0] + gyro_noise();
     if (noise_.wrist_mag) {
       f.imu[0].has_mag = true;
-      f.imu[0].mag_uT = rotate(conj(h.wrist_q), noise_.field_enu_uT) +
-                        Vec3{gauss(noise_.mag_sigma_uT), gauss(noise_.mag_sigma_uT), gauss(noise_.mag_sigma_uT)};
+      f.imu[0].mag_uT =
+          rotate(conj(h.wrist_q), noise_.field_enu_uT) +
+          Vec3{gauss(noise_.mag_sigma_uT), gauss(noise_.mag_sigma_uT), gauss(noise_.mag_sigma_uT)};
     }
     f.present_mask = 1u;
     for (int i = 0; i < kFingerCount; ++i) {
@@ -69,8 +70,12 @@ class GloveSynth {
   }
 
  private:
-  Vec3 gyro_noise() { return {gauss(noise_.gyro_sigma_deg_s), gauss(noise_.gyro_sigma_deg_s), gauss(noise_.gyro_sigma_deg_s)}; }
-  Vec3 acc_noise() { return {gauss(noise_.acc_sigma_g), gauss(noise_.acc_sigma_g), gauss(noise_.acc_sigma_g)}; }
+  Vec3 gyro_noise() {
+    return {gauss(noise_.gyro_sigma_deg_s), gauss(noise_.gyro_sigma_deg_s), gauss(noise_.gyro_sigma_deg_s)};
+  }
+  Vec3 acc_noise() {
+    return {gauss(noise_.acc_sigma_g), gauss(noise_.acc_sigma_g), gauss(noise_.acc_sigma_g)};
+  }
   double gauss(double sigma) {
     if (sigma <= 0.0) return 0.0;
     return sigma * normal_(rng_);

@@ -24,7 +24,10 @@ Telemetry at_speed(TimeUs now_us, double speed_m_s) {
 
 TEST(HapticPolicy, LevelsRiseAtEachThresholdAndFallWithHysteresis) {
   HapticPolicy hp;
-  struct Change { double speed; int level; };
+  struct Change {
+    double speed;
+    int level;
+  };
   std::vector<Change> changes;
   int level = 0;
   TimeUs now = 0;
@@ -34,8 +37,8 @@ TEST(HapticPolicy, LevelsRiseAtEachThresholdAndFallWithHysteresis) {
     level = d.speed_level;
     now += 50 * kMs;  // slow ramp: the minimum on-time never holds a level here
   };
-  for (int k = 0; k <= 400; ++k) feed(0.01 * k);   // 0 -> 4 m/s
-  for (int k = 400; k >= 0; --k) feed(0.01 * k);   // 4 -> 0 m/s
+  for (int k = 0; k <= 400; ++k) feed(0.01 * k);  // 0 -> 4 m/s
+  for (int k = 400; k >= 0; --k) feed(0.01 * k);  // 4 -> 0 m/s
   const Change expected[] = {{1.50, 1}, {2.50, 2}, {3.50, 3}, {3.29, 2}, {2.29, 1}, {1.29, 0}};
   ASSERT_EQ(changes.size(), std::size(expected));
   for (std::size_t i = 0; i < changes.size(); ++i) {
@@ -45,7 +48,12 @@ TEST(HapticPolicy, LevelsRiseAtEachThresholdAndFallWithHysteresis) {
 }
 
 TEST(HapticPolicy, MinimumOnTimeIsHonoured) {
-  struct Case { double burst_speed; TimeUs burst_ms; int level; TimeUs off_at_ms; };
+  struct Case {
+    double burst_speed;
+    TimeUs burst_ms;
+    int level;
+    TimeUs off_at_ms;
+  };
   // A short burst above a threshold, then speed 0, updates every 10 ms: the level shows for 300 ms.
   const Case cases[] = {{2.0, 20, 1, 300}, {3.0, 50, 2, 300}, {5.0, 10, 3, 300}, {2.0, 500, 1, 500}};
   for (const Case& c : cases) {
@@ -101,9 +109,18 @@ TEST(HapticPolicy, CuesGrowWithLevelAndLinkLostIsDistinct) {
   EXPECT_EQ(lost.pattern, HapticPattern::pulse);
   EXPECT_LT(lost.period_ms, hp.cue_of(2).period_ms);
 
-  struct Step { TimeUs t_ms; TimeUs tel_ms; bool link_ok; double speed; int cue_level; };
-  const Step steps[] = {{0, 0, true, 3.0, 2},       {100, 100, false, 3.0, 4}, {200, 200, true, 0.5, 0},
-                        {300, 300, true, 4.0, 3},   {2000, 300, true, 4.0, 4} /* telemetry 1.7 s old */,
+  struct Step {
+    TimeUs t_ms;
+    TimeUs tel_ms;
+    bool link_ok;
+    double speed;
+    int cue_level;
+  };
+  const Step steps[] = {{0, 0, true, 3.0, 2},
+                        {100, 100, false, 3.0, 4},
+                        {200, 200, true, 0.5, 0},
+                        {300, 300, true, 4.0, 3},
+                        {2000, 300, true, 4.0, 4} /* telemetry 1.7 s old */,
                         {2100, 2100, true, 4.0, 3}};
   HapticPolicy seq;
   for (const Step& s : steps) {

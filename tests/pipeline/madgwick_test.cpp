@@ -108,7 +108,8 @@ TEST(Madgwick, GradientStepMovesTowardTheMeasurementAtBetaRate) {
     Vec3 axis;  // earth-frame error axis
     bool marg;
   };
-  const Case cases[] = {{"heading", {0, 0, 1}, true}, {"tilt marg", {1, 0, 0}, true}, {"tilt imu", {0.6, 0.8, 0}, false}};
+  const Case cases[] = {
+      {"heading", {0, 0, 1}, true}, {"tilt marg", {1, 0, 0}, true}, {"tilt imu", {0.6, 0.8, 0}, false}};
   for (const auto& c : cases) {
     const Quat off = from_axis_angle(c.axis, 0.2) * q;
     const Quat q1 = c.marg ? Madgwick::step_marg(off, {}, acc, mag, beta, dt)
@@ -156,9 +157,9 @@ TEST(Madgwick, BadInputNeverYieldsNaNAndIsCounted) {
   sat_gyr.gyr_deg_s.z = 2000.0;
   ImuSample zero_acc = ok;
   zero_acc.acc_g = {};
-  const Case cases[] = {{"nan gyr", nan_gyr, 0.01},  {"inf acc", inf_acc, 0.01}, {"nan mag", nan_mag, 0.01},
-                        {"sat acc", sat_acc, 0.01},  {"sat gyr", sat_gyr, 0.01}, {"zero acc", zero_acc, 0.01},
-                        {"dt 0", ok, 0.0},           {"dt < 0", ok, -0.01},      {"dt jump", ok, 5.0},
+  const Case cases[] = {{"nan gyr", nan_gyr, 0.01}, {"inf acc", inf_acc, 0.01}, {"nan mag", nan_mag, 0.01},
+                        {"sat acc", sat_acc, 0.01}, {"sat gyr", sat_gyr, 0.01}, {"zero acc", zero_acc, 0.01},
+                        {"dt 0", ok, 0.0},          {"dt < 0", ok, -0.01},      {"dt jump", ok, 5.0},
                         {"dt nan", ok, kNaN}};
   for (int rep = 0; rep < 50; ++rep)
     for (const auto& c : cases) {

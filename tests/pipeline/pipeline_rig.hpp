@@ -22,13 +22,15 @@ struct Key {
 inline Quat keyframed(const std::vector<Key>& keys, double t) {
   Key a = keys.front(), b = keys.front();
   for (const Key& k : keys) {
-    if (k.t_s <= t) a = b = k;
+    if (k.t_s <= t)
+      a = b = k;
     else {
       b = k;
       break;
     }
   }
-  const double u = b.t_s > a.t_s ? 0.5 - 0.5 * std::cos(kPi * std::fmin(1.0, (t - a.t_s) / (b.t_s - a.t_s))) : 0.0;
+  const double u =
+      b.t_s > a.t_s ? 0.5 - 0.5 * std::cos(kPi * std::fmin(1.0, (t - a.t_s) / (b.t_s - a.t_s))) : 0.0;
   const auto mix = [u](double x, double y) { return (x + (y - x) * u) * kDegToRad; };
   return from_euler({mix(a.roll_deg, b.roll_deg), mix(a.pitch_deg, b.pitch_deg), mix(a.yaw_deg, b.yaw_deg)});
 }
@@ -72,23 +74,23 @@ struct Bump {
 
 /// One decision of the pipeline (after a frame or on a tick) and what the frame said.
 struct RigRecord {
-  std::uint64_t t_us = 0;   ///< glove time of this step (frame time, or tick time in a gap)
-  bool frame = false;       ///< a frame was delivered (else: a control tick)
+  std::uint64_t t_us = 0;  ///< glove time of this step (frame time, or tick time in a gap)
+  bool frame = false;      ///< a frame was delivered (else: a control tick)
   FlightCommand command;
-  bool reacquiring = false; ///< Decision::reacquiring
+  bool reacquiring = false;  ///< Decision::reacquiring
   double tilt_right_deg = 0.0, tilt_forward_deg = 0.0, yaw_left_deg = 0.0;
   bool finger_lock = false;
-  Quat wrist_q;             ///< estimate
-  Quat truth_q;             ///< the hand
+  Quat wrist_q;  ///< estimate
+  Quat truth_q;  ///< the hand
 };
 
 struct Rig {
   Pipeline p;
   GloveSynth synth;
-  std::function<Quat(double)> truth;                        ///< hand -> ENU at t (s)
-  std::function<void(double, HandTruth&)> fingers;          ///< flex of index and middle
-  std::function<void(double, GloveFrame&)> tamper;          ///< e.g. a gyro glitch
-  std::function<bool(double)> silent;                       ///< no frame arrives at t
+  std::function<Quat(double)> truth;                ///< hand -> ENU at t (s)
+  std::function<void(double, HandTruth&)> fingers;  ///< flex of index and middle
+  std::function<void(double, GloveFrame&)> tamper;  ///< e.g. a gyro glitch
+  std::function<bool(double)> silent;               ///< no frame arrives at t
   bool gap_frames_lost = true;  ///< in a gap the glove keeps counting seq (Wi-Fi loss) or stalls
   double lever_m = 0.08;        ///< wrist IMU from the wrist joint along hand x (linear acceleration)
   std::uint64_t dt_us = 5000;   ///< 200 Hz, the glove's default
@@ -112,7 +114,8 @@ struct Rig {
     h.wrist_rate_deg_s = rotation_vector(conj(truth(t - dt)) * h.wrist_q) * (kRadToDeg / dt);
     const double e = 1e-3;
     const Vec3 r{lever_m, 0.0, 0.0};
-    const Vec3 a_enu = (rotate(truth(t + e), r) - rotate(h.wrist_q, r) * 2.0 + rotate(truth(t - e), r)) / (e * e);
+    const Vec3 a_enu =
+        (rotate(truth(t + e), r) - rotate(h.wrist_q, r) * 2.0 + rotate(truth(t - e), r)) / (e * e);
     h.lin_acc_hand_g = rotate(conj(h.wrist_q), a_enu) / kGravity_m_s2;
     for (int f : {1, 2}) h.flex_deg[f] = 5.0;
     if (fingers) fingers(t, h);
@@ -129,7 +132,7 @@ struct Rig {
       r.truth_q = truth(ts);
       if (silent && silent(ts)) {
         if (gap_frames_lost) synth.frame(t, hand_at(ts), kIndexMiddle);  // sent, never received
-        if (t % 20'000 != 0) continue;                                    // the 50 Hz tick
+        if (t % 20'000 != 0) continue;                                   // the 50 Hz tick
       } else {
         GloveFrame f = synth.frame(t, hand_at(ts), kIndexMiddle);
         if (tamper) tamper(ts, f);

@@ -29,7 +29,8 @@ double worst_inclination(const std::vector<RigRecord>& log, double from_s, doubl
   double worst = 0.0;
   for (const RigRecord& x : log) {
     const double t = static_cast<double>(x.t_us) * 1e-6;
-    if (x.frame && t >= from_s && t < to_s) worst = std::fmax(worst, test::inclination_error_deg(x.wrist_q, x.truth_q));
+    if (x.frame && t >= from_s && t < to_s)
+      worst = std::fmax(worst, test::inclination_error_deg(x.wrist_q, x.truth_q));
   }
   return worst;
 }
@@ -61,9 +62,10 @@ TEST(Reacquisition, GyroGlitchOnAStillHandReinitialisesWithoutAGap) {
           EXPECT_FALSE(x.command.motion_enabled);
         }
         ASSERT_NE(first, 0u);
-        std::printf("[ reacq    ] %s gyro glitch: re-acquiring %.3f..%.3f s, worst tilt error after 4.0 s %.2f deg\n",
-                    to_string(kind), static_cast<double>(first) * 1e-6, static_cast<double>(last) * 1e-6,
-                    worst_inclination(r.log, 4.0, 5.0));
+        std::printf(
+            "[ reacq    ] %s gyro glitch: re-acquiring %.3f..%.3f s, worst tilt error after 4.0 s %.2f deg\n",
+            to_string(kind), static_cast<double>(first) * 1e-6, static_cast<double>(last) * 1e-6,
+            worst_inclination(r.log, 4.0, 5.0));
         EXPECT_GT(first, 3'400'000u);
         EXPECT_LT(first, 3'900'000u);
         EXPECT_LT(last - first, 200'000u);
@@ -87,7 +89,8 @@ TEST(Reacquisition, MadgwickStartedTiltedConvergesAtOnce) {
   EXPECT_GE(r.p.reacquisition().state().disagreements, 1u);
   double converged = 0.0;  // from then on within 2.5 deg
   for (const RigRecord& x : r.log) {
-    if (x.frame && test::inclination_error_deg(x.wrist_q, x.truth_q) >= 2.5) converged = static_cast<double>(x.t_us) * 1e-6;
+    if (x.frame && test::inclination_error_deg(x.wrist_q, x.truth_q) >= 2.5)
+      converged = static_cast<double>(x.t_us) * 1e-6;
   }
   std::printf("[ reacq    ] madgwick started rolled 20 deg: within 2.5 deg from %.3f s\n", converged);
   EXPECT_LT(converged, 0.3);
@@ -98,18 +101,18 @@ TEST(Reacquisition, MadgwickStartedTiltedConvergesAtOnce) {
 /// (sustained banked attitudes), keyframed the same way, with tremor and the wrist IMU's
 /// linear acceleration 8 cm from the wrist joint.
 std::vector<Key> tilts() {
-  return {{0, 0, 0, 0},       {3, 0, 0, 0},      {3.8, 0, 30, 0},   {6.8, 0, 30, 0},   {7.6, 0, 0, 0},
-          {9, 0, 0, 0},       {9.8, 0, -30, 0},  {12.8, 0, -30, 0}, {13.6, 0, 0, 0},   {15, 0, 0, 0},
-          {15.8, -30, 0, 0},  {18.8, -30, 0, 0}, {19.6, 0, 0, 0},   {21, 0, 0, 0},     {21.8, 30, 0, 0},
-          {24.8, 30, 0, 0},   {25.6, 0, 0, 0},   {27, 0, 0, 0},     {28, 0, 0, 45},    {31, 0, 0, 45},
-          {32, 0, 0, 0},      {33.5, 0, 0, 0},   {34.5, 0, 0, -45}, {37.5, 0, 0, -45}, {38.5, 0, 0, 0},
+  return {{0, 0, 0, 0},      {3, 0, 0, 0},      {3.8, 0, 30, 0},   {6.8, 0, 30, 0},   {7.6, 0, 0, 0},
+          {9, 0, 0, 0},      {9.8, 0, -30, 0},  {12.8, 0, -30, 0}, {13.6, 0, 0, 0},   {15, 0, 0, 0},
+          {15.8, -30, 0, 0}, {18.8, -30, 0, 0}, {19.6, 0, 0, 0},   {21, 0, 0, 0},     {21.8, 30, 0, 0},
+          {24.8, 30, 0, 0},  {25.6, 0, 0, 0},   {27, 0, 0, 0},     {28, 0, 0, 45},    {31, 0, 0, 45},
+          {32, 0, 0, 0},     {33.5, 0, 0, 0},   {34.5, 0, 0, -45}, {37.5, 0, 0, -45}, {38.5, 0, 0, 0},
           {41, 0, 0, 0}};
 }
 std::vector<Key> flight() {
-  return {{0, 0, 0, 0},        {3, 0, 0, 0},        {4.5, 0, 20, 0},      {12, 0, 22, 0},   {14, 15, 18, 0},
-          {20, 18, 15, 20},    {22, -12, 10, 40},   {28, -15, 12, 10},    {30, 0, 0, 0},    {33, 0, 0, 0},
-          {34.5, 0, -18, 0},   {40, 0, -18, 0},     {41.5, 0, 0, 35},     {46, 0, 0, 35},   {47.5, 0, 0, -20},
-          {52, 0, 0, -20},     {53.5, 0, 0, 0},     {60, 0, 0, 0}};
+  return {{0, 0, 0, 0},      {3, 0, 0, 0},      {4.5, 0, 20, 0},   {12, 0, 22, 0}, {14, 15, 18, 0},
+          {20, 18, 15, 20},  {22, -12, 10, 40}, {28, -15, 12, 10}, {30, 0, 0, 0},  {33, 0, 0, 0},
+          {34.5, 0, -18, 0}, {40, 0, -18, 0},   {41.5, 0, 0, 35},  {46, 0, 0, 35}, {47.5, 0, 0, -20},
+          {52, 0, 0, -20},   {53.5, 0, 0, 0},   {60, 0, 0, 0}};
 }
 
 TEST(Reacquisition, NoFalseReacquisitionOnTiltsAndFlightWithTremor) {
@@ -118,7 +121,8 @@ TEST(Reacquisition, NoFalseReacquisitionOnTiltsAndFlightWithTremor) {
     std::vector<Key> keys;
     double tremor_deg;
   };
-  for (const Run& run : {Run{"tilts", tilts(), 0.05}, Run{"tilts", tilts(), 0.2}, Run{"flight", flight(), 0.15}}) {
+  for (const Run& run :
+       {Run{"tilts", tilts(), 0.05}, Run{"tilts", tilts(), 0.2}, Run{"flight", flight(), 0.15}}) {
     for (WristFilterKind kind : {WristFilterKind::robust, WristFilterKind::madgwick}) {
       for (bool mag : {false, true}) {
         test::SynthNoise noise{0.2, 0.003, {}, 0.03};
@@ -139,7 +143,8 @@ TEST(Reacquisition, NoFalseReacquisitionOnTiltsAndFlightWithTremor) {
         const auto& st = r.p.reacquisition().state();
         std::size_t reacq_records = 0;
         for (const RigRecord& x : r.log) reacq_records += x.reacquiring ? 1 : 0;
-        EXPECT_EQ(st.reinits, 0u) << run.name << " tremor " << amp << " " << to_string(kind) << (mag ? " 9D" : " 6D");
+        EXPECT_EQ(st.reinits, 0u) << run.name << " tremor " << amp << " " << to_string(kind)
+                                  << (mag ? " 9D" : " 6D");
         EXPECT_EQ(reacq_records, 0u);
       }
     }

@@ -38,22 +38,27 @@ PipelineParams params_of(WristFilterKind kind, bool reacquisition = true) {
 /// silent 4.0-5.5 s while the hand levels (4.3-4.8 s), a level hand after; a grip at 6.0 s held
 /// 1.2 s. Tremor 0.1 deg at 9-10 Hz.
 void script(Rig& r) {
-  const std::vector<Key> keys = {{0, 0, 0, 20}, {2.0, 0, 0, 20}, {2.5, 25, 0, 20}, {4.3, 25, 0, 20}, {4.8, 0, 0, 20}};
+  const std::vector<Key> keys = {
+      {0, 0, 0, 20}, {2.0, 0, 0, 20}, {2.5, 25, 0, 20}, {4.3, 25, 0, 20}, {4.8, 0, 0, 20}};
   r.truth = [keys](double t) { return test::with_tremor(test::keyframed(keys, t), t, 0.1); };
   r.fingers = [](double t, test::HandTruth& h) {
-    for (int f : {1, 2}) test::Bump{kGripAt, 0.15, 1.2, 0.15, 60.0}.add(t, h.flex_deg[f], h.flex_rate_deg_s[f]);
+    for (int f : {1, 2})
+      test::Bump{kGripAt, 0.15, 1.2, 0.15, 60.0}.add(t, h.flex_deg[f], h.flex_rate_deg_s[f]);
   };
   r.silent = [](double t) { return t >= kGapStartUs * 1e-6 && t < kReturnUs * 1e-6; };
 }
 
 /// First glove time at or after from_us from which every record up to to_us satisfies ok; 0: never.
 template <class F>
-std::uint64_t settled_from(const std::vector<RigRecord>& log, std::uint64_t from_us, std::uint64_t to_us, F ok) {
+std::uint64_t settled_from(const std::vector<RigRecord>& log, std::uint64_t from_us, std::uint64_t to_us,
+                           F ok) {
   std::uint64_t since = 0;
   for (const RigRecord& r : log) {
     if (r.t_us < from_us || r.t_us >= to_us) continue;
-    if (!ok(r)) since = 0;
-    else if (since == 0) since = r.t_us;
+    if (!ok(r))
+      since = 0;
+    else if (since == 0)
+      since = r.t_us;
   }
   return since;
 }
@@ -79,7 +84,8 @@ TEST_P(GapTest, LevelHandAfterAGapIsFlownAtOnceAndAGripCloses) {
 
   // After: the command matches the level hand (< 0.2 m/s on every axis, yaw < 1 deg/s).
   const std::uint64_t ok_from = settled_from(r.log, kReturnUs, kGripAt * 1e6, [](const RigRecord& x) {
-    return std::hypot(x.command.forward_m_s, x.command.right_m_s) < 0.2 && std::fabs(x.command.yaw_rate_deg_s) < 1.0;
+    return std::hypot(x.command.forward_m_s, x.command.right_m_s) < 0.2 &&
+           std::fabs(x.command.yaw_rate_deg_s) < 1.0;
   });
   ASSERT_NE(ok_from, 0u);
   const double ok_ms = static_cast<double>(ok_from - kReturnUs) * 1e-3;
@@ -106,11 +112,12 @@ TEST_P(GapTest, LevelHandAfterAGapIsFlownAtOnceAndAGripCloses) {
   // The estimate matches the hand from the first frame (the attitude the console would fly on).
   const RigRecord first = at(kReturnUs);
   EXPECT_LT(std::fabs(first.tilt_right_deg), 3.0);
-  std::printf("[ reacq    ] %s %s: command < 0.2 m/s %.0f ms after frames return, re-acquiring %.0f ms, "
-              "tilt_right at the first frame %.2f deg\n",
-              to_string(c.kind), c.frames_lost ? "lost frames" : "stalled glove", ok_ms, reacq_ms,
-              first.tilt_right_deg);
-  EXPECT_LE(ok_ms, 100.0);   // the goal (the requirement is 300 ms)
+  std::printf(
+      "[ reacq    ] %s %s: command < 0.2 m/s %.0f ms after frames return, re-acquiring %.0f ms, "
+      "tilt_right at the first frame %.2f deg\n",
+      to_string(c.kind), c.frames_lost ? "lost frames" : "stalled glove", ok_ms, reacq_ms,
+      first.tilt_right_deg);
+  EXPECT_LE(ok_ms, 100.0);  // the goal (the requirement is 300 ms)
   EXPECT_LE(reacq_ms, 100.0);
 
   // Finger Lock follows the re-initialised attitude: the lock engaged before the gap (the hand was
@@ -126,9 +133,10 @@ TEST_P(GapTest, LevelHandAfterAGapIsFlownAtOnceAndAGripCloses) {
   ASSERT_NE(closed_at, 0u) << "the grip made 0.5 s after the gap was lost";
   std::printf("[ reacq    ] gripper close %.0f ms after the grip starts (Finger Lock off at +%.0f ms)\n",
               (static_cast<double>(closed_at) - kGripAt * 1e6) * 1e-3,
-              static_cast<double>(settled_from(r.log, kReturnUs, 8'000'000, [](const RigRecord& x) {
-                return x.frame && !x.finger_lock;
-              }) - kReturnUs) * 1e-3);
+              static_cast<double>(settled_from(r.log, kReturnUs, 8'000'000,
+                                               [](const RigRecord& x) { return x.frame && !x.finger_lock; }) -
+                                  kReturnUs) *
+                  1e-3);
   EXPECT_GT(closed_at, static_cast<std::uint64_t>((kGripAt + 0.6) * 1e6));
   EXPECT_LT(closed_at, static_cast<std::uint64_t>((kGripAt + 1.0) * 1e6));
   EXPECT_EQ(r.p.reacquisition().state().gaps, 1u);
@@ -136,13 +144,13 @@ TEST_P(GapTest, LevelHandAfterAGapIsFlownAtOnceAndAGripCloses) {
   EXPECT_EQ(r.p.reacquisition().state().timeouts, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Reacquisition, GapTest,
-                         ::testing::Values(Case{WristFilterKind::robust, true}, Case{WristFilterKind::robust, false},
-                                           Case{WristFilterKind::madgwick, true},
-                                           Case{WristFilterKind::madgwick, false}),
-                         [](const ::testing::TestParamInfo<Case>& i) {
-                           return std::string(to_string(i.param.kind)) + (i.param.frames_lost ? "_lost" : "_stalled");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Reacquisition, GapTest,
+    ::testing::Values(Case{WristFilterKind::robust, true}, Case{WristFilterKind::robust, false},
+                      Case{WristFilterKind::madgwick, true}, Case{WristFilterKind::madgwick, false}),
+    [](const ::testing::TestParamInfo<Case>& i) {
+      return std::string(to_string(i.param.kind)) + (i.param.frames_lost ? "_lost" : "_stalled");
+    });
 
 /// Appends the bytes of a value (doubles compared bit for bit).
 template <class T>
@@ -154,7 +162,8 @@ void put(std::vector<unsigned char>& out, const T& v) {
 std::vector<unsigned char> bytes_of(const std::vector<RigRecord>& log) {
   std::vector<unsigned char> b;
   for (const RigRecord& x : log) {
-    put(b, x.t_us), put(b, x.command.forward_m_s), put(b, x.command.right_m_s), put(b, x.command.yaw_rate_deg_s);
+    put(b, x.t_us), put(b, x.command.forward_m_s), put(b, x.command.right_m_s),
+        put(b, x.command.yaw_rate_deg_s);
     put(b, x.command.down_m_s), put(b, x.command.motion_enabled), put(b, x.command.gripper);
     put(b, x.tilt_right_deg), put(b, x.tilt_forward_deg), put(b, x.yaw_left_deg), put(b, x.finger_lock);
     put(b, x.reacquiring);
@@ -242,8 +251,8 @@ TEST(Reacquisition, HeadingReAlignmentAfterAGapIsNoYawCommand) {
     params.wrist.madgwick.init_from_first_sample = true;  // magnetic heading from the start
     Rig r(params, noise);
     script(r);
-    const std::vector<Key> keys = {{0, 0, 0, 20},    {2.0, 0, 0, 20},  {2.5, 25, 0, 20},
-                                   {4.3, 25, 0, 20}, {4.8, 0, 0, 60}};
+    const std::vector<Key> keys = {
+        {0, 0, 0, 20}, {2.0, 0, 0, 20}, {2.5, 25, 0, 20}, {4.3, 25, 0, 20}, {4.8, 0, 0, 60}};
     r.truth = [keys](double t) { return test::with_tremor(test::keyframed(keys, t), t, 0.1); };
     r.run(0, 9'000'000);
     double worst_yaw = 0.0, worst_rate = 0.0, heading_err = 0.0;
@@ -251,10 +260,12 @@ TEST(Reacquisition, HeadingReAlignmentAfterAGapIsNoYawCommand) {
       if (x.t_us < kReturnUs) continue;
       if (x.frame) worst_yaw = std::fmax(worst_yaw, std::fabs(x.yaw_left_deg));
       worst_rate = std::fmax(worst_rate, std::fabs(x.command.yaw_rate_deg_s));
-      if (x.frame && x.t_us > kReturnUs + 100'000) heading_err = std::fmax(heading_err, test::heading_error_deg(x.wrist_q, x.truth_q));
+      if (x.frame && x.t_us > kReturnUs + 100'000)
+        heading_err = std::fmax(heading_err, test::heading_error_deg(x.wrist_q, x.truth_q));
     }
-    std::printf("[ reacq    ] %s 9D, 40 deg turn in the gap: |yaw_left| <= %.2f deg, heading error <= %.2f deg\n",
-                to_string(kind), worst_yaw, heading_err);
+    std::printf(
+        "[ reacq    ] %s 9D, 40 deg turn in the gap: |yaw_left| <= %.2f deg, heading error <= %.2f deg\n",
+        to_string(kind), worst_yaw, heading_err);
     EXPECT_LT(worst_yaw, 4.0) << to_string(kind);
     EXPECT_EQ(worst_rate, 0.0) << to_string(kind);
     EXPECT_LT(heading_err, 5.0) << to_string(kind) << ": the heading is magnetic again";

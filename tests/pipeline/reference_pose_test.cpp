@@ -28,7 +28,7 @@ TEST(ReferencePose, AttitudeSignsFromExplicitQuaternions) {
     double forward, right, yaw_left;
   };
   const double c10 = 0.98480775301220802, s10 = 0.17364817766693033;  // cos, sin of 10 deg
-  const double c45 = 0.70710678118654757;                              // 90 deg heading reference
+  const double c45 = 0.70710678118654757;                             // 90 deg heading reference
   const Quat east{1, 0, 0, 0};
   const Quat north{c45, 0, 0, c45};
   const Case cases[] = {
@@ -62,11 +62,17 @@ TEST(ReferencePose, ButtonRisingEdgeAndRequestCaptureTheReference) {
   const Quat a{};
   const Quat b = deg_about({0, 1, 0}, 15);
   const Quat c = deg_about({1, 0, 0}, -25);
-  struct Step { std::uint64_t t_us; Quat q; std::uint32_t btn; bool request; bool ref_set; double forward; };
+  struct Step {
+    std::uint64_t t_us;
+    Quat q;
+    std::uint32_t btn;
+    bool request;
+    bool ref_set;
+    double forward;
+  };
   const Step steps[] = {
-      {10'000, a, 1, false, false, 0},   // held at start: baseline, not a press
-      {20'000, b, 0, false, false, 0},
-      {30'000, b, 1, false, true, 0},    // rising edge: reference = b
+      {10'000, a, 1, false, false, 0},  // held at start: baseline, not a press
+      {20'000, b, 0, false, false, 0},  {30'000, b, 1, false, true, 0},  // rising edge: reference = b
       {40'000, a, 1, false, true, -15},  // still held: no new capture; level is 15 deg "up" from b
       {50'000, c, 3, false, true, -15},  // bit 1 changes, bit 0 held: no capture
       {60'000, c, 0, true, true, 0},     // console request: reference = c
@@ -87,8 +93,8 @@ TEST(ReferencePose, ButtonRisingEdgeAndRequestCaptureTheReference) {
 TEST(ReferencePose, ZeroBackPullsSlowlyOnlyWhenStillNearNeutralAndNotMoving) {
   struct Case {
     const char* what;
-    double yaw_deg;      // constant offset from the reference
-    Vec3 rate;           // wrist gyro
+    double yaw_deg;  // constant offset from the reference
+    Vec3 rate;       // wrist gyro
     bool motion_requested;
     double expect_after_deg;  // yaw_left after 3 s
   };
@@ -122,7 +128,10 @@ TEST(ReferencePose, QuasiStaticNeedsTheMinimumStillTime) {
   // hand moves at 5 deg/s from 510 to 810 ms; frames stop from 1.52 s to 2.0 s (gap > max_dt).
   // The still test judges the rate after two 2 Hz first-order stages: above 3 deg/s from 650 ms
   // to 900 ms (computed from a = 1 - exp(-2 pi 2 Hz 10 ms)), so quasi-static again 500 ms later.
-  struct Check { std::uint64_t t_us; bool quasi_static; };
+  struct Check {
+    std::uint64_t t_us;
+    bool quasi_static;
+  };
   const Check checks[] = {{0, false},         {490'000, false},   {500'000, true},    {640'000, true},
                           {650'000, false},   {900'000, false},   {1'400'000, false}, {1'410'000, true},
                           {2'000'000, false}, {2'490'000, false}, {2'500'000, true}};
@@ -208,11 +217,16 @@ TEST(ReferencePose, HeadingStepTurnsTheReferenceWithTheEstimator) {
 TEST(ReferencePose, FingerLockWhileOutsideDeadzoneAndForTheHoldOff) {
   ReferencePose rp;  // deadzone 5 deg tilt / 8 deg yaw, hold-off 500 ms
   rp.set_reference(Quat{});
-  struct Step { std::uint64_t t_us; Vec3 axis; double deg; bool lock; };
+  struct Step {
+    std::uint64_t t_us;
+    Vec3 axis;
+    double deg;
+    bool lock;
+  };
   const Step steps[] = {
-      {0, {0, 1, 0}, 0, false},        {10'000, {0, 1, 0}, 4.9, false}, {20'000, {0, 1, 0}, 6, true},
-      {30'000, {1, 0, 0}, -6, true},   {40'000, {0, 0, 1}, 7, true},    {529'000, {0, 0, 1}, 7, true},
-      {530'000, {0, 0, 1}, 7, false},  {550'000, {0, 0, 1}, 9, true},   {560'000, {0, 1, 0}, 0, true},
+      {0, {0, 1, 0}, 0, false},        {10'000, {0, 1, 0}, 4.9, false},  {20'000, {0, 1, 0}, 6, true},
+      {30'000, {1, 0, 0}, -6, true},   {40'000, {0, 0, 1}, 7, true},     {529'000, {0, 0, 1}, 7, true},
+      {530'000, {0, 0, 1}, 7, false},  {550'000, {0, 0, 1}, 9, true},    {560'000, {0, 1, 0}, 0, true},
       {1'049'000, {0, 1, 0}, 0, true}, {1'050'000, {0, 1, 0}, 0, false},
   };
   for (const Step& s : steps) {

@@ -87,7 +87,8 @@ TEST(RobustEstimator, IntegratesKnownRotation6D) {
     double rate_deg_s;
     double rate_hz;
   };
-  const Case cases[] = {{{0, 0, 1}, 90.0, 100.0}, {{1, 0, 0}, 200.0, 285.714}, {{0.6, 0.0, 0.8}, 720.0, 1000.0}};
+  const Case cases[] = {
+      {{0, 0, 1}, 90.0, 100.0}, {{1, 0, 0}, 200.0, 285.714}, {{0.6, 0.0, 0.8}, 720.0, 1000.0}};
   for (const auto& c : cases) {
     SynthSpec sp;
     sp.rate_hz = c.rate_hz;
@@ -193,7 +194,7 @@ TEST(RobustEstimator, MagneticDisturbanceIsRejectedAndHeadingHeld) {
   };
   // Offsets below ~25 uT (half the earth field) are only partly detected: see docs/estimators.md.
   const Case cases[] = {{"strong magnet", {60.0, -30.0, 20.0}, 1.0},
-                              {"moderate magnet", {25.0, 15.0, 10.0}, 5.0}};
+                        {"moderate magnet", {25.0, 15.0, 10.0}, 5.0}};
   for (const auto& c : cases) {
     SynthSpec sp;
     sp.rate_hz = 100.0;
@@ -311,7 +312,8 @@ TEST(RobustEstimator, SlowerMagnetometerKeepsItsTimeConstants) {
     EXPECT_EQ(at_4s, MagStatus::learning) << every;
     EXPECT_EQ(at_6s, MagStatus::ok) << every;
     // 30 s after the kick = 3.3 tau: 20 deg * exp(-30/9) = 0.7 deg left, whatever the mag rate.
-    EXPECT_NEAR(heading_error_deg(f.orientation(), v.back().truth), 20.0 * std::exp(-30.0 / 9.0), 0.3) << every;
+    EXPECT_NEAR(heading_error_deg(f.orientation(), v.back().truth), 20.0 * std::exp(-30.0 / 9.0), 0.3)
+        << every;
   }
 }
 
@@ -336,9 +338,9 @@ TEST(RobustEstimator, BadInputNeverYieldsNaNAndIsCounted) {
     ImuSample s;
     double dt;
   };
-  const Case cases[] = {{nan_gyr, 0.01}, {nan_acc, 0.01}, {nan_mag, 0.01}, {sat_acc, 0.01}, {sat_gyr, 0.01},
-                        {zero, 0.01},    {huge, 0.01},    {ok, 0.0},       {ok, -1.0},      {ok, 0.6},
-                        {ok, kNaN},      {ok, 1e-9}};
+  const Case cases[] = {{nan_gyr, 0.01}, {nan_acc, 0.01}, {nan_mag, 0.01}, {sat_acc, 0.01},
+                        {sat_gyr, 0.01}, {zero, 0.01},    {huge, 0.01},    {ok, 0.0},
+                        {ok, -1.0},      {ok, 0.6},       {ok, kNaN},      {ok, 1e-9}};
   for (int rep = 0; rep < 100; ++rep)
     for (const auto& c : cases) {
       const Quat q = f.update(c.s, c.dt);
@@ -350,7 +352,7 @@ TEST(RobustEstimator, BadInputNeverYieldsNaNAndIsCounted) {
   const EstimatorCounters& k = f.state().counters;
   EXPECT_EQ(k.nonfinite, 300u);
   EXPECT_EQ(k.bad_dt, 300u);
-  EXPECT_EQ(k.saturated, 300u);  // sat acc, sat gyr, huge
+  EXPECT_EQ(k.saturated, 300u);      // sat acc, sat gyr, huge
   EXPECT_EQ(k.mag_nonfinite, 200u);  // NaN and beyond any magnetometer range
   // After the abuse (the 1e5 deg/s samples scramble the attitude), good data brings it back:
   // inclination within seconds, heading with tau_mag = 9 s (60 s = 6.7 tau).

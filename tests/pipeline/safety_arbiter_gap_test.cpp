@@ -47,9 +47,10 @@ SafetyOutput after_gap(TimeUs gap, const SafetyArbiterParams& p = {}) {
 }
 
 bool same_command(const FlightCommand& a, const FlightCommand& b) {
-  return a.forward_m_s == b.forward_m_s && a.right_m_s == b.right_m_s && a.yaw_rate_deg_s == b.yaw_rate_deg_s &&
-         a.down_m_s == b.down_m_s && a.altitude_target_m == b.altitude_target_m &&
-         a.motion_enabled == b.motion_enabled && a.glove_fresh == b.glove_fresh;
+  return a.forward_m_s == b.forward_m_s && a.right_m_s == b.right_m_s &&
+         a.yaw_rate_deg_s == b.yaw_rate_deg_s && a.down_m_s == b.down_m_s &&
+         a.altitude_target_m == b.altitude_target_m && a.motion_enabled == b.motion_enabled &&
+         a.glove_fresh == b.glove_fresh;
 }
 
 TEST(SafetyArbiterGap, DefaultsAreTheDocumentedOnes) {
@@ -209,11 +210,12 @@ TEST(SafetyArbiterGap, GapScaleIsAPureFunctionOfTheArrivalTime) {
   EXPECT_DOUBLE_EQ(SafetyArbiter::gap_scale(in, kT0 + 95 * kMs, p), 0.5);
   EXPECT_EQ(SafetyArbiter::gap_scale(in, kT0 + 130 * kMs, p), 0.0);
   EXPECT_EQ(SafetyArbiter::gap_scale(in, kT0 - 10 * kMs, p), 1.0);  // clock step back: fresh as before
-  EXPECT_EQ(SafetyArbiter::gap_scale(SafetyInput{}, kT0, p), 0.0);   // no intent yet
+  EXPECT_EQ(SafetyArbiter::gap_scale(SafetyInput{}, kT0, p), 0.0);  // no intent yet
   // The glove's own clock does not matter: only the arrival time (frame_now_us).
   SafetyInput shifted = in;
   shifted.glove_t_us += 123'456'789;
-  EXPECT_EQ(SafetyArbiter::gap_scale(shifted, kT0 + 100 * kMs, p), SafetyArbiter::gap_scale(in, kT0 + 100 * kMs, p));
+  EXPECT_EQ(SafetyArbiter::gap_scale(shifted, kT0 + 100 * kMs, p),
+            SafetyArbiter::gap_scale(in, kT0 + 100 * kMs, p));
 }
 
 }  // namespace

@@ -40,8 +40,12 @@ SafetyInput intent(TimeUs frame_now_us, double fwd, double right = 0, double yaw
 
 TEST(SafetyArbiter, StaleGloveGivesZeroVelocity) {
   // scale: the glove-gap ramp (1 up to 60 ms, 0 from 130 ms; safety_arbiter_gap_test.cpp).
-  struct Case { TimeUs age_us; bool fresh; double scale; };
-  const Case cases[] = {{0, true, 1.0},         {60 * kMs, true, 1.0},    {100 * kMs, true, 3.0 / 7.0},
+  struct Case {
+    TimeUs age_us;
+    bool fresh;
+    double scale;
+  };
+  const Case cases[] = {{0, true, 1.0},         {60 * kMs, true, 1.0},   {100 * kMs, true, 3.0 / 7.0},
                         {250 * kMs, true, 0.0}, {251 * kMs, false, 0.0}, {5000 * kMs, false, 0.0}};
   for (const Case& c : cases) {
     SafetyArbiter sa;
@@ -82,7 +86,9 @@ TEST(SafetyArbiter, LongStaleRequestsTheConfiguredActionOnceWhileFlying) {
 TEST(SafetyArbiter, NonFiniteIntentGivesZeroAndIsCountedOnce) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  struct Case { double f, r, y, step; };
+  struct Case {
+    double f, r, y, step;
+  };
   const Case cases[] = {{nan, 1, 1, 0}, {1, inf, 1, 0}, {1, 1, -inf, 0}, {1, 1, 1, nan}};
   for (const Case& c : cases) {
     SafetyArbiter sa;
@@ -102,11 +108,15 @@ TEST(SafetyArbiter, NonFiniteIntentGivesZeroAndIsCountedOnce) {
 }
 
 TEST(SafetyArbiter, LimitsClampWhateverTheInput) {
-  struct Case { double f, r, y; double ef, er, ey; bool limited; };
+  struct Case {
+    double f, r, y;
+    double ef, er, ey;
+    bool limited;
+  };
   const double s = 4.0 / std::sqrt(2.0);
-  const Case cases[] = {{3, 0, 30, 3, 0, 30, false},     {10, 0, 0, 4, 0, 0, true},
-                        {0, -10, 0, 0, -4, 0, true},     {3, 3, 0, s, s, 0, true},
-                        {0, 0, 200, 0, 0, 45, true},     {0, 0, -1e9, 0, 0, -45, true},
+  const Case cases[] = {{3, 0, 30, 3, 0, 30, false},       {10, 0, 0, 4, 0, 0, true},
+                        {0, -10, 0, 0, -4, 0, true},       {3, 3, 0, s, s, 0, true},
+                        {0, 0, 200, 0, 0, 45, true},       {0, 0, -1e9, 0, 0, -45, true},
                         {-1e300, 1e300, 0, -s, s, 0, true}};
   for (const Case& c : cases) {
     SafetyArbiter sa;
@@ -120,7 +130,15 @@ TEST(SafetyArbiter, LimitsClampWhateverTheInput) {
 }
 
 TEST(SafetyArbiter, NoMotionUnlessArmedInTheAirLinkedAndReferenced) {
-  struct Case { const char* what; bool armed; LandedState landed; bool link_ok; TimeUs tel_age_us; bool ref; bool motion; };
+  struct Case {
+    const char* what;
+    bool armed;
+    LandedState landed;
+    bool link_ok;
+    TimeUs tel_age_us;
+    bool ref;
+    bool motion;
+  };
   const Case cases[] = {
       {"flying", true, LandedState::in_air, true, 0, true, true},
       {"disarmed", false, LandedState::in_air, true, 0, true, false},
@@ -151,15 +169,21 @@ TEST(SafetyArbiter, NoMotionUnlessArmedInTheAirLinkedAndReferenced) {
 
 TEST(SafetyArbiter, AltitudeStepsApplyOnceAndRespectLimits) {
   SafetyArbiter sa;  // gain 1/s, climb 1.0, descent 0.7, altitude 0.5..30 m
-  struct Step { TimeUs frame_ms; double step; double alt; double target; double down; };
+  struct Step {
+    TimeUs frame_ms;
+    double step;
+    double alt;
+    double target;
+    double down;
+  };
   const Step steps[] = {
-      {0, 0.0, 2.0, 2.0, 0.0},        // target starts at the altitude
-      {0, 0.0, 2.0, 2.0, 0.0},        // same frame again
-      {20, 0.5, 2.0, 2.5, -0.5},      // up one step: climb at 0.5 m/s
-      {20, 0.5, 2.1, 2.5, -0.4},      // same frame repeated: no second step
-      {40, 3.0, 2.1, 5.5, -1.0},      // big step: climb-rate limited
-      {60, -10.0, 5.0, 0.5, 0.7},     // clamped to min altitude; descent-rate limited
-      {80, 100.0, 5.0, 30.0, -1.0},   // clamped to max altitude
+      {0, 0.0, 2.0, 2.0, 0.0},       // target starts at the altitude
+      {0, 0.0, 2.0, 2.0, 0.0},       // same frame again
+      {20, 0.5, 2.0, 2.5, -0.5},     // up one step: climb at 0.5 m/s
+      {20, 0.5, 2.1, 2.5, -0.4},     // same frame repeated: no second step
+      {40, 3.0, 2.1, 5.5, -1.0},     // big step: climb-rate limited
+      {60, -10.0, 5.0, 0.5, 0.7},    // clamped to min altitude; descent-rate limited
+      {80, 100.0, 5.0, 30.0, -1.0},  // clamped to max altitude
   };
   for (const Step& s : steps) {
     const TimeUs now = s.frame_ms * kMs + 5 * kMs;
@@ -190,7 +214,13 @@ TEST(SafetyArbiter, GripperActionPassesOncePerFrameEvenOnTheGround) {
 }
 
 TEST(SafetyArbiter, TakeoffAllowedOnlyWithReferenceFreshGloveAndLink) {
-  struct Case { bool ref, fresh; bool link_ok; LandedState landed; double alt; TakeoffRefusal reason; };
+  struct Case {
+    bool ref, fresh;
+    bool link_ok;
+    LandedState landed;
+    double alt;
+    TakeoffRefusal reason;
+  };
   const Case cases[] = {
       {true, true, true, LandedState::on_ground, 1.5, TakeoffRefusal::none},
       {false, true, true, LandedState::on_ground, 1.5, TakeoffRefusal::no_reference},

@@ -85,8 +85,8 @@ TEST(SequenceTracker, ClockJumpWhileSeqConsecutive) {
   run_table(tr, {
                     {10, 2'000'000, SeqClass::first, true, 0, 0},
                     {11, 2'000'000 + kP, SeqClass::in_order, true, 0, kP},
-                    {12, 1'500'000, SeqClass::clock_jump, true, 0, 0},              // backwards
-                    {13, 1'500'000 + kP, SeqClass::in_order, true, 0, kP},          // new time base holds
+                    {12, 1'500'000, SeqClass::clock_jump, true, 0, 0},      // backwards
+                    {13, 1'500'000 + kP, SeqClass::in_order, true, 0, kP},  // new time base holds
                     {14, 1'510'000 + 1'000'000, SeqClass::in_order, true, 0, 1'000'000},  // exactly the limit
                     {15, 2'510'000 + 1'000'001, SeqClass::clock_jump, true, 0, 0},  // 1 us over the limit
                     {17, 3'510'001 + 2 * kP, SeqClass::gap, true, 1, 2 * kP},
@@ -128,11 +128,11 @@ TEST(SequenceTracker, StrayOldDatagramsDoNotResetTheStream) {
   std::uint64_t t = 10'000'000;
   tr.update(1000, t);
   run_table(tr, {
-                    {800, t - 200 * kP, SeqClass::reordered, false, 0, 0},   // far behind in seq
+                    {800, t - 200 * kP, SeqClass::reordered, false, 0, 0},  // far behind in seq
                     {1001, t + kP, SeqClass::in_order, true, 0, kP},
-                    {900, t - 100 * kP, SeqClass::reordered, false, 0, 0},   // another stray, not a run
+                    {900, t - 100 * kP, SeqClass::reordered, false, 0, 0},  // another stray, not a run
                     {901, t - 99 * kP, SeqClass::reordered, false, 0, 0},
-                    {1002, t + 2 * kP, SeqClass::in_order, true, 0, kP},     // run broken by fresh frame
+                    {1002, t + 2 * kP, SeqClass::in_order, true, 0, kP},  // run broken by fresh frame
                     {902, t - 98 * kP, SeqClass::reordered, false, 0, 0},
                     {1003, t + 3 * kP, SeqClass::in_order, true, 0, kP},
                 });
@@ -145,8 +145,8 @@ TEST(SequenceTracker, HugeForwardJumpIsARestartNotAGap) {
   SequenceTracker tr(p);
   run_table(tr, {
                     {5, 100, SeqClass::first, true, 0, 0},
-                    {1005, 100 + 1000 * kP, SeqClass::gap, true, 999, 1000 * kP},   // step 1000: a gap
-                    {2006, 100 + 2001 * kP, SeqClass::restart, true, 0, 0},         // step 1001: restart
+                    {1005, 100 + 1000 * kP, SeqClass::gap, true, 999, 1000 * kP},  // step 1000: a gap
+                    {2006, 100 + 2001 * kP, SeqClass::restart, true, 0, 0},        // step 1001: restart
                     {2007, 100 + 2002 * kP, SeqClass::in_order, true, 0, kP},
                 });
   EXPECT_EQ(tr.counters().lost_frames, 999u);
@@ -187,7 +187,8 @@ TEST(SequenceTracker, StateRoundTripReproducesVerdicts) {
   a.update(5, 4 * kP);
   SequenceTracker b;
   b.set_state(a.state());
-  for (auto [seq, t] : std::vector<std::pair<std::uint32_t, std::uint64_t>>{{3, 2 * kP}, {3, 2 * kP}, {6, 5 * kP}}) {
+  for (auto [seq, t] :
+       std::vector<std::pair<std::uint32_t, std::uint64_t>>{{3, 2 * kP}, {3, 2 * kP}, {6, 5 * kP}}) {
     const auto va = a.update(seq, t);
     const auto vb = b.update(seq, t);
     EXPECT_EQ(va.cls, vb.cls);

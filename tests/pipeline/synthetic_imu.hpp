@@ -19,12 +19,12 @@ struct SynthSample {
 struct SynthSpec {
   double rate_hz = 100.0;
   double duration_s = 10.0;
-  Quat q0;                                       ///< initial sensor-to-ENU orientation
-  std::function<Vec3(double)> omega_deg_s;       ///< true rate, sensor frame (null: still)
-  std::function<Vec3(double)> lin_acc_enu_g;     ///< linear acceleration, earth frame (null: none)
+  Quat q0;                                         ///< initial sensor-to-ENU orientation
+  std::function<Vec3(double)> omega_deg_s;         ///< true rate, sensor frame (null: still)
+  std::function<Vec3(double)> lin_acc_enu_g;       ///< linear acceleration, earth frame (null: none)
   std::function<Vec3(double, Quat)> mag_extra_uT;  ///< extra field in the sensor frame (null: none)
-  Vec3 gyr_bias_deg_s;                           ///< added to the gyro reading
-  Vec3 field_enu_uT{0.0, 20.0, -40.0};           ///< earth field: north and down (dip ~63 deg)
+  Vec3 gyr_bias_deg_s;                             ///< added to the gyro reading
+  Vec3 field_enu_uT{0.0, 20.0, -40.0};             ///< earth field: north and down (dip ~63 deg)
   bool has_mag = true;
 };
 

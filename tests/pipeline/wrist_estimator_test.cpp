@@ -15,7 +15,8 @@ using test::synthesize;
 using test::SynthSpec;
 using test::total_error_deg;
 
-static_assert(std::is_trivially_copyable_v<WristEstimatorState> || std::is_copy_constructible_v<WristEstimatorState>);
+static_assert(std::is_trivially_copyable_v<WristEstimatorState> ||
+              std::is_copy_constructible_v<WristEstimatorState>);
 static_assert(std::is_copy_constructible_v<WristEstimator>, "a value type");
 
 WristEstimatorParams params_of(WristFilterKind k, bool mag) {
@@ -89,7 +90,8 @@ TEST(WristEstimator, StateRoundTripsAndRejectsTheOtherKind) {
     Quat c;
     for (std::size_t i = 300; i < v.size(); ++i) c = e.update(v[i].s, 0.01);
     EXPECT_EQ(a, c) << to_string(k);
-    const WristFilterKind other = k == WristFilterKind::robust ? WristFilterKind::madgwick : WristFilterKind::robust;
+    const WristFilterKind other =
+        k == WristFilterKind::robust ? WristFilterKind::madgwick : WristFilterKind::robust;
     WristEstimator o(params_of(other, true));
     EXPECT_FALSE(o.set_state(saved));
     e.reset();

@@ -146,7 +146,7 @@ TEST(ArduCopterFacade, GuidedRefusedWithoutPositionThenAccepted) {
   EXPECT_EQ(g.send(mode_cmd(CopterMode::guided)), MavResult::accepted);
   EXPECT_EQ(f.status().custom_mode, 4u);
   EXPECT_EQ(f.status().mode_name, "GUIDED");
-  EXPECT_EQ(f.status().base_mode & 8, 8);  // MAV_MODE_FLAG_GUIDED_ENABLED
+  EXPECT_EQ(f.status().base_mode & 8, 8);                                    // MAV_MODE_FLAG_GUIDED_ENABLED
   EXPECT_EQ(g.send(mode_cmd(CopterMode::auto_mission)), MavResult::failed);  // no mission
   EXPECT_EQ(f.mode(), CopterMode::guided);
 }
@@ -160,7 +160,8 @@ TEST(ArduCopterFacade, ArmingNeedsAnArmableModeUnlessForced) {
   for (CopterMode m : {CopterMode::land, CopterMode::rtl}) {
     ASSERT_EQ(g.send(mode_cmd(m)), MavResult::accepted);
     EXPECT_EQ(g.send(arm_cmd(true)), MavResult::failed) << to_string(m);
-    EXPECT_TRUE(g.said(std::string("Arm: ") + to_string(m) + " mode not armable", mavlink::kSeverityCritical));
+    EXPECT_TRUE(
+        g.said(std::string("Arm: ") + to_string(m) + " mode not armable", mavlink::kSeverityCritical));
   }
   for (CopterMode m : {CopterMode::stabilize, CopterMode::alt_hold, CopterMode::guided, CopterMode::loiter}) {
     ASSERT_EQ(g.send(mode_cmd(m)), MavResult::accepted);
@@ -222,7 +223,7 @@ TEST(ArduCopterFacade, TakeoffOnlyArmedInGuidedWithParam7AboveHome) {
   EXPECT_EQ(g.send(takeoff_cmd(3.0f)), MavResult::failed);  // disarmed
   ASSERT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
   EXPECT_EQ(g.send(takeoff_cmd(NAN)), MavResult::failed);
-  EXPECT_EQ(g.send(takeoff_cmd(0.0f)), MavResult::failed);  // not upwards
+  EXPECT_EQ(g.send(takeoff_cmd(0.0f)), MavResult::failed);    // not upwards
   ASSERT_EQ(g.send(takeoff_cmd(3.0f)), MavResult::accepted);  // 3 m above home, not AMSL
   g.run(0.1);
   EXPECT_EQ(f.status().landed_state, 3);
@@ -319,7 +320,8 @@ TEST(ArduCopterFacade, SetpointFramesMasksAndModes) {
   g.sp = {8, kMaskVel, 0, 0, 0, 0};
   g.run(2.0);
   EXPECT_NEAR(f.telemetry().yaw_rad, 90 * kDegToRad, 0.1);
-  for (const std::uint8_t frame : {std::uint8_t{8}, std::uint8_t{9}}) {  // BODY_NED, BODY_OFFSET_NED: forward is now east
+  for (const std::uint8_t frame :
+       {std::uint8_t{8}, std::uint8_t{9}}) {  // BODY_NED, BODY_OFFSET_NED: forward is now east
     g.sp = {frame, kMaskVel, 1.5f, 0, 0, 0};
     g.run(3.0);
     EXPECT_NEAR(f.telemetry().vel_ned_m_s.y, 1.5, 0.05) << int(frame);

@@ -87,7 +87,7 @@ struct FrameCase {
 
 TEST(Multicopter, BodyVelocityIsRotatedByHeading) {
   const FrameCase cases[] = {
-      {0, {2, 0, 0, 0}, 1, 0},   {90, {2, 0, 0, 0}, 0, 1},  {180, {2, 0, 0, 0}, -1, 0},
+      {0, {2, 0, 0, 0}, 1, 0},    {90, {2, 0, 0, 0}, 0, 1}, {180, {2, 0, 0, 0}, -1, 0},
       {-90, {2, 0, 0, 0}, 0, -1}, {0, {0, 2, 0, 0}, 0, 1},  {90, {0, 2, 0, 0}, -1, 0},
   };
   for (const FrameCase& c : cases) {

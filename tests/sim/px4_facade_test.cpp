@@ -111,9 +111,9 @@ struct StreamCase {
 
 TEST(Px4Facade, OffboardOnlyWithALiveSetpointStream) {
   const StreamCase cases[] = {
-      {0.0, 3.0, MavResult::temporarily_rejected},   // nothing streamed
-      {1.0, 5.0, MavResult::temporarily_rejected},   // too slow (< 2 Hz)
-      {2.5, 0.5, MavResult::temporarily_rejected},   // fast enough but not for 1 s yet
+      {0.0, 3.0, MavResult::temporarily_rejected},  // nothing streamed
+      {1.0, 5.0, MavResult::temporarily_rejected},  // too slow (< 2 Hz)
+      {2.5, 0.5, MavResult::temporarily_rejected},  // fast enough but not for 1 s yet
       {2.5, 1.3, MavResult::accepted},
       {20.0, 0.9, MavResult::temporarily_rejected},
       {20.0, 1.1, MavResult::accepted},

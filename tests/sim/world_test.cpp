@@ -33,7 +33,8 @@ TEST(WorldLoader, ShippedWorldsLoad) {
 }
 
 TEST(WorldLoader, ConvertsAltitudesToNed) {
-  const WorldLoad r = parse_world(R"({"obstacles":[{"type":"box","north_m":[1,2],"east_m":[3,4],"alt_m":[0.5,3]}]})");
+  const WorldLoad r =
+      parse_world(R"({"obstacles":[{"type":"box","north_m":[1,2],"east_m":[3,4],"alt_m":[0.5,3]}]})");
   ASSERT_TRUE(r.world) << r.error;
   const BoxObstacle& b = r.world->boxes.at(0);
   EXPECT_EQ(b.name, "box0");
@@ -94,8 +95,10 @@ struct ContactCase {
 TEST(WorldGeometry, SphereAgainstBox) {
   const BoxObstacle b{"b", {0, 0, -2}, {1, 1, 0}};
   const ContactCase cases[] = {
-      {{-0.2, 0.5, -1}, true, {-1, 0, 0}}, {{-0.31, 0.5, -1}, false, {}},
-      {{0.5, 0.5, -2.1}, true, {0, 0, -1}}, {{0.9, 0.5, -1}, true, {1, 0, 0}},  // inside: nearest face
+      {{-0.2, 0.5, -1}, true, {-1, 0, 0}},
+      {{-0.31, 0.5, -1}, false, {}},
+      {{0.5, 0.5, -2.1}, true, {0, 0, -1}},
+      {{0.9, 0.5, -1}, true, {1, 0, 0}},  // inside: nearest face
       {{1.2, 1.2, -1}, true, {std::sqrt(0.5), std::sqrt(0.5), 0}},
   };
   for (const ContactCase& k : cases) {
@@ -201,7 +204,7 @@ struct GraspCase {
 
 TEST(WorldInFlight, GraspOnlyWithinReach) {
   // Gripper point = position + 0.15 m down; grasp radius 0.3 m.
-  const GraspCase cases[] = {{0.0, 0.0, true}, {0.29, 0.0, true}, {0.0, 0.29, true},
+  const GraspCase cases[] = {{0.0, 0.0, true},   {0.29, 0.0, true},   {0.0, 0.29, true},
                              {0.31, 0.0, false}, {0.25, 0.25, false}, {2.0, 0.0, false}};
   for (const GraspCase& c : cases) {
     World w = open_world();

@@ -23,9 +23,11 @@ TEST(ColumnCodec, ExactColumnsRoundTripAndQuantizedStaysWithinHalfAStep) {
   std::vector<std::int64_t> t;
   std::vector<double> x, q;
   std::vector<std::string> s;
-  const double specials[] = {0.0, -0.0, std::numeric_limits<double>::infinity(), std::nan(""), 1e308, -5e-324};
+  const double specials[] = {0.0,          -0.0,  std::numeric_limits<double>::infinity(),
+                             std::nan(""), 1e308, -5e-324};
   for (int i = 0; i < 1000; ++i) {
-    t.push_back(i % 97 == 0 ? std::numeric_limits<std::int64_t>::min() + i : static_cast<std::int64_t>(rng()));
+    t.push_back(i % 97 == 0 ? std::numeric_limits<std::int64_t>::min() + i
+                            : static_cast<std::int64_t>(rng()));
     x.push_back(i < 6 ? specials[i] : std::bit_cast<double>(rng() & 0x7fefffffffffffffULL));
     q.push_back(std::uniform_real_distribution<double>(-1e6, 1e6)(rng));
     s.push_back(i % 10 == 0 ? "MODE" + std::to_string(i) : s.empty() ? "" : s.back());
@@ -75,7 +77,8 @@ TEST(ColumnCodec, QuantizedKeepsNaNAndTruncatedBlocksAreRefused) {
 }
 
 // Encodes items in chunks of `chunk` and decodes them back.
-std::vector<InputRow> round_trip(const std::vector<InputRow>& rows, std::size_t chunk, std::size_t* bytes = nullptr) {
+std::vector<InputRow> round_trip(const std::vector<InputRow>& rows, std::size_t chunk,
+                                 std::size_t* bytes = nullptr) {
   InputEncoder enc;
   InputDecoder dec;
   std::vector<InputRow> out;
@@ -120,15 +123,29 @@ TEST(InputCodec, FirmwareDatagramsRoundTripBitIdenticalAndCompressWell) {
   std::size_t bytes = 0;
   expect_identical(round_trip(rows, 40, &bytes), rows);
   // The compact coding is the point: well under a quarter of the raw datagram bytes.
-  EXPECT_LT(static_cast<double>(bytes), 0.25 * static_cast<double>(raw_total)) << bytes << " of " << raw_total;
+  EXPECT_LT(static_cast<double>(bytes), 0.25 * static_cast<double>(raw_total))
+      << bytes << " of " << raw_total;
 }
 
 TEST(InputCodec, ArbitraryBytesAndNumberEdgeCasesRoundTrip) {
   std::mt19937 rng(11);
   std::vector<InputRow> rows;
-  const char* tricky[] = {"-0", "-0.000", "007.50", "1.", ".5", "-", "--1", "1e-5", "12345678901234567890123",
-                          "9999999999999999999", "999999999999999999", "1.2.3", "-12-34", "0.000000000000000001",
-                          "{\"v\":1,\"seq\":-0,\"x\":[1,-1,0.10]}", ""};
+  const char* tricky[] = {"-0",
+                          "-0.000",
+                          "007.50",
+                          "1.",
+                          ".5",
+                          "-",
+                          "--1",
+                          "1e-5",
+                          "12345678901234567890123",
+                          "9999999999999999999",
+                          "999999999999999999",
+                          "1.2.3",
+                          "-12-34",
+                          "0.000000000000000001",
+                          "{\"v\":1,\"seq\":-0,\"x\":[1,-1,0.10]}",
+                          ""};
   for (const char* s : tricky) rows.push_back({InputKind::glove_datagram, 1, s});
   for (int i = 0; i < 3000; ++i) {
     std::string p(rng() % 64, '\0');
@@ -143,8 +160,10 @@ TEST(InputCodec, MoreShapesThanTheTemplateCapFallBackToRawLosslessly) {
   std::vector<InputRow> rows;
   for (std::size_t i = 0; i < kMaxTemplates + 50; ++i) {
     std::string letters;  // a distinct text shape per row: i in base 26
-    for (std::size_t v = i; v > 0 || letters.empty(); v /= 26) letters.push_back(static_cast<char>('a' + v % 26));
-    rows.push_back({InputKind::glove_datagram, static_cast<TimeUs>(i), "{\"" + letters + "\":" + std::to_string(i) + "}"});
+    for (std::size_t v = i; v > 0 || letters.empty(); v /= 26)
+      letters.push_back(static_cast<char>('a' + v % 26));
+    rows.push_back({InputKind::glove_datagram, static_cast<TimeUs>(i),
+                    "{\"" + letters + "\":" + std::to_string(i) + "}"});
   }
   expect_identical(round_trip(rows, 500), rows);
 }

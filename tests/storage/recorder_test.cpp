@@ -1,10 +1,10 @@
 // Recorder and SessionStore on real SQLite files: schema, start-up errors, a recorded session read
 // back exactly, drops, summaries, series, export, notes, delete, retention, profiles, crash.
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
-#include <signal.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -48,8 +48,9 @@ std::string query_text(const std::string& path, const std::string& sql) {
 }
 
 SessionInfo info(TimeUs start_us = 1'000'000) {
-  return SessionInfo{"G2U-01", "sim", R"({"haptic":{"speed_thresholds_m_s":[1.5,2.5,3.5]}})", "0.1.0",
-                     1'700'000'000'000, start_us, ""};
+  return SessionInfo{
+      "G2U-01", "sim", R"({"haptic":{"speed_thresholds_m_s":[1.5,2.5,3.5]}})", "0.1.0", 1'700'000'000'000,
+      start_us, ""};
 }
 
 std::string error_of(const std::string& path) {
@@ -70,7 +71,7 @@ TEST(Schema, NewDatabaseHasVersionMetaWalAndIndexes) {
   EXPECT_EQ(query_text(db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(query_int(db, "SELECT count(*) FROM sqlite_master WHERE name = 'chunks_by_time'"), 1);
   EXPECT_EQ(query_int(db, "PRAGMA auto_vacuum"), 2);  // incremental
-  { Recorder again(db); }  // reopening migrates nothing and keeps the version
+  { Recorder again(db); }                             // reopening migrates nothing and keeps the version
   EXPECT_EQ(query_int(db, "PRAGMA user_version"), 2);
 }
 
@@ -80,13 +81,16 @@ TEST(Schema, VersionOneDatabaseGainsTheStartStateColumn) {
   { Recorder r(db); }
   sqlite3* h = nullptr;
   ASSERT_EQ(sqlite3_open(db.c_str(), &h), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(h, "ALTER TABLE sessions DROP COLUMN start_state; PRAGMA user_version = 1", nullptr, nullptr, nullptr),
+  ASSERT_EQ(sqlite3_exec(h, "ALTER TABLE sessions DROP COLUMN start_state; PRAGMA user_version = 1", nullptr,
+                         nullptr, nullptr),
             SQLITE_OK);
   sqlite3_close(h);
-  EXPECT_EQ(query_int(db, "SELECT count(*) FROM pragma_table_info('sessions') WHERE name = 'start_state'"), 0);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM pragma_table_info('sessions') WHERE name = 'start_state'"),
+            0);
   { Recorder again(db); }
   EXPECT_EQ(query_int(db, "PRAGMA user_version"), 2);
-  EXPECT_EQ(query_int(db, "SELECT count(*) FROM pragma_table_info('sessions') WHERE name = 'start_state'"), 1);
+  EXPECT_EQ(query_int(db, "SELECT count(*) FROM pragma_table_info('sessions') WHERE name = 'start_state'"),
+            1);
 }
 
 TEST(Schema, NewerSchemaIsRefusedNamingThePath) {
@@ -177,7 +181,8 @@ Synthetic record_session(Recorder& r, int frames, TimeUs start_us = 1'000'000) {
       const int new_level = (i / 400) % 2 == 1 ? 1 + (i / 40) % 3 : 0;
       if (level == 0 && new_level > 0) ++s.haptic_rises;
       level = new_level;
-      HapticCue cue{new_level, 0.3 * new_level, new_level ? HapticPattern::pulse : HapticPattern::off, 250, 600};
+      HapticCue cue{new_level, 0.3 * new_level, new_level ? HapticPattern::pulse : HapticPattern::off, 250,
+                    600};
       r.haptic(now, cue);
       s.haptics.push_back({now, cue});
     }
@@ -364,7 +369,8 @@ TEST(SessionStore, SeriesRangeDownsamplingAndNulls) {
   EXPECT_EQ(lo, flo);
   for (const auto& v : (*j)["series"]["finger.little.flex_deg"]) EXPECT_TRUE(v.is_null());  // absent finger
   // The dashboard's aliases: pos_d is minus the altitude, command.* is cmd.*.
-  j = store.series(id, {"uav.pos_d_m", "uav.altitude_m", "command.forward_m_s", "cmd.forward_m_s"}, 2.0, 3.0, 0);
+  j = store.series(id, {"uav.pos_d_m", "uav.altitude_m", "command.forward_m_s", "cmd.forward_m_s"}, 2.0, 3.0,
+                   0);
   ASSERT_TRUE(j);
   ASSERT_FALSE((*j)["t_s"].empty());
   for (std::size_t i = 0; i < (*j)["t_s"].size(); ++i) {
@@ -398,7 +404,9 @@ TEST(SessionStore, ExportCsvNotesDelete) {
   std::string header, first;
   std::getline(lines, header);
   std::getline(lines, first);
-  EXPECT_EQ(header, "t_s,t_us,cmd_now_offset_us,forward_m_s,right_m_s,down_m_s,yaw_rate_deg_s,altitude_target_m,gripper,flags");
+  EXPECT_EQ(header,
+            "t_s,t_us,cmd_now_offset_us,forward_m_s,right_m_s,down_m_s,yaw_rate_deg_s,altitude_target_m,"
+            "gripper,flags");
   EXPECT_EQ(first.substr(0, first.find(',', first.find(',') + 1)), "0.0002,1000200");
   const std::string cmd_csv = cmd.str();
   EXPECT_EQ(std::count(cmd_csv.begin(), cmd_csv.end(), '\n'), 401);
@@ -438,7 +446,8 @@ TEST(Retention, SizeLimitRemovesOldestFinishedNeverTheRunning) {
     }
   }
   ASSERT_EQ(SessionStore(db).list().size(), 4u);
-  const std::int64_t size_all = query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size");
+  const std::int64_t size_all =
+      query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size");
   o.retention_max_bytes = size_all / 2;
   {
     Recorder r(db, o);  // retention runs at start
@@ -456,7 +465,8 @@ TEST(Retention, SizeLimitRemovesOldestFinishedNeverTheRunning) {
     if (kept.size() == 3) {
       EXPECT_EQ(kept[2]["id"], 3);
     }
-    EXPECT_LT(query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size"), size_all);
+    EXPECT_LT(query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size"),
+              size_all);
     // Even a limit nothing can meet never touches the running session.
     RecorderOptions tiny;
     tiny.retention_max_bytes = 1;
@@ -489,7 +499,8 @@ TEST(Retention, AgeLimit) {
     r.end_session(2'000'000, "stop");
     SessionInfo now = info();
     now.started_unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                              std::chrono::system_clock::now().time_since_epoch()).count();
+                              std::chrono::system_clock::now().time_since_epoch())
+                              .count();
     r.begin_session(now);
     r.end_session(2'000'000, "stop");
   }
@@ -540,13 +551,12 @@ TEST(Crash, SigkillMidSessionLosesAtMostTheLastFlushAndIsMarkedInterrupted) {
     test::DatagramMaker maker(1);
     for (int i = 0;; ++i) {
       const TimeUs now = 5000LL * i;
-      r.input(InputKind::glove_datagram, now, maker.next(static_cast<std::uint32_t>(i), static_cast<std::uint64_t>(now)));
+      r.input(InputKind::glove_datagram, now,
+              maker.next(static_cast<std::uint32_t>(i), static_cast<std::uint64_t>(now)));
       r.command(now, test::make_command(now, 0.005 * i));
       if (i % 200 == 199) {  // once a second of session time, say how far we got (after a flush)
         r.flush();
-        {
-          std::ofstream(progress + ".tmp", std::ios::trunc) << i + 1 << std::endl;
-        }
+        { std::ofstream(progress + ".tmp", std::ios::trunc) << i + 1 << std::endl; }
         std::filesystem::rename(progress + ".tmp", progress);  // atomic: the parent never reads half a file
       }
       std::this_thread::sleep_for(std::chrono::microseconds(500));

@@ -94,7 +94,7 @@ TEST(FlightFlow, StuckBelowTheTargetFailsInTheAirAndHandsControlOver) {
   flow.takeoff_requested(2.0, facts(true, LandedState::on_ground, 0.0), 0);
   flow.takeoff_answered(true, "", 0, ev);
   flow.update(facts(true, LandedState::in_air, 1.0), kS, ev);  // climbing
-  const TimeUs limit = 5 * kS + 8 * kS;                         // 5 s + 2 m / 0.25 m/s
+  const TimeUs limit = 5 * kS + 8 * kS;                        // 5 s + 2 m / 0.25 m/s
   flow.update(facts(true, LandedState::in_air, 1.2), limit, ev);
   EXPECT_EQ(flow.phase(), FlightPhase::taking_off);
   flow.update(facts(true, LandedState::in_air, 1.2), limit + 1, ev);

@@ -41,7 +41,8 @@ void fly(Harness& h, Vehicle& v, TimeUs end, bool ack_all = true) {
     }
     const auto cmds = h.sent_of<CommandLong>();
     for (; ack_all && acked < cmds.size(); ++acked) {
-      if (cmds[acked].second.command != kCmdSetMessageInterval) h.ack(cmds[acked].second.command, kResultAccepted);
+      if (cmds[acked].second.command != kCmdSetMessageInterval)
+        h.ack(cmds[acked].second.command, kResultAccepted);
     }
   });
 }

@@ -38,8 +38,7 @@ struct Harness {
     Heartbeat hb;
     hb.type = kMavTypeQuadrotor;
     hb.autopilot = autopilot;
-    hb.base_mode =
-        static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (armed ? kModeFlagSafetyArmed : 0));
+    hb.base_mode = static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (armed ? kModeFlagSafetyArmed : 0));
     hb.custom_mode = custom_mode;
     hb.system_status = kStateStandby;
     vehicle_sends(hb);

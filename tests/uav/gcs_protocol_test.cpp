@@ -44,8 +44,7 @@ TEST(GcsProtocol, SetpointsStreamAt20HzAndAtOnceOnChange) {
   h.run_until(1 * kS, 10 * kMs, [&] { h.gcs.set_velocity(a, h.t); });
   auto sps = h.sent_of<SetPositionTargetLocalNed>();
   ASSERT_EQ(sps.size(), 21u);  // t = 0, 50, ..., 1000 ms
-  for (std::size_t i = 0; i < sps.size(); ++i)
-    EXPECT_EQ(sps[i].first, static_cast<TimeUs>(i) * 50 * kMs);
+  for (std::size_t i = 0; i < sps.size(); ++i) EXPECT_EQ(sps[i].first, static_cast<TimeUs>(i) * 50 * kMs);
   const auto& sp = sps.back().second;
   EXPECT_EQ(sp.coordinate_frame, kFrameBodyNed);
   EXPECT_EQ(sp.type_mask, 1479);
@@ -177,10 +176,7 @@ TEST(GcsProtocol, CommandParameters) {
        [](GcsProtocol& g, TimeUs t) { g.takeoff(2.5, t); },
        kCmdNavTakeoff,
        {0, 0, 0, NAN, NAN, NAN, 490.5f}},
-      {kAutopilotPx4,
-       [](GcsProtocol& g, TimeUs t) { g.land(t); },
-       kCmdNavLand,
-       {0, 0, 0, 0, 0, 0, 0}},
+      {kAutopilotPx4, [](GcsProtocol& g, TimeUs t) { g.land(t); }, kCmdNavLand, {0, 0, 0, 0, 0, 0, 0}},
       {kAutopilotPx4,
        [](GcsProtocol& g, TimeUs t) { g.set_gripper(true, t); },
        kCmdDoGripper,
@@ -287,8 +283,7 @@ TEST(GcsProtocol, ArduPilotGuidedResentUntilHeartbeatShowsIt) {
       h.ack(kCmdDoSetMode, kResultAccepted);  // acked, but reverted during start-up the first time
       ++acked;
     }
-    if (h.t % (500 * kMs) == 0)
-      h.heartbeat(kAutopilotArdupilot, acked >= 2 ? kCopterGuided : kCopterLoiter);
+    if (h.t % (500 * kMs) == 0) h.heartbeat(kAutopilotArdupilot, acked >= 2 ? kCopterGuided : kCopterLoiter);
   });
   const auto modes = h.commands(kCmdDoSetMode);
   ASSERT_EQ(modes.size(), 2u);
@@ -334,8 +329,7 @@ TEST(GcsProtocol, LinkLossAndReconnection) {
   h.run_until(1 * kS, 10 * kMs, [&] {
     // The vehicle acks every SET_MESSAGE_INTERVAL 10 ms after it was sent.
     const auto iv = h.commands(kCmdSetMessageInterval);
-    if (!iv.empty() && h.t == iv.back().first + 10 * kMs)
-      h.ack(kCmdSetMessageInterval, kResultAccepted);
+    if (!iv.empty() && h.t == iv.back().first + 10 * kMs) h.ack(kCmdSetMessageInterval, kResultAccepted);
     if (h.t % kS == 0) h.heartbeat(kAutopilotPx4, 0, true);
   });
   const std::size_t n_intervals = GcsParams{}.intervals.size();

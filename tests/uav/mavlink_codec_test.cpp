@@ -23,8 +23,7 @@ std::string hex(const std::vector<std::uint8_t>& v) {
 
 TEST(MavlinkCrc, CheckValueOfCrc16Mcrf4xx) {
   const std::string s = "123456789";
-  const auto crc =
-      crc_calculate(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
+  const auto crc = crc_calculate(std::span(reinterpret_cast<const std::uint8_t*>(s.data()), s.size()));
   EXPECT_EQ(crc, 0x6F91);  // the catalogued check value of CRC-16/MCRF4XX
 }
 
@@ -52,10 +51,9 @@ TEST(MavlinkVectors, SetPositionTargetSeq1) {
   sp.vx_m_s = 1.5f;
   sp.vy_m_s = -0.5f;
   sp.yaw_rate_rad_s = 0.2f;
-  EXPECT_EQ(
-      hex(e.encode(sp)),
-      "fd35000001ffbe540000e80300000000000000000000000000000000c03f000000bf00000000000000000000"
-      "00000000000000000000cdcc4c3ec705010108d7ec");
+  EXPECT_EQ(hex(e.encode(sp)),
+            "fd35000001ffbe540000e80300000000000000000000000000000000c03f000000bf00000000000000000000"
+            "00000000000000000000cdcc4c3ec705010108d7ec");
 }
 
 TEST(MavlinkVectors, CommandLongArmSeq3Truncated) {
@@ -68,9 +66,8 @@ TEST(MavlinkVectors, CommandLongArmSeq3Truncated) {
   c.target_component = 1;
   const auto frame = e.encode(c);
   EXPECT_EQ(frame[1], 32);  // confirmation 0 truncated
-  EXPECT_EQ(
-      hex(frame),
-      "fd20000003ffbe4c00000000803f00000000000000000000000000000000000000000000000090010101ac91");
+  EXPECT_EQ(hex(frame),
+            "fd20000003ffbe4c00000000803f00000000000000000000000000000000000000000000000090010101ac91");
 }
 
 TEST(MavlinkEncoder, AllZeroPayloadKeepsFirstByte) {
@@ -101,10 +98,10 @@ TEST(MavlinkTable, KnownMessagesMatchReference) {
   // id, len v1, len v2, CRC_EXTRA as in docs/mavlink.md's table (the MAVLink XML definitions;
   // the node-mavlink cross-check compares them with an independent implementation).
   const std::tuple<std::uint32_t, int, int, int> rows[] = {
-      {0, 9, 9, 50},     {1, 31, 43, 124},  {30, 28, 28, 39},  {32, 28, 28, 185},
-      {24, 30, 52, 24},  {33, 28, 28, 104}, {69, 11, 30, 243}, {74, 20, 20, 20},  {76, 33, 33, 152},
-      {77, 3, 10, 143},  {84, 53, 53, 143}, {85, 51, 51, 140}, {147, 36, 54, 154},
-      {193, 22, 26, 71}, {242, 52, 60, 104}, {245, 2, 2, 130},  {253, 51, 54, 83}};
+      {0, 9, 9, 50},     {1, 31, 43, 124},  {30, 28, 28, 39},   {32, 28, 28, 185}, {24, 30, 52, 24},
+      {33, 28, 28, 104}, {69, 11, 30, 243}, {74, 20, 20, 20},   {76, 33, 33, 152}, {77, 3, 10, 143},
+      {84, 53, 53, 143}, {85, 51, 51, 140}, {147, 36, 54, 154}, {193, 22, 26, 71}, {242, 52, 60, 104},
+      {245, 2, 2, 130},  {253, 51, 54, 83}};
   EXPECT_EQ(known_messages().size(), std::size(rows));
   for (const auto& [id, v1, v2, extra] : rows) {
     const MessageInfo* m = find_message_info(id);
@@ -148,9 +145,7 @@ SysStatus sample(SysStatus) {
   return m;
 }
 Attitude sample(Attitude) { return {123456, 0.1f, -0.2f, 3.0f, -0.01f, 0.02f, -1.5f}; }
-LocalPositionNed sample(LocalPositionNed) {
-  return {99, 1.25f, -3.5f, -10.0f, 0.5f, -0.25f, 0.125f};
-}
+LocalPositionNed sample(LocalPositionNed) { return {99, 1.25f, -3.5f, -10.0f, 0.5f, -0.25f, 0.125f}; }
 GlobalPositionInt sample(GlobalPositionInt) {
   return {5000, 473977418, 85455939, 488123, 10456, -150, 220, -33, 27000};
 }
@@ -245,9 +240,7 @@ GpsRawInt sample(GpsRawInt) {
   m.yaw_cdeg = 1;
   return m;
 }
-EkfStatusReport sample(EkfStatusReport) {
-  return {0.01f, 0.02f, 0.03f, 0.04f, 0.5f, 0x037F, 0.25f};
-}
+EkfStatusReport sample(EkfStatusReport) { return {0.01f, 0.02f, 0.03f, 0.04f, 0.5f, 0x037F, 0.25f}; }
 HomePosition sample(HomePosition) {
   HomePosition m;
   m.latitude_degE7 = -353632621;
@@ -274,11 +267,10 @@ Statustext sample(Statustext) {
 
 template <class M>
 class MavlinkRoundTrip : public ::testing::Test {};
-using AllMessages =
-    ::testing::Types<Heartbeat, SysStatus, GpsRawInt, Attitude, LocalPositionNed,
-                     GlobalPositionInt, ManualControl, VfrHud, CommandLong, CommandAck,
-                     SetPositionTargetLocalNed, PositionTargetLocalNed, BatteryStatus,
-                     EkfStatusReport, HomePosition, ExtendedSysState, Statustext>;
+using AllMessages = ::testing::Types<Heartbeat, SysStatus, GpsRawInt, Attitude, LocalPositionNed,
+                                     GlobalPositionInt, ManualControl, VfrHud, CommandLong, CommandAck,
+                                     SetPositionTargetLocalNed, PositionTargetLocalNed, BatteryStatus,
+                                     EkfStatusReport, HomePosition, ExtendedSysState, Statustext>;
 TYPED_TEST_SUITE(MavlinkRoundTrip, AllMessages);
 
 TYPED_TEST(MavlinkRoundTrip, EncodeParseDecodeIsExact) {

@@ -15,8 +15,7 @@ using Bytes = std::vector<std::uint8_t>;
 std::uint16_t crc_bitwise(const std::uint8_t* p, std::size_t n, std::uint16_t crc = 0xFFFF) {
   for (std::size_t i = 0; i < n; ++i) {
     crc ^= p[i];
-    for (int b = 0; b < 8; ++b)
-      crc = (crc & 1) ? static_cast<std::uint16_t>((crc >> 1) ^ 0x8408) : crc >> 1;
+    for (int b = 0; b < 8; ++b) crc = (crc & 1) ? static_cast<std::uint16_t>((crc >> 1) ^ 0x8408) : crc >> 1;
   }
   return crc;
 }
@@ -48,16 +47,20 @@ Bytes telemetry_stream(int n, std::vector<std::size_t>* sizes = nullptr) {
   for (int i = 0; i < n; ++i) {
     Bytes f;
     switch (i % 5) {
-      case 0: f = e.encode(Heartbeat{0x00060000, 2, 12, 129, 4, 3}); break;
+      case 0:
+        f = e.encode(Heartbeat{0x00060000, 2, 12, 129, 4, 3});
+        break;
       case 1:
-        f = e.encode(Attitude{static_cast<std::uint32_t>(i), 0.1f * static_cast<float>(i), -0.2f,
-                              3.0f, 0, 0, 0});
+        f = e.encode(
+            Attitude{static_cast<std::uint32_t>(i), 0.1f * static_cast<float>(i), -0.2f, 3.0f, 0, 0, 0});
         break;
       case 2:
-        f = e.encode(LocalPositionNed{static_cast<std::uint32_t>(i), 1, 2,
-                                      -3.0f * static_cast<float>(i), 0.5f, 0, 0});
+        f = e.encode(
+            LocalPositionNed{static_cast<std::uint32_t>(i), 1, 2, -3.0f * static_cast<float>(i), 0.5f, 0, 0});
         break;
-      case 3: f = e.encode(ExtendedSysState{0, kLandedInAir}); break;
+      case 3:
+        f = e.encode(ExtendedSysState{0, kLandedInAir});
+        break;
       default: {
         CommandAck a;
         a.command = kCmdComponentArmDisarm;
@@ -117,8 +120,7 @@ TEST(MavlinkParser, GarbageBetweenFramesIsSkippedAndCounted) {
   std::size_t off = 0, garbage = 0;
   for (std::size_t i = 0; i < sizes.size(); ++i) {
     const std::size_t g = rng() % 40;
-    for (std::size_t j = 0; j < g; ++j)
-      s.push_back(j % 7 == 0 ? kMagicV2 : static_cast<std::uint8_t>(rng()));
+    for (std::size_t j = 0; j < g; ++j) s.push_back(j % 7 == 0 ? kMagicV2 : static_cast<std::uint8_t>(rng()));
     garbage += g;
     s.insert(s.end(), good.begin() + off, good.begin() + off + sizes[i]);
     off += sizes[i];

@@ -22,9 +22,8 @@ const Asset* find_asset(std::string_view path) {
   const Asset* begin = detail::kAssets;
   const Asset* end = detail::kAssets + detail::kAssetCount;
   // the table is sorted by path; every stored path starts with '/'
-  const Asset* it = std::lower_bound(begin, end, path, [](const Asset& a, std::string_view p) {
-    return a.path.substr(1) < p;
-  });
+  const Asset* it = std::lower_bound(begin, end, path,
+                                     [](const Asset& a, std::string_view p) { return a.path.substr(1) < p; });
   return (it != end && it->path.substr(1) == path) ? it : nullptr;
 }
 

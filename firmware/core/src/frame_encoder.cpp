@@ -64,11 +64,16 @@ bool all_finite(const FrameContent& c) {
 
 const char* to_string(EncodeError e) {
   switch (e) {
-    case EncodeError::none: return "none";
-    case EncodeError::bad_glove_id: return "bad_glove_id";
-    case EncodeError::no_wrist: return "no_wrist";
-    case EncodeError::non_finite: return "non_finite";
-    case EncodeError::buffer_too_small: return "buffer_too_small";
+    case EncodeError::none:
+      return "none";
+    case EncodeError::bad_glove_id:
+      return "bad_glove_id";
+    case EncodeError::no_wrist:
+      return "no_wrist";
+    case EncodeError::non_finite:
+      return "non_finite";
+    case EncodeError::buffer_too_small:
+      return "buffer_too_small";
   }
   return "unknown";
 }
@@ -120,10 +125,14 @@ std::size_t format_fixed(double v, int decimals, double limit, char* out) {
 std::size_t encode_frame(const char* glove_id, const FrameContent& c, char* out, std::size_t cap,
                          EncodeError* err) {
   EncodeError e = EncodeError::none;
-  if (out == nullptr || cap < max_frame_bytes()) e = EncodeError::buffer_too_small;
-  else if (!valid_glove_id(glove_id)) e = EncodeError::bad_glove_id;
-  else if ((c.present_mask & slot_bit(ImuSlot::wrist)) == 0) e = EncodeError::no_wrist;
-  else if (!all_finite(c)) e = EncodeError::non_finite;
+  if (out == nullptr || cap < max_frame_bytes())
+    e = EncodeError::buffer_too_small;
+  else if (!valid_glove_id(glove_id))
+    e = EncodeError::bad_glove_id;
+  else if ((c.present_mask & slot_bit(ImuSlot::wrist)) == 0)
+    e = EncodeError::no_wrist;
+  else if (!all_finite(c))
+    e = EncodeError::non_finite;
   if (err != nullptr) *err = e;
   if (e != EncodeError::none) return 0;
 

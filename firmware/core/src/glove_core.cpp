@@ -10,8 +10,7 @@ GloveCore::GloveCore(const GloveCoreParams& p)
 }
 
 SampleResult GloveCore::sample(std::uint64_t t_us, const std::array<ImuReading, kMaxImus>& raw,
-                               std::uint8_t read_ok_mask, bool button_raw, char* out,
-                               std::size_t cap) {
+                               std::uint8_t read_ok_mask, bool button_raw, char* out, std::size_t cap) {
   FrameContent c;
   c.t_us = t_us;
   c.present_mask = static_cast<std::uint8_t>(read_ok_mask & params_.layout_mask);

@@ -13,9 +13,9 @@ constexpr std::size_t kMaxString = 32;  // longer strings are read but only thei
 
 /// A JSON number as written: integer literals keep their exact value.
 struct Number {
-  bool is_integer = false;   ///< no fraction and no exponent
+  bool is_integer = false;  ///< no fraction and no exponent
   bool negative = false;
-  bool overflow = false;     ///< integer digits beyond uint64
+  bool overflow = false;  ///< integer digits beyond uint64
   std::uint64_t int_value = 0;
   double value = 0.0;
 };
@@ -168,27 +168,31 @@ class Reader {
   ValueType classify() {
     ws();
     switch (peek()) {
-      case '"': return ValueType::string;
-      case '{': return ValueType::object;
-      case '[': return ValueType::array;
+      case '"':
+        return ValueType::string;
+      case '{':
+        return ValueType::object;
+      case '[':
+        return ValueType::array;
       case 't':
-      case 'f': return ValueType::boolean;
-      case 'n': return ValueType::null;
-      default: return ValueType::number;
+      case 'f':
+        return ValueType::boolean;
+      case 'n':
+        return ValueType::null;
+      default:
+        return ValueType::number;
     }
   }
 
  private:
   static bool is_digit(char c) { return c >= '0' && c <= '9'; }
-  static bool is_hex(char c) {
-    return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F');
-  }
+  static bool is_hex(char c) { return is_digit(c) || (c >= 'a' && c <= 'f') || (c >= 'A' && c <= 'F'); }
   const char* p_;
   const char* end_;
 };
 
 enum Field : int { kV = 0, kType, kSeq, kLevel, kIntensity, kPattern, kPeriod, kTtl, kFieldCount };
-constexpr const char* kFieldNames[kFieldCount] = {"v",       "type",      "seq",    "level",
+constexpr const char* kFieldNames[kFieldCount] = {"v",         "type",    "seq",       "level",
                                                   "intensity", "pattern", "period_ms", "ttl_ms"};
 
 int field_of(const char* key) {
@@ -278,10 +282,14 @@ HapticDecodeResult validate(const Parsed& p, HapticCommand* out) {
   c.ttl_ms = static_cast<std::uint32_t>(v);
   if (p.seen[kPattern]) {
     const char* s = p.str[kPattern];
-    if (std::strcmp(s, "off") == 0) c.pattern = HapticPatternKind::off;
-    else if (std::strcmp(s, "pulse") == 0) c.pattern = HapticPatternKind::pulse;
-    else if (std::strcmp(s, "continuous") == 0) c.pattern = HapticPatternKind::continuous;
-    else return fail(HapticDecodeError::bad_pattern, kPattern);
+    if (std::strcmp(s, "off") == 0)
+      c.pattern = HapticPatternKind::off;
+    else if (std::strcmp(s, "pulse") == 0)
+      c.pattern = HapticPatternKind::pulse;
+    else if (std::strcmp(s, "continuous") == 0)
+      c.pattern = HapticPatternKind::continuous;
+    else
+      return fail(HapticDecodeError::bad_pattern, kPattern);
   }
   if (p.seen[kIntensity]) {
     const double x = p.num[kIntensity].value;
@@ -309,27 +317,42 @@ HapticDecodeResult validate(const Parsed& p, HapticCommand* out) {
 
 const char* to_string(HapticPatternKind p) {
   switch (p) {
-    case HapticPatternKind::off: return "off";
-    case HapticPatternKind::pulse: return "pulse";
-    case HapticPatternKind::continuous: return "continuous";
+    case HapticPatternKind::off:
+      return "off";
+    case HapticPatternKind::pulse:
+      return "pulse";
+    case HapticPatternKind::continuous:
+      return "continuous";
   }
   return "off";
 }
 
 const char* to_string(HapticDecodeError e) {
   switch (e) {
-    case HapticDecodeError::none: return "none";
-    case HapticDecodeError::too_long: return "too_long";
-    case HapticDecodeError::syntax: return "syntax";
-    case HapticDecodeError::not_object: return "not_object";
-    case HapticDecodeError::too_deep: return "too_deep";
-    case HapticDecodeError::duplicate_key: return "duplicate_key";
-    case HapticDecodeError::missing_field: return "missing_field";
-    case HapticDecodeError::wrong_type: return "wrong_type";
-    case HapticDecodeError::out_of_range: return "out_of_range";
-    case HapticDecodeError::bad_version: return "bad_version";
-    case HapticDecodeError::bad_type: return "bad_type";
-    case HapticDecodeError::bad_pattern: return "bad_pattern";
+    case HapticDecodeError::none:
+      return "none";
+    case HapticDecodeError::too_long:
+      return "too_long";
+    case HapticDecodeError::syntax:
+      return "syntax";
+    case HapticDecodeError::not_object:
+      return "not_object";
+    case HapticDecodeError::too_deep:
+      return "too_deep";
+    case HapticDecodeError::duplicate_key:
+      return "duplicate_key";
+    case HapticDecodeError::missing_field:
+      return "missing_field";
+    case HapticDecodeError::wrong_type:
+      return "wrong_type";
+    case HapticDecodeError::out_of_range:
+      return "out_of_range";
+    case HapticDecodeError::bad_version:
+      return "bad_version";
+    case HapticDecodeError::bad_type:
+      return "bad_type";
+    case HapticDecodeError::bad_pattern:
+      return "bad_pattern";
   }
   return "unknown";
 }

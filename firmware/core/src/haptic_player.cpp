@@ -18,11 +18,16 @@ bool seq_newer(std::uint32_t a, std::uint32_t b) { return static_cast<std::int32
 
 const char* to_string(HapticOffReason r) {
   switch (r) {
-    case HapticOffReason::none: return "none";
-    case HapticOffReason::boot: return "boot";
-    case HapticOffReason::level_zero: return "level 0";
-    case HapticOffReason::ttl_expired: return "ttl expired";
-    case HapticOffReason::malformed: return "malformed";
+    case HapticOffReason::none:
+      return "none";
+    case HapticOffReason::boot:
+      return "boot";
+    case HapticOffReason::level_zero:
+      return "level 0";
+    case HapticOffReason::ttl_expired:
+      return "ttl expired";
+    case HapticOffReason::malformed:
+      return "malformed";
   }
   return "unknown";
 }

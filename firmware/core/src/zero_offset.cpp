@@ -7,16 +7,19 @@ namespace g2u::fw {
 
 const char* to_string(ZeroOffsetStatus s) {
   switch (s) {
-    case ZeroOffsetStatus::collecting: return "collecting";
-    case ZeroOffsetStatus::moving: return "moving";
-    case ZeroOffsetStatus::calibrated: return "calibrated";
-    case ZeroOffsetStatus::failed: return "failed";
+    case ZeroOffsetStatus::collecting:
+      return "collecting";
+    case ZeroOffsetStatus::moving:
+      return "moving";
+    case ZeroOffsetStatus::calibrated:
+      return "calibrated";
+    case ZeroOffsetStatus::failed:
+      return "failed";
   }
   return "unknown";
 }
 
-void ZeroOffset::restart(std::uint64_t t_us, const std::array<ImuReading, kMaxImus>& imu,
-                         std::uint8_t mask) {
+void ZeroOffset::restart(std::uint64_t t_us, const std::array<ImuReading, kMaxImus>& imu, std::uint8_t mask) {
   state_.window_start_us = t_us;
   state_.count = 1;
   state_.mask = mask;

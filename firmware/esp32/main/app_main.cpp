@@ -24,10 +24,13 @@ g2u::esp32::ConsoleLink g_link;
 g2u::esp32::LedPattern led_for(g2u::fw::ZeroOffsetStatus z) {
   using g2u::fw::ZeroOffsetStatus;
   switch (z) {
-    case ZeroOffsetStatus::collecting: return g2u::esp32::LedPattern::zero_offset;
-    case ZeroOffsetStatus::moving: return g2u::esp32::LedPattern::moving;
+    case ZeroOffsetStatus::collecting:
+      return g2u::esp32::LedPattern::zero_offset;
+    case ZeroOffsetStatus::moving:
+      return g2u::esp32::LedPattern::moving;
     case ZeroOffsetStatus::failed:
-    case ZeroOffsetStatus::calibrated: return g2u::esp32::LedPattern::streaming;
+    case ZeroOffsetStatus::calibrated:
+      return g2u::esp32::LedPattern::streaming;
   }
   return g2u::esp32::LedPattern::fault;
 }
@@ -44,8 +47,10 @@ void sampling_task(void*) {
   for (int ch = 0; ch < fw::kMaxImus; ++ch) {
     if (((p.layout_mask >> ch) & 1u) == 0) continue;
     const bool mag = ch == 0;  // magnetometer on the wrist only (heading); fingers need acc + gyro
-    if (g_imus.configure(ch, mag)) fitted = static_cast<std::uint8_t>(fitted | (1u << ch));
-    else ESP_LOGE(kTag, "IMU on mux channel %d (%s) not found", ch, fw::kImuSlotNames[ch]);
+    if (g_imus.configure(ch, mag))
+      fitted = static_cast<std::uint8_t>(fitted | (1u << ch));
+    else
+      ESP_LOGE(kTag, "IMU on mux channel %d (%s) not found", ch, fw::kImuSlotNames[ch]);
   }
 
   fw::SampleScheduler sched({static_cast<double>(CONFIG_G2U_SAMPLE_RATE_HZ), 2});
@@ -69,17 +74,17 @@ void sampling_task(void*) {
           ok = static_cast<std::uint8_t>(ok | (1u << ch));
         }
       }
-      const fw::SampleResult r = core.sample(tick.deadline_us, raw, ok, esp32::button_raw(), frame, sizeof frame);
+      const fw::SampleResult r =
+          core.sample(tick.deadline_us, raw, ok, esp32::button_raw(), frame, sizeof frame);
       if (r.len > 0) g_link.send(frame, r.len);
       zero = r.zero;
     }
     esp32::update_led(!esp32::wifi_connected() ? esp32::LedPattern::wifi_wait
-                      : (fitted & 1u) == 0   ? esp32::LedPattern::fault
-                                             : led_for(zero),
+                      : (fitted & 1u) == 0     ? esp32::LedPattern::fault
+                                               : led_for(zero),
                       static_cast<std::int64_t>(now));
     // Sleep until the next deadline (1 kHz tick); a late wake is absorbed by the scheduler.
-    const std::int64_t wait_us =
-        static_cast<std::int64_t>(sched.next_deadline_us()) - esp_timer_get_time();
+    const std::int64_t wait_us = static_cast<std::int64_t>(sched.next_deadline_us()) - esp_timer_get_time();
     vTaskDelay(wait_us > 1500 ? pdMS_TO_TICKS(wait_us / 1000) : 1);
   }
 }

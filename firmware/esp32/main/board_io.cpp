@@ -13,14 +13,15 @@ namespace {
 
 constexpr ledc_timer_bit_t kDutyBits = LEDC_TIMER_11_BIT;  // 80 MHz / 20 kHz = 4000 -> 11 bits max
 constexpr std::uint32_t kDutyMax = (1u << 11) - 1;
-constexpr double kDividerRatio = 2.0;                       // 100k / 100k
+constexpr double kDividerRatio = 2.0;  // 100k / 100k
 
 adc_oneshot_unit_handle_t g_adc = nullptr;
 adc_cali_handle_t g_cali = nullptr;
 
 double read_battery(void*) {
   int raw = 0, mv = 0;
-  if (g_adc == nullptr || adc_oneshot_read(g_adc, static_cast<adc_channel_t>(CONFIG_G2U_BATTERY_ADC_CHANNEL), &raw) != ESP_OK) {
+  if (g_adc == nullptr ||
+      adc_oneshot_read(g_adc, static_cast<adc_channel_t>(CONFIG_G2U_BATTERY_ADC_CHANNEL), &raw) != ESP_OK) {
     return -1.0;
   }
   if (g_cali == nullptr || adc_cali_raw_to_voltage(g_cali, raw, &mv) != ESP_OK) return -1.0;
@@ -76,11 +77,21 @@ void update_led(LedPattern p, std::int64_t now_us) {
   const std::int64_t ms = now_us / 1000;
   bool on = false;
   switch (p) {
-    case LedPattern::wifi_wait: on = (ms / 500) % 2 == 0; break;         // slow blink
-    case LedPattern::zero_offset: on = true; break;                      // solid: hold still
-    case LedPattern::moving: on = (ms / 100) % 2 == 0; break;            // fast blink: hand moved
-    case LedPattern::streaming: on = (ms % 2000) < 50; break;            // short heartbeat
-    case LedPattern::fault: on = (ms % 1000) < 100 || ((ms % 1000) >= 200 && (ms % 1000) < 300); break;
+    case LedPattern::wifi_wait:
+      on = (ms / 500) % 2 == 0;
+      break;  // slow blink
+    case LedPattern::zero_offset:
+      on = true;
+      break;  // solid: hold still
+    case LedPattern::moving:
+      on = (ms / 100) % 2 == 0;
+      break;  // fast blink: hand moved
+    case LedPattern::streaming:
+      on = (ms % 2000) < 50;
+      break;  // short heartbeat
+    case LedPattern::fault:
+      on = (ms % 1000) < 100 || ((ms % 1000) >= 200 && (ms % 1000) < 300);
+      break;
   }
   gpio_set_level(static_cast<gpio_num_t>(CONFIG_G2U_PIN_LED), on ? 1 : 0);
 }

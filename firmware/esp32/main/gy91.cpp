@@ -24,7 +24,7 @@ constexpr std::uint8_t kAccelXoutH = 0x3B;    // 14 bytes: accel xyz, temp, gyro
 constexpr std::uint8_t kUserCtrl = 0x6A;      // I2C_MST_EN = bit 5 (must be 0 for bypass)
 constexpr std::uint8_t kPwrMgmt1 = 0x6B;      // H_RESET = 0x80, CLKSEL = 1 (PLL)
 constexpr std::uint8_t kPwrMgmt2 = 0x6C;
-constexpr std::uint8_t kWhoAmI = 0x75;        // 0x71 (MPU-9250), 0x73 (MPU-9255)
+constexpr std::uint8_t kWhoAmI = 0x75;  // 0x71 (MPU-9250), 0x73 (MPU-9255)
 // Full scales chosen to match the synthetic IMU defaults: +-8 g, +-1000 dps.
 constexpr std::uint8_t kAccelFs8g = 2u << 3;
 constexpr std::uint8_t kGyroFs1000 = 2u << 3;
@@ -95,7 +95,7 @@ bool Gy91Bus::configure(int ch, bool with_mag) {
   bool ok = write_reg(mpu_, kPwrMgmt1, 0x80);  // reset
   vTaskDelay(pdMS_TO_TICKS(100));
   ok = ok && write_reg(mpu_, kPwrMgmt1, 0x01) && write_reg(mpu_, kPwrMgmt2, 0x00) &&
-       write_reg(mpu_, kConfig, 0x02) &&          // gyro DLPF 92 Hz, 1 kHz internal rate
+       write_reg(mpu_, kConfig, 0x02) &&  // gyro DLPF 92 Hz, 1 kHz internal rate
        write_reg(mpu_, kSmplrtDiv, 0x00) && write_reg(mpu_, kGyroConfig, kGyroFs1000) &&
        write_reg(mpu_, kAccelConfig, kAccelFs8g) && write_reg(mpu_, kAccelConfig2, 0x02) &&  // 99 Hz
        write_reg(mpu_, kUserCtrl, 0x00) && write_reg(mpu_, kIntPinCfg, 0x02);                // bypass
@@ -108,8 +108,8 @@ bool Gy91Bus::configure(int ch, bool with_mag) {
   ok = write_reg(ak_, kAkCntl2, 0x01);
   vTaskDelay(pdMS_TO_TICKS(10));
   std::uint8_t asa[3] = {128, 128, 128};
-  ok = ok && write_reg(ak_, kAkCntl1, 0x00) && write_reg(ak_, kAkCntl1, 0x0F) && read_regs(ak_, kAkAsax, asa, 3) &&
-       write_reg(ak_, kAkCntl1, 0x00);
+  ok = ok && write_reg(ak_, kAkCntl1, 0x00) && write_reg(ak_, kAkCntl1, 0x0F) &&
+       read_regs(ak_, kAkAsax, asa, 3) && write_reg(ak_, kAkCntl1, 0x00);
   vTaskDelay(pdMS_TO_TICKS(10));
   for (int i = 0; i < 3; ++i) mag_adj_[ch][i] = (static_cast<float>(asa[i]) - 128.0f) / 256.0f + 1.0f;
   return ok && write_reg(ak_, kAkCntl1, 0x16);
@@ -132,7 +132,8 @@ bool Gy91Bus::read(int ch, bool with_mag, fw::ImuReading* out) {
   std::uint8_t st1 = 0;
   if (!read_regs(ak_, kAkSt1, &st1, 1) || (st1 & 0x01) == 0) return true;
   std::uint8_t m[7];  // HXL..HZH + ST2 (reading ST2 releases the data registers)
-  if (!read_regs(ak_, kAkHxl, m, sizeof m) || (m[6] & 0x08) != 0) return true;  // overflow: keep the held value
+  if (!read_regs(ak_, kAkHxl, m, sizeof m) || (m[6] & 0x08) != 0)
+    return true;  // overflow: keep the held value
   // The AK8963 axes differ from the MPU's: x_mag = y_acc, y_mag = x_acc, z_mag = -z_acc.
   const float hx = le16(m + 0) * kAkUtPerLsb * mag_adj_[ch][0];
   const float hy = le16(m + 2) * kAkUtPerLsb * mag_adj_[ch][1];

@@ -30,7 +30,7 @@ class Gy91Bus {
   i2c_master_dev_handle_t mpu_ = nullptr;
   i2c_master_dev_handle_t ak_ = nullptr;
   int selected_ = -1;
-  float mag_adj_[fw::kMaxImus][3] = {};  ///< AK8963 fuse-ROM sensitivity adjustment per module
+  float mag_adj_[fw::kMaxImus][3] = {};                ///< AK8963 fuse-ROM sensitivity adjustment per module
   std::array<double, 3> last_mag_[fw::kMaxImus] = {};  ///< held magnetometer value, uT
   bool have_mag_[fw::kMaxImus] = {};
 };

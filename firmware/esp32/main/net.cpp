@@ -41,7 +41,8 @@ void load_credentials(wifi_config_t* wc) {
                     nvs_get_str(h, "pass", reinterpret_cast<char*>(wc->sta.password), &pass_len) == ESP_OK;
   if (!have || CONFIG_G2U_WIFI_FORCE) {
     std::strncpy(reinterpret_cast<char*>(wc->sta.ssid), CONFIG_G2U_WIFI_SSID, sizeof wc->sta.ssid - 1);
-    std::strncpy(reinterpret_cast<char*>(wc->sta.password), CONFIG_G2U_WIFI_PASSWORD, sizeof wc->sta.password - 1);
+    std::strncpy(reinterpret_cast<char*>(wc->sta.password), CONFIG_G2U_WIFI_PASSWORD,
+                 sizeof wc->sta.password - 1);
     nvs_set_str(h, "ssid", CONFIG_G2U_WIFI_SSID);
     nvs_set_str(h, "pass", CONFIG_G2U_WIFI_PASSWORD);
     nvs_commit(h);

@@ -12,15 +12,14 @@ namespace {
 
 template <class M>
 constexpr MessageInfo info_of() {
-  return {M::kId, M::kCrcExtra, static_cast<std::uint8_t>(M::kMinLen),
-          static_cast<std::uint8_t>(M::kMaxLen), M::kName};
+  return {M::kId, M::kCrcExtra, static_cast<std::uint8_t>(M::kMinLen), static_cast<std::uint8_t>(M::kMaxLen),
+          M::kName};
 }
 
 template <class... M>
 constexpr std::array<MessageInfo, sizeof...(M)> table_of(std::variant<M...>*) {
   std::array<MessageInfo, sizeof...(M)> t{info_of<M>()...};
-  std::sort(t.begin(), t.end(),
-            [](const MessageInfo& a, const MessageInfo& b) { return a.id < b.id; });
+  std::sort(t.begin(), t.end(), [](const MessageInfo& a, const MessageInfo& b) { return a.id < b.id; });
   return t;
 }
 
@@ -28,8 +27,7 @@ constexpr auto kTable = table_of(static_cast<Message*>(nullptr));
 
 template <class M>
 std::optional<Message> decode_one(const Frame& f) {
-  return Message{
-      M::decode(std::span<const std::uint8_t, M::kMaxLen>(f.payload.data(), M::kMaxLen))};
+  return Message{M::decode(std::span<const std::uint8_t, M::kMaxLen>(f.payload.data(), M::kMaxLen))};
 }
 
 template <class... M>
@@ -51,9 +49,8 @@ std::uint16_t frame_crc(const std::uint8_t* frame, std::size_t len, std::uint8_t
 std::span<const MessageInfo> known_messages() { return kTable; }
 
 const MessageInfo* find_message_info(std::uint32_t msgid) {
-  const auto it =
-      std::lower_bound(kTable.begin(), kTable.end(), msgid,
-                       [](const MessageInfo& m, std::uint32_t id) { return m.id < id; });
+  const auto it = std::lower_bound(kTable.begin(), kTable.end(), msgid,
+                                   [](const MessageInfo& m, std::uint32_t id) { return m.id < id; });
   return (it != kTable.end() && it->id == msgid) ? &*it : nullptr;
 }
 
@@ -103,8 +100,8 @@ bool Parser::next_impl(Frame& out, bool final_chunk) {
       step = try_v1(avail);
     } else {  // skip to the next possible start byte in one go
       const auto from = buf_.begin() + static_cast<std::ptrdiff_t>(pos_);
-      const auto it = std::find_if(from, buf_.end(),
-                                   [](std::uint8_t b) { return b == kMagicV2 || b == kMagicV1; });
+      const auto it =
+          std::find_if(from, buf_.end(), [](std::uint8_t b) { return b == kMagicV2 || b == kMagicV1; });
       const auto skipped = static_cast<std::size_t>(it - from);
       counters_.garbage_bytes += skipped;
       pos_ += skipped;
@@ -135,8 +132,7 @@ Parser::Step Parser::try_v2(Frame& out, std::size_t avail) {
     ++counters_.bad_incompat;
     return reject();
   }
-  const std::uint32_t msgid = static_cast<std::uint32_t>(h[7]) |
-                              (static_cast<std::uint32_t>(h[8]) << 8) |
+  const std::uint32_t msgid = static_cast<std::uint32_t>(h[7]) | (static_cast<std::uint32_t>(h[8]) << 8) |
                               (static_cast<std::uint32_t>(h[9]) << 16);
   const MessageInfo* info = find_message_info(msgid);
   if (info == nullptr) {
@@ -163,8 +159,7 @@ Parser::Step Parser::try_v2(Frame& out, std::size_t avail) {
   std::fill(out.payload.begin() + len, out.payload.end(), std::uint8_t{0});
   out.checksum = wire_crc;
   out.signature.fill(0);
-  if (is_signed)
-    std::memcpy(out.signature.data(), h + kHeaderLen + len + kChecksumLen, kSignatureLen);
+  if (is_signed) std::memcpy(out.signature.data(), h + kHeaderLen + len + kChecksumLen, kSignatureLen);
   pos_ += total;
   ++counters_.frames_ok;
   counters_.frame_bytes += total;
@@ -182,8 +177,7 @@ Parser::Step Parser::try_v1(std::size_t avail) {
   if (info == nullptr) return reject();
   const std::size_t total = kV1Header + len + kChecksumLen;
   if (avail < total) return Step::need_more;
-  std::uint16_t crc =
-      crc_accumulate(std::span<const std::uint8_t>(h + 1, kV1Header - 1 + len), kCrcInit);
+  std::uint16_t crc = crc_accumulate(std::span<const std::uint8_t>(h + 1, kV1Header - 1 + len), kCrcInit);
   crc = crc_accumulate(info->crc_extra, crc);
   const std::uint16_t wire_crc =
       static_cast<std::uint16_t>(h[kV1Header + len] | (h[kV1Header + len + 1] << 8));
@@ -229,8 +223,6 @@ void Parser::reset() {
   links_.clear();
 }
 
-std::optional<Message> decode(const Frame& f) {
-  return decode_variant(f, static_cast<Message*>(nullptr));
-}
+std::optional<Message> decode(const Frame& f) { return decode_variant(f, static_cast<Message*>(nullptr)); }
 
 }  // namespace g2u::mavlink

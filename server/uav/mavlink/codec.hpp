@@ -23,8 +23,7 @@ inline constexpr std::size_t kHeaderLen = 10;  ///< magic .. msgid (v2)
 inline constexpr std::size_t kChecksumLen = 2;
 inline constexpr std::size_t kSignatureLen = 13;  ///< link_id, 6-byte timestamp, 6-byte signature
 inline constexpr std::size_t kMaxPayloadLen = 255;
-inline constexpr std::size_t kMaxFrameLen =
-    kHeaderLen + kMaxPayloadLen + kChecksumLen + kSignatureLen;
+inline constexpr std::size_t kMaxFrameLen = kHeaderLen + kMaxPayloadLen + kChecksumLen + kSignatureLen;
 inline constexpr std::uint8_t kIncompatSigned = 0x01;  ///< the only incompat flag defined
 
 /// Wire facts of one message we know (the parser needs crc_extra to check a frame).
@@ -111,8 +110,8 @@ struct ParserCounters {
   std::uint64_t bad_crc = 0;        ///< v2 candidates of a known msgid whose CRC failed
   std::uint64_t unknown_msgid = 0;  ///< v2 candidates of a msgid we cannot check (no CRC_EXTRA)
   std::uint64_t bad_incompat = 0;   ///< v2 candidates with incompat bits other than 0x01
-  std::uint64_t v1_skipped = 0;  ///< CRC-valid v1 frames of known messages, skipped (not yielded)
-  std::uint64_t truncated = 0;   ///< candidates cut short by the end of a datagram
+  std::uint64_t v1_skipped = 0;     ///< CRC-valid v1 frames of known messages, skipped (not yielded)
+  std::uint64_t truncated = 0;      ///< candidates cut short by the end of a datagram
   std::uint64_t garbage_bytes = 0;  ///< bytes consumed outside any accepted frame (one per
                                     ///< rejected candidate's magic byte, plus the scan between)
 };
@@ -170,11 +169,10 @@ class Parser {
 };
 
 /// Every message type of messages.hpp.
-using Message =
-    std::variant<Heartbeat, SysStatus, GpsRawInt, Attitude, LocalPositionNed, GlobalPositionInt,
-                 ManualControl, VfrHud, CommandLong, CommandAck, SetPositionTargetLocalNed,
-                 PositionTargetLocalNed, BatteryStatus, EkfStatusReport, HomePosition,
-                 ExtendedSysState, Statustext>;
+using Message = std::variant<Heartbeat, SysStatus, GpsRawInt, Attitude, LocalPositionNed, GlobalPositionInt,
+                             ManualControl, VfrHud, CommandLong, CommandAck, SetPositionTargetLocalNed,
+                             PositionTargetLocalNed, BatteryStatus, EkfStatusReport, HomePosition,
+                             ExtendedSysState, Statustext>;
 
 /// The typed message in f, or nullopt when f.msgid is not one of ours.
 std::optional<Message> decode(const Frame& f);

@@ -7,16 +7,26 @@ namespace g2u::mavlink {
 
 const char* to_string(CommandOutcome o) {
   switch (o) {
-    case CommandOutcome::accepted: return "accepted";
-    case CommandOutcome::temporarily_rejected: return "temporarily_rejected";
-    case CommandOutcome::denied: return "denied";
-    case CommandOutcome::unsupported: return "unsupported";
-    case CommandOutcome::failed: return "failed";
-    case CommandOutcome::timeout: return "timeout";
-    case CommandOutcome::no_link: return "no_link";
-    case CommandOutcome::link_lost: return "link_lost";
-    case CommandOutcome::queue_full: return "queue_full";
-    case CommandOutcome::invalid: return "invalid";
+    case CommandOutcome::accepted:
+      return "accepted";
+    case CommandOutcome::temporarily_rejected:
+      return "temporarily_rejected";
+    case CommandOutcome::denied:
+      return "denied";
+    case CommandOutcome::unsupported:
+      return "unsupported";
+    case CommandOutcome::failed:
+      return "failed";
+    case CommandOutcome::timeout:
+      return "timeout";
+    case CommandOutcome::no_link:
+      return "no_link";
+    case CommandOutcome::link_lost:
+      return "link_lost";
+    case CommandOutcome::queue_full:
+      return "queue_full";
+    case CommandOutcome::invalid:
+      return "invalid";
   }
   return "failed";
 }
@@ -24,11 +34,16 @@ const char* to_string(CommandOutcome o) {
 namespace {
 CommandOutcome outcome_of(std::uint8_t mav_result) {
   switch (mav_result) {
-    case kResultAccepted: return CommandOutcome::accepted;
-    case kResultTemporarilyRejected: return CommandOutcome::temporarily_rejected;
-    case kResultDenied: return CommandOutcome::denied;
-    case kResultUnsupported: return CommandOutcome::unsupported;
-    default: return CommandOutcome::failed;
+    case kResultAccepted:
+      return CommandOutcome::accepted;
+    case kResultTemporarilyRejected:
+      return CommandOutcome::temporarily_rejected;
+    case kResultDenied:
+      return CommandOutcome::denied;
+    case kResultUnsupported:
+      return CommandOutcome::unsupported;
+    default:
+      return CommandOutcome::failed;
   }
 }
 }  // namespace
@@ -51,8 +66,7 @@ std::uint32_t CommandQueue::refuse(std::uint16_t command, CommandOutcome why) {
   return r.ticket;
 }
 
-void CommandQueue::complete(const Pending& p, CommandOutcome o, std::uint8_t mav_result,
-                            TimeUs now_us) {
+void CommandQueue::complete(const Pending& p, CommandOutcome o, std::uint8_t mav_result, TimeUs now_us) {
   CommandResult r;
   r.ticket = p.ticket;
   r.command = p.cmd.command;
@@ -77,8 +91,7 @@ bool CommandQueue::on_ack(const CommandAck& ack, TimeUs now_us) {
   return true;
 }
 
-void CommandQueue::poll(TimeUs now_us, std::vector<CommandLong>& to_send,
-                        std::vector<CommandResult>& done) {
+void CommandQueue::poll(TimeUs now_us, std::vector<CommandLong>& to_send, std::vector<CommandResult>& done) {
   while (!queue_.empty()) {
     Pending& p = queue_.front();
     if (p.attempts == 0) {  // start the next command
@@ -122,8 +135,7 @@ TimeUs CommandQueue::next_deadline_us() const {
   if (queue_.empty()) return std::numeric_limits<TimeUs>::max();
   const Pending& p = queue_.front();
   if (p.attempts == 0) return std::numeric_limits<TimeUs>::min();
-  return p.last_sent_us +
-         (p.in_progress ? params_.in_progress_timeout_us : params_.retry_period_us);
+  return p.last_sent_us + (p.in_progress ? params_.in_progress_timeout_us : params_.retry_period_us);
 }
 
 void CommandQueue::reset() {

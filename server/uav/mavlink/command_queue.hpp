@@ -43,7 +43,7 @@ struct CommandQueueParams {
   TimeUs retry_period_us = 500'000;            ///< re-send when no ACK within this; default 0.5 s
   int max_attempts = 4;                        ///< transmissions before `timeout`; default 4 (~2 s)
   TimeUs in_progress_timeout_us = 10'000'000;  ///< wait for the final ACK after MAV_RESULT 5; 10 s
-  std::size_t max_queued = 8;  ///< pending commands (in flight + waiting); default 8
+  std::size_t max_queued = 8;                  ///< pending commands (in flight + waiting); default 8
 };
 
 class CommandQueue {

@@ -21,21 +21,30 @@ bool airborne(LandedState s) { return s == LandedState::in_air || s == LandedSta
 
 const char* to_string(FlightPhase p) {
   switch (p) {
-    case FlightPhase::ground: return "ground";
-    case FlightPhase::taking_off: return "taking_off";
-    case FlightPhase::flying: return "flying";
-    case FlightPhase::landing: return "landing";
+    case FlightPhase::ground:
+      return "ground";
+    case FlightPhase::taking_off:
+      return "taking_off";
+    case FlightPhase::flying:
+      return "flying";
+    case FlightPhase::landing:
+      return "landing";
   }
   return "unknown";
 }
 
 const char* to_string(TakeoffState s) {
   switch (s) {
-    case TakeoffState::none: return "none";
-    case TakeoffState::requested: return "requested";
-    case TakeoffState::climbing: return "climbing";
-    case TakeoffState::complete: return "complete";
-    case TakeoffState::failed: return "failed";
+    case TakeoffState::none:
+      return "none";
+    case TakeoffState::requested:
+      return "requested";
+    case TakeoffState::climbing:
+      return "climbing";
+    case TakeoffState::complete:
+      return "complete";
+    case TakeoffState::failed:
+      return "failed";
   }
   return "unknown";
 }
@@ -82,7 +91,8 @@ void FlightFlow::landing_aborted() {
 
 void FlightFlow::reset() {
   phase_ = FlightPhase::ground;
-  if (takeoff_ == TakeoffState::requested || takeoff_ == TakeoffState::climbing) takeoff_ = TakeoffState::none;
+  if (takeoff_ == TakeoffState::requested || takeoff_ == TakeoffState::climbing)
+    takeoff_ = TakeoffState::none;
   detail_.clear();
 }
 
@@ -96,9 +106,8 @@ void FlightFlow::fail(const std::string& why, const FlightFacts& f, std::vector<
 void FlightFlow::complete(const FlightFacts& f, std::vector<FlowEvent>& out) {
   takeoff_ = TakeoffState::complete;
   phase_ = FlightPhase::flying;
-  detail_ = "takeoff complete at " +
-            metres(std::isfinite(f.height_m) ? f.height_m : target_m_) + " (target " +
-            metres(target_m_) + ")";
+  detail_ = "takeoff complete at " + metres(std::isfinite(f.height_m) ? f.height_m : target_m_) +
+            " (target " + metres(target_m_) + ")";
   out.push_back({FlowEventKind::takeoff_complete, detail_});
 }
 
@@ -110,8 +119,10 @@ void FlightFlow::update(const FlightFacts& f, TimeUs now_us, std::vector<FlowEve
       if (f.armed && f.landed == LandedState::in_air) phase_ = FlightPhase::flying;
       return;
     case FlightPhase::flying:
-      if (!f.armed || f.landed == LandedState::on_ground) phase_ = FlightPhase::ground;
-      else if (f.landed == LandedState::landing) phase_ = FlightPhase::landing;  // its own landing
+      if (!f.armed || f.landed == LandedState::on_ground)
+        phase_ = FlightPhase::ground;
+      else if (f.landed == LandedState::landing)
+        phase_ = FlightPhase::landing;  // its own landing
       return;
     case FlightPhase::landing:
       if (!f.armed || f.landed == LandedState::on_ground) {
@@ -120,7 +131,8 @@ void FlightFlow::update(const FlightFacts& f, TimeUs now_us, std::vector<FlowEve
         out.push_back({FlowEventKind::landed, "landed"});
       }
       return;
-    case FlightPhase::taking_off: break;
+    case FlightPhase::taking_off:
+      break;
   }
   if (takeoff_ != TakeoffState::climbing) return;  // waiting for the ACK
   if (std::isfinite(f.height_m) && f.height_m > best_height_m_) best_height_m_ = f.height_m;
@@ -148,8 +160,7 @@ void FlightFlow::update(const FlightFacts& f, TimeUs now_us, std::vector<FlowEve
          f, out);
     return;
   }
-  const auto limit_us = p_.climb_timeout_us +
-                        static_cast<TimeUs>(target_m_ / p_.min_climb_rate_m_s * 1e6);
+  const auto limit_us = p_.climb_timeout_us + static_cast<TimeUs>(target_m_ / p_.min_climb_rate_m_s * 1e6);
   if (since > limit_us) {
     fail("takeoff failed: " + metres(best_height_m_) + " of " + metres(target_m_) + " after " +
              std::to_string(since / 1'000'000) + " s",
@@ -159,9 +170,10 @@ void FlightFlow::update(const FlightFacts& f, TimeUs now_us, std::vector<FlowEve
 
 TimeUs FlightFlow::next_deadline_us() const {
   if (phase_ != FlightPhase::taking_off || takeoff_ != TakeoffState::climbing) return kNever;
-  return accepted_us_ + (climb_reported_ ? p_.climb_timeout_us +
-                                               static_cast<TimeUs>(target_m_ / p_.min_climb_rate_m_s * 1e6)
-                                         : p_.climb_timeout_us) + 1;
+  return accepted_us_ +
+         (climb_reported_ ? p_.climb_timeout_us + static_cast<TimeUs>(target_m_ / p_.min_climb_rate_m_s * 1e6)
+                          : p_.climb_timeout_us) +
+         1;
 }
 
 }  // namespace g2u::mavlink

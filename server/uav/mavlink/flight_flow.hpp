@@ -27,10 +27,10 @@ const char* to_string(FlightPhase p);
 const char* to_string(TakeoffState s);
 
 struct FlightFlowParams {
-  double complete_fraction = 0.9;     ///< complete at this fraction of the target height. Default 0.9
+  double complete_fraction = 0.9;       ///< complete at this fraction of the target height. Default 0.9
   TimeUs climb_timeout_us = 5'000'000;  ///< after the ACK, this long to climb climb_min_m. Default 5 s
-  double climb_min_m = 0.3;           ///< the climb that shows the takeoff runs, m. Default 0.3
-  double min_climb_rate_m_s = 0.25;   ///< slowest climb accepted for the whole takeoff, m/s. Default 0.25
+  double climb_min_m = 0.3;             ///< the climb that shows the takeoff runs, m. Default 0.3
+  double min_climb_rate_m_s = 0.25;     ///< slowest climb accepted for the whole takeoff, m/s. Default 0.25
 };
 
 /// What the flow watches, from the vehicle's telemetry.
@@ -55,8 +55,7 @@ class FlightFlow {
   /// A takeoff to target_m above home was sent (its ACK is pending).
   void takeoff_requested(double target_m, const FlightFacts& f, TimeUs now_us);
   /// The takeoff's COMMAND_ACK: accepted, or refused with the operator message `why`.
-  void takeoff_answered(bool accepted, const std::string& why, TimeUs now_us,
-                        std::vector<FlowEvent>& out);
+  void takeoff_answered(bool accepted, const std::string& why, TimeUs now_us, std::vector<FlowEvent>& out);
   /// A landing was sent.
   void land_requested(TimeUs now_us);
   /// The operator took control back during a landing (Hold): the vehicle is flying again.

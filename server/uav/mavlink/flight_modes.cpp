@@ -12,8 +12,8 @@ namespace {
 std::string px4_name(std::uint32_t custom_mode) {
   const auto main_mode = (custom_mode >> 16) & 0xFFu;
   const auto sub_mode = (custom_mode >> 24) & 0xFFu;
-  static constexpr std::array<const char*, 9> kMain = {
-      "", "MANUAL", "ALTCTL", "POSCTL", "AUTO", "ACRO", "OFFBOARD", "STABILIZED", "RATTITUDE"};
+  static constexpr std::array<const char*, 9> kMain = {"",     "MANUAL",   "ALTCTL",     "POSCTL",   "AUTO",
+                                                       "ACRO", "OFFBOARD", "STABILIZED", "RATTITUDE"};
   static constexpr std::array<const char*, 11> kAuto = {
       "",     "READY", "TAKEOFF",       "LOITER",   "MISSION",     "RTL",
       "LAND", "RTGS",  "FOLLOW_TARGET", "PRECLAND", "VTOL_TAKEOFF"};
@@ -36,8 +36,7 @@ std::string copter_name(std::uint32_t custom_mode) {
 
 }  // namespace
 
-std::string flight_mode_name(std::uint8_t autopilot, std::uint8_t base_mode,
-                             std::uint32_t custom_mode) {
+std::string flight_mode_name(std::uint8_t autopilot, std::uint8_t base_mode, std::uint32_t custom_mode) {
   if ((base_mode & kModeFlagCustomModeEnabled) == 0) return "";
   if (autopilot == kAutopilotPx4) return px4_name(custom_mode);
   if (autopilot == kAutopilotArdupilot) return copter_name(custom_mode);

@@ -9,13 +9,11 @@ namespace g2u::mavlink {
 /// PX4 custom_mode: main mode in bits 16..23, sub mode in bits 24..31.
 inline constexpr std::uint8_t kPx4MainModeOffboard = 6;
 /// ArduCopter custom_mode values.
-inline constexpr std::uint32_t kCopterGuided = 4, kCopterLoiter = 5, kCopterRtl = 6,
-                               kCopterLand = 9;
+inline constexpr std::uint32_t kCopterGuided = 4, kCopterLoiter = 5, kCopterRtl = 6, kCopterLand = 9;
 
 /// Human-readable mode: "OFFBOARD", "POSCTL", "AUTO.LAND" (PX4), "GUIDED", "LOITER" (ArduCopter),
 /// "CUSTOM(<n>)" when unknown, "" when the custom-mode flag of base_mode is clear.
-std::string flight_mode_name(std::uint8_t autopilot, std::uint8_t base_mode,
-                             std::uint32_t custom_mode);
+std::string flight_mode_name(std::uint8_t autopilot, std::uint8_t base_mode, std::uint32_t custom_mode);
 
 /// The custom main mode that lets the console fly by velocity setpoints: PX4 OFFBOARD (6) or
 /// ArduCopter GUIDED (4); 0 when the autopilot is neither (no mode support).

@@ -16,11 +16,16 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 LandedState landed_of(std::uint8_t s) {
   switch (s) {
-    case kLandedOnGround: return LandedState::on_ground;
-    case kLandedInAir: return LandedState::in_air;
-    case kLandedTakeoff: return LandedState::taking_off;
-    case kLandedLanding: return LandedState::landing;
-    default: return LandedState::unknown;
+    case kLandedOnGround:
+      return LandedState::on_ground;
+    case kLandedInAir:
+      return LandedState::in_air;
+    case kLandedTakeoff:
+      return LandedState::taking_off;
+    case kLandedLanding:
+      return LandedState::landing;
+    default:
+      return LandedState::unknown;
   }
 }
 
@@ -35,13 +40,20 @@ CommandQueueParams interval_lane_params(const GcsParams& p) {
 
 const char* to_string(GcsEvent e) {
   switch (e) {
-    case GcsEvent::link_up: return "link_up";
-    case GcsEvent::link_lost: return "link_lost";
-    case GcsEvent::mode_confirmed: return "mode_confirmed";
-    case GcsEvent::mode_failed: return "mode_failed";
-    case GcsEvent::setpoint_stale: return "setpoint_stale";
-    case GcsEvent::setpoint_stopped: return "setpoint_stopped";
-    case GcsEvent::clock_went_back: return "clock_went_back";
+    case GcsEvent::link_up:
+      return "link_up";
+    case GcsEvent::link_lost:
+      return "link_lost";
+    case GcsEvent::mode_confirmed:
+      return "mode_confirmed";
+    case GcsEvent::mode_failed:
+      return "mode_failed";
+    case GcsEvent::setpoint_stale:
+      return "setpoint_stale";
+    case GcsEvent::setpoint_stopped:
+      return "setpoint_stopped";
+    case GcsEvent::clock_went_back:
+      return "clock_went_back";
   }
   return "unknown";
 }
@@ -207,8 +219,7 @@ void GcsProtocol::set_velocity(const FlightCommand& c, TimeUs now_us) {
     down = c.down_m_s;
     yaw_deg_s = c.yaw_rate_deg_s;
   }
-  if (!std::isfinite(fwd) || !std::isfinite(right) || !std::isfinite(down) ||
-      !std::isfinite(yaw_deg_s)) {
+  if (!std::isfinite(fwd) || !std::isfinite(right) || !std::isfinite(down) || !std::isfinite(yaw_deg_s)) {
     ++counters_.rejected_setpoints;
     fwd = right = down = yaw_deg_s = 0;
   }
@@ -244,8 +255,7 @@ CommandQueue& GcsProtocol::queue_for(std::uint16_t command) {
   return command == kCmdSetMessageInterval ? interval_commands_ : commands_;
 }
 
-std::uint32_t GcsProtocol::submit(std::uint16_t command, const std::array<float, 7>& params,
-                                  TimeUs now_us) {
+std::uint32_t GcsProtocol::submit(std::uint16_t command, const std::array<float, 7>& params, TimeUs now_us) {
   now_us = accept_time(now_us);
   CommandQueue& q = queue_for(command);
   if (!link_ok_) return q.refuse(command, CommandOutcome::no_link);
@@ -272,11 +282,9 @@ std::uint32_t GcsProtocol::set_gripper(bool grab, TimeUs now_us) {
   return gripper_ticket_;
 }
 
-std::uint32_t GcsProtocol::set_message_interval(std::uint32_t msgid, TimeUs interval_us,
-                                                TimeUs now_us) {
+std::uint32_t GcsProtocol::set_message_interval(std::uint32_t msgid, TimeUs interval_us, TimeUs now_us) {
   return submit(kCmdSetMessageInterval,
-                {static_cast<float>(msgid), static_cast<float>(interval_us), 0, 0, 0, 0, 0},
-                now_us);
+                {static_cast<float>(msgid), static_cast<float>(interval_us), 0, 0, 0, 0, 0}, now_us);
 }
 
 std::uint32_t GcsProtocol::send_command(std::uint16_t command, const std::array<float, 7>& params,
@@ -351,8 +359,8 @@ void GcsProtocol::step_mode(TimeUs now_us, GcsOutput& out) {
   if (mode_.ticket != 0 || now_us < mode_.next_attempt_us) return;
   if (autopilot_ == kAutopilotPx4) {
     // PX4 refuses OFFBOARD (and leaves it) unless setpoints already stream.
-    const bool lead_done = streaming_ && streaming_since_us_ != 0 &&
-                           now_us - streaming_since_us_ >= params_.offboard_lead_us;
+    const bool lead_done =
+        streaming_ && streaming_since_us_ != 0 && now_us - streaming_since_us_ >= params_.offboard_lead_us;
     if (!lead_done) {
       mode_.state = ModeRequest::waiting_for_stream;
       return;
@@ -444,8 +452,8 @@ void GcsProtocol::step_setpoint(TimeUs now_us, GcsOutput& out) {
 
 TimeUs GcsProtocol::next_deadline_us() const {
   if (!pending_events_.empty() || !started_) return kNow;
-  TimeUs t = std::min(
-      {next_heartbeat_us_, commands_.next_deadline_us(), interval_commands_.next_deadline_us()});
+  TimeUs t =
+      std::min({next_heartbeat_us_, commands_.next_deadline_us(), interval_commands_.next_deadline_us()});
   if (link_ok_) t = std::min(t, last_heartbeat_us_ + params_.link_timeout_us + 1);
   t = std::min({t, assembler_.next_deadline_us(), flow_.next_deadline_us()});
   for (const Held& h : held_) t = std::min(t, h.acked_us + params_.refusal_reason_wait_us);
@@ -454,15 +462,12 @@ TimeUs GcsProtocol::next_deadline_us() const {
     t = std::min(t, setpoint_changed_ ? kNow : last_setpoint_sent_us_ + params_.setpoint_period_us);
   }
   if (streaming_ && vehicle_known()) {
-    t = std::min(
-        t, last_setpoint_input_us_ +
-               (stale_reported_ ? params_.setpoint_abandon_us : params_.setpoint_stale_us) + 1);
+    t = std::min(t, last_setpoint_input_us_ +
+                        (stale_reported_ ? params_.setpoint_abandon_us : params_.setpoint_stale_us) + 1);
   }
-  if (mode_.state == ModeRequest::sending && mode_.ticket == 0)
-    t = std::min(t, mode_.next_attempt_us);
+  if (mode_.state == ModeRequest::sending && mode_.ticket == 0) t = std::min(t, mode_.next_attempt_us);
   if (mode_.state == ModeRequest::waiting_for_stream && streaming_since_us_ != 0) {
-    t = std::min(t,
-                 std::max(mode_.next_attempt_us, streaming_since_us_ + params_.offboard_lead_us));
+    t = std::min(t, std::max(mode_.next_attempt_us, streaming_since_us_ + params_.offboard_lead_us));
   }
   return t;
 }

@@ -60,16 +60,16 @@ struct GcsParams {
   TimeUs mode_retry_us = 1'500'000;        ///< after a DO_SET_MODE ACK, wait this long for the
                                            ///< HEARTBEAT to show the mode (> 1 HEARTBEAT period)
   int mode_max_attempts = 5;               ///< DO_SET_MODE sends before giving up
-  double max_speed_m_s = 15.0;        ///< last-resort clamp per axis (the arbiter limits first)
-  double max_yaw_rate_deg_s = 180.0;  ///< last-resort clamp
+  double max_speed_m_s = 15.0;             ///< last-resort clamp per axis (the arbiter limits first)
+  double max_yaw_rate_deg_s = 180.0;       ///< last-resort clamp
   /// A refused command waits this long after its ACK for the autopilot's STATUSTEXTs that say why
   /// (they may come after the COMMAND_ACK); 0.3 s.
   TimeUs refusal_reason_wait_us = 300'000;
   std::vector<MessageInterval> intervals = {
-      {Attitude::kId, 50'000},          {LocalPositionNed::kId, 50'000},
+      {Attitude::kId, 50'000},           {LocalPositionNed::kId, 50'000},
       {GlobalPositionInt::kId, 200'000}, {ExtendedSysState::kId, 1'000'000},
-      {BatteryStatus::kId, 1'000'000},  {SysStatus::kId, 1'000'000},
-      {GpsRawInt::kId, 1'000'000},      {HomePosition::kId, 1'000'000},
+      {BatteryStatus::kId, 1'000'000},   {SysStatus::kId, 1'000'000},
+      {GpsRawInt::kId, 1'000'000},       {HomePosition::kId, 1'000'000},
       {EkfStatusReport::kId, 1'000'000}};
   CommandQueueParams commands;
   FlightFlowParams flow;
@@ -77,12 +77,12 @@ struct GcsParams {
 
 /// What the vehicle has said about being ready to fly (nullopt / false: not reported yet).
 struct VehicleReadiness {
-  std::optional<bool> prearm_ok;           ///< SYS_STATUS pre-arm check bit: health when present
-  std::optional<std::uint16_t> ekf_flags;  ///< EKF_STATUS_REPORT.flags (ArduPilot)
-  bool home_set = false;                   ///< HOME_POSITION received
-  double home_amsl_m = 0.0;                ///< home altitude above mean sea level (when home_set)
+  std::optional<bool> prearm_ok;             ///< SYS_STATUS pre-arm check bit: health when present
+  std::optional<std::uint16_t> ekf_flags;    ///< EKF_STATUS_REPORT.flags (ArduPilot)
+  bool home_set = false;                     ///< HOME_POSITION received
+  double home_amsl_m = 0.0;                  ///< home altitude above mean sea level (when home_set)
   std::optional<std::uint8_t> gps_fix_type;  ///< GPS_RAW_INT.fix_type
-  int gps_satellites = -1;                 ///< -1 unknown
+  int gps_satellites = -1;                   ///< -1 unknown
   /// The last arm refusal's reason (cleared when armed): PX4 does not report its pre-arm state
   /// in SYS_STATUS, so a refused arm is the only word of it.
   std::string last_arm_refusal;
@@ -103,8 +103,8 @@ struct GcsOutput {
   std::vector<std::vector<std::uint8_t>> frames;  ///< to send, in this order
   std::vector<CommandResult> results;             ///< commands finished since the last poll
   std::vector<GcsEvent> events;
-  std::vector<AutopilotText> texts;               ///< STATUSTEXT, joined, in arrival order
-  std::vector<FlowEvent> flow;                    ///< takeoff complete/failed, landed
+  std::vector<AutopilotText> texts;  ///< STATUSTEXT, joined, in arrival order
+  std::vector<FlowEvent> flow;       ///< takeoff complete/failed, landed
 };
 
 /// "MAV_RESULT_FAILED" etc.; "no ACK" (255) when none arrived.
@@ -156,8 +156,7 @@ class GcsProtocol {
                             TimeUs now_us);  ///< DO_GRIPPER p1 = 1, p2 = 1 grab / 0 release
   std::uint32_t set_message_interval(std::uint32_t msgid, TimeUs interval_us, TimeUs now_us);
   /// Any other COMMAND_LONG (targets are filled in).
-  std::uint32_t send_command(std::uint16_t command, const std::array<float, 7>& params,
-                             TimeUs now_us);
+  std::uint32_t send_command(std::uint16_t command, const std::array<float, 7>& params, TimeUs now_us);
 
   /// Requests the autopilot's setpoint-following mode (PX4 OFFBOARD, ArduCopter GUIDED). During a
   /// takeoff it waits for the takeoff to complete; during a landing it ends the landing (Hold).
@@ -261,14 +260,14 @@ class GcsProtocol {
   bool gripper_grab_requested_ = false;
 
   StatustextAssembler assembler_;
-  std::vector<AutopilotText> new_texts_;     ///< joined since the last poll
-  std::deque<AutopilotText> recent_texts_;   ///< for refusal reasons and the dashboard
+  std::vector<AutopilotText> new_texts_;    ///< joined since the last poll
+  std::deque<AutopilotText> recent_texts_;  ///< for refusal reasons and the dashboard
   struct Held {
     CommandResult result;
     TimeUs acked_us = 0;
   };
-  std::vector<Held> held_;                   ///< refused results waiting for their reason
-  std::vector<FlowEvent> pending_flow_;      ///< flow events made outside poll()
+  std::vector<Held> held_;               ///< refused results waiting for their reason
+  std::vector<FlowEvent> pending_flow_;  ///< flow events made outside poll()
   FlightFlow flow_;
   std::uint32_t takeoff_ticket_ = 0;
   std::uint32_t arm_ticket_ = 0;

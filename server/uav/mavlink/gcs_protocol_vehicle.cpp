@@ -22,12 +22,18 @@ const char* const* keywords_of(std::uint16_t command) {
   static const char* const kLand[] = {"land", nullptr};
   static const char* const kGripper[] = {"grip", nullptr};
   switch (command) {
-    case kCmdComponentArmDisarm: return kArm;
-    case kCmdDoSetMode: return kMode;
-    case kCmdNavTakeoff: return kTakeoff;
-    case kCmdNavLand: return kLand;
-    case kCmdDoGripper: return kGripper;
-    default: return nullptr;
+    case kCmdComponentArmDisarm:
+      return kArm;
+    case kCmdDoSetMode:
+      return kMode;
+    case kCmdNavTakeoff:
+      return kTakeoff;
+    case kCmdNavLand:
+      return kLand;
+    case kCmdDoGripper:
+      return kGripper;
+    default:
+      return nullptr;
   }
 }
 
@@ -48,27 +54,33 @@ bool refused_by_vehicle(CommandOutcome o) {
 }  // namespace
 
 const char* mav_result_name(std::uint8_t r) {
-  static const char* const kNames[] = {"MAV_RESULT_ACCEPTED",      "MAV_RESULT_TEMPORARILY_REJECTED",
-                                       "MAV_RESULT_DENIED",        "MAV_RESULT_UNSUPPORTED",
-                                       "MAV_RESULT_FAILED",        "MAV_RESULT_IN_PROGRESS",
-                                       "MAV_RESULT_CANCELLED",     "MAV_RESULT_COMMAND_LONG_ONLY",
-                                       "MAV_RESULT_COMMAND_INT_ONLY",
-                                       "MAV_RESULT_COMMAND_UNSUPPORTED_MAV_FRAME"};
+  static const char* const kNames[] = {
+      "MAV_RESULT_ACCEPTED",         "MAV_RESULT_TEMPORARILY_REJECTED",
+      "MAV_RESULT_DENIED",           "MAV_RESULT_UNSUPPORTED",
+      "MAV_RESULT_FAILED",           "MAV_RESULT_IN_PROGRESS",
+      "MAV_RESULT_CANCELLED",        "MAV_RESULT_COMMAND_LONG_ONLY",
+      "MAV_RESULT_COMMAND_INT_ONLY", "MAV_RESULT_COMMAND_UNSUPPORTED_MAV_FRAME"};
   if (r == 255) return "no ACK";
   return r < std::size(kNames) ? kNames[r] : "MAV_RESULT_UNKNOWN";
 }
 
 std::string describe(const CommandResult& r, const std::string& action) {
   switch (r.outcome) {
-    case CommandOutcome::accepted: return action + " accepted";
+    case CommandOutcome::accepted:
+      return action + " accepted";
     case CommandOutcome::timeout:
       return action + " timed out: no answer from the vehicle after " + std::to_string(r.attempts) +
              " transmission(s)";
-    case CommandOutcome::no_link: return action + " refused: no link to the vehicle";
-    case CommandOutcome::link_lost: return action + " failed: the link to the vehicle was lost";
-    case CommandOutcome::queue_full: return action + " refused: too many commands pending";
-    case CommandOutcome::invalid: return action + " refused: parameter out of range";
-    default: break;
+    case CommandOutcome::no_link:
+      return action + " refused: no link to the vehicle";
+    case CommandOutcome::link_lost:
+      return action + " failed: the link to the vehicle was lost";
+    case CommandOutcome::queue_full:
+      return action + " refused: too many commands pending";
+    case CommandOutcome::invalid:
+      return action + " refused: parameter out of range";
+    default:
+      break;
   }
   std::string why = r.reason.empty() ? "the autopilot gave no reason" : r.reason;
   return action + " refused: " + why + " (" + mav_result_name(r.mav_result) + ")";

@@ -292,8 +292,7 @@ void SetPositionTargetLocalNed::encode(std::span<std::uint8_t, kMaxLen> out) con
   put(p, 52, coordinate_frame);
 }
 
-SetPositionTargetLocalNed SetPositionTargetLocalNed::decode(
-    std::span<const std::uint8_t, kMaxLen> in) {
+SetPositionTargetLocalNed SetPositionTargetLocalNed::decode(std::span<const std::uint8_t, kMaxLen> in) {
   const std::uint8_t* p = in.data();
   SetPositionTargetLocalNed m;
   get_target_fields(p, m);
@@ -341,8 +340,7 @@ BatteryStatus BatteryStatus::decode(std::span<const std::uint8_t, kMaxLen> in) {
   m.current_consumed_mAh = get<std::int32_t>(p, 0);
   m.energy_consumed_hJ = get<std::int32_t>(p, 4);
   m.temperature_cdegC = get<std::int16_t>(p, 8);
-  for (std::size_t i = 0; i < m.voltages_mV.size(); ++i)
-    m.voltages_mV[i] = get<std::uint16_t>(p, 10 + 2 * i);
+  for (std::size_t i = 0; i < m.voltages_mV.size(); ++i) m.voltages_mV[i] = get<std::uint16_t>(p, 10 + 2 * i);
   m.current_battery_cA = get<std::int16_t>(p, 30);
   m.id = get<std::uint8_t>(p, 32);
   m.battery_function = get<std::uint8_t>(p, 33);

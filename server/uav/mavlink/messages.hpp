@@ -4,8 +4,9 @@
 // with the v2 extension fields) and two functions: encode() writes the full kMaxLen payload (the
 // codec truncates trailing zeros), decode() reads a zero-filled kMaxLen payload. Field offsets
 // follow
-// the MAVLink XML definitions (sorted by type size, extensions last; docs/mavlink.md). Float fields stay `float` as on
-// the wire so a round trip is exact. Sentinels ("unknown") are the ones the MAVLink spec defines.
+// the MAVLink XML definitions (sorted by type size, extensions last; docs/mavlink.md). Float fields stay
+// `float` as on the wire so a round trip is exact. Sentinels ("unknown") are the ones the MAVLink spec
+// defines.
 #pragma once
 
 #include <array>
@@ -38,12 +39,11 @@ inline constexpr std::uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetM
                                kCmdDoGripper = 211, kCmdComponentArmDisarm = 400,
                                kCmdSetMessageInterval = 511, kCmdRequestMessage = 512;
 /// MAV_RESULT values (COMMAND_ACK.result).
-inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1,
-                              kResultDenied = 2, kResultUnsupported = 3, kResultFailed = 4,
-                              kResultInProgress = 5;
+inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1, kResultDenied = 2,
+                              kResultUnsupported = 3, kResultFailed = 4, kResultInProgress = 5;
 /// MAV_LANDED_STATE values (EXTENDED_SYS_STATE.landed_state).
-inline constexpr std::uint8_t kLandedUndefined = 0, kLandedOnGround = 1, kLandedInAir = 2,
-                              kLandedTakeoff = 3, kLandedLanding = 4;
+inline constexpr std::uint8_t kLandedUndefined = 0, kLandedOnGround = 1, kLandedInAir = 2, kLandedTakeoff = 3,
+                              kLandedLanding = 4;
 
 /// MAV_SEVERITY values (STATUSTEXT.severity): 0 emergency .. 7 debug.
 inline constexpr std::uint8_t kSeverityEmergency = 0, kSeverityAlert = 1, kSeverityCritical = 2,
@@ -55,17 +55,16 @@ inline constexpr std::uint32_t kSensorPrearmCheck = 0x10000000u;
 inline constexpr std::uint8_t kGpsNoGps = 0, kGpsNoFix = 1, kGpsFix2d = 2, kGpsFix3d = 3;
 /// ESTIMATOR_STATUS_FLAGS bits (ArduPilot EKF_STATUS_REPORT.flags).
 namespace ekf_flags {
-inline constexpr std::uint16_t kAttitude = 1, kVelocityHoriz = 2, kVelocityVert = 4,
-                               kPosHorizRel = 8, kPosHorizAbs = 16, kPosVertAbs = 32,
-                               kPosVertAgl = 64, kConstPosMode = 128, kPredPosHorizRel = 256,
-                               kPredPosHorizAbs = 512, kUninitialized = 1024,
+inline constexpr std::uint16_t kAttitude = 1, kVelocityHoriz = 2, kVelocityVert = 4, kPosHorizRel = 8,
+                               kPosHorizAbs = 16, kPosVertAbs = 32, kPosVertAgl = 64, kConstPosMode = 128,
+                               kPredPosHorizRel = 256, kPredPosHorizAbs = 512, kUninitialized = 1024,
                                kGpsGlitching = 32768;
 }  // namespace ekf_flags
 
 /// POSITION_TARGET_TYPEMASK bits: a set bit means "ignore this field".
 namespace type_mask {
-inline constexpr std::uint16_t kX = 1, kY = 2, kZ = 4, kVx = 8, kVy = 16, kVz = 32, kAx = 64,
-                               kAy = 128, kAz = 256, kForce = 512, kYaw = 1024, kYawRate = 2048;
+inline constexpr std::uint16_t kX = 1, kY = 2, kZ = 4, kVx = 8, kVy = 16, kVz = 32, kAx = 64, kAy = 128,
+                               kAz = 256, kForce = 512, kYaw = 1024, kYawRate = 2048;
 /// Velocity and yaw rate used, everything else ignored: 1479 (0x05C7), as MAVSDK set_velocity_body.
 inline constexpr std::uint16_t kVelocityYawRate = kX | kY | kZ | kAx | kAy | kAz | kYaw;
 static_assert(kVelocityYawRate == 1479);
@@ -81,10 +80,10 @@ struct Heartbeat {
   static constexpr std::size_t kMinLen = 9, kMaxLen = 9;
   static constexpr const char* kName = "HEARTBEAT";
 
-  std::uint32_t custom_mode = 0;  ///< autopilot-specific mode (PX4: main mode in bits 16..23)
-  std::uint8_t type = 0;          ///< MAV_TYPE (6 = GCS, 2 = quadrotor)
-  std::uint8_t autopilot = 0;  ///< MAV_AUTOPILOT (3 ArduPilot, 12 PX4, 8 invalid = not a vehicle)
-  std::uint8_t base_mode = 0;  ///< MAV_MODE_FLAG bits (128 = armed, 1 = custom mode enabled)
+  std::uint32_t custom_mode = 0;     ///< autopilot-specific mode (PX4: main mode in bits 16..23)
+  std::uint8_t type = 0;             ///< MAV_TYPE (6 = GCS, 2 = quadrotor)
+  std::uint8_t autopilot = 0;        ///< MAV_AUTOPILOT (3 ArduPilot, 12 PX4, 8 invalid = not a vehicle)
+  std::uint8_t base_mode = 0;        ///< MAV_MODE_FLAG bits (128 = armed, 1 = custom mode enabled)
   std::uint8_t system_status = 0;    ///< MAV_STATE (4 = active)
   std::uint8_t mavlink_version = 3;  ///< protocol version field, always 3
 
@@ -273,8 +272,7 @@ struct PositionTargetFields {
   float afx_m_s2 = 0, afy_m_s2 = 0, afz_m_s2 = 0;  ///< acceleration (or force), m/s^2
   float yaw_rad = 0;                               ///< + clockwise seen from above
   float yaw_rate_rad_s = 0;                        ///< + clockwise seen from above
-  std::uint16_t type_mask =
-      0;  ///< POSITION_TARGET_TYPEMASK, set bit = ignore (1479: vel + yaw rate)
+  std::uint16_t type_mask = 0;  ///< POSITION_TARGET_TYPEMASK, set bit = ignore (1479: vel + yaw rate)
   std::uint8_t coordinate_frame = kFrameLocalNed;  ///< MAV_FRAME (1 LOCAL_NED, 8 BODY_NED)
   bool operator==(const PositionTargetFields&) const = default;
 };
@@ -383,12 +381,12 @@ struct GpsRawInt {
 
   std::uint64_t time_usec = 0;
   std::int32_t lat_degE7 = 0, lon_degE7 = 0;
-  std::int32_t alt_mm = 0;             ///< MSL
+  std::int32_t alt_mm = 0;                   ///< MSL
   std::uint16_t eph = 0xFFFF, epv = 0xFFFF;  ///< dilution x100, UINT16_MAX = unknown
-  std::uint16_t vel_cm_s = 0xFFFF;     ///< ground speed, UINT16_MAX = unknown
-  std::uint16_t cog_cdeg = 0xFFFF;     ///< course over ground, UINT16_MAX = unknown
-  std::uint8_t fix_type = 0;           ///< GPS_FIX_TYPE: 0 no GPS, 1 no fix, 2 2D, 3 3D, 4+ better
-  std::uint8_t satellites_visible = 255;  ///< 255 = unknown
+  std::uint16_t vel_cm_s = 0xFFFF;           ///< ground speed, UINT16_MAX = unknown
+  std::uint16_t cog_cdeg = 0xFFFF;           ///< course over ground, UINT16_MAX = unknown
+  std::uint8_t fix_type = 0;                 ///< GPS_FIX_TYPE: 0 no GPS, 1 no fix, 2 2D, 3 3D, 4+ better
+  std::uint8_t satellites_visible = 255;     ///< 255 = unknown
   // v2 extensions:
   std::int32_t alt_ellipsoid_mm = 0;
   std::uint32_t h_acc_mm = 0, v_acc_mm = 0, vel_acc_mm_s = 0, hdg_acc_degE5 = 0;
@@ -425,7 +423,7 @@ struct HomePosition {
   static constexpr const char* kName = "HOME_POSITION";
 
   std::int32_t latitude_degE7 = 0, longitude_degE7 = 0;
-  std::int32_t altitude_mm = 0;  ///< MSL
+  std::int32_t altitude_mm = 0;     ///< MSL
   float x_m = 0, y_m = 0, z_m = 0;  ///< local NED position of home
   std::array<float, 4> q{1, 0, 0, 0};
   float approach_x_m = 0, approach_y_m = 0, approach_z_m = 0;

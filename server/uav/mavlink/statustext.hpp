@@ -21,7 +21,7 @@ struct AutopilotText {
   TimeUs now_us = 0;          ///< when its last chunk arrived
   std::uint8_t severity = 6;  ///< MAV_SEVERITY (0 emergency .. 7 debug)
   std::string text;
-  bool incomplete = false;    ///< a chunk is missing (a gap in chunk_seq): "..." marks the place
+  bool incomplete = false;  ///< a chunk is missing (a gap in chunk_seq): "..." marks the place
 };
 
 class StatustextAssembler {

@@ -31,8 +31,13 @@ Multicopter copter_vehicle(Multicopter v, const ArduCopterParams& p) {
 
 bool known_mode(std::uint32_t n) {
   switch (static_cast<CopterMode>(n)) {
-    case CopterMode::stabilize: case CopterMode::alt_hold: case CopterMode::auto_mission:
-    case CopterMode::guided: case CopterMode::loiter: case CopterMode::rtl: case CopterMode::land:
+    case CopterMode::stabilize:
+    case CopterMode::alt_hold:
+    case CopterMode::auto_mission:
+    case CopterMode::guided:
+    case CopterMode::loiter:
+    case CopterMode::rtl:
+    case CopterMode::land:
     case CopterMode::brake:
       return n <= 255;
   }
@@ -55,14 +60,22 @@ bool armable(CopterMode m) {
 
 const char* to_string(CopterMode m) {
   switch (m) {
-    case CopterMode::stabilize: return "STABILIZE";
-    case CopterMode::alt_hold: return "ALT_HOLD";
-    case CopterMode::auto_mission: return "AUTO";
-    case CopterMode::guided: return "GUIDED";
-    case CopterMode::loiter: return "LOITER";
-    case CopterMode::rtl: return "RTL";
-    case CopterMode::land: return "LAND";
-    case CopterMode::brake: return "BRAKE";
+    case CopterMode::stabilize:
+      return "STABILIZE";
+    case CopterMode::alt_hold:
+      return "ALT_HOLD";
+    case CopterMode::auto_mission:
+      return "AUTO";
+    case CopterMode::guided:
+      return "GUIDED";
+    case CopterMode::loiter:
+      return "LOITER";
+    case CopterMode::rtl:
+      return "RTL";
+    case CopterMode::land:
+      return "LAND";
+    case CopterMode::brake:
+      return "BRAKE";
   }
   return "unknown";
 }
@@ -198,9 +211,9 @@ SetpointResult ArduCopterFacade::on_setpoint(const VelocityTarget& sp, TimeUs no
   if (!body && f != kFrameLocalNed && f != kFrameLocalOffsetNed) {
     r = SetpointResult::rejected_frame;  // ArduCopter: "input is not valid so stop"
   } else if (!pos_ignore) {
-    r = SetpointResult::rejected_mask;   // position targets: not simulated
+    r = SetpointResult::rejected_mask;  // position targets: not simulated
   } else if (vel_ignore) {
-    r = SetpointResult::rejected_mask;   // nothing to follow: stop
+    r = SetpointResult::rejected_mask;  // nothing to follow: stop
   } else if (!std::isfinite(sp.vx) || !std::isfinite(sp.vy) || !std::isfinite(sp.vz) ||
              !std::isfinite(sp.yaw_rate)) {
     r = SetpointResult::rejected_value;
@@ -217,7 +230,8 @@ SetpointResult ArduCopterFacade::on_setpoint(const VelocityTarget& sp, TimeUs no
     v.forward_m_s = c * sp.vx + s * sp.vy;
     v.right_m_s = -s * sp.vx + c * sp.vy;
   }
-  if ((sp.type_mask & type_mask::kYawRate) == 0) v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate) * kRadToDeg;
+  if ((sp.type_mask & type_mask::kYawRate) == 0)
+    v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate) * kRadToDeg;
   apply_velocity(v);
   return r;
 }
@@ -261,9 +275,15 @@ CommandAck ArduCopterFacade::on_command(const CommandLong& c, TimeUs now_us) {
   ++counters_.commands;
   MavResult r = MavResult::unsupported;
   switch (c.command) {
-    case kCmdComponentArmDisarm: r = handle_arm(c); break;
-    case kCmdNavTakeoff: r = handle_takeoff(c); break;
-    case kCmdNavLand: r = set_mode(static_cast<std::uint32_t>(CopterMode::land)); break;
+    case kCmdComponentArmDisarm:
+      r = handle_arm(c);
+      break;
+    case kCmdNavTakeoff:
+      r = handle_takeoff(c);
+      break;
+    case kCmdNavLand:
+      r = set_mode(static_cast<std::uint32_t>(CopterMode::land));
+      break;
     case kCmdDoSetMode:
       // Only custom modes: there is no mapping from MAVLink's standard modes.
       if (!std::isfinite(c.param[0]) || (static_cast<int>(c.param[0]) & kModeFlagCustomModeEnabled) == 0) {
@@ -274,12 +294,17 @@ CommandAck ArduCopterFacade::on_command(const CommandLong& c, TimeUs now_us) {
         r = set_mode(static_cast<std::uint32_t>(c.param[1]));
       }
       break;
-    case kCmdDoGripper: r = handle_gripper(c); break;
+    case kCmdDoGripper:
+      r = handle_gripper(c);
+      break;
     case kCmdSetMessageInterval:
       r = intervals_.set(c.param[0], c.param[1]) ? MavResult::accepted : MavResult::failed;
       break;
-    case kCmdRequestMessage: r = handle_request_message(c); break;
-    default: break;
+    case kCmdRequestMessage:
+      r = handle_request_message(c);
+      break;
+    default:
+      break;
   }
   return {c.command, r};
 }
@@ -399,10 +424,18 @@ AutopilotStatus ArduCopterFacade::status() const {
   st.mode_name = to_string(mode_);
   st.system_status = s.armed ? kStateActive : kStateStandby;
   switch (s.phase) {
-    case Phase::on_ground: st.landed_state = kLandedOnGround; break;
-    case Phase::in_air: st.landed_state = kLandedInAir; break;
-    case Phase::taking_off: st.landed_state = kLandedTakeoff; break;
-    case Phase::landing: st.landed_state = kLandedLanding; break;
+    case Phase::on_ground:
+      st.landed_state = kLandedOnGround;
+      break;
+    case Phase::in_air:
+      st.landed_state = kLandedInAir;
+      break;
+    case Phase::taking_off:
+      st.landed_state = kLandedTakeoff;
+      break;
+    case Phase::landing:
+      st.landed_state = kLandedLanding;
+      break;
   }
   st.gcs_link_ok = gcs_ok();
   const bool ready = ekf_ready();

@@ -35,19 +35,22 @@ enum class CopterMode : std::uint8_t {
 const char* to_string(CopterMode m);
 
 struct ArduCopterParams {
-  double ekf_ready_s = 8.0;         ///< time from boot to an EKF position (home, GPS 3D fix), s. Default 8
-                                    ///< (SITL takes about 40 s).
-  double disarm_delay_s = 10.0;     ///< DISARM_DELAY: armed on the ground this long disarms, s; 0 never. Default 10.
-  double guided_timeout_s = 3.0;    ///< GUID_TIMEOUT: GUIDED velocity control stops without a new target, s. Default 3.
-  double gcs_timeout_s = 5.0;       ///< FS_GCS_TIMEOUT: no GCS heartbeat this long = link not ok (no action), s. Default 5.
+  double ekf_ready_s = 8.0;  ///< time from boot to an EKF position (home, GPS 3D fix), s. Default 8
+                             ///< (SITL takes about 40 s).
+  double disarm_delay_s =
+      10.0;  ///< DISARM_DELAY: armed on the ground this long disarms, s; 0 never. Default 10.
+  double guided_timeout_s =
+      3.0;  ///< GUID_TIMEOUT: GUIDED velocity control stops without a new target, s. Default 3.
+  double gcs_timeout_s =
+      5.0;  ///< FS_GCS_TIMEOUT: no GCS heartbeat this long = link not ok (no action), s. Default 5.
   bool gripper = false;             ///< GRIP_ENABLE: a gripper is configured. Default false (SITL has none).
-  double ground_tolerance_m = 0.2;  ///< a takeoff replaced by a velocity target this close to the ground stays
-                                    ///< on the ground, m. Default 0.2.
-  double takeoff_climb_m_s = 2.5;   ///< WPNAV_SPEED_UP in GUIDED takeoff, m/s. Default 2.5.
-  double land_speed_m_s = 0.5;      ///< LAND_SPEED, m/s. Default 0.5.
-  double rtl_alt_m = 15.0;          ///< RTL_ALT: RTL first climbs to this above home, m. Default 15.
-  double rtl_speed_m_s = 5.0;       ///< horizontal return speed (WPNAV_SPEED), m/s. Default 5.
-  int gps_satellites = 10;          ///< satellites once the fix is 3D. Default 10.
+  double ground_tolerance_m = 0.2;  ///< a takeoff replaced by a velocity target this close to the ground
+                                    ///< stays on the ground, m. Default 0.2.
+  double takeoff_climb_m_s = 2.5;  ///< WPNAV_SPEED_UP in GUIDED takeoff, m/s. Default 2.5.
+  double land_speed_m_s = 0.5;     ///< LAND_SPEED, m/s. Default 0.5.
+  double rtl_alt_m = 15.0;         ///< RTL_ALT: RTL first climbs to this above home, m. Default 15.
+  double rtl_speed_m_s = 5.0;      ///< horizontal return speed (WPNAV_SPEED), m/s. Default 5.
+  int gps_satellites = 10;         ///< satellites once the fix is 3D. Default 10.
 };
 
 /// Counters for tests and health.
@@ -112,7 +115,7 @@ class ArduCopterFacade final : public AutopilotFacade {
   bool guided_stopped_ = false;      ///< GUID_TIMEOUT applied to the current target
   TimeUs last_target_us_ = 0;
   bool rtl_landing_ = false;
-  double takeoff_ground_z_ = 0.0;    ///< NED z the current takeoff started from
+  double takeoff_ground_z_ = 0.0;  ///< NED z the current takeoff started from
   Vec3 home_ned_m_;
   MessageIntervals intervals_;
   std::vector<AutopilotNotice> notices_;

@@ -12,23 +12,34 @@ constexpr TimeUs kMaxChunkUs = 500'000;  // below the vehicle's max_dt_s: no cla
 
 const char* to_string(MavResult r) {
   switch (r) {
-    case MavResult::accepted: return "accepted";
-    case MavResult::temporarily_rejected: return "temporarily_rejected";
-    case MavResult::denied: return "denied";
-    case MavResult::unsupported: return "unsupported";
-    case MavResult::failed: return "failed";
-    case MavResult::in_progress: return "in_progress";
+    case MavResult::accepted:
+      return "accepted";
+    case MavResult::temporarily_rejected:
+      return "temporarily_rejected";
+    case MavResult::denied:
+      return "denied";
+    case MavResult::unsupported:
+      return "unsupported";
+    case MavResult::failed:
+      return "failed";
+    case MavResult::in_progress:
+      return "in_progress";
   }
   return "unknown";
 }
 
 const char* to_string(SetpointResult r) {
   switch (r) {
-    case SetpointResult::accepted: return "accepted";
-    case SetpointResult::rejected_frame: return "rejected_frame";
-    case SetpointResult::rejected_mask: return "rejected_mask";
-    case SetpointResult::rejected_value: return "rejected_value";
-    case SetpointResult::ignored_mode: return "ignored_mode";
+    case SetpointResult::accepted:
+      return "accepted";
+    case SetpointResult::rejected_frame:
+      return "rejected_frame";
+    case SetpointResult::rejected_mask:
+      return "rejected_mask";
+    case SetpointResult::rejected_value:
+      return "rejected_value";
+    case SetpointResult::ignored_mode:
+      return "ignored_mode";
   }
   return "unknown";
 }

@@ -66,30 +66,30 @@ struct VelocityTarget {
 
 /// Why a setpoint was not used (a rejected one never counts toward a stream).
 enum class SetpointResult : std::uint8_t {
-  accepted,          ///< counts toward the stream / drives the vehicle
-  rejected_frame,    ///< coordinate frame not supported
-  rejected_mask,     ///< velocity not enabled, or position/acceleration requested
-  rejected_value,    ///< NaN or infinite
-  ignored_mode,      ///< not in the mode that takes setpoints (ArduCopter: outside GUIDED)
+  accepted,        ///< counts toward the stream / drives the vehicle
+  rejected_frame,  ///< coordinate frame not supported
+  rejected_mask,   ///< velocity not enabled, or position/acceleration requested
+  rejected_value,  ///< NaN or infinite
+  ignored_mode,    ///< not in the mode that takes setpoints (ArduCopter: outside GUIDED)
 };
 const char* to_string(SetpointResult r);
 
 /// HEARTBEAT, EXTENDED_SYS_STATE and readiness fields, as the autopilot would publish them.
 struct AutopilotStatus {
   std::uint8_t type = mavlink::kMavTypeQuadrotor;
-  std::uint8_t autopilot = mavlink::kAutopilotPx4;        ///< MAV_AUTOPILOT: 12 PX4, 3 ArduPilot
-  std::uint8_t base_mode = kModeFlagCustomModeEnabled;    ///< | kModeFlagSafetyArmed when armed
+  std::uint8_t autopilot = mavlink::kAutopilotPx4;      ///< MAV_AUTOPILOT: 12 PX4, 3 ArduPilot
+  std::uint8_t base_mode = kModeFlagCustomModeEnabled;  ///< | kModeFlagSafetyArmed when armed
   std::uint32_t custom_mode = 0;
-  std::uint8_t system_status = mavlink::kStateStandby;    ///< 3 standby (disarmed), 4 active
-  std::uint8_t landed_state = mavlink::kLandedOnGround;   ///< 1 ground, 2 air, 3 takeoff, 4 landing
-  std::string mode_name;   ///< "AUTO.LOITER", "OFFBOARD" (PX4); "STABILIZE", "GUIDED" (ArduCopter)
+  std::uint8_t system_status = mavlink::kStateStandby;   ///< 3 standby (disarmed), 4 active
+  std::uint8_t landed_state = mavlink::kLandedOnGround;  ///< 1 ground, 2 air, 3 takeoff, 4 landing
+  std::string mode_name;  ///< "AUTO.LOITER", "OFFBOARD" (PX4); "STABILIZE", "GUIDED" (ArduCopter)
   bool armed = false;
   bool gcs_link_ok = false;  ///< a GCS heartbeat within the autopilot's loss timeout
   // Readiness (SYS_STATUS pre-arm bit, EKF_STATUS_REPORT, HOME_POSITION, GPS_RAW_INT):
-  bool prearm_ok = false;    ///< arming without force would pass the pre-arm checks now
+  bool prearm_ok = false;       ///< arming without force would pass the pre-arm checks now
   std::uint16_t ekf_flags = 0;  ///< mavlink::ekf_flags bits
   bool home_set = false;
-  Vec3 home_ned_m;           ///< home in the local frame (valid when home_set)
+  Vec3 home_ned_m;                                 ///< home in the local frame (valid when home_set)
   std::uint8_t gps_fix_type = mavlink::kGpsNoFix;  ///< GPS_FIX_TYPE
   std::uint8_t gps_satellites = 0;
   TimeUs now_us = 0;
@@ -104,14 +104,13 @@ struct AutopilotNotice {
 
 /// EKF flags of a full 3D solution (attitude, velocities, absolute and relative positions).
 inline constexpr std::uint16_t kEkfFlagsReady =
-    mavlink::ekf_flags::kAttitude | mavlink::ekf_flags::kVelocityHoriz |
-    mavlink::ekf_flags::kVelocityVert | mavlink::ekf_flags::kPosHorizRel |
-    mavlink::ekf_flags::kPosHorizAbs | mavlink::ekf_flags::kPosVertAbs |
+    mavlink::ekf_flags::kAttitude | mavlink::ekf_flags::kVelocityHoriz | mavlink::ekf_flags::kVelocityVert |
+    mavlink::ekf_flags::kPosHorizRel | mavlink::ekf_flags::kPosHorizAbs | mavlink::ekf_flags::kPosVertAbs |
     mavlink::ekf_flags::kPredPosHorizRel | mavlink::ekf_flags::kPredPosHorizAbs;
 /// EKF flags while aligning without a position (attitude and velocities, constant-position mode).
 inline constexpr std::uint16_t kEkfFlagsNoPosition =
-    mavlink::ekf_flags::kAttitude | mavlink::ekf_flags::kVelocityHoriz |
-    mavlink::ekf_flags::kVelocityVert | mavlink::ekf_flags::kConstPosMode;
+    mavlink::ekf_flags::kAttitude | mavlink::ekf_flags::kVelocityHoriz | mavlink::ekf_flags::kVelocityVert |
+    mavlink::ekf_flags::kConstPosMode;
 
 /// The interface drone-sim's MAVLink endpoint (uav::DroneSim) drives.
 class AutopilotFacade {

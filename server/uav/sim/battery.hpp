@@ -4,10 +4,10 @@
 namespace g2u::sim {
 
 struct BatteryParams {
-  int cells = 4;                        ///< cells in series. Default 4 (4S LiPo).
-  double capacity_mah = 5000.0;         ///< usable capacity, mAh. Default 5000.
-  double internal_resistance_ohm = 0.06;///< whole pack, ohm (voltage sag = I * R). Default 0.06.
-  double initial_pct = 100.0;           ///< state of charge at reset, %. Default 100.
+  int cells = 4;                          ///< cells in series. Default 4 (4S LiPo).
+  double capacity_mah = 5000.0;           ///< usable capacity, mAh. Default 5000.
+  double internal_resistance_ohm = 0.06;  ///< whole pack, ohm (voltage sag = I * R). Default 0.06.
+  double initial_pct = 100.0;             ///< state of charge at reset, %. Default 100.
 };
 
 struct BatteryState {

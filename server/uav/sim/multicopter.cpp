@@ -15,48 +15,68 @@ bool finite_sp(const VelocitySetpoint& s) {
          std::isfinite(s.yaw_rate_deg_s);
 }
 
-
-
 double positive_or(double v, double def) { return (std::isfinite(v) && v > 0.0) ? v : def; }
 
 }  // namespace
 
 const char* to_string(Result r) {
   switch (r) {
-    case Result::accepted: return "accepted";
-    case Result::denied_not_armed: return "denied_not_armed";
-    case Result::denied_in_air: return "denied_in_air";
-    case Result::denied_on_ground: return "denied_on_ground";
-    case Result::denied_busy: return "denied_busy";
-    case Result::denied_bad_value: return "denied_bad_value";
-    case Result::denied_battery_low: return "denied_battery_low";
+    case Result::accepted:
+      return "accepted";
+    case Result::denied_not_armed:
+      return "denied_not_armed";
+    case Result::denied_in_air:
+      return "denied_in_air";
+    case Result::denied_on_ground:
+      return "denied_on_ground";
+    case Result::denied_busy:
+      return "denied_busy";
+    case Result::denied_bad_value:
+      return "denied_bad_value";
+    case Result::denied_battery_low:
+      return "denied_battery_low";
   }
   return "unknown";
 }
 
 const char* to_string(Phase p) {
   switch (p) {
-    case Phase::on_ground: return "on_ground";
-    case Phase::taking_off: return "taking_off";
-    case Phase::in_air: return "in_air";
-    case Phase::landing: return "landing";
+    case Phase::on_ground:
+      return "on_ground";
+    case Phase::taking_off:
+      return "taking_off";
+    case Phase::in_air:
+      return "in_air";
+    case Phase::landing:
+      return "landing";
   }
   return "unknown";
 }
 
 const char* to_string(EventKind k) {
   switch (k) {
-    case EventKind::collision: return "collision";
-    case EventKind::gate_passed: return "gate_passed";
-    case EventKind::object_grasped: return "object_grasped";
-    case EventKind::grasp_missed: return "grasp_missed";
-    case EventKind::object_released: return "object_released";
-    case EventKind::object_dropped: return "object_dropped";
-    case EventKind::liftoff: return "liftoff";
-    case EventKind::touchdown: return "touchdown";
-    case EventKind::auto_disarmed: return "auto_disarmed";
-    case EventKind::battery_low: return "battery_low";
-    case EventKind::battery_critical: return "battery_critical";
+    case EventKind::collision:
+      return "collision";
+    case EventKind::gate_passed:
+      return "gate_passed";
+    case EventKind::object_grasped:
+      return "object_grasped";
+    case EventKind::grasp_missed:
+      return "grasp_missed";
+    case EventKind::object_released:
+      return "object_released";
+    case EventKind::object_dropped:
+      return "object_dropped";
+    case EventKind::liftoff:
+      return "liftoff";
+    case EventKind::touchdown:
+      return "touchdown";
+    case EventKind::auto_disarmed:
+      return "auto_disarmed";
+    case EventKind::battery_low:
+      return "battery_low";
+    case EventKind::battery_critical:
+      return "battery_critical";
   }
   return "unknown";
 }
@@ -68,16 +88,26 @@ Multicopter::Multicopter(const MulticopterParams& p, World world)
   h_ = static_cast<double>(substep_ns_) / kNsPerS;
   // Anything that must be positive falls back to its default when it is not (or is NaN).
   const MulticopterParams d;
-  for (auto field : {&MulticopterParams::max_dt_s, &MulticopterParams::velocity_tau_s,
-                     &MulticopterParams::max_accel_m_s2, &MulticopterParams::max_vertical_accel_m_s2,
-                     &MulticopterParams::max_horizontal_speed_m_s, &MulticopterParams::max_climb_rate_m_s,
-                     &MulticopterParams::max_descent_rate_m_s, &MulticopterParams::max_yaw_rate_deg_s,
-                     &MulticopterParams::yaw_rate_tau_s, &MulticopterParams::max_yaw_accel_deg_s2,
-                     &MulticopterParams::position_gain_1_s, &MulticopterParams::hold_max_speed_m_s,
-                     &MulticopterParams::takeoff_climb_rate_m_s, &MulticopterParams::takeoff_tolerance_m,
-                     &MulticopterParams::min_takeoff_alt_m, &MulticopterParams::max_takeoff_alt_m,
-                     &MulticopterParams::land_descent_rate_m_s, &MulticopterParams::radius_m,
-                     &MulticopterParams::wind_estimate_tau_s, &MulticopterParams::mass_kg}) {
+  for (auto field : {&MulticopterParams::max_dt_s,
+                     &MulticopterParams::velocity_tau_s,
+                     &MulticopterParams::max_accel_m_s2,
+                     &MulticopterParams::max_vertical_accel_m_s2,
+                     &MulticopterParams::max_horizontal_speed_m_s,
+                     &MulticopterParams::max_climb_rate_m_s,
+                     &MulticopterParams::max_descent_rate_m_s,
+                     &MulticopterParams::max_yaw_rate_deg_s,
+                     &MulticopterParams::yaw_rate_tau_s,
+                     &MulticopterParams::max_yaw_accel_deg_s2,
+                     &MulticopterParams::position_gain_1_s,
+                     &MulticopterParams::hold_max_speed_m_s,
+                     &MulticopterParams::takeoff_climb_rate_m_s,
+                     &MulticopterParams::takeoff_tolerance_m,
+                     &MulticopterParams::min_takeoff_alt_m,
+                     &MulticopterParams::max_takeoff_alt_m,
+                     &MulticopterParams::land_descent_rate_m_s,
+                     &MulticopterParams::radius_m,
+                     &MulticopterParams::wind_estimate_tau_s,
+                     &MulticopterParams::mass_kg}) {
     p_.*field = positive_or(p_.*field, d.*field);
   }
   reset();
@@ -260,10 +290,18 @@ Telemetry Multicopter::telemetry() const {
   t.link_ok = true;
   t.armed = s_.armed;
   switch (s_.phase) {
-    case Phase::on_ground: t.landed = LandedState::on_ground; break;
-    case Phase::taking_off: t.landed = LandedState::taking_off; break;
-    case Phase::in_air: t.landed = LandedState::in_air; break;
-    case Phase::landing: t.landed = LandedState::landing; break;
+    case Phase::on_ground:
+      t.landed = LandedState::on_ground;
+      break;
+    case Phase::taking_off:
+      t.landed = LandedState::taking_off;
+      break;
+    case Phase::in_air:
+      t.landed = LandedState::in_air;
+      break;
+    case Phase::landing:
+      t.landed = LandedState::landing;
+      break;
   }
   t.mode = "SIM";
   t.pos_ned_m = s_.pos_ned_m;

@@ -46,17 +46,17 @@ struct VelocitySetpoint {
 };
 
 enum class EventKind : std::uint8_t {
-  collision,        ///< contact began with an obstacle, "ground" (hard impact) or "bounds"
-  gate_passed,      ///< direction +1 along the gate heading, -1 against it
-  object_grasped,   ///< the gripper closed on an object
-  grasp_missed,     ///< the gripper closed on nothing (name: the nearest too-heavy object, or "")
-  object_released,  ///< the gripper opened and let the object go
-  object_dropped,   ///< the object was lost in a collision
-  liftoff,          ///< left the ground (takeoff accepted or climb setpoint on the ground)
-  touchdown,        ///< landed (on the ground, motors still armed unless falling)
-  auto_disarmed,    ///< disarmed by the model (after landing or preflight timeout)
-  battery_low,      ///< crossed battery_low_pct
-  battery_critical, ///< crossed battery_critical_pct (an automatic landing starts if flying)
+  collision,         ///< contact began with an obstacle, "ground" (hard impact) or "bounds"
+  gate_passed,       ///< direction +1 along the gate heading, -1 against it
+  object_grasped,    ///< the gripper closed on an object
+  grasp_missed,      ///< the gripper closed on nothing (name: the nearest too-heavy object, or "")
+  object_released,   ///< the gripper opened and let the object go
+  object_dropped,    ///< the object was lost in a collision
+  liftoff,           ///< left the ground (takeoff accepted or climb setpoint on the ground)
+  touchdown,         ///< landed (on the ground, motors still armed unless falling)
+  auto_disarmed,     ///< disarmed by the model (after landing or preflight timeout)
+  battery_low,       ///< crossed battery_low_pct
+  battery_critical,  ///< crossed battery_critical_pct (an automatic landing starts if flying)
 };
 const char* to_string(EventKind k);
 
@@ -89,58 +89,60 @@ struct MulticopterParams {
   double min_takeoff_alt_m = 0.5;          ///< m. Default 0.5.
   double max_takeoff_alt_m = 50.0;         ///< m. Default 50.
   double land_descent_rate_m_s = 0.7;      ///< m/s (PX4 MPC_LAND_SPEED). Default 0.7.
-  double land_detect_s = 0.3;              ///< ground contact without climb demand before landed, s. Default 0.3.
-  double liftoff_climb_m_s = 0.3;          ///< a climb setpoint above this lifts off when armed on ground, m/s. Default 0.3.
-  double auto_disarm_s = 2.0;              ///< disarm this long after touchdown, s. Default 2.
-  double preflight_disarm_s = 10.0;        ///< disarm when armed on the ground without taking off, s (PX4 COM_DISARM_PRFLT). Default 10.
-  double hard_landing_m_s = 2.0;           ///< ground impact faster than this is a collision, m/s. Default 2.
-  double radius_m = 0.3;                   ///< collision sphere radius around the position, m. Default 0.3.
-  double contact_release_m = 0.05;         ///< a contact ends when the gap exceeds this, m. Default 0.05.
-  double drop_impact_m_s = 1.5;            ///< a collision at least this fast drops the payload, m/s. Default 1.5.
-  double mass_kg = 1.5;                    ///< vehicle mass without payload, kg. Default 1.5.
-  double gripper_offset_m = 0.15;          ///< gripper point below the position, m. Default 0.15.
-  double gripper_max_payload_kg = 1.0;     ///< heavier objects are not grasped, kg. Default 1.
-  double drag_1_s = 0.25;                  ///< linear air drag per unit mass, 1/s. Default 0.25.
-  double wind_estimate_tau_s = 1.5;        ///< the controller's wind estimate lags by this, s. Default 1.5.
-  double hover_current_a = 18.0;           ///< current in hover, A. Default 18.
-  double climb_current_a_per_m_s = 2.0;    ///< extra current per m/s of climb, A. Default 2.
-  double idle_current_a = 2.0;             ///< armed on the ground, A. Default 2.
-  double avionics_current_a = 0.3;         ///< disarmed, A. Default 0.3.
-  double battery_low_pct = 20.0;           ///< %. Default 20.
-  double battery_critical_pct = 10.0;      ///< %: no arming, automatic landing. Default 10.
-  std::size_t max_queued_events = 256;     ///< older events are dropped (and counted) beyond this. Default 256.
+  double land_detect_s = 0.3;  ///< ground contact without climb demand before landed, s. Default 0.3.
+  double liftoff_climb_m_s =
+      0.3;  ///< a climb setpoint above this lifts off when armed on ground, m/s. Default 0.3.
+  double auto_disarm_s = 2.0;  ///< disarm this long after touchdown, s. Default 2.
+  double preflight_disarm_s =
+      10.0;  ///< disarm when armed on the ground without taking off, s (PX4 COM_DISARM_PRFLT). Default 10.
+  double hard_landing_m_s = 2.0;    ///< ground impact faster than this is a collision, m/s. Default 2.
+  double radius_m = 0.3;            ///< collision sphere radius around the position, m. Default 0.3.
+  double contact_release_m = 0.05;  ///< a contact ends when the gap exceeds this, m. Default 0.05.
+  double drop_impact_m_s = 1.5;     ///< a collision at least this fast drops the payload, m/s. Default 1.5.
+  double mass_kg = 1.5;             ///< vehicle mass without payload, kg. Default 1.5.
+  double gripper_offset_m = 0.15;   ///< gripper point below the position, m. Default 0.15.
+  double gripper_max_payload_kg = 1.0;   ///< heavier objects are not grasped, kg. Default 1.
+  double drag_1_s = 0.25;                ///< linear air drag per unit mass, 1/s. Default 0.25.
+  double wind_estimate_tau_s = 1.5;      ///< the controller's wind estimate lags by this, s. Default 1.5.
+  double hover_current_a = 18.0;         ///< current in hover, A. Default 18.
+  double climb_current_a_per_m_s = 2.0;  ///< extra current per m/s of climb, A. Default 2.
+  double idle_current_a = 2.0;           ///< armed on the ground, A. Default 2.
+  double avionics_current_a = 0.3;       ///< disarmed, A. Default 0.3.
+  double battery_low_pct = 20.0;         ///< %. Default 20.
+  double battery_critical_pct = 10.0;    ///< %: no arming, automatic landing. Default 10.
+  std::size_t max_queued_events = 256;   ///< older events are dropped (and counted) beyond this. Default 256.
   BatteryParams battery;
 };
 
 /// Dynamic state of one graspable object.
 struct ObjectState {
-  Vec3 pos_ned_m;     ///< grasp point, NED m
+  Vec3 pos_ned_m;  ///< grasp point, NED m
   bool held = false;
 };
 
 /// Everything that evolves (get/set/reset: replay and save/restore).
 struct MulticopterState {
-  std::int64_t time_ns = 0;      ///< simulation time, ns
-  std::int64_t pending_ns = 0;   ///< time not yet simulated (less than one substep), ns
+  std::int64_t time_ns = 0;     ///< simulation time, ns
+  std::int64_t pending_ns = 0;  ///< time not yet simulated (less than one substep), ns
   bool armed = false;
   Phase phase = Phase::on_ground;
   Guidance guidance = Guidance::hold;
   Vec3 pos_ned_m, vel_ned_m_s, accel_ned_m_s2;  ///< accel: of the last substep
-  double yaw_rad = 0.0;          ///< heading, rad, (-pi, pi], 0 = north, + clockwise
-  double yaw_rate_deg_s = 0.0;   ///< actual yaw rate
-  Vec3 thrust_ned_m_s2;          ///< specific thrust of the last substep, NED m/s^2 (hover: 0,0,-g);
-                                 ///< roll and pitch are derived from it (body z points against it)
-  VelocitySetpoint setpoint;     ///< last accepted setpoint (clamped to the limits)
-  Vec3 hold_pos_ned_m;           ///< target of hold / takeoff / landing (xy) guidance
+  double yaw_rad = 0.0;                         ///< heading, rad, (-pi, pi], 0 = north, + clockwise
+  double yaw_rate_deg_s = 0.0;                  ///< actual yaw rate
+  Vec3 thrust_ned_m_s2;       ///< specific thrust of the last substep, NED m/s^2 (hover: 0,0,-g);
+                              ///< roll and pitch are derived from it (body z points against it)
+  VelocitySetpoint setpoint;  ///< last accepted setpoint (clamped to the limits)
+  Vec3 hold_pos_ned_m;        ///< target of hold / takeoff / landing (xy) guidance
   double takeoff_alt_m = 0.0;
-  double ground_contact_s = 0.0; ///< time touching the ground while flying
+  double ground_contact_s = 0.0;  ///< time touching the ground while flying
   double armed_on_ground_s = 0.0;
   bool landed_after_flight = false;
-  bool ground_impact = false;    ///< in a (hard) contact with the ground
+  bool ground_impact = false;  ///< in a (hard) contact with the ground
   bool fence_contact = false;
   std::vector<std::uint8_t> obstacle_contact;  ///< per obstacle: boxes, then cylinders
   bool gripper_closed = false;
-  int held_object = -1;          ///< index into objects, -1 none
+  int held_object = -1;  ///< index into objects, -1 none
   std::vector<ObjectState> objects;
   Vec3 wind_estimate_ned_m_s;
   WindState wind;

@@ -5,11 +5,7 @@
 #include "uav/sim/sim_math.hpp"
 
 namespace g2u::sim {
-namespace {
-
-
-
-}  // namespace
+namespace {}  // namespace
 
 void Multicopter::step(double dt_s) {
   if (!std::isfinite(dt_s) || dt_s < 0.0) {
@@ -124,8 +120,7 @@ void Multicopter::step_flying(Vec3 wind) {
   s_.yaw_rate_deg_s += r_acc * h_;
   s_.yaw_rad = wrap_pi(s_.yaw_rad + s_.yaw_rate_deg_s * kDegToRad * h_);
 
-  if (s_.phase == Phase::taking_off &&
-      -s_.pos_ned_m.z >= s_.takeoff_alt_m - p_.takeoff_tolerance_m) {
+  if (s_.phase == Phase::taking_off && -s_.pos_ned_m.z >= s_.takeoff_alt_m - p_.takeoff_tolerance_m) {
     s_.phase = Phase::in_air;
     s_.guidance = Guidance::hold;
     s_.hold_pos_ned_m.z = -s_.takeoff_alt_m;
@@ -152,10 +147,14 @@ void Multicopter::update_thrust(Vec3 a, Vec3 wind) {
 
 bool Multicopter::wants_descent() const {
   switch (s_.phase) {
-    case Phase::landing: return true;
-    case Phase::taking_off: return false;
-    case Phase::on_ground: return true;
-    case Phase::in_air: break;
+    case Phase::landing:
+      return true;
+    case Phase::taking_off:
+      return false;
+    case Phase::on_ground:
+      return true;
+    case Phase::in_air:
+      break;
   }
   if (s_.guidance == Guidance::hold) return s_.hold_pos_ned_m.z > -p_.takeoff_tolerance_m;
   return s_.setpoint.down_m_s > -p_.liftoff_climb_m_s;
@@ -249,8 +248,7 @@ void Multicopter::resolve_fence() {
   if (hit && !s_.fence_contact) {
     s_.fence_contact = true;
     emit(EventKind::collision, "bounds", norm(v));
-  } else if (!hit && p.x > lo.x + m && p.x < hi.x - m && p.y > lo.y + m && p.y < hi.y - m &&
-             p.z > lo.z + m) {
+  } else if (!hit && p.x > lo.x + m && p.x < hi.x - m && p.y > lo.y + m && p.y < hi.y - m && p.z > lo.z + m) {
     s_.fence_contact = false;
   }
 }

@@ -14,9 +14,12 @@ bool airborne(Phase p) { return p != Phase::on_ground; }
 /// The vehicle refused for a reason of state (retry later) or of value (never).
 MavResult to_mav(Result r) {
   switch (r) {
-    case Result::accepted: return MavResult::accepted;
-    case Result::denied_bad_value: return MavResult::denied;
-    default: return MavResult::temporarily_rejected;
+    case Result::accepted:
+      return MavResult::accepted;
+    case Result::denied_bad_value:
+      return MavResult::denied;
+    default:
+      return MavResult::temporarily_rejected;
   }
 }
 
@@ -24,22 +27,32 @@ MavResult to_mav(Result r) {
 
 const char* to_string(FlightMode m) {
   switch (m) {
-    case FlightMode::auto_loiter: return "AUTO.LOITER";
-    case FlightMode::auto_takeoff: return "AUTO.TAKEOFF";
-    case FlightMode::auto_land: return "AUTO.LAND";
-    case FlightMode::offboard: return "OFFBOARD";
-    case FlightMode::posctl: return "POSCTL";
+    case FlightMode::auto_loiter:
+      return "AUTO.LOITER";
+    case FlightMode::auto_takeoff:
+      return "AUTO.TAKEOFF";
+    case FlightMode::auto_land:
+      return "AUTO.LAND";
+    case FlightMode::offboard:
+      return "OFFBOARD";
+    case FlightMode::posctl:
+      return "POSCTL";
   }
   return "unknown";
 }
 
 std::uint32_t custom_mode_of(FlightMode m) {
   switch (m) {
-    case FlightMode::auto_loiter: return px4_custom_mode(kPx4MainAuto, kPx4AutoLoiter);
-    case FlightMode::auto_takeoff: return px4_custom_mode(kPx4MainAuto, kPx4AutoTakeoff);
-    case FlightMode::auto_land: return px4_custom_mode(kPx4MainAuto, kPx4AutoLand);
-    case FlightMode::offboard: return px4_custom_mode(kPx4MainOffboard);
-    case FlightMode::posctl: return px4_custom_mode(kPx4MainPosctl);
+    case FlightMode::auto_loiter:
+      return px4_custom_mode(kPx4MainAuto, kPx4AutoLoiter);
+    case FlightMode::auto_takeoff:
+      return px4_custom_mode(kPx4MainAuto, kPx4AutoTakeoff);
+    case FlightMode::auto_land:
+      return px4_custom_mode(kPx4MainAuto, kPx4AutoLand);
+    case FlightMode::offboard:
+      return px4_custom_mode(kPx4MainOffboard);
+    case FlightMode::posctl:
+      return px4_custom_mode(kPx4MainPosctl);
   }
   return 0;
 }
@@ -145,8 +158,7 @@ SetpointResult Px4Facade::on_setpoint(const VelocityTarget& sp, TimeUs now_us) {
   constexpr std::uint16_t kPos = 1 | 2 | 4, kVel = 8 | 16 | 32, kAcc = 64 | 128 | 256;
   if (sp.coordinate_frame != 1 && sp.coordinate_frame != 8) {
     r = SetpointResult::rejected_frame;
-  } else if ((sp.type_mask & kVel) != 0 || (sp.type_mask & kPos) != kPos ||
-             (sp.type_mask & kAcc) != kAcc) {
+  } else if ((sp.type_mask & kVel) != 0 || (sp.type_mask & kPos) != kPos || (sp.type_mask & kAcc) != kAcc) {
     r = SetpointResult::rejected_mask;
   } else if (!std::isfinite(sp.vx) || !std::isfinite(sp.vy) || !std::isfinite(sp.vz) ||
              !std::isfinite(sp.yaw_rate)) {
@@ -178,11 +190,21 @@ CommandAck Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
   ++counters_.commands;
   MavResult r = MavResult::unsupported;
   switch (c.command) {
-    case kCmdComponentArmDisarm: r = handle_arm(c); break;
-    case kCmdNavTakeoff: r = handle_takeoff(c); break;
-    case kCmdNavLand: r = handle_land(); break;
-    case kCmdDoSetMode: r = handle_set_mode(c); break;
-    case kCmdDoGripper: r = handle_gripper(c); break;
+    case kCmdComponentArmDisarm:
+      r = handle_arm(c);
+      break;
+    case kCmdNavTakeoff:
+      r = handle_takeoff(c);
+      break;
+    case kCmdNavLand:
+      r = handle_land();
+      break;
+    case kCmdDoSetMode:
+      r = handle_set_mode(c);
+      break;
+    case kCmdDoGripper:
+      r = handle_gripper(c);
+      break;
     case kCmdSetMessageInterval:
       r = intervals_.set(c.param[0], c.param[1]) ? MavResult::accepted : MavResult::denied;
       break;
@@ -193,7 +215,8 @@ CommandAck Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
         r = c.param[0] == mavlink::HomePosition::kId && !ready() ? MavResult::failed : MavResult::accepted;
       }
       break;
-    default: break;
+    default:
+      break;
   }
   return {c.command, r};
 }
@@ -307,10 +330,18 @@ Px4Status Px4Facade::px4_status() const {
   st.custom_mode = custom_mode_of(mode_);
   st.system_status = s.armed ? 4 : 3;
   switch (s.phase) {
-    case Phase::on_ground: st.landed_state = 1; break;
-    case Phase::in_air: st.landed_state = 2; break;
-    case Phase::taking_off: st.landed_state = 3; break;
-    case Phase::landing: st.landed_state = 4; break;
+    case Phase::on_ground:
+      st.landed_state = 1;
+      break;
+    case Phase::in_air:
+      st.landed_state = 2;
+      break;
+    case Phase::taking_off:
+      st.landed_state = 3;
+      break;
+    case Phase::landing:
+      st.landed_state = 4;
+      break;
   }
   st.mode_name = to_string(mode_);
   st.gcs_link_ok = gcs_ok();

@@ -18,9 +18,9 @@
 namespace g2u::sim {
 
 /// PX4 custom modes: custom_mode = main << 16 | sub << 24.
-inline constexpr std::uint8_t kPx4MainManual = 1, kPx4MainAltctl = 2, kPx4MainPosctl = 3,
-                              kPx4MainAuto = 4, kPx4MainAcro = 5, kPx4MainOffboard = 6,
-                              kPx4MainStabilized = 7, kPx4MainRattitude = 8;
+inline constexpr std::uint8_t kPx4MainManual = 1, kPx4MainAltctl = 2, kPx4MainPosctl = 3, kPx4MainAuto = 4,
+                              kPx4MainAcro = 5, kPx4MainOffboard = 6, kPx4MainStabilized = 7,
+                              kPx4MainRattitude = 8;
 inline constexpr std::uint8_t kPx4AutoTakeoff = 2, kPx4AutoLoiter = 3, kPx4AutoLand = 6;
 constexpr std::uint32_t px4_custom_mode(std::uint8_t main, std::uint8_t sub = 0) {
   return static_cast<std::uint32_t>(main) << 16 | static_cast<std::uint32_t>(sub) << 24;
@@ -35,18 +35,20 @@ const char* to_string(FlightMode m);
 std::uint32_t custom_mode_of(FlightMode m);
 
 struct Px4FacadeParams {
-  double offboard_max_gap_s = 0.5;    ///< setpoints must come at least this often (>= 2 Hz), s. Default 0.5.
-  double offboard_warmup_s = 1.0;     ///< ... for this long before OFFBOARD is accepted, s. Default 1.
-  double offboard_loss_s = 1.0;       ///< COM_OF_LOSS_T: no setpoint this long leaves OFFBOARD, s. Default 1.
+  double offboard_max_gap_s = 0.5;  ///< setpoints must come at least this often (>= 2 Hz), s. Default 0.5.
+  double offboard_warmup_s = 1.0;   ///< ... for this long before OFFBOARD is accepted, s. Default 1.
+  double offboard_loss_s = 1.0;     ///< COM_OF_LOSS_T: no setpoint this long leaves OFFBOARD, s. Default 1.
   FailsafeAction offboard_loss_action = FailsafeAction::hold;  ///< Default hold (AUTO.LOITER).
-  double gcs_loss_s = 10.0;           ///< COM_DL_LOSS_T: no GCS heartbeat this long is link loss, s. Default 10.
-  FailsafeAction gcs_loss_action = FailsafeAction::hold;       ///< Default hold.
-  bool require_gcs_for_arming = true; ///< refuse arming without a live GCS heartbeat (force bypasses). Default true.
-  double default_takeoff_alt_m = 2.5; ///< MIS_TAKEOFF_ALT, used when NAV_TAKEOFF param7 is NaN, m. Default 2.5.
-  int gripper_count = 1;              ///< DO_GRIPPER param1 accepts 1..count (0 is not valid). Default 1.
-  double ready_after_s = 0.0;         ///< preflight checks fail (estimator settling, no GPS fix, no home)
-                                      ///< this long after start, s (force bypasses). Default 0.
-  int gps_satellites = 10;            ///< satellites reported once the fix is 3D. Default 10.
+  double gcs_loss_s = 10.0;  ///< COM_DL_LOSS_T: no GCS heartbeat this long is link loss, s. Default 10.
+  FailsafeAction gcs_loss_action = FailsafeAction::hold;  ///< Default hold.
+  bool require_gcs_for_arming =
+      true;  ///< refuse arming without a live GCS heartbeat (force bypasses). Default true.
+  double default_takeoff_alt_m =
+      2.5;                     ///< MIS_TAKEOFF_ALT, used when NAV_TAKEOFF param7 is NaN, m. Default 2.5.
+  int gripper_count = 1;       ///< DO_GRIPPER param1 accepts 1..count (0 is not valid). Default 1.
+  double ready_after_s = 0.0;  ///< preflight checks fail (estimator settling, no GPS fix, no home)
+                               ///< this long after start, s (force bypasses). Default 0.
+  int gps_satellites = 10;     ///< satellites reported once the fix is 3D. Default 10.
 };
 
 /// The common status plus PX4's own mode and the offboard stream check.

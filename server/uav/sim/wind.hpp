@@ -24,11 +24,11 @@ class SplitMix64 {
 
 /// Wind parameters. The mean wind is given the meteorological way (where it comes FROM).
 struct WindParams {
-  double speed_m_s = 0.0;       ///< mean horizontal wind speed, m/s, >= 0. Default 0 (calm).
-  double from_deg = 0.0;        ///< direction the wind blows from, deg clockwise from north. Default 0.
-  double gust_m_s = 0.0;        ///< standard deviation of the gust per horizontal axis, m/s. Default 0.
-  double gust_tau_s = 2.0;      ///< correlation time of the gusts, s, > 0. Default 2 s.
-  std::uint64_t seed = 1;       ///< PRNG seed for the gusts. Default 1.
+  double speed_m_s = 0.0;   ///< mean horizontal wind speed, m/s, >= 0. Default 0 (calm).
+  double from_deg = 0.0;    ///< direction the wind blows from, deg clockwise from north. Default 0.
+  double gust_m_s = 0.0;    ///< standard deviation of the gust per horizontal axis, m/s. Default 0.
+  double gust_tau_s = 2.0;  ///< correlation time of the gusts, s, > 0. Default 2 s.
+  std::uint64_t seed = 1;   ///< PRNG seed for the gusts. Default 1.
 };
 
 /// Evolving wind state: the gust component per horizontal axis and the PRNG.

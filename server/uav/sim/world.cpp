@@ -17,8 +17,7 @@ std::optional<Contact> sphere_contact(const BoxObstacle& b, Vec3 c, double r) {
   // Centre inside the box: push out through the nearest face.
   const double faces[6] = {c.x - b.min_ned_m.x, b.max_ned_m.x - c.x, c.y - b.min_ned_m.y,
                            b.max_ned_m.y - c.y, c.z - b.min_ned_m.z, b.max_ned_m.z - c.z};
-  static constexpr Vec3 kNormals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0},
-                                       {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+  static constexpr Vec3 kNormals[6] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
   int best = 0;
   for (int i = 1; i < 6; ++i) {
     if (faces[i] < faces[best]) best = i;

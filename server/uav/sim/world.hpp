@@ -44,10 +44,10 @@ struct Gate {
 /// An object the gripper can pick up. Its position is its grasp point (top centre).
 struct GraspableObject {
   std::string name;
-  Vec3 pos_ned_m;              ///< grasp point at load time, NED m
-  double mass_kg = 0.3;        ///< kg, > 0
-  double grasp_radius_m = 0.3; ///< the gripper grasps it when closed within this distance, m
-  double height_m = 0.2;       ///< grasp point above the surface it rests on, m
+  Vec3 pos_ned_m;               ///< grasp point at load time, NED m
+  double mass_kg = 0.3;         ///< kg, > 0
+  double grasp_radius_m = 0.3;  ///< the gripper grasps it when closed within this distance, m
+  double height_m = 0.2;        ///< grasp point above the surface it rests on, m
 };
 
 /// Where the drone starts.

@@ -143,7 +143,8 @@ void read_obstacle(const json& j, const std::string& path, std::size_t i, World&
     const auto e = o.range("east_m");
     const auto a = o.range("alt_m");
     if (a.first < 0.0) o.fail_at("alt_m", "low must be >= 0 (the ground)");
-    w.boxes.push_back({o.text("name", "box" + std::to_string(i)), {n.first, e.first, -a.second},
+    w.boxes.push_back({o.text("name", "box" + std::to_string(i)),
+                       {n.first, e.first, -a.second},
                        {n.second, e.second, -a.first}});
   } else if (type == "cylinder") {
     const Obj o(j, path, {"type", "name", "north_m", "east_m", "radius_m", "alt_m"});
@@ -176,8 +177,7 @@ void read_object(const json& j, const std::string& path, std::size_t i, World& w
   g.grasp_radius_m = o.positive("grasp_radius_m", 0.3);
   g.height_m = o.positive("height_m", 0.2);
   // Without alt_m the object rests on whatever is under it (a shelf top or the ground).
-  const double alt = o.has("alt_m") ? o.number("alt_m")
-                                    : support_altitude(w, n, e, 1e9) + g.height_m;
+  const double alt = o.has("alt_m") ? o.number("alt_m") : support_altitude(w, n, e, 1e9) + g.height_m;
   if (alt < 0.0) o.fail_at("alt_m", "must be >= 0");
   g.pos_ned_m = {n, e, -alt};
   w.objects.push_back(g);
@@ -209,8 +209,8 @@ void check_unique_names(const World& w) {
 void check_start_is_free(const World& w) {
   const Vec3 p = w.start.pos_ned_m;
   for (const BoxObstacle& b : w.boxes) {
-    if (b.max_ned_m.z >= 0.0 && p.x >= b.min_ned_m.x && p.x <= b.max_ned_m.x &&
-        p.y >= b.min_ned_m.y && p.y <= b.max_ned_m.y) {
+    if (b.max_ned_m.z >= 0.0 && p.x >= b.min_ned_m.x && p.x <= b.max_ned_m.x && p.y >= b.min_ned_m.y &&
+        p.y <= b.max_ned_m.y) {
       fail("start", "lies inside obstacle \"" + b.name + "\"");
     }
   }
@@ -224,7 +224,8 @@ void check_start_is_free(const World& w) {
 
 World read_world(const json& j) {
   const Obj root(j, "", {"version", "name", "bounds", "start", "wind", "obstacles", "gates", "objects"});
-  if (root.has("version") && !(root.at("version").is_number_integer() && root.at("version").get<int>() == 1)) {
+  if (root.has("version") &&
+      !(root.at("version").is_number_integer() && root.at("version").get<int>() == 1)) {
     fail("version", "unsupported (expected 1)");
   }
   World w;
@@ -240,7 +241,6 @@ World read_world(const json& j) {
   return w;
 }
 
-
 }  // namespace
 
 WorldLoad parse_world(std::string_view json_text, std::string_view source) {
@@ -251,8 +251,8 @@ WorldLoad parse_world(std::string_view json_text, std::string_view source) {
   } catch (const json::parse_error& e) {
     // e.byte is 1-based: the byte at which parsing failed.
     const auto [line, col] = line_col(json_text, e.byte > 0 ? e.byte - 1 : 0);
-    return {std::nullopt, src + ":" + std::to_string(line) + ":" + std::to_string(col) +
-                              ": invalid JSON: " + e.what()};
+    return {std::nullopt,
+            src + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON: " + e.what()};
   }
   try {
     return {read_world(j), ""};

@@ -22,9 +22,9 @@ class BatteryMonitor {
     double smoothing = 0.3;             ///< exponential smoothing weight of a new reading, (0, 1]
   };
   struct State {
-    bool have = false;            ///< a valid reading exists
-    bool tried = false;           ///< the hook was called at least once
-    double bat_v = -1.0;          ///< smoothed voltage, V (negative = unknown)
+    bool have = false;    ///< a valid reading exists
+    bool tried = false;   ///< the hook was called at least once
+    double bat_v = -1.0;  ///< smoothed voltage, V (negative = unknown)
     std::uint64_t last_read_us = 0;
   };
 

@@ -12,9 +12,9 @@ class Debouncer {
     std::uint32_t debounce_us = 20000;  ///< time the raw level must hold, us; default 20 ms
   };
   struct State {
-    bool stable = false;          ///< debounced level (true = pressed)
-    bool candidate = false;       ///< last raw level seen
-    std::uint64_t since_us = 0;   ///< when the raw level became `candidate`
+    bool stable = false;         ///< debounced level (true = pressed)
+    bool candidate = false;      ///< last raw level seen
+    std::uint64_t since_us = 0;  ///< when the raw level became `candidate`
     bool started = false;
   };
 

@@ -16,10 +16,10 @@ inline constexpr std::size_t kMaxGloveIdChars = 16;
 
 /// Encoder number format: decimals per field and the clamp range that bounds their width.
 /// Values beyond a range are clamped to it (a saturated sensor reads its full scale anyway).
-inline constexpr int kAccDecimals = 4;     ///< 0.1 mg resolution (the ±8 g LSB is 0.24 mg)
-inline constexpr int kGyrDecimals = 3;     ///< 1 mdeg/s (the ±1000 dps LSB is 30 mdeg/s)
-inline constexpr int kMagDecimals = 2;     ///< 0.01 uT (the AK8963 LSB is 0.15 uT)
-inline constexpr int kBatDecimals = 3;     ///< 1 mV
+inline constexpr int kAccDecimals = 4;           ///< 0.1 mg resolution (the ±8 g LSB is 0.24 mg)
+inline constexpr int kGyrDecimals = 3;           ///< 1 mdeg/s (the ±1000 dps LSB is 30 mdeg/s)
+inline constexpr int kMagDecimals = 2;           ///< 0.01 uT (the AK8963 LSB is 0.15 uT)
+inline constexpr int kBatDecimals = 3;           ///< 1 mV
 inline constexpr double kAccLimit_g = 16.0;      ///< MPU-9250 largest full scale
 inline constexpr double kGyrLimit_dps = 2000.0;  ///< MPU-9250 largest full scale
 inline constexpr double kMagLimit_uT = 4912.0;   ///< AK8963 measurement range
@@ -45,22 +45,21 @@ constexpr std::size_t max_frame_bytes() {
   const std::size_t mag = number_width(4, kMagDecimals);
   // "NAME":{"acc":[a,a,a],"gyr":[g,g,g],"mag":[m,m,m]}  with the longest name "middle"/"little"
   const std::size_t vec_overhead = 8 + 2;  // "acc":[ ... ] with two commas
-  const std::size_t imu = 2 + 6 + 2 + (vec_overhead + 3 * acc) + 1 + (vec_overhead + 3 * gyr) + 1 +
-                          (vec_overhead + 3 * mag) + 1;
-  const std::size_t head = literal_length("{\"v\":1,\"glove\":\"\",\"seq\":,\"t_us\":,\"imu\":{") +
-                           kMaxGloveIdChars + 10 + 20;
-  const std::size_t tail = literal_length("},\"bat_v\":,\"btn\":}") +
-                           number_width(1, kBatDecimals) + 10;
+  const std::size_t imu =
+      2 + 6 + 2 + (vec_overhead + 3 * acc) + 1 + (vec_overhead + 3 * gyr) + 1 + (vec_overhead + 3 * mag) + 1;
+  const std::size_t head =
+      literal_length("{\"v\":1,\"glove\":\"\",\"seq\":,\"t_us\":,\"imu\":{") + kMaxGloveIdChars + 10 + 20;
+  const std::size_t tail = literal_length("},\"bat_v\":,\"btn\":}") + number_width(1, kBatDecimals) + 10;
   return head + kMaxImus * imu + (kMaxImus - 1) + tail;
 }
 static_assert(max_frame_bytes() <= kMaxDatagramBytes, "worst-case frame exceeds the datagram limit");
 
 enum class EncodeError : std::uint8_t {
   none = 0,
-  bad_glove_id,    ///< empty, too long or a character outside [A-Za-z0-9_.-]
-  no_wrist,        ///< the wrist slot is not present
-  non_finite,      ///< a NaN or infinite reading (never sent: the frame is refused)
-  buffer_too_small ///< capacity below max_frame_bytes()
+  bad_glove_id,     ///< empty, too long or a character outside [A-Za-z0-9_.-]
+  no_wrist,         ///< the wrist slot is not present
+  non_finite,       ///< a NaN or infinite reading (never sent: the frame is refused)
+  buffer_too_small  ///< capacity below max_frame_bytes()
 };
 const char* to_string(EncodeError e);
 

@@ -20,11 +20,11 @@ namespace g2u::fw {
 struct GloveCoreParams {
   char glove_id[kMaxGloveIdChars + 1] = "G2U-01";  ///< "glove" field; [A-Za-z0-9_.-], 1..16 chars
   /// IMUs fitted (bit slot_index); default wrist + thumb + index + middle. The wrist is required.
-  std::uint8_t layout_mask = slot_bit(ImuSlot::wrist) | slot_bit(ImuSlot::thumb) |
-                             slot_bit(ImuSlot::index) | slot_bit(ImuSlot::middle);
-  bool send_mag = true;            ///< include "mag" for IMUs whose reading has it
-  int median_half_width = 1;       ///< median window 2n+1 per channel (paper eq. 1); default n = 1
-  bool zero_offset_enabled = true; ///< boot gyro-bias averaging; default on
+  std::uint8_t layout_mask = slot_bit(ImuSlot::wrist) | slot_bit(ImuSlot::thumb) | slot_bit(ImuSlot::index) |
+                             slot_bit(ImuSlot::middle);
+  bool send_mag = true;             ///< include "mag" for IMUs whose reading has it
+  int median_half_width = 1;        ///< median window 2n+1 per channel (paper eq. 1); default n = 1
+  bool zero_offset_enabled = true;  ///< boot gyro-bias averaging; default on
   ZeroOffset::Params zero_offset{};
   Debouncer::Params button{};
   BatteryMonitor::Params battery{};
@@ -32,18 +32,18 @@ struct GloveCoreParams {
 
 /// Outcome of one sample.
 struct SampleResult {
-  std::size_t len = 0;                   ///< frame bytes written (0 = no frame, see error)
+  std::size_t len = 0;  ///< frame bytes written (0 = no frame, see error)
   EncodeError error = EncodeError::none;
-  std::uint32_t seq = 0;                 ///< seq of the frame written
+  std::uint32_t seq = 0;  ///< seq of the frame written
   ZeroOffsetStatus zero = ZeroOffsetStatus::collecting;
-  bool button = false;                   ///< debounced Reset-pose button
+  bool button = false;  ///< debounced Reset-pose button
 };
 
 struct GloveCoreCounters {
-  std::uint64_t frames = 0;        ///< frames encoded
-  std::uint64_t encode_errors = 0; ///< samples that produced no frame
-  std::uint64_t haptic_ok = 0;     ///< haptic commands accepted
-  std::uint64_t haptic_bad = 0;    ///< malformed haptic datagrams
+  std::uint64_t frames = 0;         ///< frames encoded
+  std::uint64_t encode_errors = 0;  ///< samples that produced no frame
+  std::uint64_t haptic_ok = 0;      ///< haptic commands accepted
+  std::uint64_t haptic_bad = 0;     ///< malformed haptic datagrams
 };
 
 class GloveCore {

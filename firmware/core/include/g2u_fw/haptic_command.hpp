@@ -11,20 +11,20 @@ enum class HapticPatternKind : std::uint8_t { off = 0, pulse, continuous };
 const char* to_string(HapticPatternKind p);
 
 /// Bounds of a valid command (anything outside is rejected, never clamped).
-inline constexpr int kMaxHapticLevel = 9;               ///< levels 0 (off) .. 9
+inline constexpr int kMaxHapticLevel = 9;  ///< levels 0 (off) .. 9
 inline constexpr std::uint32_t kMinPulsePeriod_ms = 20;
 inline constexpr std::uint32_t kMaxPulsePeriod_ms = 5000;
-inline constexpr std::uint32_t kMaxHapticTtl_ms = 10000; ///< ttl 1..10000 ms
+inline constexpr std::uint32_t kMaxHapticTtl_ms = 10000;  ///< ttl 1..10000 ms
 inline constexpr std::size_t kMaxHapticCommandBytes = 512;
 
 /// A decoded, validated haptic command.
 struct HapticCommand {
-  std::uint32_t seq = 0;       ///< console's command counter (wraps)
-  int level = 0;               ///< 0 = off, 1..kMaxHapticLevel graded
-  double intensity = 0.0;      ///< PWM duty while on, 0..1 (required when level > 0)
+  std::uint32_t seq = 0;                               ///< console's command counter (wraps)
+  int level = 0;                                       ///< 0 = off, 1..kMaxHapticLevel graded
+  double intensity = 0.0;                              ///< PWM duty while on, 0..1 (required when level > 0)
   HapticPatternKind pattern = HapticPatternKind::off;  ///< required when level > 0
-  std::uint32_t period_ms = 0; ///< pulse period (required for pulse), on for the first half
-  std::uint32_t ttl_ms = 0;    ///< motors stop when no refresh arrives within ttl_ms (required)
+  std::uint32_t period_ms = 0;  ///< pulse period (required for pulse), on for the first half
+  std::uint32_t ttl_ms = 0;     ///< motors stop when no refresh arrives within ttl_ms (required)
 };
 
 enum class HapticDecodeError : std::uint8_t {

@@ -15,8 +15,8 @@ const char* to_string(HapticOffReason r);
 
 /// What the motor driver should do now.
 struct MotorOutput {
-  bool on = false;     ///< drive the motors
-  double duty = 0.0;   ///< PWM duty 0..1 (0 when !on)
+  bool on = false;    ///< drive the motors
+  double duty = 0.0;  ///< PWM duty 0..1 (0 when !on)
 };
 
 /// Result of feeding the player; `kind` says whether the shell should report something.
@@ -30,9 +30,9 @@ struct HapticEvent {
     ignored     ///< an older or repeated seq while a cue is active
   };
   Kind kind = Kind::none;
-  HapticCommand cue{};                  ///< the active cue after the event
-  HapticOffReason reason = HapticOffReason::none;   ///< for stopped
-  HapticDecodeResult decode{};          ///< for stopped/rejected by a malformed command
+  HapticCommand cue{};                             ///< the active cue after the event
+  HapticOffReason reason = HapticOffReason::none;  ///< for stopped
+  HapticDecodeResult decode{};                     ///< for stopped/rejected by a malformed command
 };
 
 /// Formats an event for a log line, e.g. "haptic level=2 pattern=pulse intensity=0.70 period_ms=250"
@@ -48,7 +48,7 @@ class HapticPlayer {
     std::uint64_t expires_us = 0;  ///< glove time at which the cue stops without a refresh
     std::uint64_t phase_us = 0;    ///< pulse phase origin (kept across refreshes of the same cue)
     bool have_seq = false;
-    std::uint32_t last_seq = 0;    ///< seq of the last accepted command
+    std::uint32_t last_seq = 0;  ///< seq of the last accepted command
     HapticOffReason off_reason = HapticOffReason::boot;
   };
 

@@ -9,21 +9,22 @@ namespace g2u::fw {
 class SampleScheduler {
  public:
   struct Params {
-    double rate_hz = 200.0;       ///< sampling rate, Hz, (0, 2000]; default 200
-    std::uint32_t max_late = 2;   ///< more than this many periods late: skip to the newest due sample (count missed)
+    double rate_hz = 200.0;  ///< sampling rate, Hz, (0, 2000]; default 200
+    std::uint32_t max_late =
+        2;  ///< more than this many periods late: skip to the newest due sample (count missed)
   };
   struct State {
     bool started = false;
-    std::uint64_t start_us = 0;   ///< tick of sample 0
-    std::uint64_t next_k = 0;     ///< index of the next sample
-    std::uint64_t missed = 0;     ///< samples skipped because the board was late
+    std::uint64_t start_us = 0;  ///< tick of sample 0
+    std::uint64_t next_k = 0;    ///< index of the next sample
+    std::uint64_t missed = 0;    ///< samples skipped because the board was late
   };
   /// The outcome of a poll.
   struct Tick {
-    bool due = false;             ///< take a sample now
-    std::uint64_t k = 0;          ///< its index (0-based since start)
-    std::uint64_t deadline_us = 0;///< its scheduled tick (use as the frame's t_us for regular stamps)
-    std::uint32_t skipped = 0;    ///< samples skipped before this one
+    bool due = false;               ///< take a sample now
+    std::uint64_t k = 0;            ///< its index (0-based since start)
+    std::uint64_t deadline_us = 0;  ///< its scheduled tick (use as the frame's t_us for regular stamps)
+    std::uint32_t skipped = 0;      ///< samples skipped before this one
   };
 
   SampleScheduler() : SampleScheduler(Params{}) {}

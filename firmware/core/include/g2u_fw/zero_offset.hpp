@@ -21,17 +21,17 @@ const char* to_string(ZeroOffsetStatus s);
 class ZeroOffset {
  public:
   struct Params {
-    double duration_s = 1.0;         ///< still time to average, s; default 1.0
-    double max_gyro_dev_dps = 2.0;   ///< a gyro axis this far from the window's first sample = moving
-    double max_acc_dev_g = 0.03;     ///< an accelerometer axis this far from the first sample = moving
-    int max_attempts = 10;           ///< windows spoiled by motion before giving up; default 10
+    double duration_s = 1.0;        ///< still time to average, s; default 1.0
+    double max_gyro_dev_dps = 2.0;  ///< a gyro axis this far from the window's first sample = moving
+    double max_acc_dev_g = 0.03;    ///< an accelerometer axis this far from the first sample = moving
+    int max_attempts = 10;          ///< windows spoiled by motion before giving up; default 10
   };
   struct State {
     ZeroOffsetStatus status = ZeroOffsetStatus::collecting;
-    int attempts = 0;                ///< windows restarted by motion so far
+    int attempts = 0;  ///< windows restarted by motion so far
     std::uint64_t window_start_us = 0;
-    std::uint32_t count = 0;         ///< samples in the current window
-    std::uint8_t mask = 0;           ///< IMUs seen in the window (a changed set restarts it)
+    std::uint32_t count = 0;  ///< samples in the current window
+    std::uint8_t mask = 0;    ///< IMUs seen in the window (a changed set restarts it)
     std::array<std::array<double, 3>, kMaxImus> gyr_sum{};
     std::array<std::array<double, 3>, kMaxImus> gyr_first{};
     std::array<std::array<double, 3>, kMaxImus> acc_first{};
@@ -42,8 +42,7 @@ class ZeroOffset {
   explicit ZeroOffset(const Params& p) : params_(p) {}
 
   /// Feeds one (filtered) sample of the IMUs in mask at glove time t_us; returns the status.
-  ZeroOffsetStatus update(std::uint64_t t_us, const std::array<ImuReading, kMaxImus>& imu,
-                          std::uint8_t mask);
+  ZeroOffsetStatus update(std::uint64_t t_us, const std::array<ImuReading, kMaxImus>& imu, std::uint8_t mask);
   /// Subtracts the gyro offset of slot from r when calibrated (no-op otherwise).
   void apply(int slot, ImuReading& r) const;
 
