@@ -1,5 +1,7 @@
 // App shell: hash router, the shared WebSocket and state store, the render loop, the alarm banner.
-import './style.css';
+import './styles/base.css';
+import './styles/live.css';
+import './styles/pages.css';
 import 'uplot/dist/uPlot.min.css';
 import { api, with_token, ws_url } from './api';
 import { set_text, toggle_class } from './dom';

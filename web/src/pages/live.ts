@@ -16,8 +16,8 @@ import { CommandArrow } from '../widgets/command_arrow';
 import { SpeedGauge } from '../widgets/gauge';
 import { Hand3D } from '../widgets/hand3d';
 import { TimePlot } from '../widgets/plot';
+import { FINGER_NAMES, live_layout } from './live_layout';
 
-const FINGER_NAMES = ['thumb', 'index', 'middle', 'ring', 'little'];
 const PLOT_WINDOW_S = 20;
 const PLOT_CAPACITY = 20 * 60 + 120; // 20 s at up to 60 Hz, bounded whatever the stream rate
 const PLOT_INTERVAL_MS = 100;
@@ -83,80 +83,16 @@ export class LivePage implements Page {
     return e;
   }
 
-  private row(label: string, id: string): HTMLElement {
-    return el('tr', {}, el('td', {}, label), el('td', {}, this.val(id)));
-  }
-
   private layout(): HTMLElement {
-    const angle = (label: string, id: string) => el('div', {}, el('div', { class: 'label' }, label), this.val(id, 'big'));
-    const fingers = el('div', { class: 'flexbars' });
-    for (const name of FINGER_NAMES) {
-      fingers.append(
-        el('div', { class: 'flexbar', 'data-finger': name },
-          el('span', {}, name),
-          el('div', { class: 'track' }, el('div', { class: 'fill' })),
-          this.val(`flex-${name}`)),
-      );
-    }
-    const left = el('section', { class: 'panel' },
-      el('h3', {}, 'Hand (vs the reference pose)'),
-      el('div', { class: 'hand3d', 'data-testid': 'hand3d' }),
-      el('div', { class: 'angles' },
-        angle('tilt forward', 'tilt-forward'), angle('tilt right', 'tilt-right'), angle('yaw left', 'yaw-left')),
-      el('div', { class: 'muted abs-angles' }, 'absolute roll / pitch / yaw (ENU): ', this.val('abs-angles')),
-      fingers);
-    const log = el('section', { class: 'panel aplog' },
-      el('h3', {}, 'Autopilot messages ', el('span', { class: 'muted h3-note' }, 'newest first')),
-      el('div', { class: 'aplog-lines', 'data-testid': 'autopilot-log' }, el('div', { class: 'muted aplog-empty' }, 'no message from the autopilot')));
-    const left_col = el('div', { class: 'live-left' }, left, log);
-
-    const gauge_panel = el('section', { class: 'panel gauge-panel wide', 'data-testid': 'gauge-panel' },
-      el('div', { class: 'haptic-alert', 'data-testid': 'haptic-alert', hidden: true }),
-      el('h3', {}, 'Speed vs haptic thresholds'), this.gauge.root);
-    const command = el('section', { class: 'panel' }, el('h3', {}, 'Command (body frame)'),
-      el('div', { class: 'command-body' }, this.arrow.root,
-        el('table', { class: 'kv' },
-          this.row('forward', 'cmd-forward'), this.row('right', 'cmd-right'), this.row('down', 'cmd-down'),
-          this.row('yaw rate', 'cmd-yaw'), this.row('alt target', 'cmd-alt'), this.row('motion', 'cmd-motion'))));
-    const gesture = el('section', { class: 'panel' }, el('h3', {}, 'Gestures'),
-      el('table', { class: 'kv fixed' }, this.row('gripper', 'gripper'), this.row('last gesture', 'last-gesture'),
-        this.row('recognising', 'recognising'), this.row('Finger Lock', 'finger-lock'), this.row('reference pose', 'reference-set'),
-        this.row('hand still', 'quasi-static')));
-    const mid = el('div', { class: 'mid' }, gauge_panel, command, gesture);
-
-    const alt = el('input', { type: 'number', min: 0.5, max: 20, step: 0.5, value: 1.5, 'data-testid': 'takeoff-alt', 'aria-label': 'takeoff altitude (m)' }) as HTMLInputElement;
-    const b = (label: string, id: string, cls: string, fn: () => void) => el('button', { class: cls, 'data-testid': id, onclick: fn }, label);
-    const controls = el('section', { class: 'panel' }, el('h3', {}, 'Controls'),
-      el('div', { class: 'controls' },
-        b('Arm', 'btn-arm', 'danger', () => this.arm()),
-        b('Disarm', 'btn-disarm', '', () => this.disarm()),
-        b('Takeoff', 'btn-takeoff', 'primary', () => this.takeoff(alt.value)), alt, el('span', {}, 'm')),
-      el('div', { class: 'controls', style: 'margin-top:6px' },
-        b('Land', 'btn-land', '', () => this.post('/api/uav/land', 'Land')),
-        b('Hold (space)', 'btn-hold', '', () => this.post('/api/uav/hold', 'Hold')),
-        b('Reset pose (R)', 'btn-reset-pose', '', () => this.post('/api/pose/reset', 'Reset pose'))),
-      el('div', { class: 'phase', 'data-testid': 'flight-phase' },
-        el('div', { class: 'phase-bar', hidden: true }),
-        el('span', { class: 'muted' }, 'phase '), this.val('phase'), el('span', { class: 'phase-detail', 'data-testid': 'takeoff-detail' })),
-      el('div', { class: 'action-result muted', 'data-testid': 'action-result' }, 'no action yet'));
-    const preflight = el('section', { class: 'panel preflight', 'data-testid': 'preflight' },
-      el('h3', {}, 'Preflight ', el('span', { class: 'go-chip', 'data-testid': 'preflight-go' }, '–')),
-      el('ul', { class: 'checklist', 'data-testid': 'preflight-items' }, el('li', { class: 'muted empty' }, 'the console sends no checklist')));
-    const cell = (label: string, id: string) => el('div', { class: 'cell' }, el('span', {}, label), this.val(id));
-    const uav = el('section', { class: 'panel uav' }, el('h3', {}, 'UAV'),
-      el('div', { class: 'cells two' }, cell('link', 'uav-link'), cell('armed', 'uav-armed'), cell('mode', 'uav-mode'),
-        cell('state', 'uav-landed'), cell('altitude', 'uav-alt'), cell('speed', 'uav-speed'),
-        cell('battery', 'uav-battery'), cell('gripper', 'uav-gripper')));
-    const glove = el('section', { class: 'panel wide' }, el('h3', {}, 'Glove'),
-      el('div', { class: 'cells' }, cell('glove', 'glove-id'), cell('rate', 'glove-rate'), cell('loss', 'glove-loss'),
-        cell('last frame', 'glove-age'), cell('battery', 'glove-battery'), cell('rejected', 'glove-rejected')));
-    mid.append(glove);
-    const right = el('div', { class: 'live-right' }, controls, preflight, uav);
-
-    return el('div', {},
-      el('div', { class: 'stale-note', 'data-testid': 'stale-note', hidden: true }, 'Data stale: the values below are not live.'),
-      el('div', { class: 'live', 'data-testid': 'live' }, left_col, mid, right),
-      el('div', { class: 'plots' }, el('div', { class: 'panel plot-angles' }), el('div', { class: 'panel plot-rates' })));
+    return live_layout({
+      val: (id, cls) => this.val(id, cls),
+      gauge: this.gauge.root,
+      arrow: this.arrow.root,
+      arm: () => this.arm(),
+      disarm: () => this.disarm(),
+      takeoff: (alt_text) => this.takeoff(alt_text),
+      post: (path, what) => this.post(path, what),
+    });
   }
 
   on_frame(state: StateSnapshot | null, now_ms: number, stale: boolean): void {
