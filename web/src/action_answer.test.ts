@@ -1,40 +1,90 @@
 import { describe, expect, it } from 'vitest';
-import { action_key, answer_outcome, error_outcome, RecentRefusals, uav_event_outcome } from './action_answer';
+import {
+  action_key,
+  answer_outcome,
+  error_outcome,
+  RecentRefusals,
+  uav_event_outcome,
+} from './action_answer';
 import type { EventMessage } from './types';
 
-const uav_ev = (fields: Record<string, unknown>): EventMessage => ({ type: 'event', kind: 'uav', t_ms: 0, ...fields });
+const uav_ev = (fields: Record<string, unknown>): EventMessage => ({
+  type: 'event',
+  kind: 'uav',
+  t_ms: 0,
+  ...fields,
+});
 
 describe('answer_outcome', () => {
   it('200 accepted (the console waited for the vehicle)', () => {
-    expect(answer_outcome('Arm', { action: 'arm', status: 'accepted', message: 'armed' })).toEqual({ text: 'Arm: accepted — armed', error: false, final: true });
+    expect(answer_outcome('Arm', { action: 'arm', status: 'accepted', message: 'armed' })).toEqual({
+      text: 'Arm: accepted — armed',
+      error: false,
+      final: true,
+    });
     expect(answer_outcome('Land', { action: 'land', status: 'accepted' }).text).toBe('Land: accepted');
-    expect(answer_outcome('Takeoff', { action: 'takeoff', status: 'accepted', message: 'takeoff accepted' }).text).toBe('Takeoff: accepted');
+    expect(
+      answer_outcome('Takeoff', { action: 'takeoff', status: 'accepted', message: 'takeoff accepted' }).text,
+    ).toBe('Takeoff: accepted');
   });
   it('202 requested (an older console): sent, the answer follows', () => {
-    expect(answer_outcome('Arm', { action: 'arm', status: 'requested' })).toEqual({ text: 'Arm: sent', error: false, final: false });
+    expect(answer_outcome('Arm', { action: 'arm', status: 'requested' })).toEqual({
+      text: 'Arm: sent',
+      error: false,
+      final: false,
+    });
     expect(answer_outcome('Reset pose', null).text).toBe('Reset pose: sent');
   });
 });
 
 describe('error_outcome', () => {
   it('409 from the autopilot: its reason, the action not said twice', () => {
-    expect(error_outcome('Arm', { status: 409, code: 'arm_refused', message: 'arm refused: PreArm: Need Position Estimate (MAV_RESULT_FAILED)' }))
-      .toEqual({ text: 'Arm refused: PreArm: Need Position Estimate (MAV_RESULT_FAILED)', error: true, final: true });
+    expect(
+      error_outcome('Arm', {
+        status: 409,
+        code: 'arm_refused',
+        message: 'arm refused: PreArm: Need Position Estimate (MAV_RESULT_FAILED)',
+      }),
+    ).toEqual({
+      text: 'Arm refused: PreArm: Need Position Estimate (MAV_RESULT_FAILED)',
+      error: true,
+      final: true,
+    });
   });
   it('422 from the console names the failing item', () => {
-    expect(error_outcome('Takeoff', { status: 422, code: 'takeoff_refused', message: 'not ready: Home position: no home position yet' }).text)
-      .toBe('Takeoff refused: not ready: Home position: no home position yet');
+    expect(
+      error_outcome('Takeoff', {
+        status: 422,
+        code: 'takeoff_refused',
+        message: 'not ready: Home position: no home position yet',
+      }).text,
+    ).toBe('Takeoff refused: not ready: Home position: no home position yet');
   });
   it('a refusal or failure message in other words keeps them', () => {
-    expect(error_outcome('Arm', { status: 409, message: 'Arm failed: link lost' }).text).toBe('Arm failed: link lost');
-    expect(error_outcome('Disarm', { status: 409, message: 'PreArm: Need Position Estimate' }).text).toBe('Disarm refused: PreArm: Need Position Estimate');
+    expect(error_outcome('Arm', { status: 409, message: 'Arm failed: link lost' }).text).toBe(
+      'Arm failed: link lost',
+    );
+    expect(error_outcome('Disarm', { status: 409, message: 'PreArm: Need Position Estimate' }).text).toBe(
+      'Disarm refused: PreArm: Need Position Estimate',
+    );
   });
   it('504: no answer from the vehicle, the action not said twice', () => {
-    expect(error_outcome('Arm', { status: 504, code: 'arm_no_answer', message: 'arm: no answer from the vehicle within 15 s' }).text)
-      .toBe('Arm failed: no answer from the vehicle within 15 s');
+    expect(
+      error_outcome('Arm', {
+        status: 504,
+        code: 'arm_no_answer',
+        message: 'arm: no answer from the vehicle within 15 s',
+      }).text,
+    ).toBe('Arm failed: no answer from the vehicle within 15 s');
   });
   it('other errors are failures', () => {
-    expect(error_outcome('Hold', { status: 0, code: 'network', message: 'cannot reach the console (Failed to fetch)' }).text).toBe('Hold failed: cannot reach the console (Failed to fetch)');
+    expect(
+      error_outcome('Hold', {
+        status: 0,
+        code: 'network',
+        message: 'cannot reach the console (Failed to fetch)',
+      }).text,
+    ).toBe('Hold failed: cannot reach the console (Failed to fetch)');
     expect(error_outcome('Arm', { status: 503, message: '' }).text).toBe('Arm failed: HTTP 503');
   });
 });
@@ -42,15 +92,28 @@ describe('error_outcome', () => {
 describe('uav_event_outcome', () => {
   it('silent for accepted, says takeoff progress and refusals', () => {
     expect(uav_event_outcome(uav_ev({ action: 'arm', result: 'accepted' }))).toBeNull();
-    expect(uav_event_outcome(uav_ev({ action: 'takeoff', result: 'complete', message: 'at 2.0 m' }))).toEqual({ text: 'Takeoff complete — at 2.0 m', error: false, final: true });
-    expect(uav_event_outcome(uav_ev({ action: 'takeoff', result: 'failed', message: 'no climb' }))).toMatchObject({ text: 'Takeoff failed — no climb', error: true });
-    expect(uav_event_outcome(uav_ev({ action: 'arm', result: 'denied', message: 'PreArm: Need Position Estimate' })))
-      .toMatchObject({ text: 'UAV arm: denied — PreArm: Need Position Estimate', error: true });
+    expect(uav_event_outcome(uav_ev({ action: 'takeoff', result: 'complete', message: 'at 2.0 m' }))).toEqual(
+      { text: 'Takeoff complete — at 2.0 m', error: false, final: true },
+    );
+    expect(
+      uav_event_outcome(uav_ev({ action: 'takeoff', result: 'failed', message: 'no climb' })),
+    ).toMatchObject({ text: 'Takeoff failed — no climb', error: true });
+    expect(
+      uav_event_outcome(
+        uav_ev({ action: 'arm', result: 'denied', message: 'PreArm: Need Position Estimate' }),
+      ),
+    ).toMatchObject({ text: 'UAV arm: denied — PreArm: Need Position Estimate', error: true });
     expect(uav_event_outcome({ ...uav_ev({ result: 'x' }), kind: 'gesture' })).toBeNull();
   });
   it('progress is not news, landing is', () => {
-    expect(uav_event_outcome(uav_ev({ action: 'takeoff', result: 'climbing', message: 'climbing: 1.2 of 2.0 m' }))).toBeNull();
-    expect(uav_event_outcome(uav_ev({ action: 'land', result: 'landed', message: 'landed' }))).toEqual({ text: 'Landed — landed', error: false, final: true });
+    expect(
+      uav_event_outcome(uav_ev({ action: 'takeoff', result: 'climbing', message: 'climbing: 1.2 of 2.0 m' })),
+    ).toBeNull();
+    expect(uav_event_outcome(uav_ev({ action: 'land', result: 'landed', message: 'landed' }))).toEqual({
+      text: 'Landed — landed',
+      error: false,
+      final: true,
+    });
   });
 });
 

@@ -21,7 +21,8 @@ export function answer_outcome(what: string, answer: unknown): ActionOutcome {
   const a = (answer && typeof answer === 'object' ? answer : {}) as ActionAnswer;
   let msg = typeof a.message === 'string' && a.message.trim() ? a.message.trim() : '';
   if (['accepted', `${what.toLowerCase()} accepted`].includes(msg.toLowerCase())) msg = ''; // nothing more to say
-  if (a.status === 'accepted') return { text: `${what}: accepted${msg ? ` — ${msg}` : ''}`, error: false, final: true };
+  if (a.status === 'accepted')
+    return { text: `${what}: accepted${msg ? ` — ${msg}` : ''}`, error: false, final: true };
   return { text: `${what}: sent`, error: false, final: false };
 }
 
@@ -34,7 +35,8 @@ export function error_outcome(what: string, e: ErrorLike): ActionOutcome {
   const lower = msg.toLowerCase();
   const name = what.toLowerCase();
   if (lower.startsWith(`${name}: `)) msg = msg.slice(name.length + 2);
-  else if (lower.startsWith(`${name} refused`) || lower.startsWith(`${name} failed`)) return { text: what + msg.slice(name.length), error: true, final: true };
+  else if (lower.startsWith(`${name} refused`) || lower.startsWith(`${name} failed`))
+    return { text: what + msg.slice(name.length), error: true, final: true };
   return { text: `${what} ${verb}: ${msg}`, error: true, final: true };
 }
 
@@ -52,8 +54,10 @@ export function uav_event_outcome(e: EventMessage): ActionOutcome | null {
   if (e.kind !== 'uav' || !e.result || QUIET_RESULTS.includes(String(e.result))) return null;
   const action = String(e.action ?? '?');
   const msg = typeof e.message === 'string' && e.message ? ` — ${e.message}` : '';
-  if (action === 'takeoff' && e.result === 'complete') return { text: `Takeoff complete${msg}`, error: false, final: true };
-  if (action === 'takeoff' && e.result === 'failed') return { text: `Takeoff failed${msg}`, error: true, final: true };
+  if (action === 'takeoff' && e.result === 'complete')
+    return { text: `Takeoff complete${msg}`, error: false, final: true };
+  if (action === 'takeoff' && e.result === 'failed')
+    return { text: `Takeoff failed${msg}`, error: true, final: true };
   if (action === 'land' && e.result === 'landed') return { text: `Landed${msg}`, error: false, final: true };
   return { text: `UAV ${action}: ${e.result}${msg}`, error: true, final: true };
 }
@@ -71,7 +75,13 @@ export class RecentRefusals {
 
   /** True when the event repeats a refusal answered within the window. */
   covers(e: EventMessage, now_ms: number): boolean {
-    if (e.kind !== 'uav' || QUIET_RESULTS.includes(String(e.result)) || e.result === 'complete' || e.result === 'landed') return false;
+    if (
+      e.kind !== 'uav' ||
+      QUIET_RESULTS.includes(String(e.result)) ||
+      e.result === 'complete' ||
+      e.result === 'landed'
+    )
+      return false;
     const t = this.at.get(action_key(String(e.action ?? '')));
     return t !== undefined && now_ms - t >= 0 && now_ms - t <= this.window_ms;
   }

@@ -10,10 +10,18 @@ export function alarm_lines(
   retry_ms: number,
 ): string[] {
   const out: string[] = [];
-  if (link !== 'open') out.push(`NO CONNECTION TO THE CONSOLE — retrying (${(retry_ms / 1000).toFixed(1)} s)`);
-  else if (stale) out.push(Number.isFinite(age_ms) ? `DATA STALE — no state for ${(age_ms / 1000).toFixed(1)} s` : 'DATA STALE — no state received yet');
+  if (link !== 'open')
+    out.push(`NO CONNECTION TO THE CONSOLE — retrying (${(retry_ms / 1000).toFixed(1)} s)`);
+  else if (stale)
+    out.push(
+      Number.isFinite(age_ms)
+        ? `DATA STALE — no state for ${(age_ms / 1000).toFixed(1)} s`
+        : 'DATA STALE — no state received yet',
+    );
   for (const a of state?.alarms ?? []) {
-    const code = String(a.code ?? 'alarm').toUpperCase().replace(/_/g, ' ');
+    const code = String(a.code ?? 'alarm')
+      .toUpperCase()
+      .replace(/_/g, ' ');
     out.push(a.message ? `${code}: ${a.message}` : code);
   }
   return out;

@@ -27,7 +27,9 @@ export function with_token(url: string, token: string | null = page_token()): st
 }
 
 /** The WebSocket URL of this console. */
-export function ws_url(loc: { protocol: string; host: string; search: string; hash: string } = location): string {
+export function ws_url(
+  loc: { protocol: string; host: string; search: string; hash: string } = location,
+): string {
   const scheme = loc.protocol === 'https:' ? 'wss' : 'ws';
   return with_token(`${scheme}://${loc.host}/ws`, page_token(loc));
 }
@@ -54,7 +56,12 @@ export async function api<T = unknown>(method: string, path: string, body?: unkn
   }
   if (!res.ok) {
     const err = (json as ApiErrorBody | null)?.error;
-    throw new ApiError(res.status, err?.code ?? 'http_' + res.status, err?.message ?? `${res.status} ${res.statusText}`, err?.field);
+    throw new ApiError(
+      res.status,
+      err?.code ?? 'http_' + res.status,
+      err?.message ?? `${res.status} ${res.statusText}`,
+      err?.field,
+    );
   }
   return json as T;
 }

@@ -2,17 +2,34 @@ import { describe, expect, it } from 'vitest';
 import { AutopilotLog, normalise_message, severity_class, severity_label } from './autopilot_log';
 
 // Entries as the snapshot's autopilot_messages and "autopilot" events carry them (docs/api.md).
-const msg = (t_ms: number, text: string, severity = 6) => ({ t_ms, severity, severity_name: ['emergency', 'alert', 'critical', 'error', 'warning', 'notice', 'info', 'debug'][severity], text });
-const ev = (t_ms: number, text: string, severity = 4) => ({ type: 'event', kind: 'autopilot', ...msg(t_ms, text, severity) });
+const msg = (t_ms: number, text: string, severity = 6) => ({
+  t_ms,
+  severity,
+  severity_name: ['emergency', 'alert', 'critical', 'error', 'warning', 'notice', 'info', 'debug'][severity],
+  text,
+});
+const ev = (t_ms: number, text: string, severity = 4) => ({
+  type: 'event',
+  kind: 'autopilot',
+  ...msg(t_ms, text, severity),
+});
 
 describe('normalise_message', () => {
   it('takes snapshot entries and events', () => {
-    expect(normalise_message(msg(1200, 'PreArm: Need Position Estimate', 2))).toEqual({ t_ms: 1200, severity: 2, severity_name: 'critical', text: 'PreArm: Need Position Estimate' });
+    expect(normalise_message(msg(1200, 'PreArm: Need Position Estimate', 2))).toEqual({
+      t_ms: 1200,
+      severity: 2,
+      severity_name: 'critical',
+      text: 'PreArm: Need Position Estimate',
+    });
     expect(normalise_message(ev(5, 'x'))).toMatchObject({ t_ms: 5, severity: 4, text: 'x' });
   });
   it('names a severity the entry does not name, and reads an odd one as info', () => {
     expect(normalise_message({ t_ms: 1, severity: 3, text: 'a' })?.severity_name).toBe('error');
-    expect(normalise_message({ t_ms: 1, severity: 9, text: 'a' })).toMatchObject({ severity: 6, severity_name: 'info' });
+    expect(normalise_message({ t_ms: 1, severity: 9, text: 'a' })).toMatchObject({
+      severity: 6,
+      severity_name: 'info',
+    });
     expect(normalise_message({ t_ms: 1, text: 'a' })?.severity).toBe(6);
   });
   it('drops entries without a time or a text', () => {
@@ -25,7 +42,15 @@ describe('normalise_message', () => {
 
 describe('severity_class and severity_label', () => {
   it.each([
-    [0, 'bad'], [1, 'bad'], [2, 'bad'], [3, 'bad'], [4, 'warn'], [5, ''], [6, ''], [7, ''], [NaN, ''],
+    [0, 'bad'],
+    [1, 'bad'],
+    [2, 'bad'],
+    [3, 'bad'],
+    [4, 'warn'],
+    [5, ''],
+    [6, ''],
+    [7, ''],
+    [NaN, ''],
   ])('severity %s -> %s', (sev, cls) => {
     expect(severity_class(sev)).toBe(cls);
   });
@@ -46,7 +71,11 @@ describe('AutopilotLog', () => {
     // the event of a message the snapshot already had, and a new one
     expect(log.add([ev(900, 'PreArm: Need Position Estimate')])).toBe(false);
     expect(log.add([ev(1500, 'Arming denied', 2)])).toBe(true);
-    expect(log.items().map((m) => m.text)).toEqual(['boot', 'PreArm: Need Position Estimate', 'Arming denied']);
+    expect(log.items().map((m) => m.text)).toEqual([
+      'boot',
+      'PreArm: Need Position Estimate',
+      'Arming denied',
+    ]);
   });
   it('keeps the same text at another time, and another text at the same time', () => {
     const log = new AutopilotLog();

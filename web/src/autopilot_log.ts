@@ -3,7 +3,16 @@
 import type { AutopilotMessage } from './types';
 
 export const LOG_CAPACITY = 100;
-export const SEVERITY_NAMES = ['emergency', 'alert', 'critical', 'error', 'warning', 'notice', 'info', 'debug'];
+export const SEVERITY_NAMES = [
+  'emergency',
+  'alert',
+  'critical',
+  'error',
+  'warning',
+  'notice',
+  'info',
+  'debug',
+];
 const SEVERITY_INFO = 6;
 
 /** The short severity label of a log line ("CRIT", "WARN", ...). */
@@ -14,7 +23,10 @@ export function normalise_message(raw: unknown): AutopilotMessage | null {
   if (!raw || typeof raw !== 'object') return null;
   const r = raw as Record<string, unknown>;
   if (typeof r.t_ms !== 'number' || !Number.isFinite(r.t_ms) || typeof r.text !== 'string') return null;
-  const sev = typeof r.severity === 'number' && Number.isInteger(r.severity) && r.severity >= 0 && r.severity <= 7 ? r.severity : SEVERITY_INFO;
+  const sev =
+    typeof r.severity === 'number' && Number.isInteger(r.severity) && r.severity >= 0 && r.severity <= 7
+      ? r.severity
+      : SEVERITY_INFO;
   const name = typeof r.severity_name === 'string' && r.severity_name ? r.severity_name : SEVERITY_NAMES[sev];
   return { t_ms: r.t_ms, severity: sev, severity_name: name, text: r.text };
 }

@@ -3,15 +3,37 @@ import { all_done, apply_calibration_event, current_step_index, refusal_text } f
 import type { CalibrationStep, EventMessage } from './types';
 
 // Steps as GET /api/calibration gives them (server/app/calibration_wizard.cpp).
-const step = (id: string, status: CalibrationStep['status'], required = true): CalibrationStep => ({ id, title: id, instruction: '', duration_s: 2, required, status, progress: 0 });
-const ev = (fields: Record<string, unknown>): EventMessage => ({ type: 'event', kind: 'calibration', t_ms: 0, ...fields });
+const step = (id: string, status: CalibrationStep['status'], required = true): CalibrationStep => ({
+  id,
+  title: id,
+  instruction: '',
+  duration_s: 2,
+  required,
+  status,
+  progress: 0,
+});
+const ev = (fields: Record<string, unknown>): EventMessage => ({
+  type: 'event',
+  kind: 'calibration',
+  t_ms: 0,
+  ...fields,
+});
 
 describe('apply_calibration_event', () => {
   it('takes progress, then a refusal with its code and sentence', () => {
     let steps = [step('gyro_bias', 'running'), step('neutral_pose', 'pending')];
     steps = apply_calibration_event(steps, ev({ step: 'gyro_bias', status: 'running', progress: 0.4 }));
     expect(steps[0].progress).toBe(0.4);
-    steps = apply_calibration_event(steps, ev({ step: 'gyro_bias', status: 'refused', progress: 1, reason: 'moving', detail: 'index: the hand moved' }));
+    steps = apply_calibration_event(
+      steps,
+      ev({
+        step: 'gyro_bias',
+        status: 'refused',
+        progress: 1,
+        reason: 'moving',
+        detail: 'index: the hand moved',
+      }),
+    );
     expect(steps[0]).toMatchObject({ status: 'refused', reason: 'moving', detail: 'index: the hand moved' });
     expect(steps[1].status).toBe('pending');
   });
@@ -19,20 +41,29 @@ describe('apply_calibration_event', () => {
     let steps: CalibrationStep[] = [{ ...step('gyro_bias', 'refused'), reason: 'moving', detail: 'moved' }];
     steps = apply_calibration_event(steps, ev({ step: 'gyro_bias', status: 'running', progress: 0 }));
     expect(steps[0]).toMatchObject({ status: 'running', reason: null, detail: null });
-    steps = apply_calibration_event(steps, ev({ step: 'gyro_bias', status: 'done', progress: 0.99, quality: 0.012 }));
+    steps = apply_calibration_event(
+      steps,
+      ev({ step: 'gyro_bias', status: 'done', progress: 0.99, quality: 0.012 }),
+    );
     expect(steps[0]).toMatchObject({ status: 'done', progress: 1, quality: 0.012 });
   });
   it('ignores the save event and other kinds', () => {
     const steps = [step('gyro_bias', 'done')];
     expect(apply_calibration_event(steps, ev({ step: 'save', status: 'done' }))).toEqual(steps);
-    expect(apply_calibration_event(steps, { ...ev({ step: 'gyro_bias', status: 'refused' }), kind: 'gesture' })).toBe(steps);
+    expect(
+      apply_calibration_event(steps, { ...ev({ step: 'gyro_bias', status: 'refused' }), kind: 'gesture' }),
+    ).toBe(steps);
   });
 });
 
 describe('all_done', () => {
   it('needs every required step done, not the optional one', () => {
-    expect(all_done({ steps: [step('a', 'done'), step('magnetometer', 'pending', false), step('b', 'done')] })).toBe(true);
-    expect(all_done({ steps: [step('a', 'done'), step('magnetometer', 'done', false), step('b', 'refused')] })).toBe(false);
+    expect(
+      all_done({ steps: [step('a', 'done'), step('magnetometer', 'pending', false), step('b', 'done')] }),
+    ).toBe(true);
+    expect(
+      all_done({ steps: [step('a', 'done'), step('magnetometer', 'done', false), step('b', 'refused')] }),
+    ).toBe(false);
     expect(all_done({ steps: [] })).toBe(false);
   });
   it('treats a step without the flag as required', () => {
@@ -48,7 +79,11 @@ describe('current_step_index and refusal_text', () => {
     expect(current_step_index([step('a', 'done'), step('b', 'done')])).toBe(1);
   });
   it.each([
-    ['no glove frames arrived during the step', 'no_data', 'no glove frames arrived during the step (no_data)'],
+    [
+      'no glove frames arrived during the step',
+      'no_data',
+      'no glove frames arrived during the step (no_data)',
+    ],
     [null, 'moving', 'moving'],
     ['only the sentence', '', 'only the sentence'],
     [null, null, 'no reason given'],

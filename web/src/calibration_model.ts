@@ -9,8 +9,10 @@ export function apply_calibration_event(steps: CalibrationStep[], ev: EventMessa
   return steps.map((s) => {
     if (s.id !== ev.step) return s;
     const out: CalibrationStep = { ...s };
-    if (typeof ev.status === 'string' && STATUSES.includes(ev.status as StepStatus)) out.status = ev.status as StepStatus;
-    if (typeof ev.progress === 'number' && Number.isFinite(ev.progress)) out.progress = Math.max(0, Math.min(1, ev.progress));
+    if (typeof ev.status === 'string' && STATUSES.includes(ev.status as StepStatus))
+      out.status = ev.status as StepStatus;
+    if (typeof ev.progress === 'number' && Number.isFinite(ev.progress))
+      out.progress = Math.max(0, Math.min(1, ev.progress));
     if (out.status === 'done') out.progress = 1;
     if (ev.quality !== undefined) out.quality = typeof ev.quality === 'number' ? ev.quality : null;
     if (ev.reason !== undefined) out.reason = ev.reason === null ? null : String(ev.reason);

@@ -59,7 +59,8 @@ export function parse_field(kind: FieldKind, text: string | boolean): ParseResul
   }
   const parts = s === '' ? [] : s.split(/[\s,;]+/).filter((p) => p !== '');
   const nums = parts.map(Number);
-  if (nums.some((n) => !Number.isFinite(n))) return { ok: false, message: 'a list of numbers separated by commas is needed' };
+  if (nums.some((n) => !Number.isFinite(n)))
+    return { ok: false, message: 'a list of numbers separated by commas is needed' };
   return { ok: true, value: nums };
 }
 

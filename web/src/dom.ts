@@ -31,14 +31,23 @@ export function toggle_class(e: Element | null, cls: string, on: boolean): void 
 let toast_timer: ReturnType<typeof setTimeout> | null = null;
 export function toast(message: string, error = false): void {
   document.querySelector('.toast')?.remove();
-  const t = el('div', { class: error ? 'toast error' : 'toast', role: 'status', 'data-testid': 'toast' }, message);
+  const t = el(
+    'div',
+    { class: error ? 'toast error' : 'toast', role: 'status', 'data-testid': 'toast' },
+    message,
+  );
   document.body.append(t);
   if (toast_timer) clearTimeout(toast_timer);
   toast_timer = setTimeout(() => t.remove(), error ? 6000 : 3000);
 }
 
 /** A modal yes/no dialog; resolves true on confirm. */
-export function confirm_dialog(title: string, body: string, confirm_label: string, danger = true): Promise<boolean> {
+export function confirm_dialog(
+  title: string,
+  body: string,
+  confirm_label: string,
+  danger = true,
+): Promise<boolean> {
   return new Promise((resolve) => {
     const dlg = el('dialog', { class: 'confirm', 'data-testid': 'confirm-dialog' });
     const done = (v: boolean) => {
@@ -46,7 +55,11 @@ export function confirm_dialog(title: string, body: string, confirm_label: strin
       dlg.remove();
       resolve(v);
     };
-    const ok = el('button', { class: danger ? 'danger' : 'primary', 'data-testid': 'confirm-ok', onclick: () => done(true) }, confirm_label);
+    const ok = el(
+      'button',
+      { class: danger ? 'danger' : 'primary', 'data-testid': 'confirm-ok', onclick: () => done(true) },
+      confirm_label,
+    );
     const cancel = el('button', { 'data-testid': 'confirm-cancel', onclick: () => done(false) }, 'Cancel');
     dlg.append(el('h2', {}, title), el('p', {}, body), el('div', { class: 'actions' }, cancel, ok));
     dlg.addEventListener('cancel', (ev) => {

@@ -1,5 +1,14 @@
 import { describe, expect, it } from 'vitest';
-import { DASH, fmt, fmt_clock_ms, fmt_deg, fmt_duration, fmt_signed, label_from_name, unit_from_name } from './format';
+import {
+  DASH,
+  fmt,
+  fmt_clock_ms,
+  fmt_deg,
+  fmt_duration,
+  fmt_signed,
+  label_from_name,
+  unit_from_name,
+} from './format';
 
 describe('format', () => {
   it.each([

@@ -1,5 +1,12 @@
 import { describe, expect, it } from 'vitest';
-import { flu_quat_to_three, flu_vec_to_three, ned_to_three, normalize_quat, quat_axis_angle, rotate } from './frames';
+import {
+  flu_quat_to_three,
+  flu_vec_to_three,
+  ned_to_three,
+  normalize_quat,
+  quat_axis_angle,
+  rotate,
+} from './frames';
 import type { Vec3 } from './types';
 
 const close = (a: Vec3, b: Vec3) => a.forEach((v, i) => expect(v).toBeCloseTo(b[i], 9));

@@ -71,11 +71,24 @@ function update_shell(state: StateSnapshot | null, now: number, stale: boolean):
   const key = lines.join('|');
   if (key !== banner_key) {
     banner_key = key;
-    banner.replaceChildren(...lines.map((l) => Object.assign(document.createElement('span'), { className: 'alarm', textContent: l })));
+    banner.replaceChildren(
+      ...lines.map((l) =>
+        Object.assign(document.createElement('span'), { className: 'alarm', textContent: l }),
+      ),
+    );
     banner.hidden = lines.length === 0;
   }
   const status = link !== 'open' ? 'down' : stale ? 'stale' : 'ok';
-  set_text(conn, link !== 'open' ? (link === 'connecting' ? 'connecting…' : 'disconnected') : stale ? 'DATA STALE' : 'live');
+  set_text(
+    conn,
+    link !== 'open'
+      ? link === 'connecting'
+        ? 'connecting…'
+        : 'disconnected'
+      : stale
+        ? 'DATA STALE'
+        : 'live',
+  );
   for (const c of ['ok', 'stale', 'down']) toggle_class(conn, c, c === status);
   toggle_class(document.body, 'page-stale', stale);
 }
@@ -99,7 +112,8 @@ window.addEventListener('hashchange', route);
 route();
 api<{ ws_url?: string }>('GET', '/api/info')
   .then((info) => {
-    if (typeof info?.ws_url === 'string' && /^wss?:\/\//.test(info.ws_url)) ws_target = with_token(info.ws_url);
+    if (typeof info?.ws_url === 'string' && /^wss?:\/\//.test(info.ws_url))
+      ws_target = with_token(info.ws_url);
   })
   .catch(() => {})
   .finally(() => socket.start());

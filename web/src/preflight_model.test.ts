@@ -2,19 +2,39 @@ import { describe, expect, it } from 'vitest';
 import { item_text, phase_line, preflight_summary, PREFLIGHT_IDS, takeoff_gate } from './preflight_model';
 import type { Preflight, PreflightItem, StateSnapshot } from './types';
 
-const LABELS: Record<string, string> = { glove_fresh: 'Glove streaming', glove_calibrated: 'Glove calibrated', reference_set: 'Reference pose', uav_link: 'UAV link',
-  prearm: 'Pre-arm checks', estimator: 'Estimator', home: 'Home position', gps: 'GPS', battery: 'Battery', armed: 'Armed' };
+const LABELS: Record<string, string> = {
+  glove_fresh: 'Glove streaming',
+  glove_calibrated: 'Glove calibrated',
+  reference_set: 'Reference pose',
+  uav_link: 'UAV link',
+  prearm: 'Pre-arm checks',
+  estimator: 'Estimator',
+  home: 'Home position',
+  gps: 'GPS',
+  battery: 'Battery',
+  armed: 'Armed',
+};
 // A checklist as the console sends it: every id in order, all ok but the ones given.
 function checklist(over: Record<string, [PreflightItem['state'], string?]> = {}, go?: boolean): Preflight {
-  const items = PREFLIGHT_IDS.map((id) => ({ id, label: LABELS[id], state: over[id]?.[0] ?? 'ok', detail: over[id]?.[1] ?? '' }));
-  return { go: go ?? items.every((i) => i.state === 'ok' || i.state === 'na' || i.state === 'unknown'), items };
+  const items = PREFLIGHT_IDS.map((id) => ({
+    id,
+    label: LABELS[id],
+    state: over[id]?.[0] ?? 'ok',
+    detail: over[id]?.[1] ?? '',
+  }));
+  return {
+    go: go ?? items.every((i) => i.state === 'ok' || i.state === 'na' || i.state === 'unknown'),
+    items,
+  };
 }
 const snap = (preflight: Preflight | undefined, armed: boolean, uav: Partial<StateSnapshot['uav']> = {}) =>
   ({ t_ms: 0, preflight, uav: { armed, altitude_m: 0, ...uav } }) as unknown as StateSnapshot;
 
 describe('preflight_summary', () => {
   it('NO-GO names the first failing item in the console order', () => {
-    const s = preflight_summary(checklist({ home: ['fail', 'no home position yet'], armed: ['fail', 'disarmed'], gps: ['unknown'] }));
+    const s = preflight_summary(
+      checklist({ home: ['fail', 'no home position yet'], armed: ['fail', 'disarmed'], gps: ['unknown'] }),
+    );
     expect(s).toMatchObject({ known: true, go: false, headline: 'NO-GO', failing: 2 });
     expect(s.first_failing?.id).toBe('home');
     expect(item_text(s.first_failing!)).toBe('Home position: no home position yet');
@@ -34,24 +54,35 @@ describe('preflight_summary', () => {
     expect(preflight_summary({ go: true } as unknown as Preflight).known).toBe(false);
   });
   it('reads an unknown state as unknown and a missing label from the id', () => {
-    const s = preflight_summary({ go: false, items: [{ id: 'new_check', state: 'weird' } as unknown as PreflightItem] });
+    const s = preflight_summary({
+      go: false,
+      items: [{ id: 'new_check', state: 'weird' } as unknown as PreflightItem],
+    });
     expect(s.items[0]).toMatchObject({ label: 'new check', state: 'unknown', detail: null });
   });
 });
 
 describe('takeoff_gate', () => {
   it('disabled with the first failing item while NO-GO', () => {
-    const g = takeoff_gate(snap(checklist({ reference_set: ['fail', 'press Reset pose'], armed: ['fail', 'disarmed'] }), false));
+    const g = takeoff_gate(
+      snap(checklist({ reference_set: ['fail', 'press Reset pose'], armed: ['fail', 'disarmed'] }), false),
+    );
     expect(g).toEqual({ enabled: false, reason: 'Not ready: Reference pose: press Reset pose' });
   });
   it('disabled while not armed even when the checklist says GO', () => {
-    expect(takeoff_gate(snap(checklist(), false))).toMatchObject({ enabled: false, reason: 'Not ready: arm first' });
+    expect(takeoff_gate(snap(checklist(), false))).toMatchObject({
+      enabled: false,
+      reason: 'Not ready: arm first',
+    });
   });
   it('enabled on GO and armed', () => {
     expect(takeoff_gate(snap(checklist(), true)).enabled).toBe(true);
   });
   it('NO-GO without a failing item still says not ready', () => {
-    expect(takeoff_gate(snap(checklist({}, false), true))).toMatchObject({ enabled: false, reason: 'Not ready (the console says NO-GO)' });
+    expect(takeoff_gate(snap(checklist({}, false), true))).toMatchObject({
+      enabled: false,
+      reason: 'Not ready (the console says NO-GO)',
+    });
   });
   it('not gated by an older console, off before any state', () => {
     expect(takeoff_gate(snap(undefined, false)).enabled).toBe(true);
@@ -61,20 +92,54 @@ describe('takeoff_gate', () => {
 
 describe('phase_line', () => {
   it('climbing: the console detail and progress from the altitude', () => {
-    const p = phase_line({ flight_phase: 'taking_off', altitude_m: 1.2, takeoff: { state: 'climbing', target_m: 2, detail: 'climbing: 1.2 of 2.0 m' } } as StateSnapshot['uav']);
-    expect(p).toMatchObject({ known: true, phase: 'TAKING OFF', cls: 'warn', detail: 'climbing: 1.2 of 2.0 m' });
+    const p = phase_line({
+      flight_phase: 'taking_off',
+      altitude_m: 1.2,
+      takeoff: { state: 'climbing', target_m: 2, detail: 'climbing: 1.2 of 2.0 m' },
+    } as StateSnapshot['uav']);
+    expect(p).toMatchObject({
+      known: true,
+      phase: 'TAKING OFF',
+      cls: 'warn',
+      detail: 'climbing: 1.2 of 2.0 m',
+    });
     expect(p.progress).toBeCloseTo(0.6);
   });
   it('requested without a detail, then complete while flying', () => {
-    expect(phase_line({ flight_phase: 'ground', takeoff: { state: 'requested', target_m: 2 } } as StateSnapshot['uav'])).toMatchObject({ phase: 'on the ground', detail: 'takeoff to 2.0 m requested', progress: 0 });
-    expect(phase_line({ flight_phase: 'flying', takeoff: { state: 'complete', target_m: 2, detail: '' } } as StateSnapshot['uav'])).toMatchObject({ phase: 'FLYING', cls: 'bad', detail: 'takeoff complete', progress: null });
+    expect(
+      phase_line({
+        flight_phase: 'ground',
+        takeoff: { state: 'requested', target_m: 2 },
+      } as StateSnapshot['uav']),
+    ).toMatchObject({ phase: 'on the ground', detail: 'takeoff to 2.0 m requested', progress: 0 });
+    expect(
+      phase_line({
+        flight_phase: 'flying',
+        takeoff: { state: 'complete', target_m: 2, detail: '' },
+      } as StateSnapshot['uav']),
+    ).toMatchObject({ phase: 'FLYING', cls: 'bad', detail: 'takeoff complete', progress: null });
   });
   it('an old complete takeoff says nothing once landed; a failure is shown', () => {
-    expect(phase_line({ flight_phase: 'ground', takeoff: { state: 'complete', target_m: 2 } } as StateSnapshot['uav']).detail).toBe('');
-    expect(phase_line({ flight_phase: 'ground', takeoff: { state: 'failed', detail: 'no climb within 10 s' } } as StateSnapshot['uav'])).toMatchObject({ cls: 'bad', detail: 'takeoff failed: no climb within 10 s' });
+    expect(
+      phase_line({
+        flight_phase: 'ground',
+        takeoff: { state: 'complete', target_m: 2 },
+      } as StateSnapshot['uav']).detail,
+    ).toBe('');
+    expect(
+      phase_line({
+        flight_phase: 'ground',
+        takeoff: { state: 'failed', detail: 'no climb within 10 s' },
+      } as StateSnapshot['uav']),
+    ).toMatchObject({ cls: 'bad', detail: 'takeoff failed: no climb within 10 s' });
   });
   it('an older console: unknown', () => {
-    expect(phase_line({ armed: false } as StateSnapshot['uav'])).toMatchObject({ known: false, phase: '–', detail: '', progress: null });
+    expect(phase_line({ armed: false } as StateSnapshot['uav'])).toMatchObject({
+      known: false,
+      phase: '–',
+      detail: '',
+      progress: null,
+    });
     expect(phase_line(undefined).known).toBe(false);
   });
 });

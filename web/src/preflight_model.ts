@@ -1,9 +1,27 @@
 // The go/no-go checklist, the Takeoff button's gate and the flight phase line of the live page
 // (pure). Reads the snapshot's preflight and uav.flight_phase / uav.takeoff; an older console
 // sends neither, and then nothing is gated here (the console still refuses what it must).
-import type { FlightPhase, Preflight, PreflightItem, PreflightItemState, StateSnapshot, TakeoffProgress } from './types';
+import type {
+  FlightPhase,
+  Preflight,
+  PreflightItem,
+  PreflightItemState,
+  StateSnapshot,
+  TakeoffProgress,
+} from './types';
 
-export const PREFLIGHT_IDS = ['glove_fresh', 'glove_calibrated', 'reference_set', 'uav_link', 'prearm', 'estimator', 'home', 'gps', 'battery', 'armed'];
+export const PREFLIGHT_IDS = [
+  'glove_fresh',
+  'glove_calibrated',
+  'reference_set',
+  'uav_link',
+  'prearm',
+  'estimator',
+  'home',
+  'gps',
+  'battery',
+  'armed',
+];
 const STATES: PreflightItemState[] = ['ok', 'fail', 'unknown', 'na'];
 
 /** Icon and colour class of an item's state. */
@@ -35,11 +53,23 @@ export function preflight_summary(p: Preflight | null | undefined): PreflightSum
   }
   const items = p.items
     .filter((i) => i && typeof i === 'object' && typeof i.id === 'string')
-    .map((i) => ({ id: i.id, label: typeof i.label === 'string' && i.label ? i.label : i.id.replace(/_/g, ' '), state: item_state(i.state), detail: typeof i.detail === 'string' ? i.detail : null }));
+    .map((i) => ({
+      id: i.id,
+      label: typeof i.label === 'string' && i.label ? i.label : i.id.replace(/_/g, ' '),
+      state: item_state(i.state),
+      detail: typeof i.detail === 'string' ? i.detail : null,
+    }));
   const fails = items.filter((i) => i.state === 'fail');
   // the console decides; without its flag: every item ok or na (unknown does not block)
   const go = typeof p.go === 'boolean' ? p.go : fails.length === 0;
-  return { known: true, go, headline: go ? 'GO' : 'NO-GO', items, first_failing: fails[0] ?? null, failing: fails.length };
+  return {
+    known: true,
+    go,
+    headline: go ? 'GO' : 'NO-GO',
+    items,
+    first_failing: fails[0] ?? null,
+    failing: fails.length,
+  };
 }
 
 /** "Home position: no home position yet" (the words the console's refusal uses). */
@@ -61,13 +91,21 @@ export function takeoff_gate(s: StateSnapshot | null): TakeoffGate {
   if (!p.known) return { enabled: true, reason: 'Take off to the altitude given' };
   if (!p.go) {
     const f = p.first_failing;
-    return { enabled: false, reason: f ? `Not ready: ${item_text(f)}` : 'Not ready (the console says NO-GO)' };
+    return {
+      enabled: false,
+      reason: f ? `Not ready: ${item_text(f)}` : 'Not ready (the console says NO-GO)',
+    };
   }
   if (!s.uav?.armed) return { enabled: false, reason: 'Not ready: arm first' };
   return { enabled: true, reason: 'Take off to the altitude given' };
 }
 
-const PHASE_TEXT: Record<FlightPhase, string> = { ground: 'on the ground', taking_off: 'TAKING OFF', flying: 'FLYING', landing: 'LANDING' };
+const PHASE_TEXT: Record<FlightPhase, string> = {
+  ground: 'on the ground',
+  taking_off: 'TAKING OFF',
+  flying: 'FLYING',
+  landing: 'LANDING',
+};
 
 export interface PhaseLine {
   known: boolean;
@@ -88,7 +126,8 @@ export function phase_line(uav: StateSnapshot['uav'] | null | undefined): PhaseL
   let cls = phase === 'taking_off' || phase === 'landing' ? 'warn' : phase === 'flying' ? 'bad' : '';
   let detail = '';
   let progress: number | null = null;
-  const target = typeof t?.target_m === 'number' && Number.isFinite(t.target_m) && t.target_m > 0 ? t.target_m : null;
+  const target =
+    typeof t?.target_m === 'number' && Number.isFinite(t.target_m) && t.target_m > 0 ? t.target_m : null;
   switch (t?.state) {
     case 'requested':
       detail = t.detail || (target ? `takeoff to ${target.toFixed(1)} m requested` : 'takeoff requested');
@@ -97,7 +136,10 @@ export function phase_line(uav: StateSnapshot['uav'] | null | undefined): PhaseL
     case 'climbing': {
       detail = t.detail || (target ? `climbing to ${target.toFixed(1)} m` : 'climbing');
       const alt = uav?.altitude_m;
-      progress = target && typeof alt === 'number' && Number.isFinite(alt) ? Math.max(0, Math.min(1, alt / target)) : null;
+      progress =
+        target && typeof alt === 'number' && Number.isFinite(alt)
+          ? Math.max(0, Math.min(1, alt / target))
+          : null;
       break;
     }
     case 'complete':

@@ -1,13 +1,42 @@
 import { describe, expect, it } from 'vitest';
-import { available, max_gap_s, PLOT_SERIES, review_columns, series_url, track_from, TRACK_SERIES } from './review_data';
+import {
+  available,
+  max_gap_s,
+  PLOT_SERIES,
+  review_columns,
+  series_url,
+  track_from,
+  TRACK_SERIES,
+} from './review_data';
 
 // The names the console's store offers (storage::SessionStore::series_names()), as of this commit.
 const STORE_NAMES = [
-  'hand.tilt_forward_deg', 'hand.tilt_right_deg', 'hand.yaw_left_deg', 'hand.rate_x_deg_s', 'hand.rate_y_deg_s', 'hand.rate_z_deg_s',
-  'finger.index.flex_deg', 'finger.index.closure',
-  'cmd.forward_m_s', 'cmd.right_m_s', 'cmd.down_m_s', 'cmd.yaw_rate_deg_s', 'cmd.altitude_target_m',
-  'uav.north_m', 'uav.east_m', 'uav.altitude_m', 'uav.vn_m_s', 'uav.ve_m_s', 'uav.vd_m_s', 'uav.ground_speed_m_s',
-  'uav.roll_deg', 'uav.pitch_deg', 'uav.yaw_deg', 'uav.battery_v', 'haptic.level', 'haptic.intensity',
+  'hand.tilt_forward_deg',
+  'hand.tilt_right_deg',
+  'hand.yaw_left_deg',
+  'hand.rate_x_deg_s',
+  'hand.rate_y_deg_s',
+  'hand.rate_z_deg_s',
+  'finger.index.flex_deg',
+  'finger.index.closure',
+  'cmd.forward_m_s',
+  'cmd.right_m_s',
+  'cmd.down_m_s',
+  'cmd.yaw_rate_deg_s',
+  'cmd.altitude_target_m',
+  'uav.north_m',
+  'uav.east_m',
+  'uav.altitude_m',
+  'uav.vn_m_s',
+  'uav.ve_m_s',
+  'uav.vd_m_s',
+  'uav.ground_speed_m_s',
+  'uav.roll_deg',
+  'uav.pitch_deg',
+  'uav.yaw_deg',
+  'uav.battery_v',
+  'haptic.level',
+  'haptic.intensity',
 ];
 
 describe('series names', () => {
@@ -21,13 +50,15 @@ describe('series names', () => {
     expect(available(['a', 'b'], [])).toEqual(['a', 'b']);
   });
   it('builds the series URL, none for no names', () => {
-    expect(series_url(7, ['uav.north_m', 'uav.east_m'], 200)).toBe('/api/sessions/7/series?names=uav.north_m%2Cuav.east_m&max_points=200');
+    expect(series_url(7, ['uav.north_m', 'uav.east_m'], 200)).toBe(
+      '/api/sessions/7/series?names=uav.north_m%2Cuav.east_m&max_points=200',
+    );
     expect(series_url(7, [], 200)).toBeNull();
   });
 });
 
 describe('review_columns', () => {
-  it('joins streams on one axis: bridges the other streams\' rows, turns NED velocity into body frame', () => {
+  it("joins streams on one axis: bridges the other streams' rows, turns NED velocity into body frame", () => {
     // rows 0 and 2 from the estimate stream, rows 1 and 3 from telemetry (heading 90°: east is forward)
     const cols = review_columns({
       t_s: [0, 0.01, 0.02, 0.03],
@@ -50,7 +81,9 @@ describe('review_columns', () => {
     expect(cols.cmd_forward).toEqual([null, null, null, null]);
   });
   it('shows the haptic level 0 before the first cue and when the session had none', () => {
-    expect(review_columns({ t_s: [0, 1, 2], series: { 'haptic.level': [null, 2, null] } }).haptic_level).toEqual([0, 2, 2]);
+    expect(
+      review_columns({ t_s: [0, 1, 2], series: { 'haptic.level': [null, 2, null] } }).haptic_level,
+    ).toEqual([0, 2, 2]);
     expect(review_columns({ t_s: [0, 1], series: {} }).haptic_level).toEqual([0, 0]);
   });
   it('widens the bridged gap with the downsampling of a long session', () => {
@@ -61,7 +94,10 @@ describe('review_columns', () => {
 
 describe('track_from', () => {
   it('gives NED with down = -altitude and drops rows without a position', () => {
-    const tr = track_from({ t_s: [0, 1, 2], series: { 'uav.north_m': [0, null, 2], 'uav.east_m': [1, null, 3], 'uav.altitude_m': [1.5, null, 2] } });
+    const tr = track_from({
+      t_s: [0, 1, 2],
+      series: { 'uav.north_m': [0, null, 2], 'uav.east_m': [1, null, 3], 'uav.altitude_m': [1.5, null, 2] },
+    });
     expect(tr).toEqual({ t_s: [0, 2], n: [0, 2], e: [1, 3], d: [-1.5, -2] });
   });
 });

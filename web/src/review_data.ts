@@ -5,10 +5,19 @@ import type { SeriesResponse } from './types';
 
 /** Series of the synchronised plots (storage names, docs/api.md "Series"). */
 export const PLOT_SERIES = [
-  'hand.rate_x_deg_s', 'hand.rate_y_deg_s', 'hand.rate_z_deg_s',
-  'hand.tilt_forward_deg', 'hand.tilt_right_deg', 'hand.yaw_left_deg',
-  'uav.vn_m_s', 'uav.ve_m_s', 'uav.yaw_deg', 'uav.ground_speed_m_s',
-  'cmd.forward_m_s', 'cmd.right_m_s', 'haptic.level',
+  'hand.rate_x_deg_s',
+  'hand.rate_y_deg_s',
+  'hand.rate_z_deg_s',
+  'hand.tilt_forward_deg',
+  'hand.tilt_right_deg',
+  'hand.yaw_left_deg',
+  'uav.vn_m_s',
+  'uav.ve_m_s',
+  'uav.yaw_deg',
+  'uav.ground_speed_m_s',
+  'cmd.forward_m_s',
+  'cmd.right_m_s',
+  'haptic.level',
 ] as const;
 /** Series of the trajectory: north, east, altitude (up). */
 export const TRACK_SERIES = ['uav.north_m', 'uav.east_m', 'uav.altitude_m'] as const;
@@ -20,10 +29,18 @@ export type Column = (number | null)[];
 /** Plot columns on one time axis; UAV velocity already in the body frame (as the command). */
 export interface ReviewColumns {
   t: number[];
-  rate_x: Column; rate_y: Column; rate_z: Column;
-  tilt_forward: Column; tilt_right: Column; yaw_left: Column;
-  uav_forward: Column; uav_right: Column; ground_speed: Column;
-  cmd_forward: Column; cmd_right: Column; haptic_level: Column;
+  rate_x: Column;
+  rate_y: Column;
+  rate_z: Column;
+  tilt_forward: Column;
+  tilt_right: Column;
+  yaw_left: Column;
+  uav_forward: Column;
+  uav_right: Column;
+  ground_speed: Column;
+  cmd_forward: Column;
+  cmd_right: Column;
+  haptic_level: Column;
 }
 
 export interface Track {
@@ -61,15 +78,31 @@ export function review_columns(resp: SeriesResponse, max_points = PLOT_MAX_POINT
   const gap = max_gap_s(t, max_points);
   const c = (name: (typeof PLOT_SERIES)[number]) => fill_gaps(t, cols[1 + PLOT_SERIES.indexOf(name)], gap);
   // the haptic stream records cues only: level 0 before the first one, held between cues
-  const level = fill_gaps(t, cols[1 + PLOT_SERIES.indexOf('haptic.level')], Infinity, 'hold', t.length ? 0 : null);
-  const vel = body_velocity_columns(cols[1 + PLOT_SERIES.indexOf('uav.vn_m_s')], cols[1 + PLOT_SERIES.indexOf('uav.ve_m_s')], cols[1 + PLOT_SERIES.indexOf('uav.yaw_deg')]);
+  const level = fill_gaps(
+    t,
+    cols[1 + PLOT_SERIES.indexOf('haptic.level')],
+    Infinity,
+    'hold',
+    t.length ? 0 : null,
+  );
+  const vel = body_velocity_columns(
+    cols[1 + PLOT_SERIES.indexOf('uav.vn_m_s')],
+    cols[1 + PLOT_SERIES.indexOf('uav.ve_m_s')],
+    cols[1 + PLOT_SERIES.indexOf('uav.yaw_deg')],
+  );
   return {
     t,
-    rate_x: c('hand.rate_x_deg_s'), rate_y: c('hand.rate_y_deg_s'), rate_z: c('hand.rate_z_deg_s'),
-    tilt_forward: c('hand.tilt_forward_deg'), tilt_right: c('hand.tilt_right_deg'), yaw_left: c('hand.yaw_left_deg'),
-    uav_forward: fill_gaps(t, vel.forward, gap), uav_right: fill_gaps(t, vel.right, gap),
+    rate_x: c('hand.rate_x_deg_s'),
+    rate_y: c('hand.rate_y_deg_s'),
+    rate_z: c('hand.rate_z_deg_s'),
+    tilt_forward: c('hand.tilt_forward_deg'),
+    tilt_right: c('hand.tilt_right_deg'),
+    yaw_left: c('hand.yaw_left_deg'),
+    uav_forward: fill_gaps(t, vel.forward, gap),
+    uav_right: fill_gaps(t, vel.right, gap),
     ground_speed: c('uav.ground_speed_m_s'),
-    cmd_forward: c('cmd.forward_m_s'), cmd_right: c('cmd.right_m_s'),
+    cmd_forward: c('cmd.forward_m_s'),
+    cmd_right: c('cmd.right_m_s'),
     haptic_level: level,
   };
 }
@@ -79,7 +112,9 @@ export function track_from(resp: SeriesResponse): Track {
   const cols = align_series(resp, [...TRACK_SERIES]);
   const out: Track = { t_s: [], n: [], e: [], d: [] };
   cols[0].forEach((t, i) => {
-    const n = cols[1][i], e = cols[2][i], alt = cols[3][i];
+    const n = cols[1][i],
+      e = cols[2][i],
+      alt = cols[3][i];
     if (t === null || n === null || e === null) return;
     out.t_s.push(t);
     out.n.push(n);

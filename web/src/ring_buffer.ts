@@ -7,7 +7,10 @@ export class RingSeries {
   private head = 0; // next write index
   private n = 0;
 
-  constructor(readonly capacity: number, readonly columns: number) {
+  constructor(
+    readonly capacity: number,
+    readonly columns: number,
+  ) {
     this.t = new Float64Array(capacity);
     this.cols = Array.from({ length: columns }, () => new Float64Array(capacity));
   }

@@ -3,10 +3,12 @@ import { align_series, body_velocity_columns, event_marks, fill_gaps, index_at }
 
 describe('align_series', () => {
   it('puts the requested series in order after t, null for missing or short columns', () => {
-    const data = align_series(
-      { t_s: [0, 0.5, 1], series: { a: [1, 2, 3], b: [4, null, 6], c: [7] } },
-      ['b', 'a', 'c', 'missing'],
-    );
+    const data = align_series({ t_s: [0, 0.5, 1], series: { a: [1, 2, 3], b: [4, null, 6], c: [7] } }, [
+      'b',
+      'a',
+      'c',
+      'missing',
+    ]);
     expect(data).toEqual([
       [0, 0.5, 1],
       [4, null, 6],
@@ -61,7 +63,15 @@ describe('fill_gaps', () => {
     expect(fill_gaps(t, [0, null, 2, null, 4, null, 6], 0.5)).toEqual([0, 1, 2, 3, 4, null, 6]);
   });
   it('holds the previous value for a step signal', () => {
-    expect(fill_gaps(t, [1, null, null, 3, null, null, null], 0.5, 'hold')).toEqual([1, 1, 1, 3, null, null, null]);
+    expect(fill_gaps(t, [1, null, null, 3, null, null, null], 0.5, 'hold')).toEqual([
+      1,
+      1,
+      1,
+      3,
+      null,
+      null,
+      null,
+    ]);
   });
   it('leaves leading and trailing nulls and does not modify its input', () => {
     const col = [null, 1, null, 3, null, null, null];
@@ -69,8 +79,12 @@ describe('fill_gaps', () => {
     expect(col).toEqual([null, 1, null, 3, null, null, null]);
   });
   it('with an initial value, a step signal is known everywhere: leading initial, trailing last', () => {
-    expect(fill_gaps(t, [null, null, 2, null, null, 3, null], Infinity, 'hold', 0)).toEqual([0, 0, 2, 2, 2, 3, 3]);
-    expect(fill_gaps(t, [null, null, null, null, null, null, null], Infinity, 'hold', 0)).toEqual([0, 0, 0, 0, 0, 0, 0]);
+    expect(fill_gaps(t, [null, null, 2, null, null, 3, null], Infinity, 'hold', 0)).toEqual([
+      0, 0, 2, 2, 2, 3, 3,
+    ]);
+    expect(fill_gaps(t, [null, null, null, null, null, null, null], Infinity, 'hold', 0)).toEqual([
+      0, 0, 0, 0, 0, 0, 0,
+    ]);
   });
   it('bridges a gap of exactly the limit (in s) but not one beyond it', () => {
     expect(fill_gaps([0, 1, 2], [0, null, 4], 2)).toEqual([0, 2, 4]);

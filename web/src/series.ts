@@ -52,7 +52,11 @@ export function event_marks(events: SessionEvent[] | undefined): EventMark[] {
       out.push({ t_s: e.t_s, label: String(e.gesture ?? 'gesture'), color: '#6a1b9a' });
     } else if (e.kind === 'haptic') {
       const level = Number(e.level ?? 0);
-      out.push({ t_s: e.t_s, label: level > 0 ? `haptic ${level}` : 'haptic off', color: level > 0 ? '#c62828' : '#9e9e9e' });
+      out.push({
+        t_s: e.t_s,
+        label: level > 0 ? `haptic ${level}` : 'haptic off',
+        color: level > 0 ? '#c62828' : '#9e9e9e',
+      });
     } else if (e.kind === 'alarm') {
       out.push({ t_s: e.t_s, label: String(e.code ?? 'alarm'), color: '#e65100' });
     }
@@ -68,7 +72,13 @@ export function event_marks(events: SessionEvent[] | undefined): EventMark[] {
  * the value before the first sample (then the leading ones take it, and in `hold` mode the
  * trailing ones keep the last sample: a step signal known over the whole axis).
  */
-export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_s: number, mode: 'linear' | 'hold' = 'linear', initial: number | null = null): (number | null)[] {
+export function fill_gaps(
+  t: (number | null)[],
+  col: (number | null)[],
+  max_gap_s: number,
+  mode: 'linear' | 'hold' = 'linear',
+  initial: number | null = null,
+): (number | null)[] {
   const out = col.slice();
   let prev = -1;
   // a step signal with a known value before its first sample (the haptic level starts off)
@@ -78,9 +88,11 @@ export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_
   for (let i = 0; i < col.length; i++) {
     if (col[i] === null || col[i] === undefined) continue;
     if (prev >= 0 && i - prev > 1) {
-      const t0 = t[prev] as number, t1 = t[i] as number;
+      const t0 = t[prev] as number,
+        t1 = t[i] as number;
       if (t1 - t0 <= max_gap_s) {
-        const v0 = col[prev] as number, v1 = col[i] as number;
+        const v0 = col[prev] as number,
+          v1 = col[i] as number;
         for (let k = prev + 1; k < i; k++) {
           const f = t1 > t0 ? ((t[k] as number) - t0) / (t1 - t0) : 0;
           out[k] = mode === 'hold' ? v0 : v0 + (v1 - v0) * f;
@@ -99,11 +111,17 @@ export function fill_gaps(t: (number | null)[], col: (number | null)[], max_gap_
  * UAV velocity in its body frame (forward, right), row by row, from the recorded NED velocity
  * (north, east) and heading (deg clockwise from north); null where one of them is missing.
  */
-export function body_velocity_columns(vn: (number | null)[], ve: (number | null)[], yaw_deg: (number | null)[]): { forward: (number | null)[]; right: (number | null)[] } {
+export function body_velocity_columns(
+  vn: (number | null)[],
+  ve: (number | null)[],
+  yaw_deg: (number | null)[],
+): { forward: (number | null)[]; right: (number | null)[] } {
   const forward: (number | null)[] = [];
   const right: (number | null)[] = [];
   for (let i = 0; i < vn.length; i++) {
-    const n = vn[i], e = ve[i], y = yaw_deg[i];
+    const n = vn[i],
+      e = ve[i],
+      y = yaw_deg[i];
     if (n === null || e === null || y === null || n === undefined || e === undefined || y === undefined) {
       forward.push(null);
       right.push(null);

@@ -15,7 +15,11 @@ export function filter_sessions(list: SessionSummary[], f: ListFilter): SessionS
     if (f.only_warnings && !(s.haptic_warnings > 0)) return false;
     if (f.hide_interrupted && s.interrupted) return false;
     if (!needle) return true;
-    return [String(s.id), s.glove_id, s.uav_link, s.notes].some((v) => String(v ?? '').toLowerCase().includes(needle));
+    return [String(s.id), s.glove_id, s.uav_link, s.notes].some((v) =>
+      String(v ?? '')
+        .toLowerCase()
+        .includes(needle),
+    );
   });
 }
 

@@ -1,7 +1,13 @@
 // Calibration wizard: the steps the API offers, each with instruction, pose drawing, live
 // progress (WS calibration events, with a 1 s poll as a fallback), quality, retry, and save.
 import { api, ApiError } from '../api';
-import { apply_calibration_event, all_done, current_step_index, optional_step, refusal_text } from '../calibration_model';
+import {
+  apply_calibration_event,
+  all_done,
+  current_step_index,
+  optional_step,
+  refusal_text,
+} from '../calibration_model';
 import { el, set_text, toast } from '../dom';
 import { fmt } from '../format';
 import { pose_svg } from '../illustrations';
@@ -20,7 +26,10 @@ export class CalibrationPage implements Page {
 
   mount(root: HTMLElement): void {
     this.root = root;
-    root.append(el('h2', {}, 'Calibration'), el('div', { class: 'wizard-host' }, 'Loading the calibration steps…'));
+    root.append(
+      el('h2', {}, 'Calibration'),
+      el('div', { class: 'wizard-host' }, 'Loading the calibration steps…'),
+    );
     void this.load();
     this.poll = setInterval(() => {
       if (this.info?.steps.some((s) => s.status === 'running')) void this.load();
@@ -57,7 +66,9 @@ export class CalibrationPage implements Page {
       this.render();
     } catch (e) {
       if (!this.alive) return;
-      this.host().replaceChildren(el('p', { class: 'form-error' }, `Cannot load the calibration: ${(e as Error).message}`));
+      this.host().replaceChildren(
+        el('p', { class: 'form-error' }, `Cannot load the calibration: ${(e as Error).message}`),
+      );
     }
   }
 
@@ -77,7 +88,10 @@ export class CalibrationPage implements Page {
     this.rendered_key = key;
     if (bar && prev && step && prev[1] === this.selected && same_but_progress(prev[0], info)) {
       bar.style.width = `${Math.round((step.progress ?? 0) * 100)}%`;
-      set_text(this.root.querySelector('[data-testid=cal-progress-text]'), `${Math.round((step.progress ?? 0) * 100)} %`);
+      set_text(
+        this.root.querySelector('[data-testid=cal-progress-text]'),
+        `${Math.round((step.progress ?? 0) * 100)} %`,
+      );
       return;
     }
     if (!info.steps.length) {
@@ -86,19 +100,49 @@ export class CalibrationPage implements Page {
     }
     const list = el('ol', { class: 'steps-list', 'data-testid': 'cal-steps' });
     info.steps.forEach((s, i) => {
-      list.append(el('li', {
-        class: i === this.selected ? 'current' : '', 'data-step': s.id,
-        onclick: () => { this.selected = i; this.user_selected = true; this.render(); },
-      }, el('span', {}, `${i + 1}. ${s.title}${optional_step(s) ? ' (optional)' : ''}`), el('span', { class: `status ${s.status}` }, s.status)));
+      list.append(
+        el(
+          'li',
+          {
+            class: i === this.selected ? 'current' : '',
+            'data-step': s.id,
+            onclick: () => {
+              this.selected = i;
+              this.user_selected = true;
+              this.render();
+            },
+          },
+          el('span', {}, `${i + 1}. ${s.title}${optional_step(s) ? ' (optional)' : ''}`),
+          el('span', { class: `status ${s.status}` }, s.status),
+        ),
+      );
     });
     const done = all_done(info);
     const missing = info.steps.filter((s) => !optional_step(s) && s.status !== 'done').map((s) => s.title);
-    const save = el('section', { class: 'panel', style: 'margin-top:10px' },
+    const save = el(
+      'section',
+      { class: 'panel', style: 'margin-top:10px' },
       el('h3', {}, 'Operator profile'),
-      el('p', { 'data-testid': 'cal-saved-to' }, this.saved_to ? `Saved to ${this.saved_to}` : 'Not saved in this visit.'),
-      el('button', { class: 'primary', 'data-testid': 'cal-save', disabled: !done, onclick: () => this.save() }, 'Save calibration'),
-      done ? null : el('p', { class: 'muted' }, `To do before saving: ${missing.join(', ')}.`));
-    this.host().replaceChildren(el('div', { class: 'wizard' }, el('div', {}, list, save), this.step_view(step, this.selected, info.steps.length)));
+      el(
+        'p',
+        { 'data-testid': 'cal-saved-to' },
+        this.saved_to ? `Saved to ${this.saved_to}` : 'Not saved in this visit.',
+      ),
+      el(
+        'button',
+        { class: 'primary', 'data-testid': 'cal-save', disabled: !done, onclick: () => this.save() },
+        'Save calibration',
+      ),
+      done ? null : el('p', { class: 'muted' }, `To do before saving: ${missing.join(', ')}.`),
+    );
+    this.host().replaceChildren(
+      el(
+        'div',
+        { class: 'wizard' },
+        el('div', {}, list, save),
+        this.step_view(step, this.selected, info.steps.length),
+      ),
+    );
   }
 
   private step_view(s: CalibrationStep, i: number, n: number): HTMLElement {
@@ -108,21 +152,76 @@ export class CalibrationPage implements Page {
     const can_start = s.status !== 'running';
     const start_label = s.status === 'refused' ? 'Retry' : s.status === 'done' ? 'Redo' : 'Start';
     const skip = optional_step(s) && s.status !== 'done' && s.status !== 'running';
-    return el('section', { class: 'panel', 'data-testid': 'cal-step', 'data-step': s.id, 'data-status': s.status },
+    return el(
+      'section',
+      { class: 'panel', 'data-testid': 'cal-step', 'data-step': s.id, 'data-status': s.status },
       el('h2', {}, `Step ${i + 1} of ${n}: ${s.title}`),
-      el('div', { style: 'display:flex;gap:16px;align-items:flex-start' }, pose,
-        el('div', {}, el('p', { style: 'font-size:17px' }, s.instruction),
-          el('p', { class: 'muted' }, `Takes about ${fmt(s.duration_s, 0)} s. Status: `, el('span', { class: `status ${s.status}`, 'data-testid': 'cal-status' }, s.status)))),
-      el('div', { class: 'progress', 'data-testid': 'cal-progress' }, el('div', { class: 'fill', style: `width:${pct}%` })),
-      el('p', {}, el('span', { 'data-testid': 'cal-progress-text', class: 'num' }, `${pct} %`), ' · quality: ',
-        el('span', { class: 'num', 'data-testid': 'cal-quality' }, s.quality === null || s.quality === undefined ? '–' : fmt(s.quality, 3)),
+      el(
+        'div',
+        { style: 'display:flex;gap:16px;align-items:flex-start' },
+        pose,
+        el(
+          'div',
+          {},
+          el('p', { style: 'font-size:17px' }, s.instruction),
+          el(
+            'p',
+            { class: 'muted' },
+            `Takes about ${fmt(s.duration_s, 0)} s. Status: `,
+            el('span', { class: `status ${s.status}`, 'data-testid': 'cal-status' }, s.status),
+          ),
+        ),
+      ),
+      el(
+        'div',
+        { class: 'progress', 'data-testid': 'cal-progress' },
+        el('div', { class: 'fill', style: `width:${pct}%` }),
+      ),
+      el(
+        'p',
+        {},
+        el('span', { 'data-testid': 'cal-progress-text', class: 'num' }, `${pct} %`),
+        ' · quality: ',
+        el(
+          'span',
+          { class: 'num', 'data-testid': 'cal-quality' },
+          s.quality === null || s.quality === undefined ? '–' : fmt(s.quality, 3),
+        ),
         s.quality_unit && s.quality !== null && s.quality !== undefined ? ` ${s.quality_unit}` : '',
-        s.status === 'done' && s.detail ? el('span', { class: 'muted' }, ` (${s.detail})`) : ''),
-      s.status === 'refused' ? el('div', { class: 'refusal', 'data-testid': 'cal-reason' }, `Refused: ${refusal_text(s)}. Put the hand in the pose and retry.`) : null,
-      el('div', { class: 'controls' },
+        s.status === 'done' && s.detail ? el('span', { class: 'muted' }, ` (${s.detail})`) : '',
+      ),
+      s.status === 'refused'
+        ? el(
+            'div',
+            { class: 'refusal', 'data-testid': 'cal-reason' },
+            `Refused: ${refusal_text(s)}. Put the hand in the pose and retry.`,
+          )
+        : null,
+      el(
+        'div',
+        { class: 'controls' },
         el('button', { 'data-testid': 'cal-back', disabled: i === 0, onclick: () => this.go(i - 1) }, 'Back'),
-        el('button', { class: 'primary', 'data-testid': 'cal-start', disabled: !can_start, onclick: () => this.start(s.id) }, start_label),
-        el('button', { 'data-testid': 'cal-next', disabled: i + 1 >= n || !(s.status === 'done' || skip), onclick: () => this.go(i + 1) }, skip ? 'Skip' : 'Next')));
+        el(
+          'button',
+          {
+            class: 'primary',
+            'data-testid': 'cal-start',
+            disabled: !can_start,
+            onclick: () => this.start(s.id),
+          },
+          start_label,
+        ),
+        el(
+          'button',
+          {
+            'data-testid': 'cal-next',
+            disabled: i + 1 >= n || !(s.status === 'done' || skip),
+            onclick: () => this.go(i + 1),
+          },
+          skip ? 'Skip' : 'Next',
+        ),
+      ),
+    );
   }
 
   private go(i: number): void {
@@ -135,7 +234,13 @@ export class CalibrationPage implements Page {
     try {
       await api('POST', `/api/calibration/${encodeURIComponent(id)}/start`, {});
       this.user_selected = true; // stay on this step to show its result; Next moves on
-      if (this.info) this.info = { ...this.info, steps: this.info.steps.map((s) => (s.id === id ? { ...s, status: 'running', progress: 0, reason: null } : s)) };
+      if (this.info)
+        this.info = {
+          ...this.info,
+          steps: this.info.steps.map((s) =>
+            s.id === id ? { ...s, status: 'running', progress: 0, reason: null } : s,
+          ),
+        };
       this.render();
     } catch (e) {
       toast(`Cannot start ${id}: ${e instanceof ApiError ? e.message : String(e)}`, true);
@@ -156,6 +261,7 @@ export class CalibrationPage implements Page {
 }
 
 function same_but_progress(a: CalibrationInfo, b: CalibrationInfo): boolean {
-  const strip = (i: CalibrationInfo) => JSON.stringify({ ...i, steps: i.steps.map((s) => ({ ...s, progress: 0 })) });
+  const strip = (i: CalibrationInfo) =>
+    JSON.stringify({ ...i, steps: i.steps.map((s) => ({ ...s, progress: 0 })) });
   return strip(a) === strip(b);
 }

@@ -1,7 +1,14 @@
 // Live view: 3D hand, angles, fingers, gestures, command, UAV, speed gauge and haptic alert,
 // glove health, controls with the flight phase and the go/no-go checklist, the autopilot's
 // messages, and 20 s plots. Renders once per animation frame from the newest state.
-import { action_key, answer_outcome, error_outcome, RecentRefusals, uav_event_outcome, type ActionOutcome } from '../action_answer';
+import {
+  action_key,
+  answer_outcome,
+  error_outcome,
+  RecentRefusals,
+  uav_event_outcome,
+  type ActionOutcome,
+} from '../action_answer';
 import { api, ApiError } from '../api';
 import { AutopilotLog, severity_class, severity_label } from '../autopilot_log';
 import { confirm_dialog, el, set_text, toast, toggle_class, typing_or_modal } from '../dom';
@@ -47,19 +54,43 @@ export class LivePage implements Page {
     this.root = root;
     root.append(this.layout());
     this.hand = new Hand3D(this.q('.hand3d'));
-    this.angle_plot = new TimePlot(this.q('.plot-angles'), [
-      { label: 'tilt fwd °', color: '#0b4f9c', scale: 'left' },
-      { label: 'tilt right °', color: '#2e7d32', scale: 'left' },
-      { label: 'yaw left °', color: '#6a1b9a', scale: 'left' },
-      { label: 'UAV fwd m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
-      { label: 'UAV right m/s', color: '#ef6c00', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angles vs UAV velocity (last 20 s, t in s)', left_unit: '°', right_unit: 'm/s', height: 110, left_min_span: 10, x_label: '', legend_values: false });
-    this.rate_plot = new TimePlot(this.q('.plot-rates'), [
-      { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
-      { label: 'ωy °/s', color: '#2e7d32', scale: 'left' },
-      { label: 'ωz °/s', color: '#6a1b9a', scale: 'left' },
-      { label: 'ground speed m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
-    ], { title: 'Hand angular rate vs UAV speed (last 20 s, t in s)', left_unit: '°/s', right_unit: 'm/s', height: 110, left_min_span: 10, x_label: '', legend_values: false });
+    this.angle_plot = new TimePlot(
+      this.q('.plot-angles'),
+      [
+        { label: 'tilt fwd °', color: '#0b4f9c', scale: 'left' },
+        { label: 'tilt right °', color: '#2e7d32', scale: 'left' },
+        { label: 'yaw left °', color: '#6a1b9a', scale: 'left' },
+        { label: 'UAV fwd m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
+        { label: 'UAV right m/s', color: '#ef6c00', scale: 'right', dash: [8, 4] },
+      ],
+      {
+        title: 'Hand angles vs UAV velocity (last 20 s, t in s)',
+        left_unit: '°',
+        right_unit: 'm/s',
+        height: 110,
+        left_min_span: 10,
+        x_label: '',
+        legend_values: false,
+      },
+    );
+    this.rate_plot = new TimePlot(
+      this.q('.plot-rates'),
+      [
+        { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
+        { label: 'ωy °/s', color: '#2e7d32', scale: 'left' },
+        { label: 'ωz °/s', color: '#6a1b9a', scale: 'left' },
+        { label: 'ground speed m/s', color: '#c62828', scale: 'right', dash: [8, 4] },
+      ],
+      {
+        title: 'Hand angular rate vs UAV speed (last 20 s, t in s)',
+        left_unit: '°/s',
+        right_unit: 'm/s',
+        height: 110,
+        left_min_span: 10,
+        x_label: '',
+        legend_values: false,
+      },
+    );
     window.addEventListener('keydown', this.key_handler);
     const s = this.store.state();
     if (s) this.render(s);
@@ -133,7 +164,17 @@ export class LivePage implements Page {
     this.last_t_ms = s.t_ms;
     const body = ned_to_body_velocity(s.uav?.vel_ned_m_s, s.uav?.yaw_deg);
     const r = s.hand?.rate_deg_s ?? [NaN, NaN, NaN];
-    this.buf.push(s.t_ms / 1000, [s.hand?.tilt_forward_deg, s.hand?.tilt_right_deg, s.hand?.yaw_left_deg, body.forward_m_s, body.right_m_s, r[0], r[1], r[2], s.uav?.ground_speed_m_s]);
+    this.buf.push(s.t_ms / 1000, [
+      s.hand?.tilt_forward_deg,
+      s.hand?.tilt_right_deg,
+      s.hand?.yaw_left_deg,
+      body.forward_m_s,
+      body.right_m_s,
+      r[0],
+      r[1],
+      r[2],
+      s.uav?.ground_speed_m_s,
+    ]);
   }
 
   private set(id: string, text: string, cls?: string): void {
@@ -165,7 +206,8 @@ export class LivePage implements Page {
       }
       this.set('finger-lock', h.finger_lock ? 'ENGAGED' : 'off', h.finger_lock ? 'warn' : '');
       // After a glove gap the estimate is re-acquired (about 50 ms, hovering): said beside the reference.
-      if (h.reacquiring) this.set('reference-set', h.reference_set ? 'set · RE-ACQUIRING' : 'NOT SET · RE-ACQUIRING', 'warn');
+      if (h.reacquiring)
+        this.set('reference-set', h.reference_set ? 'set · RE-ACQUIRING' : 'NOT SET · RE-ACQUIRING', 'warn');
       else this.set('reference-set', h.reference_set ? 'set' : 'NOT SET', h.reference_set ? 'ok' : 'bad');
       this.set('quasi-static', h.quasi_static ? 'yes' : 'moving');
     }
@@ -173,7 +215,10 @@ export class LivePage implements Page {
     if (g) {
       this.set('gripper', String(g.gripper ?? '–'));
       const last = g.last?.kind ?? this.last_gesture;
-      const t = g.last?.t_ms !== undefined && Number.isFinite(g.last.t_ms) ? ` (${fmt((s.t_ms - g.last.t_ms) / 1000, 1)} s ago)` : '';
+      const t =
+        g.last?.t_ms !== undefined && Number.isFinite(g.last.t_ms)
+          ? ` (${fmt((s.t_ms - g.last.t_ms) / 1000, 1)} s ago)`
+          : '';
       this.set('last-gesture', `${last}${t}`);
       const lg = this.v.get('last-gesture');
       if (lg && lg.title !== lg.textContent) lg.title = lg.textContent ?? ''; // the cell may cut it short
@@ -211,13 +256,21 @@ export class LivePage implements Page {
       toggle_class(this.q('[data-testid=gauge-panel]'), 'vibrating', vib);
       const alert = this.q('[data-testid=haptic-alert]');
       if (alert.hidden === vib) alert.hidden = !vib;
-      if (vib) set_text(alert, `GLOVE VIBRATING — level ${hp.level} (${hp.pattern}, ${fmt((hp.intensity ?? 0) * 100, 0)} %)`);
+      if (vib)
+        set_text(
+          alert,
+          `GLOVE VIBRATING — level ${hp.level} (${hp.pattern}, ${fmt((hp.intensity ?? 0) * 100, 0)} %)`,
+        );
       const top = (hp.speed_thresholds_m_s ?? []).slice(-1)[0];
       if (top) this.arrow.set_scale(top);
     }
     const gl = s.glove;
     if (gl) {
-      this.set('glove-id', `${gl.id ?? '–'} ${gl.connected ? '' : '(not connected)'}`.trim(), gl.connected && !gl.stale ? 'ok' : 'bad');
+      this.set(
+        'glove-id',
+        `${gl.id ?? '–'} ${gl.connected ? '' : '(not connected)'}`.trim(),
+        gl.connected && !gl.stale ? 'ok' : 'bad',
+      );
       this.set('glove-rate', fmt(gl.rate_hz, 1, 'Hz'));
       this.set('glove-loss', fmt(gl.loss_pct, 1, '%'), (gl.loss_pct ?? 0) > 5 ? 'bad' : '');
       this.set('glove-age', fmt(gl.last_frame_age_ms, 0, 'ms'), gl.stale ? 'bad' : '');
@@ -251,8 +304,17 @@ export class LivePage implements Page {
     const ids = p.items.map((i) => i.id).join(',');
     if (p.known && ids !== this.checklist_ids) {
       this.checklist_ids = ids;
-      list.replaceChildren(...p.items.map((i) => el('li', { 'data-item': i.id },
-        el('span', { class: 'icon' }), el('span', { class: 'label' }, i.label), el('span', { class: 'detail' }))));
+      list.replaceChildren(
+        ...p.items.map((i) =>
+          el(
+            'li',
+            { 'data-item': i.id },
+            el('span', { class: 'icon' }),
+            el('span', { class: 'label' }, i.label),
+            el('span', { class: 'detail' }),
+          ),
+        ),
+      );
     }
     p.items.forEach((i, n) => {
       const li = list.children[n] as HTMLElement | undefined;
@@ -292,8 +354,15 @@ export class LivePage implements Page {
     for (let i = items.length - 1; i >= 0; i--) {
       const m = items[i];
       const cls = severity_class(m.severity);
-      lines.push(el('div', { class: `aplog-line ${cls}`.trim(), 'data-severity': m.severity, title: m.severity_name ?? '' },
-        el('span', { class: 't' }, fmt_clock_ms(m.t_ms)), el('span', { class: 'sev' }, severity_label(m)), el('span', { class: 'text' }, m.text)));
+      lines.push(
+        el(
+          'div',
+          { class: `aplog-line ${cls}`.trim(), 'data-severity': m.severity, title: m.severity_name ?? '' },
+          el('span', { class: 't' }, fmt_clock_ms(m.t_ms)),
+          el('span', { class: 'sev' }, severity_label(m)),
+          el('span', { class: 'text' }, m.text),
+        ),
+      );
     }
     box.replaceChildren(...lines);
   }
@@ -343,12 +412,15 @@ export class LivePage implements Page {
   }
 
   private async arm(): Promise<void> {
-    if (await confirm_dialog('Arm the UAV?', 'The motors will start. Keep clear of the propellers.', 'Arm')) await this.post('/api/uav/arm', 'Arm');
+    if (await confirm_dialog('Arm the UAV?', 'The motors will start. Keep clear of the propellers.', 'Arm'))
+      await this.post('/api/uav/arm', 'Arm');
   }
 
   private async disarm(): Promise<void> {
     const airborne = this.store.state()?.uav?.landed === 'in_air';
-    const body = airborne ? 'The UAV reports it is IN THE AIR: disarming stops the motors and it will fall.' : 'The motors will stop.';
+    const body = airborne
+      ? 'The UAV reports it is IN THE AIR: disarming stops the motors and it will fall.'
+      : 'The motors will stop.';
     if (await confirm_dialog('Disarm the UAV?', body, 'Disarm')) await this.post('/api/uav/disarm', 'Disarm');
   }
 

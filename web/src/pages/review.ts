@@ -5,7 +5,19 @@ import { api, ApiError, with_token } from '../api';
 import { confirm_dialog, el, toast } from '../dom';
 import { fmt, fmt_datetime, fmt_duration } from '../format';
 import type { Page } from '../page';
-import { available, PLOT_MAX_POINTS, PLOT_SERIES, review_columns, series_url, track_from, TRACK_MAX_POINTS, TRACK_SERIES, type Column, type ReviewColumns, type Track } from '../review_data';
+import {
+  available,
+  PLOT_MAX_POINTS,
+  PLOT_SERIES,
+  review_columns,
+  series_url,
+  track_from,
+  TRACK_MAX_POINTS,
+  TRACK_SERIES,
+  type Column,
+  type ReviewColumns,
+  type Track,
+} from '../review_data';
 import { event_marks, index_at } from '../series';
 import type { SeriesResponse, SessionDetail } from '../types';
 import { TimePlot } from '../widgets/plot';
@@ -50,9 +62,17 @@ export class ReviewPage implements Page {
         const url = series_url(this.id, available(wanted, s.series_names), n);
         return url ? api<SeriesResponse>('GET', url) : Promise.resolve(none);
       };
-      [plot, trk] = await Promise.all([fetch_series(PLOT_SERIES, PLOT_MAX_POINTS), fetch_series(TRACK_SERIES, TRACK_MAX_POINTS)]);
+      [plot, trk] = await Promise.all([
+        fetch_series(PLOT_SERIES, PLOT_MAX_POINTS),
+        fetch_series(TRACK_SERIES, TRACK_MAX_POINTS),
+      ]);
     } catch (e) {
-      if (this.alive) this.root.replaceChildren(el('h2', {}, `Session ${this.id}`), el('p', { class: 'form-error' }, `Cannot load it: ${(e as Error).message}`), el('a', { href: '#/sessions' }, 'back to the list'));
+      if (this.alive)
+        this.root.replaceChildren(
+          el('h2', {}, `Session ${this.id}`),
+          el('p', { class: 'form-error' }, `Cannot load it: ${(e as Error).message}`),
+          el('a', { href: '#/sessions' }, 'back to the list'),
+        );
       return;
     }
     if (!this.alive) return;
@@ -62,47 +82,170 @@ export class ReviewPage implements Page {
   }
 
   private build(s: SessionDetail, d: ReviewColumns): void {
-    const notes = el('textarea', { rows: 3, style: 'width:100%', 'data-testid': 'notes' }) as HTMLTextAreaElement;
+    const notes = el('textarea', {
+      rows: 3,
+      style: 'width:100%',
+      'data-testid': 'notes',
+    }) as HTMLTextAreaElement;
     notes.value = s.notes ?? '';
-    const slider = el('input', { type: 'range', min: 0, max: this.duration_s, step: 0.05, value: 0, 'data-testid': 'replay-slider' }) as HTMLInputElement;
+    const slider = el('input', {
+      type: 'range',
+      min: 0,
+      max: this.duration_s,
+      step: 0.05,
+      value: 0,
+      'data-testid': 'replay-slider',
+    }) as HTMLInputElement;
     slider.addEventListener('input', () => this.seek(Number(slider.value)));
-    const play = el('button', { 'data-testid': 'replay-play', onclick: () => this.toggle_play() }, 'Play') as HTMLButtonElement;
-    const speed = el('select', { 'data-testid': 'replay-speed' }, ...[1, 2, 4, 8].map((v) => el('option', { value: v }, `${v}×`))) as HTMLSelectElement;
+    const play = el(
+      'button',
+      { 'data-testid': 'replay-play', onclick: () => this.toggle_play() },
+      'Play',
+    ) as HTMLButtonElement;
+    const speed = el(
+      'select',
+      { 'data-testid': 'replay-speed' },
+      ...[1, 2, 4, 8].map((v) => el('option', { value: v }, `${v}×`)),
+    ) as HTMLSelectElement;
     speed.addEventListener('change', () => (this.speed = Number(speed.value)));
-    const summary = el('div', { class: 'cells', 'data-testid': 'summary' },
-      ...([['started', fmt_datetime(s.started_ms)], ['duration', fmt_duration(s.duration_s)], ['glove', s.glove_id], ['UAV link', s.uav_link],
-        ['distance', fmt(s.distance_m, 1, 'm')], ['max speed', fmt(s.max_speed_m_s, 2, 'm/s')], ['haptic warnings', String(s.haptic_warnings ?? 0)],
-        ['gestures', String(s.gestures ?? 0)], ['frames lost', String(s.frames_lost ?? 0)], ['interrupted', s.interrupted ? 'yes' : 'no']] as [string, string][])
-        .map(([k, v]) => el('div', { class: 'cell' }, el('span', {}, k), el('span', { class: 'num' }, v ?? '–'))));
+    const summary = el(
+      'div',
+      { class: 'cells', 'data-testid': 'summary' },
+      ...(
+        [
+          ['started', fmt_datetime(s.started_ms)],
+          ['duration', fmt_duration(s.duration_s)],
+          ['glove', s.glove_id],
+          ['UAV link', s.uav_link],
+          ['distance', fmt(s.distance_m, 1, 'm')],
+          ['max speed', fmt(s.max_speed_m_s, 2, 'm/s')],
+          ['haptic warnings', String(s.haptic_warnings ?? 0)],
+          ['gestures', String(s.gestures ?? 0)],
+          ['frames lost', String(s.frames_lost ?? 0)],
+          ['interrupted', s.interrupted ? 'yes' : 'no'],
+        ] as [string, string][]
+      ).map(([k, v]) =>
+        el('div', { class: 'cell' }, el('span', {}, k), el('span', { class: 'num' }, v ?? '–')),
+      ),
+    );
     const plots_host = el('div', { style: 'display:grid;gap:8px;align-content:start' });
     const view3d_host = el('div', { class: 'traj3d', 'data-testid': 'traj3d' });
     this.root.replaceChildren(
-      el('div', { style: 'display:flex;gap:12px;align-items:center' },
-        el('a', { href: '#/sessions' }, '← sessions'), el('h2', { 'data-testid': 'review-title' }, `Session ${s.id}${s.live ? ' (recording)' : ''}`),
-        el('a', { href: with_token(`/api/sessions/${s.id}/export.csv`), download: `session-${s.id}.csv`, 'data-testid': 'export-csv' }, 'Export CSV'),
-        el('button', { class: 'danger', 'data-testid': 'delete-session', onclick: () => this.remove() }, 'Delete…')),
-      el('div', { class: 'replay-bar' }, play, speed, slider, el('span', { class: 'num', 'data-testid': 'replay-time' }, '0.0 s')),
-      el('div', { class: 'review' }, el('div', { style: 'display:grid;gap:8px;align-content:start' }, plots_host,
-        el('section', { class: 'panel' }, el('h3', {}, 'Summary'), summary)),
-        el('div', { style: 'display:grid;gap:8px;align-content:start' },
-          el('section', { class: 'panel' }, el('h3', {}, `Top-down (north up)${s.world?.name ? ` · world ${s.world.name}` : ''}`), el('div', { class: 'topdown-host' })),
+      el(
+        'div',
+        { style: 'display:flex;gap:12px;align-items:center' },
+        el('a', { href: '#/sessions' }, '← sessions'),
+        el('h2', { 'data-testid': 'review-title' }, `Session ${s.id}${s.live ? ' (recording)' : ''}`),
+        el(
+          'a',
+          {
+            href: with_token(`/api/sessions/${s.id}/export.csv`),
+            download: `session-${s.id}.csv`,
+            'data-testid': 'export-csv',
+          },
+          'Export CSV',
+        ),
+        el(
+          'button',
+          { class: 'danger', 'data-testid': 'delete-session', onclick: () => this.remove() },
+          'Delete…',
+        ),
+      ),
+      el(
+        'div',
+        { class: 'replay-bar' },
+        play,
+        speed,
+        slider,
+        el('span', { class: 'num', 'data-testid': 'replay-time' }, '0.0 s'),
+      ),
+      el(
+        'div',
+        { class: 'review' },
+        el(
+          'div',
+          { style: 'display:grid;gap:8px;align-content:start' },
+          plots_host,
+          el('section', { class: 'panel' }, el('h3', {}, 'Summary'), summary),
+        ),
+        el(
+          'div',
+          { style: 'display:grid;gap:8px;align-content:start' },
+          el(
+            'section',
+            { class: 'panel' },
+            el('h3', {}, `Top-down (north up)${s.world?.name ? ` · world ${s.world.name}` : ''}`),
+            el('div', { class: 'topdown-host' }),
+          ),
           el('section', { class: 'panel' }, el('h3', {}, '3D replay (drag to orbit)'), view3d_host),
-          el('section', { class: 'panel' }, el('h3', {}, 'Notes'), notes,
-            el('button', { 'data-testid': 'save-notes', onclick: () => this.save_notes(notes.value) }, 'Save notes')))));
+          el(
+            'section',
+            { class: 'panel' },
+            el('h3', {}, 'Notes'),
+            notes,
+            el(
+              'button',
+              { 'data-testid': 'save-notes', onclick: () => this.save_notes(notes.value) },
+              'Save notes',
+            ),
+          ),
+        ),
+      ),
+    );
     const marks = event_marks(s.events);
-    const mk = (title: string, left: string, cols: Column[], labels: string[], colors: string[], scales: ('left' | 'right')[]) => {
+    const mk = (
+      title: string,
+      left: string,
+      cols: Column[],
+      labels: string[],
+      colors: string[],
+      scales: ('left' | 'right')[],
+    ) => {
       const host = el('div', { class: 'panel', 'data-testid': 'review-plot' });
       plots_host.append(host);
-      const p = new TimePlot(host, labels.map((label, k) => ({ label, color: colors[k], scale: scales[k], dash: scales[k] === 'right' ? [8, 4] : undefined })),
-        { title, left_unit: left, right_unit: 'm/s', height: 200, sync_key: `session-${s.id}` });
+      const p = new TimePlot(
+        host,
+        labels.map((label, k) => ({
+          label,
+          color: colors[k],
+          scale: scales[k],
+          dash: scales[k] === 'right' ? [8, 4] : undefined,
+        })),
+        { title, left_unit: left, right_unit: 'm/s', height: 200, sync_key: `session-${s.id}` },
+      );
       p.marks = marks;
       p.set_data([d.t, ...cols]);
       this.plots.push(p);
     };
-    const blue = '#0b4f9c', green = '#2e7d32', purple = '#6a1b9a', red = '#c62828', orange = '#ef6c00';
-    mk('Glove angular rate vs UAV velocity', '°/s', [d.rate_x, d.rate_y, d.rate_z, d.uav_forward, d.uav_right], ['ωx °/s', 'ωy °/s', 'ωz °/s', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
-    mk('Hand angles vs UAV velocity', '°', [d.tilt_forward, d.tilt_right, d.yaw_left, d.uav_forward, d.uav_right], ['tilt fwd °', 'tilt right °', 'yaw left °', 'UAV fwd m/s', 'UAV right m/s'], [blue, green, purple, red, orange], ['left', 'left', 'left', 'right', 'right']);
-    mk('Command, speed and haptic level', 'level', [d.haptic_level, d.cmd_forward, d.cmd_right, d.ground_speed], ['haptic level', 'cmd fwd m/s', 'cmd right m/s', 'ground speed m/s'], [red, blue, green, '#111'], ['left', 'right', 'right', 'right']);
+    const blue = '#0b4f9c',
+      green = '#2e7d32',
+      purple = '#6a1b9a',
+      red = '#c62828',
+      orange = '#ef6c00';
+    mk(
+      'Glove angular rate vs UAV velocity',
+      '°/s',
+      [d.rate_x, d.rate_y, d.rate_z, d.uav_forward, d.uav_right],
+      ['ωx °/s', 'ωy °/s', 'ωz °/s', 'UAV fwd m/s', 'UAV right m/s'],
+      [blue, green, purple, red, orange],
+      ['left', 'left', 'left', 'right', 'right'],
+    );
+    mk(
+      'Hand angles vs UAV velocity',
+      '°',
+      [d.tilt_forward, d.tilt_right, d.yaw_left, d.uav_forward, d.uav_right],
+      ['tilt fwd °', 'tilt right °', 'yaw left °', 'UAV fwd m/s', 'UAV right m/s'],
+      [blue, green, purple, red, orange],
+      ['left', 'left', 'left', 'right', 'right'],
+    );
+    mk(
+      'Command, speed and haptic level',
+      'level',
+      [d.haptic_level, d.cmd_forward, d.cmd_right, d.ground_speed],
+      ['haptic level', 'cmd fwd m/s', 'cmd right m/s', 'ground speed m/s'],
+      [red, blue, green, '#111'],
+      ['left', 'right', 'right', 'right'],
+    );
     this.top = new TopDownView(this.track, s.world);
     this.root.querySelector('.topdown-host')?.append(this.top.canvas);
     this.view3d = new Trajectory3D(view3d_host, this.track, s.world);
@@ -115,7 +258,10 @@ export class ReviewPage implements Page {
     const i = index_at(this.track.t_s, this.t_s);
     this.top?.draw(i);
     this.view3d?.set_index(i);
-    for (const p of this.plots) { p.cursor_t = this.t_s; p.redraw(); }
+    for (const p of this.plots) {
+      p.cursor_t = this.t_s;
+      p.redraw();
+    }
     const slider = this.root.querySelector('[data-testid=replay-slider]') as HTMLInputElement | null;
     if (slider && Number(slider.value) !== this.t_s) slider.value = String(this.t_s);
     const label = this.root.querySelector('[data-testid=replay-time]');
@@ -150,7 +296,14 @@ export class ReviewPage implements Page {
   }
 
   private async remove(): Promise<void> {
-    if (!(await confirm_dialog(`Delete session ${this.id}?`, 'Its recording is removed from the database for good.', 'Delete'))) return;
+    if (
+      !(await confirm_dialog(
+        `Delete session ${this.id}?`,
+        'Its recording is removed from the database for good.',
+        'Delete',
+      ))
+    )
+      return;
     try {
       await api('DELETE', `/api/sessions/${this.id}`);
       toast(`Session ${this.id} deleted`);

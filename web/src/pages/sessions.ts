@@ -9,7 +9,11 @@ import type { SessionSummary } from '../types';
 const COLUMNS: { key: SortKey; label: string; cell: (s: SessionSummary) => string }[] = [
   { key: 'id', label: '#', cell: (s) => String(s.id) },
   { key: 'started_ms', label: 'started', cell: (s) => fmt_datetime(s.started_ms) },
-  { key: 'duration_s', label: 'duration', cell: (s) => (s.live ? `${fmt_duration(s.duration_s)} (live)` : fmt_duration(s.duration_s)) },
+  {
+    key: 'duration_s',
+    label: 'duration',
+    cell: (s) => (s.live ? `${fmt_duration(s.duration_s)} (live)` : fmt_duration(s.duration_s)),
+  },
   { key: 'glove_id', label: 'glove', cell: (s) => s.glove_id ?? '–' },
   { key: 'uav_link', label: 'UAV link', cell: (s) => s.uav_link ?? '–' },
   { key: 'distance_m', label: 'distance', cell: (s) => fmt(s.distance_m, 1, 'm') },
@@ -30,16 +34,39 @@ export class SessionsPage implements Page {
 
   mount(root: HTMLElement): void {
     this.root = root;
-    const text = el('input', { type: 'search', placeholder: 'filter: glove, link, notes, #', 'data-testid': 'session-filter', style: 'width:300px' }) as HTMLInputElement;
-    text.addEventListener('input', () => { this.filter.text = text.value; this.render(); });
+    const text = el('input', {
+      type: 'search',
+      placeholder: 'filter: glove, link, notes, #',
+      'data-testid': 'session-filter',
+      style: 'width:300px',
+    }) as HTMLInputElement;
+    text.addEventListener('input', () => {
+      this.filter.text = text.value;
+      this.render();
+    });
     const warn = el('input', { type: 'checkbox', 'data-testid': 'only-warnings' }) as HTMLInputElement;
-    warn.addEventListener('change', () => { this.filter.only_warnings = warn.checked; this.render(); });
+    warn.addEventListener('change', () => {
+      this.filter.only_warnings = warn.checked;
+      this.render();
+    });
     const intr = el('input', { type: 'checkbox', 'data-testid': 'hide-interrupted' }) as HTMLInputElement;
-    intr.addEventListener('change', () => { this.filter.hide_interrupted = intr.checked; this.render(); });
-    root.append(el('h2', {}, 'Sessions'),
-      el('div', { class: 'filters' }, text, el('label', {}, warn, ' with haptic warnings only'), el('label', {}, intr, ' hide interrupted'),
-        el('button', { onclick: () => void this.load() }, 'Refresh'), el('span', { class: 'muted', 'data-testid': 'session-count' })),
-      el('div', { class: 'list-host' }, 'Loading…'));
+    intr.addEventListener('change', () => {
+      this.filter.hide_interrupted = intr.checked;
+      this.render();
+    });
+    root.append(
+      el('h2', {}, 'Sessions'),
+      el(
+        'div',
+        { class: 'filters' },
+        text,
+        el('label', {}, warn, ' with haptic warnings only'),
+        el('label', {}, intr, ' hide interrupted'),
+        el('button', { onclick: () => void this.load() }, 'Refresh'),
+        el('span', { class: 'muted', 'data-testid': 'session-count' }),
+      ),
+      el('div', { class: 'list-host' }, 'Loading…'),
+    );
     void this.load();
   }
 
@@ -51,28 +78,59 @@ export class SessionsPage implements Page {
       this.all = Array.isArray(res) ? res : (res?.sessions ?? []);
       this.render();
     } catch (e) {
-      this.root.querySelector('.list-host')?.replaceChildren(el('p', { class: 'form-error' }, `Cannot load sessions: ${(e as Error).message}`));
+      this.root
+        .querySelector('.list-host')
+        ?.replaceChildren(el('p', { class: 'form-error' }, `Cannot load sessions: ${(e as Error).message}`));
     }
   }
 
   private render(): void {
     const rows = sort_sessions(filter_sessions(this.all, this.filter), this.sort_key, this.ascending);
-    const head = el('tr', {}, ...COLUMNS.map((c) => el('th', {
-      'data-sort': c.key,
-      onclick: () => {
-        if (this.sort_key === c.key) this.ascending = !this.ascending;
-        else { this.sort_key = c.key; this.ascending = true; }
-        this.render();
-      },
-    }, c.label + (this.sort_key === c.key ? (this.ascending ? ' ▲' : ' ▼') : ''))));
-    const body = el('tbody', {}, ...rows.map((s) => el('tr', {
-      'data-session': s.id,
-      onclick: () => { location.hash = `#/sessions/${s.id}`; },
-    }, ...COLUMNS.map((c) => el('td', {}, c.cell(s))))));
+    const head = el(
+      'tr',
+      {},
+      ...COLUMNS.map((c) =>
+        el(
+          'th',
+          {
+            'data-sort': c.key,
+            onclick: () => {
+              if (this.sort_key === c.key) this.ascending = !this.ascending;
+              else {
+                this.sort_key = c.key;
+                this.ascending = true;
+              }
+              this.render();
+            },
+          },
+          c.label + (this.sort_key === c.key ? (this.ascending ? ' ▲' : ' ▼') : ''),
+        ),
+      ),
+    );
+    const body = el(
+      'tbody',
+      {},
+      ...rows.map((s) =>
+        el(
+          'tr',
+          {
+            'data-session': s.id,
+            onclick: () => {
+              location.hash = `#/sessions/${s.id}`;
+            },
+          },
+          ...COLUMNS.map((c) => el('td', {}, c.cell(s))),
+        ),
+      ),
+    );
     const count = this.root.querySelector('[data-testid=session-count]');
     if (count) count.textContent = `${rows.length} of ${this.all.length} sessions`;
-    this.root.querySelector('.list-host')?.replaceChildren(
-      rows.length || this.all.length ? el('table', { class: 'list', 'data-testid': 'sessions-table' }, el('thead', {}, head), body)
-        : el('p', {}, 'No session recorded yet.'));
+    this.root
+      .querySelector('.list-host')
+      ?.replaceChildren(
+        rows.length || this.all.length
+          ? el('table', { class: 'list', 'data-testid': 'sessions-table' }, el('thead', {}, head), body)
+          : el('p', {}, 'No session recorded yet.'),
+      );
   }
 }

@@ -1,7 +1,14 @@
 // Settings: GET/PUT /api/config as a form of thresholds, gains, deadzones and limits; the API's
 // validation message is shown beside the field it names.
 import { api, ApiError } from '../api';
-import { field_for_error, field_text, flatten_config, parse_field, set_path, type ConfigField } from '../config_form';
+import {
+  field_for_error,
+  field_text,
+  flatten_config,
+  parse_field,
+  set_path,
+  type ConfigField,
+} from '../config_form';
 import { el, toast } from '../dom';
 import { label_from_name, unit_from_name } from '../format';
 import type { Page } from '../page';
@@ -14,7 +21,10 @@ export class SettingsPage implements Page {
 
   mount(root: HTMLElement): void {
     this.root = root;
-    root.append(el('h2', {}, 'Settings'), el('div', { class: 'settings-host' }, 'Loading the configuration…'));
+    root.append(
+      el('h2', {}, 'Settings'),
+      el('div', { class: 'settings-host' }, 'Loading the configuration…'),
+    );
     void this.load();
   }
 
@@ -25,7 +35,9 @@ export class SettingsPage implements Page {
       this.config = await api('GET', '/api/config');
       this.render();
     } catch (e) {
-      this.host().replaceChildren(el('p', { class: 'form-error' }, `Cannot load the configuration: ${(e as Error).message}`));
+      this.host().replaceChildren(
+        el('p', { class: 'form-error' }, `Cannot load the configuration: ${(e as Error).message}`),
+      );
     }
   }
 
@@ -38,28 +50,62 @@ export class SettingsPage implements Page {
     this.inputs.clear();
     const sections = new Map<string, HTMLElement>();
     const form = el('form', { 'data-testid': 'settings-form' });
-    form.addEventListener('submit', (ev) => { ev.preventDefault(); void this.save(); });
+    form.addEventListener('submit', (ev) => {
+      ev.preventDefault();
+      void this.save();
+    });
     const grid = el('div', { class: 'settings-grid' });
-    form.append(el('div', { class: 'settings-bar' },
-      el('button', { class: 'primary', type: 'submit', 'data-testid': 'settings-save' }, 'Save'),
-      el('button', { type: 'button', onclick: () => void this.load() }, 'Reload'),
-      el('span', { class: 'muted' }, 'The console validates every field; a refused value is marked beside it.'),
-      el('div', { class: 'form-error', 'data-testid': 'form-error' })), grid);
+    form.append(
+      el(
+        'div',
+        { class: 'settings-bar' },
+        el('button', { class: 'primary', type: 'submit', 'data-testid': 'settings-save' }, 'Save'),
+        el('button', { type: 'button', onclick: () => void this.load() }, 'Reload'),
+        el(
+          'span',
+          { class: 'muted' },
+          'The console validates every field; a refused value is marked beside it.',
+        ),
+        el('div', { class: 'form-error', 'data-testid': 'form-error' }),
+      ),
+      grid,
+    );
     for (const f of this.fields) {
       const sec = f.section || 'general';
       if (!sections.has(sec)) {
-        const s = el('fieldset', { class: 'panel settings-section' }, el('legend', { style: 'font-weight:800' }, sec));
+        const s = el(
+          'fieldset',
+          { class: 'panel settings-section' },
+          el('legend', { style: 'font-weight:800' }, sec),
+        );
         sections.set(sec, s);
         grid.append(s);
       }
-      const input = el('input', { name: f.path, 'data-field': f.path, type: f.kind === 'boolean' ? 'checkbox' : 'text' }) as HTMLInputElement;
+      const input = el('input', {
+        name: f.path,
+        'data-field': f.path,
+        type: f.kind === 'boolean' ? 'checkbox' : 'text',
+      }) as HTMLInputElement;
       if (f.kind === 'boolean') input.checked = Boolean(f.value);
       else input.value = field_text(f);
       this.inputs.set(f.path, input);
       const unit = unit_from_name(f.name);
-      sections.get(sec)!.append(el('div', { class: 'field' },
-        el('label', { for: f.path }, label_from_name(f.name), unit ? el('span', { class: 'muted' }, ` (${unit})`) : null),
-        input, el('span', { class: 'err', 'data-error-for': f.path })));
+      sections
+        .get(sec)!
+        .append(
+          el(
+            'div',
+            { class: 'field' },
+            el(
+              'label',
+              { for: f.path },
+              label_from_name(f.name),
+              unit ? el('span', { class: 'muted' }, ` (${unit})`) : null,
+            ),
+            input,
+            el('span', { class: 'err', 'data-error-for': f.path }),
+          ),
+        );
     }
     this.host().replaceChildren(form);
   }
@@ -102,7 +148,10 @@ export class SettingsPage implements Page {
       toast('Settings saved');
     } catch (e) {
       if (e instanceof ApiError) {
-        const path = field_for_error(e.field, this.fields.map((f) => f.path));
+        const path = field_for_error(
+          e.field,
+          this.fields.map((f) => f.path),
+        );
         this.show_error(path, e.field && !path ? `${e.field}: ${e.message}` : e.message);
       } else {
         this.show_error(null, String(e));

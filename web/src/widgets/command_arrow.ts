@@ -3,7 +3,10 @@
 const NS = 'http://www.w3.org/2000/svg';
 const R = 70; // px for the full scale
 
-function svg<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Record<string, string | number>): SVGElementTagNameMap[K] {
+function svg<K extends keyof SVGElementTagNameMap>(
+  tag: K,
+  attrs: Record<string, string | number>,
+): SVGElementTagNameMap[K] {
   const e = document.createElementNS(NS, tag);
   for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
   return e;
@@ -26,12 +29,29 @@ export function arrow_tip(forward_m_s: number, right_m_s: number, full_scale_m_s
 
 export class CommandArrow {
   readonly root: SVGSVGElement;
-  private shaft = svg('line', { x1: 0, y1: 0, x2: 0, y2: 0, stroke: '#0b4f9c', 'stroke-width': 7, 'stroke-linecap': 'round' });
+  private shaft = svg('line', {
+    x1: 0,
+    y1: 0,
+    x2: 0,
+    y2: 0,
+    stroke: '#0b4f9c',
+    'stroke-width': 7,
+    'stroke-linecap': 'round',
+  });
   private head = svg('circle', { cx: 0, cy: 0, r: 8, fill: '#0b4f9c' });
   private yaw = svg('path', { d: '', fill: 'none', stroke: '#6a1b9a', 'stroke-width': 6 });
 
-  constructor(private full_scale_m_s = 3, private full_yaw_deg_s = 60) {
-    this.root = svg('svg', { viewBox: '-95 -95 190 190', width: 160, height: 160, role: 'img', 'aria-label': 'commanded velocity' });
+  constructor(
+    private full_scale_m_s = 3,
+    private full_yaw_deg_s = 60,
+  ) {
+    this.root = svg('svg', {
+      viewBox: '-95 -95 190 190',
+      width: 160,
+      height: 160,
+      role: 'img',
+      'aria-label': 'commanded velocity',
+    });
     this.root.append(
       svg('circle', { cx: 0, cy: 0, r: R, fill: '#fafafa', stroke: '#555', 'stroke-width': 2 }),
       svg('circle', { cx: 0, cy: 0, r: R / 2, fill: 'none', stroke: '#bbb', 'stroke-width': 1 }),
@@ -42,7 +62,13 @@ export class CommandArrow {
       this.head,
       svg('polygon', { points: '0,-12 -8,8 8,8', fill: '#111' }),
     );
-    const fwd = svg('text', { x: 0, y: -R - 8, 'text-anchor': 'middle', 'font-size': 13, 'font-weight': 700 });
+    const fwd = svg('text', {
+      x: 0,
+      y: -R - 8,
+      'text-anchor': 'middle',
+      'font-size': 13,
+      'font-weight': 700,
+    });
     fwd.textContent = 'forward';
     this.root.append(fwd);
   }

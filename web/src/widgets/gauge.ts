@@ -11,7 +11,10 @@ const X1 = W - 20;
 const BAR_Y = 30;
 const BAR_H = 26;
 
-function svg<K extends keyof SVGElementTagNameMap>(tag: K, attrs: Record<string, string | number>): SVGElementTagNameMap[K] {
+function svg<K extends keyof SVGElementTagNameMap>(
+  tag: K,
+  attrs: Record<string, string | number>,
+): SVGElementTagNameMap[K] {
   const e = document.createElementNS(NS, tag);
   for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, String(v));
   return e;
@@ -22,11 +25,25 @@ export class SpeedGauge {
   private scale_key = '';
   private scale = svg('g', {});
   private needle = svg('g', {});
-  private label = svg('text', { x: W / 2, y: 20, 'text-anchor': 'middle', 'font-size': 18, 'font-weight': 800 });
+  private label = svg('text', {
+    x: W / 2,
+    y: 20,
+    'text-anchor': 'middle',
+    'font-size': 18,
+    'font-weight': 800,
+  });
 
   constructor() {
-    this.root = svg('svg', { viewBox: `0 0 ${W} ${H}`, width: '100%', role: 'img', 'aria-label': 'speed gauge' });
-    this.needle.append(svg('polygon', { points: '0,-6 -9,-20 9,-20', fill: '#111' }), svg('rect', { x: -2, y: -4, width: 4, height: BAR_H + 8, fill: '#111' }));
+    this.root = svg('svg', {
+      viewBox: `0 0 ${W} ${H}`,
+      width: '100%',
+      role: 'img',
+      'aria-label': 'speed gauge',
+    });
+    this.needle.append(
+      svg('polygon', { points: '0,-6 -9,-20 9,-20', fill: '#111' }),
+      svg('rect', { x: -2, y: -4, width: 4, height: BAR_H + 8, fill: '#111' }),
+    );
     this.root.append(this.scale, this.needle, this.label);
   }
 
@@ -55,18 +72,58 @@ export class SpeedGauge {
     for (let i = 0; i + 1 < bounds.length; i++) {
       const a = X0 + (X1 - X0) * bounds[i];
       const b = X0 + (X1 - X0) * bounds[i + 1];
-      this.scale.append(svg('rect', { x: a, y: BAR_Y, width: Math.max(0, b - a), height: BAR_H, fill: ZONE_COLORS[Math.min(i, ZONE_COLORS.length - 1)] }));
+      this.scale.append(
+        svg('rect', {
+          x: a,
+          y: BAR_Y,
+          width: Math.max(0, b - a),
+          height: BAR_H,
+          fill: ZONE_COLORS[Math.min(i, ZONE_COLORS.length - 1)],
+        }),
+      );
     }
-    this.scale.append(svg('rect', { x: X0, y: BAR_Y, width: X1 - X0, height: BAR_H, fill: 'none', stroke: '#111', 'stroke-width': 2 }));
+    this.scale.append(
+      svg('rect', {
+        x: X0,
+        y: BAR_Y,
+        width: X1 - X0,
+        height: BAR_H,
+        fill: 'none',
+        stroke: '#111',
+        'stroke-width': 2,
+      }),
+    );
     for (const t of ticks) {
       const x = X0 + (X1 - X0) * t.frac;
-      this.scale.append(svg('line', { x1: x, x2: x, y1: BAR_Y - 2, y2: BAR_Y + BAR_H + 6, stroke: '#b71c1c', 'stroke-width': 3 }));
-      const tx = svg('text', { x, y: BAR_Y + BAR_H + 22, 'text-anchor': 'middle', 'font-size': 14, 'font-weight': 700, fill: '#b71c1c' });
+      this.scale.append(
+        svg('line', {
+          x1: x,
+          x2: x,
+          y1: BAR_Y - 2,
+          y2: BAR_Y + BAR_H + 6,
+          stroke: '#b71c1c',
+          'stroke-width': 3,
+        }),
+      );
+      const tx = svg('text', {
+        x,
+        y: BAR_Y + BAR_H + 22,
+        'text-anchor': 'middle',
+        'font-size': 14,
+        'font-weight': 700,
+        fill: '#b71c1c',
+      });
       tx.textContent = `L${t.level} ${t.value} m/s`;
       this.scale.append(tx);
     }
     for (const v of [0, max]) {
-      const tx = svg('text', { x: v === 0 ? X0 : X1, y: BAR_Y + BAR_H + 22, 'text-anchor': v === 0 ? 'start' : 'end', 'font-size': 13, fill: '#333' });
+      const tx = svg('text', {
+        x: v === 0 ? X0 : X1,
+        y: BAR_Y + BAR_H + 22,
+        'text-anchor': v === 0 ? 'start' : 'end',
+        'font-size': 13,
+        fill: '#333',
+      });
       tx.textContent = `${v}`;
       this.scale.append(tx);
     }

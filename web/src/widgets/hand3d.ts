@@ -61,7 +61,10 @@ export class Hand3D {
     const palm = new THREE.Mesh(new THREE.BoxGeometry(0.78, 0.16, 1.0), [skin, skin, back, skin, skin, skin]);
     this.hand.add(palm);
     // an arrow on the back of the hand pointing to the fingertips, to read the heading
-    const mark = new THREE.Mesh(new THREE.ConeGeometry(0.08, 0.25, 12), new THREE.MeshLambertMaterial({ color: 0xffffff }));
+    const mark = new THREE.Mesh(
+      new THREE.ConeGeometry(0.08, 0.25, 12),
+      new THREE.MeshLambertMaterial({ color: 0xffffff }),
+    );
     mark.rotation.x = -Math.PI / 2;
     mark.position.set(0, 0.09, -0.15);
     this.hand.add(mark);
@@ -74,7 +77,13 @@ export class Hand3D {
     this.fingers.set('thumb', this.build_finger(0, 0, 0.36, 0.085, thumb_root));
   }
 
-  private build_finger(x: number, z: number, len: number, r: number, parent: THREE.Object3D = this.hand): FingerModel {
+  private build_finger(
+    x: number,
+    z: number,
+    len: number,
+    r: number,
+    parent: THREE.Object3D = this.hand,
+  ): FingerModel {
     const joints: THREE.Group[] = [];
     const materials: THREE.MeshLambertMaterial[] = [];
     let attach: THREE.Object3D = parent;

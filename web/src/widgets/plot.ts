@@ -31,7 +31,11 @@ export class TimePlot {
   cursor_t: number | null = null;
   private ro: ResizeObserver;
 
-  constructor(private container: HTMLElement, defs: SeriesDef[], o: PlotOptions) {
+  constructor(
+    private container: HTMLElement,
+    defs: SeriesDef[],
+    o: PlotOptions,
+  ) {
     const opts: uPlot.Options = {
       title: o.title,
       width: plot_width(container),
@@ -44,14 +48,25 @@ export class TimePlot {
       cursor: o.sync_key ? { sync: { key: o.sync_key } } : {},
       legend: { live: o.legend_values ?? true },
       axes: [
-        { label: o.x_label === '' ? undefined : (o.x_label ?? 't (s)'), stroke: '#111', grid: { stroke: '#ddd' } },
+        {
+          label: o.x_label === '' ? undefined : (o.x_label ?? 't (s)'),
+          stroke: '#111',
+          grid: { stroke: '#ddd' },
+        },
         // fixed axis widths: plots stacked on one time axis line up whatever their tick labels
         { scale: 'left', label: o.left_unit, stroke: '#111', grid: { stroke: '#ddd' }, size: 56 },
         { scale: 'right', label: o.right_unit, side: 1, stroke: '#111', grid: { show: false }, size: 56 },
       ],
       series: [
         { label: 't' },
-        ...defs.map((d) => ({ label: d.label, stroke: d.color, width: 2, scale: d.scale, dash: d.dash, spanGaps: false })),
+        ...defs.map((d) => ({
+          label: d.label,
+          stroke: d.color,
+          width: 2,
+          scale: d.scale,
+          dash: d.dash,
+          spanGaps: false,
+        })),
       ],
       hooks: { draw: [(u: uPlot) => this.draw_marks(u)] },
     };
@@ -120,9 +135,11 @@ export class TimePlot {
  * data); an empty scale (no finite value) gets [-min_span/2, min_span/2].
  */
 export function padded_range(min: number | null, max: number | null, min_span: number): [number, number] {
-  if (min === null || max === null || !Number.isFinite(min) || !Number.isFinite(max)) return [-min_span / 2, min_span / 2];
+  if (min === null || max === null || !Number.isFinite(min) || !Number.isFinite(max))
+    return [-min_span / 2, min_span / 2];
   const pad = (max - min) * 0.05;
-  let lo = min - pad, hi = max + pad;
+  let lo = min - pad,
+    hi = max + pad;
   if (hi - lo < min_span) {
     const c = (min + max) / 2;
     lo = c - min_span / 2;

@@ -16,11 +16,14 @@ describe('gate_half_span', () => {
 
 describe('plan_bounds', () => {
   it('covers the track, the obstacles, the gates and the objects, square', () => {
-    const b = plan_bounds({ t_s: [0], n: [0], e: [0], d: [0] }, {
-      obstacles: [{ kind: 'cylinder', center_ned_m: [25, 0, -3], radius_m: 0.4, height_m: 6 }],
-      gates: [{ center_ned_m: [10, 0, -1.3], heading_deg: 0, width_m: 2.8, height_m: 2.6 }],
-      objects: [{ pos_ned_m: [3, -6, -0.2] }],
-    });
+    const b = plan_bounds(
+      { t_s: [0], n: [0], e: [0], d: [0] },
+      {
+        obstacles: [{ kind: 'cylinder', center_ned_m: [25, 0, -3], radius_m: 0.4, height_m: 6 }],
+        gates: [{ center_ned_m: [10, 0, -1.3], heading_deg: 0, width_m: 2.8, height_m: 2.6 }],
+        objects: [{ pos_ned_m: [3, -6, -0.2] }],
+      },
+    );
     expect(b.n0).toBeLessThanOrEqual(0);
     expect(b.n1).toBeGreaterThanOrEqual(25.4);
     expect(b.e0).toBeLessThanOrEqual(-6);
@@ -36,7 +39,10 @@ describe('plan_bounds and the geofence', () => {
     expect(b.n1).toBeGreaterThanOrEqual(28);
   });
   it('ignores the default ±100 m fence', () => {
-    const b = plan_bounds(track, { obstacles: [], bounds_ned_m: { min: [-100, -100, -50], max: [100, 100, 0] } });
+    const b = plan_bounds(track, {
+      obstacles: [],
+      bounds_ned_m: { min: [-100, -100, -50], max: [100, 100, 0] },
+    });
     expect(b.n1 - b.n0).toBeLessThan(10);
   });
 });

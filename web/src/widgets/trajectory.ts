@@ -13,15 +13,27 @@ export type { Track };
 export const MAX_DRAWN_FENCE_M = 100;
 
 /** Bounds (north/east, m) covering the track and the obstacles, with a margin, square. */
-export function plan_bounds(track: Track, world: World | null | undefined): { n0: number; n1: number; e0: number; e1: number } {
-  let n0 = Infinity, n1 = -Infinity, e0 = Infinity, e1 = -Infinity;
+export function plan_bounds(
+  track: Track,
+  world: World | null | undefined,
+): { n0: number; n1: number; e0: number; e1: number } {
+  let n0 = Infinity,
+    n1 = -Infinity,
+    e0 = Infinity,
+    e1 = -Infinity;
   const add = (n: number, e: number) => {
     if (!Number.isFinite(n) || !Number.isFinite(e)) return;
-    n0 = Math.min(n0, n); n1 = Math.max(n1, n); e0 = Math.min(e0, e); e1 = Math.max(e1, e);
+    n0 = Math.min(n0, n);
+    n1 = Math.max(n1, n);
+    e0 = Math.min(e0, e);
+    e1 = Math.max(e1, e);
   };
   track.n.forEach((n, i) => add(n, track.e[i]));
   for (const o of world?.obstacles ?? []) {
-    const hs = o.kind === 'cylinder' ? [o.radius_m ?? 0.5, o.radius_m ?? 0.5] : [(o.size_m?.[0] ?? 1) / 2, (o.size_m?.[1] ?? 1) / 2];
+    const hs =
+      o.kind === 'cylinder'
+        ? [o.radius_m ?? 0.5, o.radius_m ?? 0.5]
+        : [(o.size_m?.[0] ?? 1) / 2, (o.size_m?.[1] ?? 1) / 2];
     add(o.center_ned_m[0] - hs[0], o.center_ned_m[1] - hs[1]);
     add(o.center_ned_m[0] + hs[0], o.center_ned_m[1] + hs[1]);
   }
@@ -32,14 +44,21 @@ export function plan_bounds(track: Track, world: World | null | undefined): { n0
   }
   for (const o of world?.objects ?? []) add(o.pos_ned_m[0], o.pos_ned_m[1]);
   // a geofence of room size is part of the picture; a large default one (±100 m) is not
-  const bmin = world?.bounds_ned_m?.min, bmax = world?.bounds_ned_m?.max;
+  const bmin = world?.bounds_ned_m?.min,
+    bmax = world?.bounds_ned_m?.max;
   if (bmin && bmax && Math.max(bmax[0] - bmin[0], bmax[1] - bmin[1]) <= MAX_DRAWN_FENCE_M) {
     add(bmin[0], bmin[1]);
     add(bmax[0], bmax[1]);
   }
-  if (!Number.isFinite(n0)) { n0 = -5; n1 = 5; e0 = -5; e1 = 5; }
+  if (!Number.isFinite(n0)) {
+    n0 = -5;
+    n1 = 5;
+    e0 = -5;
+    e1 = 5;
+  }
   const span = Math.max(n1 - n0, e1 - e0, 4) * 1.15;
-  const cn = (n0 + n1) / 2, ce = (e0 + e1) / 2;
+  const cn = (n0 + n1) / 2,
+    ce = (e0 + e1) / 2;
   return { n0: cn - span / 2, n1: cn + span / 2, e0: ce - span / 2, e1: ce + span / 2 };
 }
 
@@ -54,7 +73,11 @@ export class TopDownView {
   readonly canvas: HTMLCanvasElement;
   private b = { n0: -5, n1: 5, e0: -5, e1: 5 };
 
-  constructor(private track: Track, private world: World | null | undefined, size = 460) {
+  constructor(
+    private track: Track,
+    private world: World | null | undefined,
+    size = 460,
+  ) {
     this.canvas = document.createElement('canvas');
     this.canvas.className = 'topdown';
     this.canvas.width = size;
@@ -64,21 +87,38 @@ export class TopDownView {
   }
 
   private px(n: number, e: number): [number, number] {
-    const W = this.canvas.width, H = this.canvas.height;
-    return [((e - this.b.e0) / (this.b.e1 - this.b.e0)) * W, H - ((n - this.b.n0) / (this.b.n1 - this.b.n0)) * H];
+    const W = this.canvas.width,
+      H = this.canvas.height;
+    return [
+      ((e - this.b.e0) / (this.b.e1 - this.b.e0)) * W,
+      H - ((n - this.b.n0) / (this.b.n1 - this.b.n0)) * H,
+    ];
   }
 
   draw(i: number): void {
     const ctx = this.canvas.getContext('2d');
     if (!ctx) return;
-    const W = this.canvas.width, H = this.canvas.height;
+    const W = this.canvas.width,
+      H = this.canvas.height;
     ctx.fillStyle = '#fff';
     ctx.fillRect(0, 0, W, H);
     // 1 m grid
     ctx.strokeStyle = '#e0e0e0';
     ctx.lineWidth = 1;
-    for (let e = Math.ceil(this.b.e0); e <= this.b.e1; e++) { const [x] = this.px(0, e); ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, H); ctx.stroke(); }
-    for (let n = Math.ceil(this.b.n0); n <= this.b.n1; n++) { const [, y] = this.px(n, 0); ctx.beginPath(); ctx.moveTo(0, y); ctx.lineTo(W, y); ctx.stroke(); }
+    for (let e = Math.ceil(this.b.e0); e <= this.b.e1; e++) {
+      const [x] = this.px(0, e);
+      ctx.beginPath();
+      ctx.moveTo(x, 0);
+      ctx.lineTo(x, H);
+      ctx.stroke();
+    }
+    for (let n = Math.ceil(this.b.n0); n <= this.b.n1; n++) {
+      const [, y] = this.px(n, 0);
+      ctx.beginPath();
+      ctx.moveTo(0, y);
+      ctx.lineTo(W, y);
+      ctx.stroke();
+    }
     // obstacles
     ctx.fillStyle = '#8d6e63';
     ctx.strokeStyle = '#3e2723';
@@ -88,20 +128,27 @@ export class TopDownView {
       if (o.kind === 'cylinder') {
         const [x, y] = this.px(cn, ce);
         const r = ((o.radius_m ?? 0.5) / (this.b.e1 - this.b.e0)) * W;
-        ctx.beginPath(); ctx.arc(x, y, r, 0, Math.PI * 2); ctx.fill(); ctx.stroke();
+        ctx.beginPath();
+        ctx.arc(x, y, r, 0, Math.PI * 2);
+        ctx.fill();
+        ctx.stroke();
       } else {
         const s = o.size_m ?? [1, 1, 1];
         const [x0, y0] = this.px(cn + s[0] / 2, ce - s[1] / 2);
         const [x1, y1] = this.px(cn - s[0] / 2, ce + s[1] / 2);
-        ctx.fillRect(x0, y0, x1 - x0, y1 - y0); ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
+        ctx.fillRect(x0, y0, x1 - x0, y1 - y0);
+        ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
       }
     }
     // geofence
-    const bmin = this.world?.bounds_ned_m?.min, bmax = this.world?.bounds_ned_m?.max;
+    const bmin = this.world?.bounds_ned_m?.min,
+      bmax = this.world?.bounds_ned_m?.max;
     if (bmin && bmax) {
       const [x0, y0] = this.px(bmax[0], bmin[1]);
       const [x1, y1] = this.px(bmin[0], bmax[1]);
-      ctx.strokeStyle = '#b71c1c'; ctx.lineWidth = 2; ctx.setLineDash([8, 6]);
+      ctx.strokeStyle = '#b71c1c';
+      ctx.lineWidth = 2;
+      ctx.setLineDash([8, 6]);
       ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
       ctx.setLineDash([]);
     }
@@ -110,34 +157,58 @@ export class TopDownView {
       const [dn, de] = gate_half_span(g.heading_deg, g.width_m);
       const [xa, ya] = this.px(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
       const [xb, yb] = this.px(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
-      ctx.strokeStyle = '#1b6e20'; ctx.lineWidth = 6; ctx.beginPath(); ctx.moveTo(xa, ya); ctx.lineTo(xb, yb); ctx.stroke();
+      ctx.strokeStyle = '#1b6e20';
+      ctx.lineWidth = 6;
+      ctx.beginPath();
+      ctx.moveTo(xa, ya);
+      ctx.lineTo(xb, yb);
+      ctx.stroke();
     }
     for (const o of this.world?.objects ?? []) {
       const [x, y] = this.px(o.pos_ned_m[0], o.pos_ned_m[1]);
-      ctx.fillStyle = '#ef6c00'; ctx.strokeStyle = '#111'; ctx.lineWidth = 2;
-      ctx.fillRect(x - 6, y - 6, 12, 12); ctx.strokeRect(x - 6, y - 6, 12, 12);
+      ctx.fillStyle = '#ef6c00';
+      ctx.strokeStyle = '#111';
+      ctx.lineWidth = 2;
+      ctx.fillRect(x - 6, y - 6, 12, 12);
+      ctx.strokeRect(x - 6, y - 6, 12, 12);
     }
     // track: flown part dark, the rest light
     const seg = (from: number, to: number, color: string) => {
-      ctx.strokeStyle = color; ctx.lineWidth = 3; ctx.beginPath();
+      ctx.strokeStyle = color;
+      ctx.lineWidth = 3;
+      ctx.beginPath();
       let started = false;
       for (let k = from; k <= to && k < this.track.n.length; k++) {
-        const n = this.track.n[k], e = this.track.e[k];
-        if (!Number.isFinite(n) || !Number.isFinite(e)) { started = false; continue; }
+        const n = this.track.n[k],
+          e = this.track.e[k];
+        if (!Number.isFinite(n) || !Number.isFinite(e)) {
+          started = false;
+          continue;
+        }
         const [x, y] = this.px(n, e);
-        if (started) ctx.lineTo(x, y); else { ctx.moveTo(x, y); started = true; }
+        if (started) ctx.lineTo(x, y);
+        else {
+          ctx.moveTo(x, y);
+          started = true;
+        }
       }
       ctx.stroke();
     };
     seg(0, this.track.n.length - 1, '#90caf9');
     seg(0, i, '#0b4f9c');
-    const n = this.track.n[i], e = this.track.e[i];
+    const n = this.track.n[i],
+      e = this.track.e[i];
     if (Number.isFinite(n) && Number.isFinite(e)) {
       const [x, y] = this.px(n, e);
       // a ring, so the track under the UAV stays visible
-      ctx.strokeStyle = '#c62828'; ctx.lineWidth = 3; ctx.beginPath(); ctx.arc(x, y, 8, 0, Math.PI * 2); ctx.stroke();
+      ctx.strokeStyle = '#c62828';
+      ctx.lineWidth = 3;
+      ctx.beginPath();
+      ctx.arc(x, y, 8, 0, Math.PI * 2);
+      ctx.stroke();
     }
-    ctx.fillStyle = '#111'; ctx.font = 'bold 14px sans-serif';
+    ctx.fillStyle = '#111';
+    ctx.font = 'bold 14px sans-serif';
     ctx.fillText('N ↑', W - 36, 18);
     ctx.fillText(`${(this.b.e1 - this.b.e0).toFixed(0)} m across`, 8, H - 8);
   }
@@ -147,11 +218,18 @@ export class Trajectory3D {
   private renderer: THREE.WebGLRenderer | null = null;
   private scene = new THREE.Scene();
   private camera = new THREE.PerspectiveCamera(45, 1, 0.1, 500);
-  private marker = new THREE.Mesh(new THREE.SphereGeometry(0.25, 16, 12), new THREE.MeshLambertMaterial({ color: 0xc62828 }));
+  private marker = new THREE.Mesh(
+    new THREE.SphereGeometry(0.25, 16, 12),
+    new THREE.MeshLambertMaterial({ color: 0xc62828 }),
+  );
   private controls: OrbitControls | null = null;
   private pts: (Vec3 | null)[] = [];
 
-  constructor(private container: HTMLElement, track: Track, world: World | null | undefined) {
+  constructor(
+    private container: HTMLElement,
+    track: Track,
+    world: World | null | undefined,
+  ) {
     if (!webgl_available()) {
       container.textContent = '3D view unavailable (no WebGL in this browser)';
       return;
@@ -187,13 +265,18 @@ export class Trajectory3D {
     for (const g of world?.gates ?? []) {
       // the opening's frame: two posts and a top and bottom bar, across the heading
       const frame = new THREE.Group();
-      const w = g.width_m, h = g.height_m, bar = 0.08;
+      const w = g.width_m,
+        h = g.height_m,
+        bar = 0.08;
       const part = (sx: number, sy: number, x: number, y: number) => {
         const m = new THREE.Mesh(new THREE.BoxGeometry(sx, sy, bar), gate_mat);
         m.position.set(x, y, 0);
         frame.add(m);
       };
-      part(bar, h, -w / 2, 0); part(bar, h, w / 2, 0); part(w, bar, 0, h / 2); part(w, bar, 0, -h / 2);
+      part(bar, h, -w / 2, 0);
+      part(bar, h, w / 2, 0);
+      part(w, bar, 0, h / 2);
+      part(w, bar, 0, -h / 2);
       const c = ned_to_three(g.center_ned_m);
       frame.position.set(c[0], c[1], c[2]);
       // three: x east, z south; the frame's plane faces the gate heading (clockwise from north)
@@ -208,9 +291,19 @@ export class Trajectory3D {
       m.position.set(c[0], c[1] - h / 2, c[2]);
       this.scene.add(m);
     }
-    this.pts = track.n.map((n, i) => (Number.isFinite(n) && Number.isFinite(track.e[i]) && Number.isFinite(track.d[i]) ? ned_to_three([n, track.e[i], track.d[i]]) : null));
+    this.pts = track.n.map((n, i) =>
+      Number.isFinite(n) && Number.isFinite(track.e[i]) && Number.isFinite(track.d[i])
+        ? ned_to_three([n, track.e[i], track.d[i]])
+        : null,
+    );
     const valid = this.pts.filter((p): p is Vec3 => p !== null).map((p) => new THREE.Vector3(...p));
-    if (valid.length > 1) this.scene.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(valid), new THREE.LineBasicMaterial({ color: 0x0b4f9c })));
+    if (valid.length > 1)
+      this.scene.add(
+        new THREE.Line(
+          new THREE.BufferGeometry().setFromPoints(valid),
+          new THREE.LineBasicMaterial({ color: 0x0b4f9c }),
+        ),
+      );
     this.scene.add(this.marker);
     this.camera.position.set(centre[0] + span * 0.6, span * 0.7, centre[2] + span * 0.9);
     this.controls = new OrbitControls(this.camera, this.renderer.domElement);
@@ -222,7 +315,8 @@ export class Trajectory3D {
 
   resize(): void {
     if (!this.renderer) return;
-    const w = this.container.clientWidth || 460, h = this.container.clientHeight || 300;
+    const w = this.container.clientWidth || 460,
+      h = this.container.clientHeight || 300;
     this.renderer.setSize(w, h, true);
     this.camera.aspect = w / h;
     this.camera.updateProjectionMatrix();
