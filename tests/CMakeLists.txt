@@ -23,6 +23,8 @@ g2u_add_gtest_dir(g2u_accuracy_tests accuracy g2u_pipeline g2u_app)
 g2u_add_gtest_dir(g2u_firmware_tests firmware g2u_pipeline g2u_fw_core)
 if(TARGET g2u_web_assets)
   g2u_add_gtest_dir(g2u_web_tests web g2u_web_assets)
+  # the Vite output the library embedded (web/CMakeLists.txt), to compare the embedded bytes with
+  target_compile_definitions(g2u_web_tests PRIVATE G2U_WEB_DIST="${G2U_WEB_DIST}")
 endif()
 # The dashboard: vitest (client logic) and the browser end-to-end test (exit 77 = skip: no chromium).
 find_program(G2U_NPM_FOR_TESTS npm)

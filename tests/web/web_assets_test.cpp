@@ -1,14 +1,22 @@
 // The embedded dashboard bundle: index.html is found at "/", every asset it references is
-// embedded with the right content type, and lookups of unknown paths fail cleanly.
+// embedded with the right content type, the embedded bytes are the built files', and lookups of
+// unknown paths fail cleanly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <map>
 #include <regex>
+#include <set>
 #include <string>
 
 #include "web_assets.hpp"
 
 namespace {
 
+namespace fs = std::filesystem;
 using g2u::web::asset_at;
 using g2u::web::asset_count;
 using g2u::web::find_asset;
@@ -53,16 +61,38 @@ TEST(WebAssets, TableIsSortedAndUnknownPathsAreNotFound) {
   }
 }
 
+// Every file of the Vite build the library embedded (G2U_WEB_DIST, web/CMakeLists.txt), byte for
+// byte, and no other file: the generated literals must carry whatever bytes the bundle holds.
 TEST(WebAssets, BytesSurviveEmbedding) {
-  // the JS bundle is large and contains every byte class the escaping must carry (quotes, '\\')
+  const fs::path dist = G2U_WEB_DIST;
+  ASSERT_TRUE(fs::is_directory(dist)) << "the build's dashboard output " << dist << " is missing";
+  std::map<std::string, std::string> built;  // "/assets/x.js" -> its bytes
+  for (const auto& e : fs::recursive_directory_iterator(dist)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    ASSERT_TRUE(in) << "cannot read " << e.path();
+    std::string path = "/";
+    path += e.path().lexically_relative(dist).generic_string();
+    built[path] = std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_FALSE(built.empty()) << dist << " holds no file";
+  std::set<std::string> embedded;
   for (std::size_t i = 0; i < asset_count(); ++i) {
     const auto& a = asset_at(i);
-    if (!a.path.ends_with(".js")) continue;
-    EXPECT_GT(a.data.size(), 100000u);
-    EXPECT_NE(a.data.find('"'), std::string_view::npos);
-    EXPECT_NE(a.data.find('\\'), std::string_view::npos);
-    EXPECT_EQ(a.data.find('\0'), std::string_view::npos);
+    embedded.insert(std::string(a.path));
+    const auto it = built.find(std::string(a.path));
+    if (it == built.end()) {
+      ADD_FAILURE() << a.path << " is embedded but not in " << dist;
+      continue;
+    }
+    const std::string& want = it->second;
+    ASSERT_EQ(a.data.size(), want.size()) << a.path;
+    const auto diff = std::mismatch(want.begin(), want.end(), a.data.begin());
+    EXPECT_TRUE(diff.first == want.end())
+        << a.path << ": first different byte at offset " << (diff.first - want.begin());
   }
+  for (const auto& [path, bytes] : built) EXPECT_TRUE(embedded.contains(path)) << path << " is not embedded";
+  EXPECT_EQ(embedded.size(), built.size());
 }
 
 TEST(WebAssets, ContentTypeByExtension) {
