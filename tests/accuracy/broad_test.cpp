@@ -3,11 +3,15 @@
 // Scored like BROAD: rows with movement == 1 and finite truth; e = q * conj(r);
 // total = 2 acos|e_w|, inclination = 2 acos sqrt(e_w^2 + e_z^2), heading = 2 atan|e_z / e_w|;
 // RMSE in degrees. Nothing here is tuned to these files (other trials are held out).
+// The trials are read from $G2U_BROAD_DIR, else the build's G2U_BROAD_DIR: only an absent folder
+// skips (saying where it looked); a folder without every trial, or with one unreadable, fails.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -58,30 +62,51 @@ struct Trial {
   std::vector<app::TruthCsvRow> truth;
 };
 
-/// Loads the four trials once; empty when the folder is absent.
-const std::vector<Trial>& trials() {
-  static const std::vector<Trial> loaded = [] {
-    std::vector<Trial> v;
-    const fs::path dir = G2U_BROAD_DIR;
-    if (!fs::is_directory(dir)) return v;
+// The BROAD folder: $G2U_BROAD_DIR when set, else the build's (G2U_SHARED_DIR/broad in CMake).
+fs::path broad_dir() {
+  const char* env = std::getenv("G2U_BROAD_DIR");
+  return env != nullptr && *env != '\0' ? fs::path(env) : fs::path(G2U_BROAD_DIR);
+}
+
+struct Broad {
+  bool present = false;  ///< the folder exists: every trial must then load
+  std::string error;     ///< why a trial could not be read (the tests fail with it)
+  std::vector<Trial> trials;
+};
+
+/// Loads the four trials once. Only an absent folder skips; an existing folder with a missing,
+/// unreadable or malformed trial file fails every test that needs it.
+const Broad& broad() {
+  static const Broad loaded = [] {
+    Broad b;
+    const fs::path dir = broad_dir();
+    b.present = fs::is_directory(dir);
+    if (!b.present) return b;
     for (const char* name : kTrials) {
       auto imu = app::read_imu_csv((dir / (std::string(name) + ".imu.csv")).string());
       auto truth = app::read_truth_csv((dir / (std::string(name) + ".truth.csv")).string());
       if (!imu.ok() || !truth.ok()) {
-        ADD_FAILURE() << imu.error << truth.error;
-        return std::vector<Trial>{};
+        b.error = "BROAD trial " + std::string(name) + " in " + dir.string() + ": " + imu.error +
+                  (imu.ok() || truth.ok() ? "" : "; ") + truth.error;
+        b.trials.clear();
+        return b;
       }
-      v.push_back({name, std::move(imu.rows), std::move(truth.rows)});
+      b.trials.push_back({name, std::move(imu.rows), std::move(truth.rows)});
     }
-    return v;
+    return b;
   }();
   return loaded;
 }
 
-#define REQUIRE_BROAD()                                      \
-  if (trials().empty())                                      \
-  GTEST_SKIP() << "BROAD trials not found in " G2U_BROAD_DIR \
-                  " (the steering folder ../shared/broad is absent)"
+const std::vector<Trial>& trials() { return broad().trials; }
+
+#define REQUIRE_BROAD()                                                                          \
+  do {                                                                                           \
+    if (!broad().present)                                                                        \
+      GTEST_SKIP() << "BROAD data absent at " << broad_dir().string() << " (set G2U_BROAD_DIR)"; \
+    ASSERT_EQ(broad().error, "");                                                                \
+    ASSERT_EQ(trials().size(), std::size(kTrials));                                              \
+  } while (false)
 
 std::vector<Score> run_all(const WristEstimatorParams& p, const char* label) {
   std::vector<Score> out;
@@ -197,11 +222,24 @@ TEST(BroadAccuracy, MadgwickCorrectedMathsLandsNearTheReadme) {
   EXPECT_LT(run_all(r, "robust 9D (for comparison)")[4].total_deg, 0.5 * s[4].total_deg);
 }
 
+// Without the magnetometer the heading is unobservable: 6D Madgwick keeps the heading it started
+// with (the trial's initial heading offset against the optical frame) plus gyro drift, so its
+// heading error is tens of degrees (measured 77 / 74 / 136 / 85 deg), many times the 9D filter's
+// (1.4 / 3.9 / 7.4 / 15.0), while its inclination stays close to the 9D figures (measured 0.93 /
+// 2.25 / 5.83 / 3.62 deg; better than 9D's 6.59 in trial 32, whose magnet drags 9D's inclination
+// too). Bounds: heading above 50 deg and 3 x the 9D heading, below 150 deg; inclination below
+// the measured value + ~25 %. 6D Madgwick is identical to npm ahrs (the crosscheck).
 TEST(BroadAccuracy, MadgwickSixAxis) {
   REQUIRE_BROAD();
-  const std::vector<Score> s = run_all(madgwick(0.12, false, false), "madgwick 0.12 6D");
-  // 6D Madgwick is identical to ahrs (crosscheck); its inclination is no better than 9D's.
-  EXPECT_GT(s[4].inclination_deg, 1.0);
+  const std::vector<Score> nine = run_all(madgwick(0.12, true, false), "madgwick 0.12 9D, corrected");
+  const std::vector<Score> six = run_all(madgwick(0.12, false, false), "madgwick 0.12 6D");
+  const double inclination_ceiling_deg[] = {1.2, 2.8, 7.0, 4.5};
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_GT(six[i].heading_deg, 50.0) << kTrials[i];
+    EXPECT_GT(six[i].heading_deg, 3.0 * nine[i].heading_deg) << kTrials[i];
+    EXPECT_LT(six[i].heading_deg, 150.0) << kTrials[i];
+    EXPECT_LT(six[i].inclination_deg, inclination_ceiling_deg[i]) << kTrials[i];
+  }
 }
 
 }  // namespace
