@@ -1,5 +1,6 @@
 // Cross-check: `g2u estimate --filter madgwick --no-mag` against npm ahrs (Madgwick, IMU mode)
-// on synthetic motion and on the BROAD trials. Same orientation within 0.05 deg RMS.
+// on synthetic motion and on the BROAD trials. Same orientation within 0.05 deg RMS. Prints what
+// ran (pass/fail per part); exit 1 on any failure, 77 (skip) only when no part ran.
 // ahrs quirks handled here: sampleInterval is in ms; gyro in rad/s; earth frame NWU (we are ENU:
 // q_enu = Rz(+90 deg) * q_nwu); IMU mode is selected by passing mag (0,0,0); an exactly zero
 // gradient gives NaN, so synthetic acc carries a tiny offset.
@@ -92,35 +93,50 @@ function synthetic(dir, rate, seconds) {
   return file;
 }
 
-let failed = 0;
+// Each part: 'pass', 'fail' or 'skip' with why. The process skips (77) only when no part ran.
+const parts = [];
 function check(name, rows, file, rate, beta) {
   const r = compare(runG2u(file, rate, beta), runAhrs(rows, rate, beta));
   const ok = r.rms <= TOL_DEG;
-  if (!ok) failed++;
   console.log(`${ok ? 'ok  ' : 'FAIL'} ${name} beta ${beta}: rms ${r.rms.toExponential(2)} deg, max ${r.max.toExponential(2)} deg`);
+  return ok;
 }
-
-const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'g2u-ahrs-'));
-try {
-  for (const [rate, beta] of [[100, 0.1], [285.714, 0.12], [1000, 0.5], [50, 0.033]]) {
-    const file = synthetic(tmp, rate, 20);
-    check(`synthetic ${rate} Hz`, readCsv(file).rows, file, rate, beta);
+function part(name, run) {
+  let result;
+  try {
+    result = run();
+  } catch (e) {
+    console.log(`FAIL ${name}: ${e.message}`);
+    result = { status: 'fail' };
   }
-} finally {
-  fs.rmSync(tmp, { recursive: true, force: true });
+  parts.push({ name, ...result });
 }
 
-if (!BROAD || !fs.existsSync(BROAD)) {
-  console.log(`SKIP BROAD part: folder ${BROAD} absent (synthetic part: ${failed ? 'FAILED' : 'passed'})`);
-  process.exit(failed ? 1 : 77);
+part('synthetic', () => {
+  const tmp = fs.mkdtempSync(path.join(os.tmpdir(), 'g2u-ahrs-'));
+  try {
+    const ok = [[100, 0.1], [285.714, 0.12], [1000, 0.5], [50, 0.033]].map(([rate, beta]) => {
+      const file = synthetic(tmp, rate, 20);
+      return check(`synthetic ${rate} Hz`, readCsv(file).rows, file, rate, beta);
+    });
+    return { status: ok.every(Boolean) ? 'pass' : 'fail' };
+  } finally {
+    fs.rmSync(tmp, { recursive: true, force: true });
+  }
+});
+
+// An existing BROAD folder must hold trials: an empty or unreadable one fails, only an absent one skips.
+part('BROAD', () => {
+  if (!BROAD || !fs.existsSync(BROAD)) return { status: 'skip', why: `BROAD data absent at ${BROAD || '(G2U_BROAD_DIR unset)'}` };
+  const trials = fs.readdirSync(BROAD).filter((f) => f.endsWith('.imu.csv')).sort();
+  if (trials.length === 0) throw new Error(`no *.imu.csv trial in ${BROAD}`);
+  const ok = trials.map((t) => check(t, readCsv(path.join(BROAD, t)).rows, path.join(BROAD, t), 285.714, 0.12));
+  return { status: ok.every(Boolean) ? 'pass' : 'fail' };
+});
+
+console.log(`parts: ${parts.map((p) => `${p.name} ${p.status}${p.why ? ` (${p.why})` : ''}`).join(', ')}; tolerance ${TOL_DEG} deg RMS`);
+if (parts.some((p) => p.status === 'fail')) process.exit(1);
+if (parts.every((p) => p.status === 'skip')) {
+  console.log(`SKIP: ${parts.map((p) => p.why).join('; ')}`);
+  process.exit(77);
 }
-const trials = fs.readdirSync(BROAD).filter((f) => f.endsWith('.imu.csv')).sort();
-for (const t of trials) {
-  const file = path.join(BROAD, t);
-  check(t, readCsv(file).rows, file, 285.714, 0.12);
-}
-if (failed) {
-  console.log(`${failed} comparison(s) over ${TOL_DEG} deg RMS`);
-  process.exit(1);
-}
-console.log('all comparisons within tolerance');
