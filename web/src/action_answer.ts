@@ -17,7 +17,7 @@ export interface ErrorLike {
 }
 
 /** A 2xx answer: "Arm: accepted — ..." or "Arm: sent" (202, the answer follows). */
-export function answer_outcome(what: string, answer: unknown): ActionOutcome {
+export function answerOutcome(what: string, answer: unknown): ActionOutcome {
   const a = (answer && typeof answer === 'object' ? answer : {}) as ActionAnswer;
   let msg = typeof a.message === 'string' && a.message.trim() ? a.message.trim() : '';
   if (['accepted', `${what.toLowerCase()} accepted`].includes(msg.toLowerCase())) msg = ''; // nothing more to say
@@ -28,7 +28,7 @@ export function answer_outcome(what: string, answer: unknown): ActionOutcome {
 
 /** An error answer: 409/422 are refusals ("Arm refused: PreArm: Need Position Estimate ..."),
  * anything else (504 no answer, network, 5xx) a failure to get the action through. */
-export function error_outcome(what: string, e: ErrorLike): ActionOutcome {
+export function errorOutcome(what: string, e: ErrorLike): ActionOutcome {
   let msg = String(e.message ?? '').trim() || `HTTP ${e.status}`;
   const verb = e.status === 409 || e.status === 422 ? 'refused' : 'failed';
   // the console's message often starts with the action: not said twice
@@ -41,8 +41,8 @@ export function error_outcome(what: string, e: ErrorLike): ActionOutcome {
 }
 
 /** The route's action as events name it: "/api/uav/gripper/close" -> "gripper_close". */
-export function action_key(path_or_action: string): string {
-  return path_or_action.replace(/^\/api\/(uav\/)?/, '').replace(/\//g, '_');
+export function actionKey(pathOrAction: string): string {
+  return pathOrAction.replace(/^\/api\/(uav\/)?/, '').replace(/\//g, '_');
 }
 
 /** Results of a `uav` event that are progress, not news: the answer or the phase line shows them. */
@@ -50,7 +50,7 @@ const QUIET_RESULTS = ['accepted', 'requested', 'climbing', 'in_progress'];
 
 /** A `uav` event for the operator: refusals and failures (error), takeoff complete and landed;
  * null for accepted (the answer said so) and progress (the phase line shows it). */
-export function uav_event_outcome(e: EventMessage): ActionOutcome | null {
+export function uavEventOutcome(e: EventMessage): ActionOutcome | null {
   if (e.kind !== 'uav' || !e.result || QUIET_RESULTS.includes(String(e.result))) return null;
   const action = String(e.action ?? '?');
   const msg = typeof e.message === 'string' && e.message ? ` — ${e.message}` : '';
@@ -67,14 +67,14 @@ export function uav_event_outcome(e: EventMessage): ActionOutcome | null {
 export class RecentRefusals {
   private at = new Map<string, number>();
 
-  constructor(readonly window_ms = 5000) {}
+  constructor(readonly windowMs = 5000) {}
 
-  note(action: string, now_ms: number): void {
-    this.at.set(action_key(action), now_ms);
+  note(action: string, nowMs: number): void {
+    this.at.set(actionKey(action), nowMs);
   }
 
   /** True when the event repeats a refusal answered within the window. */
-  covers(e: EventMessage, now_ms: number): boolean {
+  covers(e: EventMessage, nowMs: number): boolean {
     if (
       e.kind !== 'uav' ||
       QUIET_RESULTS.includes(String(e.result)) ||
@@ -82,7 +82,7 @@ export class RecentRefusals {
       e.result === 'landed'
     )
       return false;
-    const t = this.at.get(action_key(String(e.action ?? '')));
-    return t !== undefined && now_ms - t >= 0 && now_ms - t <= this.window_ms;
+    const t = this.at.get(actionKey(String(e.action ?? '')));
+    return t !== undefined && nowMs - t >= 0 && nowMs - t <= this.windowMs;
   }
 }

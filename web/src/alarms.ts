@@ -2,20 +2,19 @@
 import type { StateSnapshot } from './types';
 import type { LinkStatus } from './ws_client';
 
-export function alarm_lines(
+export function alarmLines(
   state: StateSnapshot | null,
   link: LinkStatus,
   stale: boolean,
-  age_ms: number,
-  retry_ms: number,
+  ageMs: number,
+  retryMs: number,
 ): string[] {
   const out: string[] = [];
-  if (link !== 'open')
-    out.push(`NO CONNECTION TO THE CONSOLE — retrying (${(retry_ms / 1000).toFixed(1)} s)`);
+  if (link !== 'open') out.push(`NO CONNECTION TO THE CONSOLE — retrying (${(retryMs / 1000).toFixed(1)} s)`);
   else if (stale)
     out.push(
-      Number.isFinite(age_ms)
-        ? `DATA STALE — no state for ${(age_ms / 1000).toFixed(1)} s`
+      Number.isFinite(ageMs)
+        ? `DATA STALE — no state for ${(ageMs / 1000).toFixed(1)} s`
         : 'DATA STALE — no state received yet',
     );
   for (const a of state?.alarms ?? []) {

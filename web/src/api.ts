@@ -13,30 +13,30 @@ export class ApiError extends Error {
 }
 
 /** The access token the page was opened with (`?token=` in the URL), or null. */
-export function page_token(loc: { search: string; hash: string } = location): string | null {
-  const from_search = new URLSearchParams(loc.search).get('token');
-  if (from_search) return from_search;
+export function pageToken(loc: { search: string; hash: string } = location): string | null {
+  const fromSearch = new URLSearchParams(loc.search).get('token');
+  if (fromSearch) return fromSearch;
   const q = loc.hash.indexOf('?');
   return q >= 0 ? new URLSearchParams(loc.hash.slice(q + 1)).get('token') : null;
 }
 
 /** Adds the token to a URL (for links and the WebSocket, which cannot send headers). */
-export function with_token(url: string, token: string | null = page_token()): string {
+export function withToken(url: string, token: string | null = pageToken()): string {
   if (!token) return url;
   return `${url}${url.includes('?') ? '&' : '?'}token=${encodeURIComponent(token)}`;
 }
 
 /** The WebSocket URL of this console. */
-export function ws_url(
+export function wsUrl(
   loc: { protocol: string; host: string; search: string; hash: string } = location,
 ): string {
   const scheme = loc.protocol === 'https:' ? 'wss' : 'ws';
-  return with_token(`${scheme}://${loc.host}/ws`, page_token(loc));
+  return withToken(`${scheme}://${loc.host}/ws`, pageToken(loc));
 }
 
 export async function api<T = unknown>(method: string, path: string, body?: unknown): Promise<T> {
   const headers: Record<string, string> = { Accept: 'application/json' };
-  const token = page_token();
+  const token = pageToken();
   if (token) headers.Authorization = `Bearer ${token}`;
   if (body !== undefined) headers['Content-Type'] = 'application/json';
   let res: Response;

@@ -1,46 +1,46 @@
 import { describe, expect, it } from 'vitest';
-import { AutopilotLog, normalise_message, severity_class, severity_label } from './autopilot_log';
+import { AutopilotLog, normaliseMessage, severityClass, severityLabel } from './autopilot_log';
 
 // Entries as the snapshot's autopilot_messages and "autopilot" events carry them (docs/api.md).
-const msg = (t_ms: number, text: string, severity = 6) => ({
-  t_ms,
+const msg = (tMs: number, text: string, severity = 6) => ({
+  t_ms: tMs,
   severity,
   severity_name: ['emergency', 'alert', 'critical', 'error', 'warning', 'notice', 'info', 'debug'][severity],
   text,
 });
-const ev = (t_ms: number, text: string, severity = 4) => ({
+const ev = (tMs: number, text: string, severity = 4) => ({
   type: 'event',
   kind: 'autopilot',
-  ...msg(t_ms, text, severity),
+  ...msg(tMs, text, severity),
 });
 
-describe('normalise_message', () => {
+describe('normaliseMessage', () => {
   it('takes snapshot entries and events', () => {
-    expect(normalise_message(msg(1200, 'PreArm: Need Position Estimate', 2))).toEqual({
+    expect(normaliseMessage(msg(1200, 'PreArm: Need Position Estimate', 2))).toEqual({
       t_ms: 1200,
       severity: 2,
       severity_name: 'critical',
       text: 'PreArm: Need Position Estimate',
     });
-    expect(normalise_message(ev(5, 'x'))).toMatchObject({ t_ms: 5, severity: 4, text: 'x' });
+    expect(normaliseMessage(ev(5, 'x'))).toMatchObject({ t_ms: 5, severity: 4, text: 'x' });
   });
   it('names a severity the entry does not name, and reads an odd one as info', () => {
-    expect(normalise_message({ t_ms: 1, severity: 3, text: 'a' })?.severity_name).toBe('error');
-    expect(normalise_message({ t_ms: 1, severity: 9, text: 'a' })).toMatchObject({
+    expect(normaliseMessage({ t_ms: 1, severity: 3, text: 'a' })?.severity_name).toBe('error');
+    expect(normaliseMessage({ t_ms: 1, severity: 9, text: 'a' })).toMatchObject({
       severity: 6,
       severity_name: 'info',
     });
-    expect(normalise_message({ t_ms: 1, text: 'a' })?.severity).toBe(6);
+    expect(normaliseMessage({ t_ms: 1, text: 'a' })?.severity).toBe(6);
   });
   it('drops entries without a time or a text', () => {
-    expect(normalise_message({ severity: 4, text: 'a' })).toBeNull();
-    expect(normalise_message({ t_ms: NaN, text: 'a' })).toBeNull();
-    expect(normalise_message({ t_ms: 1 })).toBeNull();
-    expect(normalise_message(null)).toBeNull();
+    expect(normaliseMessage({ severity: 4, text: 'a' })).toBeNull();
+    expect(normaliseMessage({ t_ms: NaN, text: 'a' })).toBeNull();
+    expect(normaliseMessage({ t_ms: 1 })).toBeNull();
+    expect(normaliseMessage(null)).toBeNull();
   });
 });
 
-describe('severity_class and severity_label', () => {
+describe('severityClass and severityLabel', () => {
   it.each([
     [0, 'bad'],
     [1, 'bad'],
@@ -52,11 +52,11 @@ describe('severity_class and severity_label', () => {
     [7, ''],
     [NaN, ''],
   ])('severity %s -> %s', (sev, cls) => {
-    expect(severity_class(sev)).toBe(cls);
+    expect(severityClass(sev)).toBe(cls);
   });
   it('labels the line', () => {
-    expect(severity_label({ t_ms: 0, severity: 2, text: '' })).toBe('CRIT');
-    expect(severity_label({ t_ms: 0, severity: 4, text: '' })).toBe('WARN');
+    expect(severityLabel({ t_ms: 0, severity: 2, text: '' })).toBe('CRIT');
+    expect(severityLabel({ t_ms: 0, severity: 4, text: '' })).toBe('WARN');
   });
 });
 
@@ -101,10 +101,10 @@ describe('AutopilotLog', () => {
   });
   it('starts over when the console clock goes back (a restarted console)', () => {
     const log = new AutopilotLog();
-    log.sync_clock(5000);
+    log.syncClock(5000);
     log.add([msg(4000, 'old run')]);
-    expect(log.sync_clock(6000)).toBe(false);
-    expect(log.sync_clock(300)).toBe(true);
+    expect(log.syncClock(6000)).toBe(false);
+    expect(log.syncClock(300)).toBe(true);
     expect(log.items()).toEqual([]);
     log.add([msg(200, 'new run')]);
     expect(log.items().map((m) => m.text)).toEqual(['new run']);

@@ -19,7 +19,7 @@ const SEVERITY_INFO = 6;
 const SEVERITY_SHORT = ['EMERG', 'ALERT', 'CRIT', 'ERROR', 'WARN', 'NOTE', 'INFO', 'DEBUG'];
 
 /** A message from a snapshot entry or an "autopilot" event, or null when it has no time or text. */
-export function normalise_message(raw: unknown): AutopilotMessage | null {
+export function normaliseMessage(raw: unknown): AutopilotMessage | null {
   if (!raw || typeof raw !== 'object') return null;
   const r = raw as Record<string, unknown>;
   if (typeof r.t_ms !== 'number' || !Number.isFinite(r.t_ms) || typeof r.text !== 'string') return null;
@@ -31,19 +31,19 @@ export function normalise_message(raw: unknown): AutopilotMessage | null {
   return { t_ms: r.t_ms, severity: sev, severity_name: name, text: r.text };
 }
 
-export function message_key(m: AutopilotMessage): string {
+export function messageKey(m: AutopilotMessage): string {
   return `${m.t_ms}|${m.text}`;
 }
 
 /** 'bad' for error and worse (severity <= 3), 'warn' for warning (4), '' otherwise. */
-export function severity_class(severity: number): 'bad' | 'warn' | '' {
+export function severityClass(severity: number): 'bad' | 'warn' | '' {
   if (!Number.isFinite(severity)) return '';
   if (severity <= 3) return 'bad';
   if (severity === 4) return 'warn';
   return '';
 }
 
-export function severity_label(m: AutopilotMessage): string {
+export function severityLabel(m: AutopilotMessage): string {
   return SEVERITY_SHORT[m.severity] ?? String(m.severity_name ?? '?').toUpperCase();
 }
 
@@ -51,7 +51,7 @@ export function severity_label(m: AutopilotMessage): string {
 export class AutopilotLog {
   private lines: AutopilotMessage[] = [];
   private keys = new Set<string>();
-  private clock_ms = -Infinity;
+  private clockMs = -Infinity;
   /** Bumped on every change (the page redraws when it moves). */
   version = 0;
 
@@ -66,9 +66,9 @@ export class AutopilotLog {
   add(raw: unknown[] | null | undefined): boolean {
     let changed = false;
     for (const r of raw ?? []) {
-      const m = normalise_message(r);
+      const m = normaliseMessage(r);
       if (!m) continue;
-      const key = message_key(m);
+      const key = messageKey(m);
       if (this.keys.has(key)) continue;
       // full: a line older than every kept one was dropped already (or would be at once)
       if (this.lines.length >= this.capacity && m.t_ms < this.lines[0].t_ms) continue;
@@ -78,17 +78,17 @@ export class AutopilotLog {
       this.keys.add(key);
       changed = true;
     }
-    while (this.lines.length > this.capacity) this.keys.delete(message_key(this.lines.shift()!));
+    while (this.lines.length > this.capacity) this.keys.delete(messageKey(this.lines.shift()!));
     if (changed) this.version++;
     return changed;
   }
 
   /** Follows the console clock (snapshot t_ms): when it goes back, the console restarted and the
    * old lines are of another run, so the log starts over. Returns true when it cleared. */
-  sync_clock(t_ms: number): boolean {
-    if (!Number.isFinite(t_ms)) return false;
-    const restarted = t_ms < this.clock_ms;
-    this.clock_ms = t_ms;
+  syncClock(tMs: number): boolean {
+    if (!Number.isFinite(tMs)) return false;
+    const restarted = tMs < this.clockMs;
+    this.clockMs = tMs;
     if (restarted && this.lines.length) {
       this.clear();
       return true;

@@ -10,7 +10,7 @@ export interface BackoffParams {
 export const DEFAULT_BACKOFF: BackoffParams = { base_ms: 250, max_ms: 5000, factor: 2, jitter: 0.2 };
 
 /** Delay before reconnect attempt `attempt` (0 = first retry). `rand` in [0,1). */
-export function backoff_delay_ms(attempt: number, p: BackoffParams = DEFAULT_BACKOFF, rand = 0): number {
+export function backoffDelayMs(attempt: number, p: BackoffParams = DEFAULT_BACKOFF, rand = 0): number {
   const n = Math.max(0, Math.floor(attempt));
   const raw = Math.min(p.max_ms, p.base_ms * Math.pow(p.factor, Math.min(n, 30)));
   const r = Math.min(Math.max(rand, 0), 1);

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { all_done, apply_calibration_event, current_step_index, refusal_text } from './calibration_model';
+import { allDone, applyCalibrationEvent, currentStepIndex, refusalText } from './calibration_model';
 import type { CalibrationStep, EventMessage } from './types';
 
 // Steps as GET /api/calibration gives them (server/app/calibration_wizard.cpp).
@@ -19,12 +19,12 @@ const ev = (fields: Record<string, unknown>): EventMessage => ({
   ...fields,
 });
 
-describe('apply_calibration_event', () => {
+describe('applyCalibrationEvent', () => {
   it('takes progress, then a refusal with its code and sentence', () => {
     let steps = [step('gyro_bias', 'running'), step('neutral_pose', 'pending')];
-    steps = apply_calibration_event(steps, ev({ step: 'gyro_bias', status: 'running', progress: 0.4 }));
+    steps = applyCalibrationEvent(steps, ev({ step: 'gyro_bias', status: 'running', progress: 0.4 }));
     expect(steps[0].progress).toBe(0.4);
-    steps = apply_calibration_event(
+    steps = applyCalibrationEvent(
       steps,
       ev({
         step: 'gyro_bias',
@@ -39,9 +39,9 @@ describe('apply_calibration_event', () => {
   });
   it('clears the refusal when the step runs again, and sets quality when done', () => {
     let steps: CalibrationStep[] = [{ ...step('gyro_bias', 'refused'), reason: 'moving', detail: 'moved' }];
-    steps = apply_calibration_event(steps, ev({ step: 'gyro_bias', status: 'running', progress: 0 }));
+    steps = applyCalibrationEvent(steps, ev({ step: 'gyro_bias', status: 'running', progress: 0 }));
     expect(steps[0]).toMatchObject({ status: 'running', reason: null, detail: null });
-    steps = apply_calibration_event(
+    steps = applyCalibrationEvent(
       steps,
       ev({ step: 'gyro_bias', status: 'done', progress: 0.99, quality: 0.012 }),
     );
@@ -49,34 +49,34 @@ describe('apply_calibration_event', () => {
   });
   it('ignores the save event and other kinds', () => {
     const steps = [step('gyro_bias', 'done')];
-    expect(apply_calibration_event(steps, ev({ step: 'save', status: 'done' }))).toEqual(steps);
+    expect(applyCalibrationEvent(steps, ev({ step: 'save', status: 'done' }))).toEqual(steps);
     expect(
-      apply_calibration_event(steps, { ...ev({ step: 'gyro_bias', status: 'refused' }), kind: 'gesture' }),
+      applyCalibrationEvent(steps, { ...ev({ step: 'gyro_bias', status: 'refused' }), kind: 'gesture' }),
     ).toBe(steps);
   });
 });
 
-describe('all_done', () => {
+describe('allDone', () => {
   it('needs every required step done, not the optional one', () => {
     expect(
-      all_done({ steps: [step('a', 'done'), step('magnetometer', 'pending', false), step('b', 'done')] }),
+      allDone({ steps: [step('a', 'done'), step('magnetometer', 'pending', false), step('b', 'done')] }),
     ).toBe(true);
     expect(
-      all_done({ steps: [step('a', 'done'), step('magnetometer', 'done', false), step('b', 'refused')] }),
+      allDone({ steps: [step('a', 'done'), step('magnetometer', 'done', false), step('b', 'refused')] }),
     ).toBe(false);
-    expect(all_done({ steps: [] })).toBe(false);
+    expect(allDone({ steps: [] })).toBe(false);
   });
   it('treats a step without the flag as required', () => {
     const s = step('a', 'pending');
     delete s.required;
-    expect(all_done({ steps: [s, step('b', 'done')] })).toBe(false);
+    expect(allDone({ steps: [s, step('b', 'done')] })).toBe(false);
   });
 });
 
-describe('current_step_index and refusal_text', () => {
+describe('currentStepIndex and refusalText', () => {
   it('points at the first step not done', () => {
-    expect(current_step_index([step('a', 'done'), step('b', 'refused'), step('c', 'pending')])).toBe(1);
-    expect(current_step_index([step('a', 'done'), step('b', 'done')])).toBe(1);
+    expect(currentStepIndex([step('a', 'done'), step('b', 'refused'), step('c', 'pending')])).toBe(1);
+    expect(currentStepIndex([step('a', 'done'), step('b', 'done')])).toBe(1);
   });
   it.each([
     [
@@ -88,6 +88,6 @@ describe('current_step_index and refusal_text', () => {
     ['only the sentence', '', 'only the sentence'],
     [null, null, 'no reason given'],
   ])('detail %s, reason %s -> %s', (detail, reason, text) => {
-    expect(refusal_text({ ...step('a', 'refused'), detail, reason })).toBe(text);
+    expect(refusalText({ ...step('a', 'refused'), detail, reason })).toBe(text);
   });
 });

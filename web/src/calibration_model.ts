@@ -4,7 +4,7 @@ import type { CalibrationInfo, CalibrationStep, EventMessage, StepStatus } from 
 const STATUSES: StepStatus[] = ['pending', 'running', 'done', 'refused'];
 
 /** Applies a `calibration` event to the matching step (returns a new list; unknown steps ignored). */
-export function apply_calibration_event(steps: CalibrationStep[], ev: EventMessage): CalibrationStep[] {
+export function applyCalibrationEvent(steps: CalibrationStep[], ev: EventMessage): CalibrationStep[] {
   if (ev.kind !== 'calibration') return steps;
   return steps.map((s) => {
     if (s.id !== ev.step) return s;
@@ -26,24 +26,24 @@ export function apply_calibration_event(steps: CalibrationStep[], ev: EventMessa
 }
 
 /** Index of the first step that is not done (or the last one when all are). */
-export function current_step_index(steps: CalibrationStep[]): number {
+export function currentStepIndex(steps: CalibrationStep[]): number {
   const i = steps.findIndex((s) => s.status !== 'done');
   return i < 0 ? Math.max(0, steps.length - 1) : i;
 }
 
 /** A step the operator may skip (the API marks it required: false). */
-export function optional_step(s: CalibrationStep): boolean {
+export function optionalStep(s: CalibrationStep): boolean {
   return s.required === false;
 }
 
 /** Every required step done (what the save needs); the steps decide, `complete` is only a hint. */
-export function all_done(info: CalibrationInfo): boolean {
-  const required = info.steps.filter((s) => !optional_step(s));
+export function allDone(info: CalibrationInfo): boolean {
+  const required = info.steps.filter((s) => !optionalStep(s));
   return required.length > 0 && required.every((s) => s.status === 'done');
 }
 
 /** The refusal as the page shows it: the sentence, then the reason code. */
-export function refusal_text(s: CalibrationStep): string {
+export function refusalText(s: CalibrationStep): string {
   const detail = s.detail?.trim();
   const code = s.reason?.trim();
   if (detail && code) return `${detail} (${code})`;

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { field_for_error, field_text, flatten_config, parse_field, set_path } from './config_form';
+import { fieldForError, fieldText, flattenConfig, parseField, setPath } from './config_form';
 
 const cfg = {
   haptic: { speed_thresholds_m_s: [1.5, 2.5, 3.5], enabled: true },
@@ -8,9 +8,9 @@ const cfg = {
   list_of_objects: [{ a: 1 }],
 };
 
-describe('flatten_config', () => {
+describe('flattenConfig', () => {
   it('lists editable leaves by dotted path with their kinds', () => {
-    const f = flatten_config(cfg);
+    const f = flattenConfig(cfg);
     expect(f.map((x) => [x.path, x.kind])).toEqual([
       ['haptic.speed_thresholds_m_s', 'number_list'],
       ['haptic.enabled', 'boolean'],
@@ -20,11 +20,11 @@ describe('flatten_config', () => {
       ['limits.max_speed_m_s', 'number'],
     ]);
     expect(f[2].section).toBe('mapping.forward');
-    expect(field_text(f[0])).toBe('1.5, 2.5, 3.5');
+    expect(fieldText(f[0])).toBe('1.5, 2.5, 3.5');
   });
 });
 
-describe('parse_field', () => {
+describe('parseField', () => {
   it.each([
     ['number', '2.5', true, 2.5],
     ['number', '', false, undefined],
@@ -33,24 +33,24 @@ describe('parse_field', () => {
     ['number_list', '1, x', false, undefined],
     ['text', ' a ', true, 'a'],
   ] as const)('%s %j', (kind, text, ok, value) => {
-    const r = parse_field(kind, text);
+    const r = parseField(kind, text);
     expect(r.ok).toBe(ok);
     if (ok) expect(r.value).toEqual(value);
     else expect(r.message).toBeTruthy();
   });
 });
 
-describe('set_path', () => {
+describe('setPath', () => {
   it('replaces a nested value without touching the original', () => {
-    const out = set_path(cfg, 'mapping.forward.deadzone_deg', 7) as typeof cfg;
+    const out = setPath(cfg, 'mapping.forward.deadzone_deg', 7) as typeof cfg;
     expect(out.mapping.forward.deadzone_deg).toBe(7);
     expect(cfg.mapping.forward.deadzone_deg).toBe(5);
     expect(out.list_of_objects).toEqual([{ a: 1 }]);
   });
 });
 
-describe('field_for_error', () => {
-  const paths = flatten_config(cfg).map((f) => f.path);
+describe('fieldForError', () => {
+  const paths = flattenConfig(cfg).map((f) => f.path);
   it.each([
     ['haptic.speed_thresholds_m_s', 'haptic.speed_thresholds_m_s'],
     ['haptic.speed_thresholds_m_s[1]', 'haptic.speed_thresholds_m_s'],
@@ -60,6 +60,6 @@ describe('field_for_error', () => {
     ['nothing.here', null],
     [undefined, null],
   ])('%s -> %s', (field, expected) => {
-    expect(field_for_error(field, paths)).toBe(expected);
+    expect(fieldForError(field, paths)).toBe(expected);
   });
 });

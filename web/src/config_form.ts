@@ -14,14 +14,14 @@ export interface ConfigField {
 
 type Json = null | boolean | number | string | Json[] | { [k: string]: Json };
 
-export function flatten_config(cfg: unknown, prefix = ''): ConfigField[] {
+export function flattenConfig(cfg: unknown, prefix = ''): ConfigField[] {
   const out: ConfigField[] = [];
   if (!cfg || typeof cfg !== 'object' || Array.isArray(cfg)) return out;
   for (const [k, v] of Object.entries(cfg as Record<string, unknown>)) {
     const path = prefix ? `${prefix}.${k}` : k;
     const section = path.includes('.') ? path.slice(0, path.lastIndexOf('.')) : '';
     if (v && typeof v === 'object' && !Array.isArray(v)) {
-      out.push(...flatten_config(v, path));
+      out.push(...flattenConfig(v, path));
     } else if (Array.isArray(v) && v.every((x) => typeof x === 'number')) {
       out.push({ path, section, name: k, kind: 'number_list', value: v });
     } else if (typeof v === 'number') {
@@ -37,7 +37,7 @@ export function flatten_config(cfg: unknown, prefix = ''): ConfigField[] {
 }
 
 /** Text shown in an input for a field value. */
-export function field_text(f: ConfigField): string {
+export function fieldText(f: ConfigField): string {
   if (f.kind === 'number_list') return (f.value as number[]).join(', ');
   return String(f.value);
 }
@@ -49,7 +49,7 @@ export interface ParseResult {
 }
 
 /** Parses an input's text for a field (client-side check only: the API validates for real). */
-export function parse_field(kind: FieldKind, text: string | boolean): ParseResult {
+export function parseField(kind: FieldKind, text: string | boolean): ParseResult {
   if (kind === 'boolean') return { ok: true, value: Boolean(text) };
   const s = String(text).trim();
   if (kind === 'text') return { ok: true, value: s };
@@ -65,7 +65,7 @@ export function parse_field(kind: FieldKind, text: string | boolean): ParseResul
 }
 
 /** A deep copy of `base` with the value at dotted `path` replaced. */
-export function set_path(base: unknown, path: string, value: unknown): unknown {
+export function setPath(base: unknown, path: string, value: unknown): unknown {
   const root = JSON.parse(JSON.stringify(base ?? {})) as { [k: string]: Json };
   const keys = path.split('.');
   let obj: { [k: string]: Json } = root;
@@ -83,12 +83,12 @@ export function set_path(base: unknown, path: string, value: unknown): unknown {
  * ("a.b[1]" or "a.b.1" -> "a.b"), else the longest field path that is a prefix of it or the
  * shortest field under it. null when nothing fits (the message is then shown at the top).
  */
-export function field_for_error(field: string | undefined, paths: string[]): string | null {
+export function fieldForError(field: string | undefined, paths: string[]): string | null {
   if (!field) return null;
   const set = new Set(paths);
   if (set.has(field)) return field;
-  const no_index = field.replace(/\[\d+\]$/, '').replace(/\.\d+$/, '');
-  if (set.has(no_index)) return no_index;
+  const noIndex = field.replace(/\[\d+\]$/, '').replace(/\.\d+$/, '');
+  if (set.has(noIndex)) return noIndex;
   const under = paths.filter((p) => p.startsWith(`${field}.`)).sort((a, b) => a.length - b.length);
   if (under.length) return under[0];
   let best: string | null = null;

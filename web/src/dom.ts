@@ -20,15 +20,15 @@ export function el<K extends keyof HTMLElementTagNameMap>(
 }
 
 /** Sets text only when it changed (cheap at 60 Hz). */
-export function set_text(e: Element | null, text: string): void {
+export function setText(e: Element | null, text: string): void {
   if (e && e.textContent !== text) e.textContent = text;
 }
 
-export function toggle_class(e: Element | null, cls: string, on: boolean): void {
+export function toggleClass(e: Element | null, cls: string, on: boolean): void {
   if (e && e.classList.contains(cls) !== on) e.classList.toggle(cls, on);
 }
 
-let toast_timer: ReturnType<typeof setTimeout> | null = null;
+let toastTimer: ReturnType<typeof setTimeout> | null = null;
 export function toast(message: string, error = false): void {
   document.querySelector('.toast')?.remove();
   const t = el(
@@ -37,15 +37,15 @@ export function toast(message: string, error = false): void {
     message,
   );
   document.body.append(t);
-  if (toast_timer) clearTimeout(toast_timer);
-  toast_timer = setTimeout(() => t.remove(), error ? 6000 : 3000);
+  if (toastTimer) clearTimeout(toastTimer);
+  toastTimer = setTimeout(() => t.remove(), error ? 6000 : 3000);
 }
 
 /** A modal yes/no dialog; resolves true on confirm. */
-export function confirm_dialog(
+export function confirmDialog(
   title: string,
   body: string,
-  confirm_label: string,
+  confirmLabel: string,
   danger = true,
 ): Promise<boolean> {
   return new Promise((resolve) => {
@@ -58,7 +58,7 @@ export function confirm_dialog(
     const ok = el(
       'button',
       { class: danger ? 'danger' : 'primary', 'data-testid': 'confirm-ok', onclick: () => done(true) },
-      confirm_label,
+      confirmLabel,
     );
     const cancel = el('button', { 'data-testid': 'confirm-cancel', onclick: () => done(false) }, 'Cancel');
     dlg.append(el('h2', {}, title), el('p', {}, body), el('div', { class: 'actions' }, cancel, ok));
@@ -73,7 +73,7 @@ export function confirm_dialog(
 }
 
 /** True while the user types in a form control or a dialog is open (shortcuts stay off). */
-export function typing_or_modal(target: EventTarget | null): boolean {
+export function typingOrModal(target: EventTarget | null): boolean {
   if (document.querySelector('dialog[open]')) return true;
   const t = target as HTMLElement | null;
   if (!t || !t.tagName) return false;

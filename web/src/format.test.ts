@@ -1,14 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import {
-  DASH,
-  fmt,
-  fmt_clock_ms,
-  fmt_deg,
-  fmt_duration,
-  fmt_signed,
-  label_from_name,
-  unit_from_name,
-} from './format';
+import { DASH, fmt, fmtClockMs, fmtDeg, fmtDuration, fmtSigned, labelFromName, unitFromName } from './format';
 
 describe('format', () => {
   it.each([
@@ -23,11 +14,11 @@ describe('format', () => {
     expect(fmt(v, d, u)).toBe(out);
   });
   it('signs', () => {
-    expect(fmt_signed(2.5)).toBe('+2.5');
-    expect(fmt_signed(-2.5)).toBe('-2.5');
-    expect(fmt_signed(0.01)).toBe('0.0');
-    expect(fmt_deg(12.34)).toBe('+12.3°');
-    expect(fmt_deg(NaN)).toBe(DASH);
+    expect(fmtSigned(2.5)).toBe('+2.5');
+    expect(fmtSigned(-2.5)).toBe('-2.5');
+    expect(fmtSigned(0.01)).toBe('0.0');
+    expect(fmtDeg(12.34)).toBe('+12.3°');
+    expect(fmtDeg(NaN)).toBe(DASH);
   });
   it.each([
     [0, '0:00'],
@@ -36,7 +27,7 @@ describe('format', () => {
     [3725, '1:02:05'],
     [-1, DASH],
   ])('duration %s = %s', (s, out) => {
-    expect(fmt_duration(s)).toBe(out);
+    expect(fmtDuration(s)).toBe(out);
   });
   it.each([
     [0, '00:00'],
@@ -47,7 +38,7 @@ describe('format', () => {
     [-5, DASH],
     [NaN, DASH],
   ])('console clock %s ms = %s', (t, out) => {
-    expect(fmt_clock_ms(t)).toBe(out);
+    expect(fmtClockMs(t)).toBe(out);
   });
   it.each([
     ['speed_thresholds_m_s', 'm/s', 'speed thresholds'],
@@ -59,7 +50,7 @@ describe('format', () => {
     ['gain_m_s_per_deg', 'm/s per °', 'gain'],
     ['gain_deg_s_per_deg', '°/s per °', 'gain'],
   ])('%s: unit %s, label %s', (name, unit, label) => {
-    expect(unit_from_name(name)).toBe(unit);
-    expect(label_from_name(name)).toBe(label);
+    expect(unitFromName(name)).toBe(unit);
+    expect(labelFromName(name)).toBe(label);
   });
 });

@@ -15,7 +15,7 @@ export function fmt(v: unknown, digits = 1, unit = ''): string {
 }
 
 /** Signed value: "+1.2" / "-1.2" / "0.0". */
-export function fmt_signed(v: unknown, digits = 1, unit = ''): string {
+export function fmtSigned(v: unknown, digits = 1, unit = ''): string {
   if (!finite(v)) return DASH;
   const s = fmt(v, digits);
   const out = s !== (0).toFixed(digits) && v > 0 ? `+${s}` : s;
@@ -23,13 +23,13 @@ export function fmt_signed(v: unknown, digits = 1, unit = ''): string {
 }
 
 /** Signed degrees, the sign glued to the number: "+12.3°". */
-export function fmt_deg(v: unknown, digits = 1): string {
-  const s = fmt_signed(v, digits);
+export function fmtDeg(v: unknown, digits = 1): string {
+  const s = fmtSigned(v, digits);
   return s === DASH ? s : `${s}°`;
 }
 
 /** Duration in s as "m:ss" or "h:mm:ss". */
-export function fmt_duration(s: unknown): string {
+export function fmtDuration(s: unknown): string {
   if (!finite(s) || s < 0) return DASH;
   const total = Math.round(s);
   const h = Math.floor(total / 3600);
@@ -40,26 +40,26 @@ export function fmt_duration(s: unknown): string {
 }
 
 /** Console time (ms since the console started) as "mm:ss"; minutes go on past 59 ("75:03"). */
-export function fmt_clock_ms(t_ms: unknown): string {
-  if (!finite(t_ms) || t_ms < 0) return DASH;
-  const total = Math.floor(t_ms / 1000);
+export function fmtClockMs(tMs: unknown): string {
+  if (!finite(tMs) || tMs < 0) return DASH;
+  const total = Math.floor(tMs / 1000);
   return `${String(Math.floor(total / 60)).padStart(2, '0')}:${String(total % 60).padStart(2, '0')}`;
 }
 
 /** Unix ms as local "YYYY-MM-DD HH:MM:SS". */
-export function fmt_datetime(ms: unknown): string {
+export function fmtDatetime(ms: unknown): string {
   if (!finite(ms)) return DASH;
   const d = new Date(ms);
   const p = (n: number) => String(n).padStart(2, '0');
   return `${d.getFullYear()}-${p(d.getMonth() + 1)}-${p(d.getDate())} ${p(d.getHours())}:${p(d.getMinutes())}:${p(d.getSeconds())}`;
 }
 
-export function fmt_pct(v: unknown, digits = 0): string {
+export function fmtPct(v: unknown, digits = 0): string {
   return fmt(v, digits, '%');
 }
 
 /** The unit a field's name ends in (STYLE: units in names), for form labels. */
-export function unit_from_name(name: string): string {
+export function unitFromName(name: string): string {
   const table: [RegExp, string][] = [
     [/_m_s_per_deg$/, 'm/s per °'],
     [/_deg_s_per_deg$/, '°/s per °'],
@@ -84,7 +84,7 @@ export function unit_from_name(name: string): string {
 }
 
 /** "speed_thresholds_m_s" -> "speed thresholds" (unit dropped: it is shown apart). */
-export function label_from_name(name: string): string {
-  const unit_suffix = /_(m_s_per_deg|deg_s_per_deg|m_s2|m_s|deg_s|rad_s|deg|rad|ms|us|s|hz|m|v|pct|g|uT)$/i;
-  return name.replace(unit_suffix, '').replace(/_/g, ' ');
+export function labelFromName(name: string): string {
+  const unitSuffix = /_(m_s_per_deg|deg_s_per_deg|m_s2|m_s|deg_s|rad_s|deg|rad|ms|us|s|hz|m|v|pct|g|uT)$/i;
+  return name.replace(unitSuffix, '').replace(/_/g, ' ');
 }

@@ -14,23 +14,23 @@
 import type { QuatArr, Vec3 } from './types';
 
 /** three.js quaternion components {x, y, z, w} of a console scalar-first FLU quaternion. */
-export function flu_quat_to_three(q: QuatArr): { x: number; y: number; z: number; w: number } {
-  const n = normalize_quat(q);
+export function fluQuatToThree(q: QuatArr): { x: number; y: number; z: number; w: number } {
+  const n = normalizeQuat(q);
   return { x: -n[2], y: n[3], z: -n[1], w: n[0] };
 }
 
 /** FLU (hand/reference frame) vector to three.js coordinates. */
-export function flu_vec_to_three(v: Vec3): Vec3 {
+export function fluVecToThree(v: Vec3): Vec3 {
   return [-v[1], v[2], -v[0]];
 }
 
 /** NED (UAV local frame) vector to three.js, for the trajectory: north into the screen, east right. */
-export function ned_to_three(v: Vec3): Vec3 {
+export function nedToThree(v: Vec3): Vec3 {
   return [v[1], -v[2], -v[0]];
 }
 
 /** Unit quaternion; identity for a zero, non-finite or malformed input. */
-export function normalize_quat(q: unknown): QuatArr {
+export function normalizeQuat(q: unknown): QuatArr {
   if (!Array.isArray(q) || q.length !== 4 || !q.every((c) => typeof c === 'number' && Number.isFinite(c))) {
     return [1, 0, 0, 0];
   }
@@ -53,9 +53,9 @@ export function rotate(q: { x: number; y: number; z: number; w: number }, v: Vec
   ];
 }
 
-/** Scalar-first quaternion of a rotation by angle_deg about a unit axis. */
-export function quat_axis_angle(axis: Vec3, angle_deg: number): QuatArr {
-  const h = (angle_deg * Math.PI) / 360;
+/** Scalar-first quaternion of a rotation by angleDeg about a unit axis. */
+export function quatAxisAngle(axis: Vec3, angleDeg: number): QuatArr {
+  const h = (angleDeg * Math.PI) / 360;
   const s = Math.sin(h);
   return [Math.cos(h), axis[0] * s, axis[1] * s, axis[2] * s];
 }

@@ -9,12 +9,12 @@ export interface GaugeModel {
   zone: number;
 }
 
-export function gauge_model(speed_m_s: number, thresholds: number[] | undefined): GaugeModel {
+export function gaugeModel(speedMps: number, thresholds: number[] | undefined): GaugeModel {
   const th = (thresholds ?? []).filter((v) => Number.isFinite(v) && v > 0).sort((a, b) => a - b);
   const top = th.length ? th[th.length - 1] : 3;
-  const speed = Number.isFinite(speed_m_s) ? Math.max(0, speed_m_s) : 0;
-  const max_m_s = Math.max(Math.ceil(top * 1.3 * 2) / 2, Math.ceil(speed), 1);
-  const ticks = th.map((value, i) => ({ value, frac: value / max_m_s, level: i + 1 }));
+  const speed = Number.isFinite(speedMps) ? Math.max(0, speedMps) : 0;
+  const maxMps = Math.max(Math.ceil(top * 1.3 * 2) / 2, Math.ceil(speed), 1);
+  const ticks = th.map((value, i) => ({ value, frac: value / maxMps, level: i + 1 }));
   const zone = th.filter((v) => speed >= v).length;
-  return { max_m_s, ticks, needle_frac: Math.min(1, speed / max_m_s), zone };
+  return { max_m_s: maxMps, ticks, needle_frac: Math.min(1, speed / maxMps), zone };
 }

@@ -47,8 +47,8 @@ const ALIASES: Record<string, string> = {
 };
 
 /** Pose key used for a step (for tests and to pick the drawing). */
-export function pose_key(pose: string | undefined, step_id: string): string {
-  for (const k of [pose, step_id]) {
+export function poseKey(pose: string | undefined, stepId: string): string {
+  for (const k of [pose, stepId]) {
     if (!k) continue;
     if (POSES[k]) return k;
     if (ALIASES[k]) return ALIASES[k];
@@ -56,7 +56,7 @@ export function pose_key(pose: string | undefined, step_id: string): string {
   return 'flat';
 }
 
-export function pose_svg(pose: string | undefined, step_id: string): string {
-  const key = pose_key(pose, step_id);
+export function poseSvg(pose: string | undefined, stepId: string): string {
+  const key = poseKey(pose, stepId);
   return `<svg viewBox="0 0 260 170" xmlns="http://www.w3.org/2000/svg" role="img" aria-label="pose: ${key}">${DEFS}${POSES[key]}</svg>`;
 }

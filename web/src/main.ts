@@ -3,8 +3,8 @@ import './styles/base.css';
 import './styles/live.css';
 import './styles/pages.css';
 import 'uplot/dist/uPlot.min.css';
-import { api, with_token, ws_url } from './api';
-import { set_text, toggle_class } from './dom';
+import { api, withToken, wsUrl } from './api';
+import { setText, toggleClass } from './dom';
 import type { Page } from './page';
 import { StateStore } from './state_store';
 import type { StateSnapshot } from './types';
@@ -14,20 +14,20 @@ import { CalibrationPage } from './pages/calibration';
 import { SessionsPage } from './pages/sessions';
 import { ReviewPage } from './pages/review';
 import { SettingsPage } from './pages/settings';
-import { alarm_lines } from './alarms';
+import { alarmLines } from './alarms';
 
 const store = new StateStore();
 // The WebSocket is on its own port: GET /api/info names it (ws_url); same-origin /ws is the fallback.
-let ws_target = ws_url();
-const socket = new ReconnectingSocket(() => ws_target, store, {
+let wsTarget = wsUrl();
+const socket = new ReconnectingSocket(() => wsTarget, store, {
   create: (url) => new WebSocket(url) as unknown as SocketLike,
   now: () => performance.now(),
-  set_timeout: (fn, ms) => setTimeout(fn, ms),
-  clear_timeout: (h) => clearTimeout(h as ReturnType<typeof setTimeout>),
+  setTimeout: (fn, ms) => setTimeout(fn, ms),
+  clearTimeout: (h) => clearTimeout(h as ReturnType<typeof setTimeout>),
   rand: Math.random,
 });
 let link: LinkStatus = 'connecting';
-socket.on_status = (s) => (link = s);
+socket.onStatus = (s) => (link = s);
 
 const routes: Record<string, () => Page> = {
   live: () => new LivePage(store),
@@ -64,13 +64,13 @@ function route(): void {
 
 const banner = document.getElementById('alarm-banner')!;
 const conn = document.getElementById('conn-status')!;
-let banner_key = '';
+let bannerKey = '';
 
-function update_shell(state: StateSnapshot | null, now: number, stale: boolean): void {
-  const lines = alarm_lines(state, link, stale, store.age_ms(now), socket.next_delay_ms());
+function updateShell(state: StateSnapshot | null, now: number, stale: boolean): void {
+  const lines = alarmLines(state, link, stale, store.ageMs(now), socket.nextDelayMs());
   const key = lines.join('|');
-  if (key !== banner_key) {
-    banner_key = key;
+  if (key !== bannerKey) {
+    bannerKey = key;
     banner.replaceChildren(
       ...lines.map((l) =>
         Object.assign(document.createElement('span'), { className: 'alarm', textContent: l }),
@@ -79,7 +79,7 @@ function update_shell(state: StateSnapshot | null, now: number, stale: boolean):
     banner.hidden = lines.length === 0;
   }
   const status = link !== 'open' ? 'down' : stale ? 'stale' : 'ok';
-  set_text(
+  setText(
     conn,
     link !== 'open'
       ? link === 'connecting'
@@ -89,19 +89,19 @@ function update_shell(state: StateSnapshot | null, now: number, stale: boolean):
         ? 'DATA STALE'
         : 'live',
   );
-  for (const c of ['ok', 'stale', 'down']) toggle_class(conn, c, c === status);
-  toggle_class(document.body, 'page-stale', stale);
+  for (const c of ['ok', 'stale', 'down']) toggleClass(conn, c, c === status);
+  toggleClass(document.body, 'page-stale', stale);
 }
 
 function frame(): void {
   const now = performance.now();
-  const stale = store.is_stale(now);
-  const fresh = store.take_new_state();
-  const events = store.drain_events();
+  const stale = store.isStale(now);
+  const fresh = store.takeNewState();
+  const events = store.drainEvents();
   try {
-    update_shell(store.state(), now, stale);
-    if (events.length) current?.on_events?.(events);
-    current?.on_frame?.(fresh, now, stale);
+    updateShell(store.state(), now, stale);
+    if (events.length) current?.onEvents?.(events);
+    current?.onFrame?.(fresh, now, stale);
   } catch (e) {
     console.warn('render failed', e);
   }
@@ -112,8 +112,7 @@ window.addEventListener('hashchange', route);
 route();
 api<{ ws_url?: string }>('GET', '/api/info')
   .then((info) => {
-    if (typeof info?.ws_url === 'string' && /^wss?:\/\//.test(info.ws_url))
-      ws_target = with_token(info.ws_url);
+    if (typeof info?.ws_url === 'string' && /^wss?:\/\//.test(info.ws_url)) wsTarget = withToken(info.ws_url);
   })
   .catch(() => {})
   .finally(() => socket.start());

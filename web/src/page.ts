@@ -11,6 +11,6 @@ export interface Page {
   mount(root: HTMLElement, params: string[]): void;
   unmount(): void;
   /** Called once per animation frame with the newest state (null when nothing new). */
-  on_frame?(state: StateSnapshot | null, now_ms: number, stale: boolean): void;
-  on_events?(events: EventMessage[]): void;
+  onFrame?(state: StateSnapshot | null, nowMs: number, stale: boolean): void;
+  onEvents?(events: EventMessage[]): void;
 }

@@ -1,5 +1,5 @@
 import { describe, expect, it } from 'vitest';
-import { item_text, phase_line, preflight_summary, PREFLIGHT_IDS, takeoff_gate } from './preflight_model';
+import { itemText, phaseLine, preflightSummary, PREFLIGHT_IDS, takeoffGate } from './preflight_model';
 import type { Preflight, PreflightItem, StateSnapshot } from './types';
 
 const LABELS: Record<string, string> = {
@@ -30,31 +30,31 @@ function checklist(over: Record<string, [PreflightItem['state'], string?]> = {},
 const snap = (preflight: Preflight | undefined, armed: boolean, uav: Partial<StateSnapshot['uav']> = {}) =>
   ({ t_ms: 0, preflight, uav: { armed, altitude_m: 0, ...uav } }) as unknown as StateSnapshot;
 
-describe('preflight_summary', () => {
+describe('preflightSummary', () => {
   it('NO-GO names the first failing item in the console order', () => {
-    const s = preflight_summary(
+    const s = preflightSummary(
       checklist({ home: ['fail', 'no home position yet'], armed: ['fail', 'disarmed'], gps: ['unknown'] }),
     );
     expect(s).toMatchObject({ known: true, go: false, headline: 'NO-GO', failing: 2 });
-    expect(s.first_failing?.id).toBe('home');
-    expect(item_text(s.first_failing!)).toBe('Home position: no home position yet');
+    expect(s.firstFailing?.id).toBe('home');
+    expect(itemText(s.firstFailing!)).toBe('Home position: no home position yet');
   });
   it('GO with na and unknown items', () => {
-    const s = preflight_summary(checklist({ gps: ['na', 'simulator'], estimator: ['unknown'] }));
-    expect(s).toMatchObject({ go: true, headline: 'GO', failing: 0, first_failing: null });
+    const s = preflightSummary(checklist({ gps: ['na', 'simulator'], estimator: ['unknown'] }));
+    expect(s).toMatchObject({ go: true, headline: 'GO', failing: 0, firstFailing: null });
   });
   it('the console flag decides', () => {
-    expect(preflight_summary(checklist({}, false)).headline).toBe('NO-GO');
-    const no_flag = { items: checklist({ battery: ['fail', '13.1 V'] }).items } as Preflight;
-    expect(preflight_summary(no_flag).go).toBe(false);
-    expect(preflight_summary({ items: checklist().items } as Preflight).go).toBe(true);
+    expect(preflightSummary(checklist({}, false)).headline).toBe('NO-GO');
+    const noFlag = { items: checklist({ battery: ['fail', '13.1 V'] }).items } as Preflight;
+    expect(preflightSummary(noFlag).go).toBe(false);
+    expect(preflightSummary({ items: checklist().items } as Preflight).go).toBe(true);
   });
   it('an older console without a checklist', () => {
-    expect(preflight_summary(undefined)).toMatchObject({ known: false, headline: '–', items: [] });
-    expect(preflight_summary({ go: true } as unknown as Preflight).known).toBe(false);
+    expect(preflightSummary(undefined)).toMatchObject({ known: false, headline: '–', items: [] });
+    expect(preflightSummary({ go: true } as unknown as Preflight).known).toBe(false);
   });
   it('reads an unknown state as unknown and a missing label from the id', () => {
-    const s = preflight_summary({
+    const s = preflightSummary({
       go: false,
       items: [{ id: 'new_check', state: 'weird' } as unknown as PreflightItem],
     });
@@ -62,37 +62,37 @@ describe('preflight_summary', () => {
   });
 });
 
-describe('takeoff_gate', () => {
+describe('takeoffGate', () => {
   it('disabled with the first failing item while NO-GO', () => {
-    const g = takeoff_gate(
+    const g = takeoffGate(
       snap(checklist({ reference_set: ['fail', 'press Reset pose'], armed: ['fail', 'disarmed'] }), false),
     );
     expect(g).toEqual({ enabled: false, reason: 'Not ready: Reference pose: press Reset pose' });
   });
   it('disabled while not armed even when the checklist says GO', () => {
-    expect(takeoff_gate(snap(checklist(), false))).toMatchObject({
+    expect(takeoffGate(snap(checklist(), false))).toMatchObject({
       enabled: false,
       reason: 'Not ready: arm first',
     });
   });
   it('enabled on GO and armed', () => {
-    expect(takeoff_gate(snap(checklist(), true)).enabled).toBe(true);
+    expect(takeoffGate(snap(checklist(), true)).enabled).toBe(true);
   });
   it('NO-GO without a failing item still says not ready', () => {
-    expect(takeoff_gate(snap(checklist({}, false), true))).toMatchObject({
+    expect(takeoffGate(snap(checklist({}, false), true))).toMatchObject({
       enabled: false,
       reason: 'Not ready (the console says NO-GO)',
     });
   });
   it('not gated by an older console, off before any state', () => {
-    expect(takeoff_gate(snap(undefined, false)).enabled).toBe(true);
-    expect(takeoff_gate(null).enabled).toBe(false);
+    expect(takeoffGate(snap(undefined, false)).enabled).toBe(true);
+    expect(takeoffGate(null).enabled).toBe(false);
   });
 });
 
-describe('phase_line', () => {
+describe('phaseLine', () => {
   it('climbing: the console detail and progress from the altitude', () => {
-    const p = phase_line({
+    const p = phaseLine({
       flight_phase: 'taking_off',
       altitude_m: 1.2,
       takeoff: { state: 'climbing', target_m: 2, detail: 'climbing: 1.2 of 2.0 m' },
@@ -107,13 +107,13 @@ describe('phase_line', () => {
   });
   it('requested without a detail, then complete while flying', () => {
     expect(
-      phase_line({
+      phaseLine({
         flight_phase: 'ground',
         takeoff: { state: 'requested', target_m: 2 },
       } as StateSnapshot['uav']),
     ).toMatchObject({ phase: 'on the ground', detail: 'takeoff to 2.0 m requested', progress: 0 });
     expect(
-      phase_line({
+      phaseLine({
         flight_phase: 'flying',
         takeoff: { state: 'complete', target_m: 2, detail: '' },
       } as StateSnapshot['uav']),
@@ -121,25 +121,25 @@ describe('phase_line', () => {
   });
   it('an old complete takeoff says nothing once landed; a failure is shown', () => {
     expect(
-      phase_line({
+      phaseLine({
         flight_phase: 'ground',
         takeoff: { state: 'complete', target_m: 2 },
       } as StateSnapshot['uav']).detail,
     ).toBe('');
     expect(
-      phase_line({
+      phaseLine({
         flight_phase: 'ground',
         takeoff: { state: 'failed', detail: 'no climb within 10 s' },
       } as StateSnapshot['uav']),
     ).toMatchObject({ cls: 'bad', detail: 'takeoff failed: no climb within 10 s' });
   });
   it('an older console: unknown', () => {
-    expect(phase_line({ armed: false } as StateSnapshot['uav'])).toMatchObject({
+    expect(phaseLine({ armed: false } as StateSnapshot['uav'])).toMatchObject({
       known: false,
       phase: '–',
       detail: '',
       progress: null,
     });
-    expect(phase_line(undefined).known).toBe(false);
+    expect(phaseLine(undefined).known).toBe(false);
   });
 });

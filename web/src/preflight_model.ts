@@ -39,24 +39,24 @@ export interface PreflightSummary {
   headline: 'GO' | 'NO-GO' | '–';
   items: PreflightItem[];
   /** the first item that fails, in the console's order */
-  first_failing: PreflightItem | null;
+  firstFailing: PreflightItem | null;
   failing: number;
 }
 
-function item_state(v: unknown): PreflightItemState {
+function itemState(v: unknown): PreflightItemState {
   return STATES.includes(v as PreflightItemState) ? (v as PreflightItemState) : 'unknown';
 }
 
-export function preflight_summary(p: Preflight | null | undefined): PreflightSummary {
+export function preflightSummary(p: Preflight | null | undefined): PreflightSummary {
   if (!p || typeof p !== 'object' || !Array.isArray(p.items)) {
-    return { known: false, go: false, headline: '–', items: [], first_failing: null, failing: 0 };
+    return { known: false, go: false, headline: '–', items: [], firstFailing: null, failing: 0 };
   }
   const items = p.items
     .filter((i) => i && typeof i === 'object' && typeof i.id === 'string')
     .map((i) => ({
       id: i.id,
       label: typeof i.label === 'string' && i.label ? i.label : i.id.replace(/_/g, ' '),
-      state: item_state(i.state),
+      state: itemState(i.state),
       detail: typeof i.detail === 'string' ? i.detail : null,
     }));
   const fails = items.filter((i) => i.state === 'fail');
@@ -67,13 +67,13 @@ export function preflight_summary(p: Preflight | null | undefined): PreflightSum
     go,
     headline: go ? 'GO' : 'NO-GO',
     items,
-    first_failing: fails[0] ?? null,
+    firstFailing: fails[0] ?? null,
     failing: fails.length,
   };
 }
 
 /** "Home position: no home position yet" (the words the console's refusal uses). */
-export function item_text(i: PreflightItem): string {
+export function itemText(i: PreflightItem): string {
   return i.detail ? `${i.label}: ${i.detail}` : i.label;
 }
 
@@ -85,15 +85,15 @@ export interface TakeoffGate {
 
 /** Takeoff is offered when the checklist says GO and the UAV is armed; an older console without a
  * checklist is not gated (its own refusal answers). */
-export function takeoff_gate(s: StateSnapshot | null): TakeoffGate {
+export function takeoffGate(s: StateSnapshot | null): TakeoffGate {
   if (!s) return { enabled: false, reason: 'No state from the console yet' };
-  const p = preflight_summary(s.preflight);
+  const p = preflightSummary(s.preflight);
   if (!p.known) return { enabled: true, reason: 'Take off to the altitude given' };
   if (!p.go) {
-    const f = p.first_failing;
+    const f = p.firstFailing;
     return {
       enabled: false,
-      reason: f ? `Not ready: ${item_text(f)}` : 'Not ready (the console says NO-GO)',
+      reason: f ? `Not ready: ${itemText(f)}` : 'Not ready (the console says NO-GO)',
     };
   }
   if (!s.uav?.armed) return { enabled: false, reason: 'Not ready: arm first' };
@@ -118,7 +118,7 @@ export interface PhaseLine {
 }
 
 /** The phase and the takeoff's progress as the page shows them beside the buttons. */
-export function phase_line(uav: StateSnapshot['uav'] | null | undefined): PhaseLine {
+export function phaseLine(uav: StateSnapshot['uav'] | null | undefined): PhaseLine {
   const phase = uav?.flight_phase;
   const t: TakeoffProgress | null | undefined = uav?.takeoff;
   const known = typeof phase === 'string' || (!!t && typeof t.state === 'string');

@@ -1,11 +1,11 @@
 import { describe, expect, it } from 'vitest';
 import {
   available,
-  max_gap_s,
+  maxGapS,
   PLOT_SERIES,
-  review_columns,
-  series_url,
-  track_from,
+  reviewColumns,
+  seriesUrl,
+  trackFrom,
   TRACK_SERIES,
 } from './review_data';
 
@@ -50,17 +50,17 @@ describe('series names', () => {
     expect(available(['a', 'b'], [])).toEqual(['a', 'b']);
   });
   it('builds the series URL, none for no names', () => {
-    expect(series_url(7, ['uav.north_m', 'uav.east_m'], 200)).toBe(
+    expect(seriesUrl(7, ['uav.north_m', 'uav.east_m'], 200)).toBe(
       '/api/sessions/7/series?names=uav.north_m%2Cuav.east_m&max_points=200',
     );
-    expect(series_url(7, [], 200)).toBeNull();
+    expect(seriesUrl(7, [], 200)).toBeNull();
   });
 });
 
-describe('review_columns', () => {
+describe('reviewColumns', () => {
   it("joins streams on one axis: bridges the other streams' rows, turns NED velocity into body frame", () => {
     // rows 0 and 2 from the estimate stream, rows 1 and 3 from telemetry (heading 90°: east is forward)
-    const cols = review_columns({
+    const cols = reviewColumns({
       t_s: [0, 0.01, 0.02, 0.03],
       series: {
         'hand.tilt_forward_deg': [1, null, 3, null],
@@ -82,19 +82,19 @@ describe('review_columns', () => {
   });
   it('shows the haptic level 0 before the first cue and when the session had none', () => {
     expect(
-      review_columns({ t_s: [0, 1, 2], series: { 'haptic.level': [null, 2, null] } }).haptic_level,
+      reviewColumns({ t_s: [0, 1, 2], series: { 'haptic.level': [null, 2, null] } }).haptic_level,
     ).toEqual([0, 2, 2]);
-    expect(review_columns({ t_s: [0, 1], series: {} }).haptic_level).toEqual([0, 0]);
+    expect(reviewColumns({ t_s: [0, 1], series: {} }).haptic_level).toEqual([0, 0]);
   });
   it('widens the bridged gap with the downsampling of a long session', () => {
-    expect(max_gap_s([0, 10], 1600)).toBe(0.5);
-    expect(max_gap_s([0, 3600], 1600)).toBeCloseTo(6.75, 9);
+    expect(maxGapS([0, 10], 1600)).toBe(0.5);
+    expect(maxGapS([0, 3600], 1600)).toBeCloseTo(6.75, 9);
   });
 });
 
-describe('track_from', () => {
+describe('trackFrom', () => {
   it('gives NED with down = -altitude and drops rows without a position', () => {
-    const tr = track_from({
+    const tr = trackFrom({
       t_s: [0, 1, 2],
       series: { 'uav.north_m': [0, null, 2], 'uav.east_m': [1, null, 3], 'uav.altitude_m': [1.5, null, 2] },
     });

@@ -1,6 +1,6 @@
 // The review page's data: which recorded series it asks for (names as GET /api/sessions/{id}
 // lists them in series_names), and how the responses become plot columns and a trajectory.
-import { align_series, body_velocity_columns, fill_gaps } from './series';
+import { alignSeries, bodyVelocityColumns, fillGaps } from './series';
 import type { SeriesResponse } from './types';
 
 /** Series of the synchronised plots (storage names, docs/api.md "Series"). */
@@ -51,41 +51,41 @@ export interface Track {
 }
 
 /** The names of `wanted` the session has (all of them when it does not say what it has). */
-export function available(wanted: readonly string[], series_names: string[] | undefined): string[] {
-  if (!Array.isArray(series_names) || series_names.length === 0) return [...wanted];
-  const have = new Set(series_names);
+export function available(wanted: readonly string[], seriesNames: string[] | undefined): string[] {
+  if (!Array.isArray(seriesNames) || seriesNames.length === 0) return [...wanted];
+  const have = new Set(seriesNames);
   return wanted.filter((n) => have.has(n));
 }
 
 /** The series URL of a session for some names (empty names: null, nothing to ask). */
-export function series_url(id: number, names: string[], max_points: number): string | null {
+export function seriesUrl(id: number, names: string[], maxPoints: number): string | null {
   if (!names.length) return null;
-  return `/api/sessions/${id}/series?names=${encodeURIComponent(names.join(','))}&max_points=${max_points}`;
+  return `/api/sessions/${id}/series?names=${encodeURIComponent(names.join(','))}&max_points=${maxPoints}`;
 }
 
 /**
  * Nulls shorter than this are bridged: a few times the spacing of a downsampled series, at
  * least 0.5 s (series of different streams interleave on the shared axis).
  */
-export function max_gap_s(t: number[], max_points: number): number {
+export function maxGapS(t: number[], maxPoints: number): number {
   if (t.length < 2) return 0.5;
-  return Math.max(0.5, (3 * (t[t.length - 1] - t[0])) / Math.max(1, max_points));
+  return Math.max(0.5, (3 * (t[t.length - 1] - t[0])) / Math.max(1, maxPoints));
 }
 
-export function review_columns(resp: SeriesResponse, max_points = PLOT_MAX_POINTS): ReviewColumns {
-  const cols = align_series(resp, [...PLOT_SERIES]);
+export function reviewColumns(resp: SeriesResponse, maxPoints = PLOT_MAX_POINTS): ReviewColumns {
+  const cols = alignSeries(resp, [...PLOT_SERIES]);
   const t = cols[0] as number[];
-  const gap = max_gap_s(t, max_points);
-  const c = (name: (typeof PLOT_SERIES)[number]) => fill_gaps(t, cols[1 + PLOT_SERIES.indexOf(name)], gap);
+  const gap = maxGapS(t, maxPoints);
+  const c = (name: (typeof PLOT_SERIES)[number]) => fillGaps(t, cols[1 + PLOT_SERIES.indexOf(name)], gap);
   // the haptic stream records cues only: level 0 before the first one, held between cues
-  const level = fill_gaps(
+  const level = fillGaps(
     t,
     cols[1 + PLOT_SERIES.indexOf('haptic.level')],
     Infinity,
     'hold',
     t.length ? 0 : null,
   );
-  const vel = body_velocity_columns(
+  const vel = bodyVelocityColumns(
     cols[1 + PLOT_SERIES.indexOf('uav.vn_m_s')],
     cols[1 + PLOT_SERIES.indexOf('uav.ve_m_s')],
     cols[1 + PLOT_SERIES.indexOf('uav.yaw_deg')],
@@ -98,8 +98,8 @@ export function review_columns(resp: SeriesResponse, max_points = PLOT_MAX_POINT
     tilt_forward: c('hand.tilt_forward_deg'),
     tilt_right: c('hand.tilt_right_deg'),
     yaw_left: c('hand.yaw_left_deg'),
-    uav_forward: fill_gaps(t, vel.forward, gap),
-    uav_right: fill_gaps(t, vel.right, gap),
+    uav_forward: fillGaps(t, vel.forward, gap),
+    uav_right: fillGaps(t, vel.right, gap),
     ground_speed: c('uav.ground_speed_m_s'),
     cmd_forward: c('cmd.forward_m_s'),
     cmd_right: c('cmd.right_m_s'),
@@ -108,8 +108,8 @@ export function review_columns(resp: SeriesResponse, max_points = PLOT_MAX_POINT
 }
 
 /** The trajectory in NED (down = -altitude); rows without a position are dropped. */
-export function track_from(resp: SeriesResponse): Track {
-  const cols = align_series(resp, [...TRACK_SERIES]);
+export function trackFrom(resp: SeriesResponse): Track {
+  const cols = alignSeries(resp, [...TRACK_SERIES]);
   const out: Track = { t_s: [], n: [], e: [], d: [] };
   cols[0].forEach((t, i) => {
     const n = cols[1][i],

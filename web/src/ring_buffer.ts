@@ -21,8 +21,8 @@ export class RingSeries {
 
   /** Appends one row; a time not after the last one restarts the buffer (clock reset). */
   push(t: number, values: ArrayLike<number>): void {
-    if (this.n > 0 && !(t > this.last_t())) {
-      if (t < this.last_t()) this.clear();
+    if (this.n > 0 && !(t > this.lastT())) {
+      if (t < this.lastT()) this.clear();
       else return; // same timestamp: keep the first
     }
     this.t[this.head] = t;
@@ -34,7 +34,7 @@ export class RingSeries {
     if (this.n < this.capacity) this.n++;
   }
 
-  last_t(): number {
+  lastT(): number {
     return this.t[(this.head - 1 + this.capacity) % this.capacity];
   }
 
@@ -43,14 +43,14 @@ export class RingSeries {
     this.n = 0;
   }
 
-  /** Rows with t >= t_end - window, oldest first, as uPlot data; NaN becomes null. */
-  window(window_s: number, t_end = this.last_t()): (number | null)[][] {
+  /** Rows with t >= tEnd - windowS, oldest first, as uPlot data; NaN becomes null. */
+  window(windowS: number, tEnd = this.lastT()): (number | null)[][] {
     const start = (this.head - this.n + this.capacity) % this.capacity;
     const out: (number | null)[][] = Array.from({ length: this.columns + 1 }, () => []);
     for (let i = 0; i < this.n; i++) {
       const k = (start + i) % this.capacity;
       const t = this.t[k];
-      if (t < t_end - window_s || t > t_end) continue;
+      if (t < tEnd - windowS || t > tEnd) continue;
       out[0].push(t);
       for (let c = 0; c < this.columns; c++) {
         const v = this.cols[c][k];

@@ -1,9 +1,9 @@
 import { describe, expect, it } from 'vitest';
-import { align_series, body_velocity_columns, event_marks, fill_gaps, index_at } from './series';
+import { alignSeries, bodyVelocityColumns, eventMarks, fillGaps, indexAt } from './series';
 
-describe('align_series', () => {
+describe('alignSeries', () => {
   it('puts the requested series in order after t, null for missing or short columns', () => {
-    const data = align_series({ t_s: [0, 0.5, 1], series: { a: [1, 2, 3], b: [4, null, 6], c: [7] } }, [
+    const data = alignSeries({ t_s: [0, 0.5, 1], series: { a: [1, 2, 3], b: [4, null, 6], c: [7] } }, [
       'b',
       'a',
       'c',
@@ -18,16 +18,16 @@ describe('align_series', () => {
     ]);
   });
   it('drops rows with a non-finite or decreasing time, keeps equal times (min/max pairs)', () => {
-    const data = align_series({ t_s: [0, 1, 1, 0.5, NaN, 2], series: { a: [0, 1, 2, 3, 4, 5] } }, ['a']);
+    const data = alignSeries({ t_s: [0, 1, 1, 0.5, NaN, 2], series: { a: [0, 1, 2, 3, 4, 5] } }, ['a']);
     expect(data[0]).toEqual([0, 1, 1, 2]);
     expect(data[1]).toEqual([0, 1, 2, 5]);
   });
   it('survives an empty or malformed response', () => {
-    expect(align_series({} as never, ['a'])).toEqual([[], []]);
+    expect(alignSeries({} as never, ['a'])).toEqual([[], []]);
   });
 });
 
-describe('index_at', () => {
+describe('indexAt', () => {
   it.each([
     [-1, 0],
     [0, 0],
@@ -36,13 +36,13 @@ describe('index_at', () => {
     [1.7, 2],
     [99, 3],
   ])('t=%s -> row %i', (t, i) => {
-    expect(index_at([0, 0.5, 1, 2], t)).toBe(i);
+    expect(indexAt([0, 0.5, 1, 2], t)).toBe(i);
   });
 });
 
-describe('event_marks', () => {
+describe('eventMarks', () => {
   it('marks gestures and haptic levels, sorted by time, skipping bad times', () => {
-    const m = event_marks([
+    const m = eventMarks([
       { t_s: 5, kind: 'haptic', level: 2 },
       { t_s: 1, kind: 'gesture', gesture: 'gripper_close' },
       { t_s: NaN, kind: 'gesture', gesture: 'x' },
@@ -57,13 +57,13 @@ describe('event_marks', () => {
   });
 });
 
-describe('fill_gaps', () => {
+describe('fillGaps', () => {
   const t = [0, 0.1, 0.2, 0.3, 0.4, 2.0, 2.1];
   it('interpolates nulls between samples closer than the limit, keeps a longer gap', () => {
-    expect(fill_gaps(t, [0, null, 2, null, 4, null, 6], 0.5)).toEqual([0, 1, 2, 3, 4, null, 6]);
+    expect(fillGaps(t, [0, null, 2, null, 4, null, 6], 0.5)).toEqual([0, 1, 2, 3, 4, null, 6]);
   });
   it('holds the previous value for a step signal', () => {
-    expect(fill_gaps(t, [1, null, null, 3, null, null, null], 0.5, 'hold')).toEqual([
+    expect(fillGaps(t, [1, null, null, 3, null, null, null], 0.5, 'hold')).toEqual([
       1,
       1,
       1,
@@ -75,24 +75,24 @@ describe('fill_gaps', () => {
   });
   it('leaves leading and trailing nulls and does not modify its input', () => {
     const col = [null, 1, null, 3, null, null, null];
-    expect(fill_gaps(t, col, 10)).toEqual([null, 1, 2, 3, null, null, null]);
+    expect(fillGaps(t, col, 10)).toEqual([null, 1, 2, 3, null, null, null]);
     expect(col).toEqual([null, 1, null, 3, null, null, null]);
   });
   it('with an initial value, a step signal is known everywhere: leading initial, trailing last', () => {
-    expect(fill_gaps(t, [null, null, 2, null, null, 3, null], Infinity, 'hold', 0)).toEqual([
+    expect(fillGaps(t, [null, null, 2, null, null, 3, null], Infinity, 'hold', 0)).toEqual([
       0, 0, 2, 2, 2, 3, 3,
     ]);
-    expect(fill_gaps(t, [null, null, null, null, null, null, null], Infinity, 'hold', 0)).toEqual([
+    expect(fillGaps(t, [null, null, null, null, null, null, null], Infinity, 'hold', 0)).toEqual([
       0, 0, 0, 0, 0, 0, 0,
     ]);
   });
   it('bridges a gap of exactly the limit (in s) but not one beyond it', () => {
-    expect(fill_gaps([0, 1, 2], [0, null, 4], 2)).toEqual([0, 2, 4]);
-    expect(fill_gaps([0, 1, 2], [0, null, 4], 1.99)).toEqual([0, null, 4]);
+    expect(fillGaps([0, 1, 2], [0, null, 4], 2)).toEqual([0, 2, 4]);
+    expect(fillGaps([0, 1, 2], [0, null, 4], 1.99)).toEqual([0, null, 4]);
   });
 });
 
-describe('body_velocity_columns', () => {
+describe('bodyVelocityColumns', () => {
   it.each([
     // vn, ve, yaw_deg -> forward, right
     [1, 0, 0, 1, 0],
@@ -101,12 +101,12 @@ describe('body_velocity_columns', () => {
     [1, 0, 90, 0, -1],
     [-2, 0, 180, 2, 0],
   ])('vn %d ve %d heading %d° -> forward %d right %d', (vn, ve, yaw, f, r) => {
-    const out = body_velocity_columns([vn], [ve], [yaw]);
+    const out = bodyVelocityColumns([vn], [ve], [yaw]);
     expect(out.forward[0]).toBeCloseTo(f, 12);
     expect(out.right[0]).toBeCloseTo(r, 12);
   });
   it('gives null where a component or the heading is missing', () => {
-    const out = body_velocity_columns([1, null, 1], [0, 0, 0], [0, 0, null]);
+    const out = bodyVelocityColumns([1, null, 1], [0, 0, 0], [0, 0, null]);
     expect(out.forward).toEqual([1, null, null]);
     expect(out.right).toEqual([0, null, null]);
   });

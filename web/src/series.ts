@@ -6,7 +6,7 @@ import type { SeriesResponse, SessionEvent } from './types';
  * nulls; columns shorter than t_s are padded with null, longer ones cut; rows whose t is not
  * finite or not increasing are dropped (uPlot requires sorted x).
  */
-export function align_series(resp: SeriesResponse, names: string[]): (number | null)[][] {
+export function alignSeries(resp: SeriesResponse, names: string[]): (number | null)[][] {
   const t = Array.isArray(resp.t_s) ? resp.t_s : [];
   const out: (number | null)[][] = [[], ...names.map(() => [])];
   let last = -Infinity;
@@ -24,14 +24,14 @@ export function align_series(resp: SeriesResponse, names: string[]): (number | n
   return out;
 }
 
-/** Index of the last row with t <= t_s (binary search), or 0. */
-export function index_at(t: ArrayLike<number | null>, t_s: number): number {
+/** Index of the last row with t <= tS (binary search), or 0. */
+export function indexAt(t: ArrayLike<number | null>, tS: number): number {
   let lo = 0;
   let hi = t.length - 1;
   if (hi < 0) return 0;
   while (lo < hi) {
     const mid = (lo + hi + 1) >> 1;
-    if ((t[mid] as number) <= t_s) lo = mid;
+    if ((t[mid] as number) <= tS) lo = mid;
     else hi = mid - 1;
   }
   return lo;
@@ -44,7 +44,7 @@ export interface EventMark {
 }
 
 /** Marks drawn on the review plots for gesture and haptic events. */
-export function event_marks(events: SessionEvent[] | undefined): EventMark[] {
+export function eventMarks(events: SessionEvent[] | undefined): EventMark[] {
   const out: EventMark[] = [];
   for (const e of events ?? []) {
     if (typeof e.t_s !== 'number' || !Number.isFinite(e.t_s)) continue;
@@ -65,17 +65,17 @@ export function event_marks(events: SessionEvent[] | undefined): EventMark[] {
 }
 
 /**
- * Bridges the nulls of one column where its own samples are at most `max_gap_s` apart: series of
+ * Bridges the nulls of one column where its own samples are at most `maxGapS` apart: series of
  * different streams share one time axis, so each has nulls at the other streams' rows; a real
  * outage (a longer gap) stays a gap. `linear` interpolates, `hold` repeats the previous value (for
  * step signals such as the haptic level). Leading and trailing nulls stay, unless `initial` gives
  * the value before the first sample (then the leading ones take it, and in `hold` mode the
  * trailing ones keep the last sample: a step signal known over the whole axis).
  */
-export function fill_gaps(
+export function fillGaps(
   t: (number | null)[],
   col: (number | null)[],
-  max_gap_s: number,
+  maxGapS: number,
   mode: 'linear' | 'hold' = 'linear',
   initial: number | null = null,
 ): (number | null)[] {
@@ -90,7 +90,7 @@ export function fill_gaps(
     if (prev >= 0 && i - prev > 1) {
       const t0 = t[prev] as number,
         t1 = t[i] as number;
-      if (t1 - t0 <= max_gap_s) {
+      if (t1 - t0 <= maxGapS) {
         const v0 = col[prev] as number,
           v1 = col[i] as number;
         for (let k = prev + 1; k < i; k++) {
@@ -111,17 +111,17 @@ export function fill_gaps(
  * UAV velocity in its body frame (forward, right), row by row, from the recorded NED velocity
  * (north, east) and heading (deg clockwise from north); null where one of them is missing.
  */
-export function body_velocity_columns(
+export function bodyVelocityColumns(
   vn: (number | null)[],
   ve: (number | null)[],
-  yaw_deg: (number | null)[],
+  yawDeg: (number | null)[],
 ): { forward: (number | null)[]; right: (number | null)[] } {
   const forward: (number | null)[] = [];
   const right: (number | null)[] = [];
   for (let i = 0; i < vn.length; i++) {
     const n = vn[i],
       e = ve[i],
-      y = yaw_deg[i];
+      y = yawDeg[i];
     if (n === null || e === null || y === null || n === undefined || e === undefined || y === undefined) {
       forward.push(null);
       right.push(null);

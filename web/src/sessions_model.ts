@@ -5,15 +5,15 @@ export type SortKey = keyof SessionSummary;
 
 export interface ListFilter {
   text: string; // matches glove id, link, notes, id
-  only_warnings: boolean; // haptic_warnings > 0
-  hide_interrupted: boolean;
+  onlyWarnings: boolean; // haptic_warnings > 0
+  hideInterrupted: boolean;
 }
 
-export function filter_sessions(list: SessionSummary[], f: ListFilter): SessionSummary[] {
+export function filterSessions(list: SessionSummary[], f: ListFilter): SessionSummary[] {
   const needle = f.text.trim().toLowerCase();
   return list.filter((s) => {
-    if (f.only_warnings && !(s.haptic_warnings > 0)) return false;
-    if (f.hide_interrupted && s.interrupted) return false;
+    if (f.onlyWarnings && !(s.haptic_warnings > 0)) return false;
+    if (f.hideInterrupted && s.interrupted) return false;
     if (!needle) return true;
     return [String(s.id), s.glove_id, s.uav_link, s.notes].some((v) =>
       String(v ?? '')
@@ -23,7 +23,7 @@ export function filter_sessions(list: SessionSummary[], f: ListFilter): SessionS
   });
 }
 
-export function sort_sessions(list: SessionSummary[], key: SortKey, ascending: boolean): SessionSummary[] {
+export function sortSessions(list: SessionSummary[], key: SortKey, ascending: boolean): SessionSummary[] {
   const dir = ascending ? 1 : -1;
   return [...list].sort((a, b) => {
     const x = a[key];

@@ -2,48 +2,48 @@ import { describe, expect, it } from 'vitest';
 import { MAX_PENDING_EVENTS, StateStore } from './state_store';
 import { ReconnectingSocket, type SocketLike } from './ws_client';
 
-const state = (t_ms: number) => JSON.stringify({ type: 'state', t_ms });
+const state = (tMs: number) => JSON.stringify({ type: 'state', t_ms: tMs });
 
 describe('StateStore', () => {
   it('is stale before any state and more than 1 s after the last one', () => {
     const s = new StateStore();
-    expect(s.is_stale(0)).toBe(true);
-    s.ingest_text(state(1), 100);
-    expect(s.is_stale(100)).toBe(false);
-    expect(s.is_stale(1100)).toBe(false);
-    expect(s.is_stale(1101)).toBe(true);
-    s.ingest_text(state(2), 1500);
-    expect(s.is_stale(1600)).toBe(false);
+    expect(s.isStale(0)).toBe(true);
+    s.ingestText(state(1), 100);
+    expect(s.isStale(100)).toBe(false);
+    expect(s.isStale(1100)).toBe(false);
+    expect(s.isStale(1101)).toBe(true);
+    s.ingestText(state(2), 1500);
+    expect(s.isStale(1600)).toBe(false);
   });
 
   it('coalesces a burst of states into one render of the newest', () => {
     const s = new StateStore();
-    for (let i = 0; i < 500; i++) s.ingest_text(state(i), i);
-    expect(s.take_new_state()?.t_ms).toBe(499);
-    expect(s.take_new_state()).toBeNull();
-    s.ingest_text(state(500), 500);
-    expect(s.take_new_state()?.t_ms).toBe(500);
+    for (let i = 0; i < 500; i++) s.ingestText(state(i), i);
+    expect(s.takeNewState()?.t_ms).toBe(499);
+    expect(s.takeNewState()).toBeNull();
+    s.ingestText(state(500), 500);
+    expect(s.takeNewState()?.t_ms).toBe(500);
   });
 
   it('rejects malformed and unknown messages without touching the state', () => {
     const s = new StateStore();
-    s.ingest_text(state(7), 0);
-    expect(s.ingest_text('{not json', 1)).toBe(false);
-    expect(s.ingest_text('{"type":"other"}', 2)).toBe(false);
-    expect(s.ingest_text('null', 3)).toBe(false);
-    expect(s.bad_messages).toBe(3);
+    s.ingestText(state(7), 0);
+    expect(s.ingestText('{not json', 1)).toBe(false);
+    expect(s.ingestText('{"type":"other"}', 2)).toBe(false);
+    expect(s.ingestText('null', 3)).toBe(false);
+    expect(s.badMessages).toBe(3);
     expect(s.state()?.t_ms).toBe(7);
   });
 
   it('bounds the event queue, dropping the oldest', () => {
     const s = new StateStore();
     const n = MAX_PENDING_EVENTS + 50;
-    for (let i = 0; i < n; i++) s.ingest_text(JSON.stringify({ type: 'event', kind: 'haptic', t_ms: i }), i);
-    const ev = s.drain_events();
+    for (let i = 0; i < n; i++) s.ingestText(JSON.stringify({ type: 'event', kind: 'haptic', t_ms: i }), i);
+    const ev = s.drainEvents();
     expect(ev.length).toBe(MAX_PENDING_EVENTS);
     expect(ev[0].t_ms).toBe(50);
-    expect(s.dropped_events).toBe(50);
-    expect(s.drain_events().length).toBe(0);
+    expect(s.droppedEvents).toBe(50);
+    expect(s.drainEvents().length).toBe(0);
   });
 });
 
@@ -71,8 +71,8 @@ describe('ReconnectingSocket', () => {
         return f;
       },
       now: () => now,
-      set_timeout: (fn, ms) => timers.push({ fn, ms }),
-      clear_timeout: () => {},
+      setTimeout: (fn, ms) => timers.push({ fn, ms }),
+      clearTimeout: () => {},
       rand: () => 0,
     });
     return { sockets, timers, store, rs, set_now: (t: number) => (now = t) };
@@ -103,7 +103,7 @@ describe('ReconnectingSocket', () => {
     h.set_now(42);
     h.sockets[0].onmessage!({ data: state(9) });
     expect(h.store.state()?.t_ms).toBe(9);
-    expect(h.store.age_ms(42)).toBe(0);
+    expect(h.store.ageMs(42)).toBe(0);
   });
 
   it('stops reconnecting after stop()', () => {

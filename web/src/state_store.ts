@@ -7,35 +7,35 @@ export const MAX_PENDING_EVENTS = 200;
 
 export class StateStore {
   private latest: StateSnapshot | null = null;
-  private latest_rx_ms = -Infinity;
+  private latestRxMs = -Infinity;
   private version = 0;
-  private rendered_version = 0;
+  private renderedVersion = 0;
   private events: EventMessage[] = [];
-  dropped_events = 0;
+  droppedEvents = 0;
   messages = 0;
-  bad_messages = 0;
+  badMessages = 0;
 
-  /** Feeds one raw WebSocket text message received at `now_ms`. Returns false if it was rejected. */
-  ingest_text(text: string, now_ms: number): boolean {
+  /** Feeds one raw WebSocket text message received at `nowMs`. Returns false if it was rejected. */
+  ingestText(text: string, nowMs: number): boolean {
     let msg: unknown;
     try {
       msg = JSON.parse(text);
     } catch {
-      this.bad_messages++;
+      this.badMessages++;
       return false;
     }
-    return this.ingest(msg as ServerMessage, now_ms);
+    return this.ingest(msg as ServerMessage, nowMs);
   }
 
-  ingest(msg: ServerMessage, now_ms: number): boolean {
+  ingest(msg: ServerMessage, nowMs: number): boolean {
     if (!msg || typeof msg !== 'object') {
-      this.bad_messages++;
+      this.badMessages++;
       return false;
     }
     this.messages++;
     if (msg.type === 'state') {
       this.latest = msg;
-      this.latest_rx_ms = now_ms;
+      this.latestRxMs = nowMs;
       this.version++;
       return true;
     }
@@ -44,11 +44,11 @@ export class StateStore {
       if (this.events.length > MAX_PENDING_EVENTS) {
         const extra = this.events.length - MAX_PENDING_EVENTS;
         this.events.splice(0, extra);
-        this.dropped_events += extra;
+        this.droppedEvents += extra;
       }
       return true;
     }
-    this.bad_messages++;
+    this.badMessages++;
     return false;
   }
 
@@ -58,25 +58,25 @@ export class StateStore {
   }
 
   /** The state once per new version (for a render loop); null when nothing new arrived. */
-  take_new_state(): StateSnapshot | null {
-    if (this.version === this.rendered_version) return null;
-    this.rendered_version = this.version;
+  takeNewState(): StateSnapshot | null {
+    if (this.version === this.renderedVersion) return null;
+    this.renderedVersion = this.version;
     return this.latest;
   }
 
   /** All events queued since the last call, oldest first. */
-  drain_events(): EventMessage[] {
+  drainEvents(): EventMessage[] {
     const out = this.events;
     this.events = [];
     return out;
   }
 
   /** ms since the last state message (Infinity before the first). */
-  age_ms(now_ms: number): number {
-    return now_ms - this.latest_rx_ms;
+  ageMs(nowMs: number): number {
+    return nowMs - this.latestRxMs;
   }
 
-  is_stale(now_ms: number): boolean {
-    return this.age_ms(now_ms) > STALE_AFTER_MS;
+  isStale(nowMs: number): boolean {
+    return this.ageMs(nowMs) > STALE_AFTER_MS;
   }
 }

@@ -1,5 +1,5 @@
 // A WebSocket that reconnects by itself with backoff and feeds a StateStore.
-import { backoff_delay_ms, DEFAULT_BACKOFF, type BackoffParams } from './backoff';
+import { backoffDelayMs, DEFAULT_BACKOFF, type BackoffParams } from './backoff';
 import type { StateStore } from './state_store';
 
 export type LinkStatus = 'connecting' | 'open' | 'closed';
@@ -15,8 +15,8 @@ export interface SocketLike {
 export interface WsDeps {
   create: (url: string) => SocketLike;
   now: () => number;
-  set_timeout: (fn: () => void, ms: number) => unknown;
-  clear_timeout: (h: unknown) => void;
+  setTimeout: (fn: () => void, ms: number) => unknown;
+  clearTimeout: (h: unknown) => void;
   rand: () => number;
 }
 
@@ -27,7 +27,7 @@ export class ReconnectingSocket {
   private sock: SocketLike | null = null;
   private timer: unknown = null;
   private stopped = false;
-  on_status: (s: LinkStatus) => void = () => {};
+  onStatus: (s: LinkStatus) => void = () => {};
 
   constructor(
     private url: string | (() => string),
@@ -43,7 +43,7 @@ export class ReconnectingSocket {
 
   stop(): void {
     this.stopped = true;
-    if (this.timer !== null) this.deps.clear_timeout(this.timer);
+    if (this.timer !== null) this.deps.clearTimeout(this.timer);
     this.timer = null;
     const s = this.sock;
     this.sock = null;
@@ -51,21 +51,21 @@ export class ReconnectingSocket {
       s.onclose = null;
       s.close();
     }
-    this.set_status('closed');
+    this.setStatus('closed');
   }
 
   /** Delay of the next reconnect attempt, ms (for display). */
-  next_delay_ms(): number {
-    return backoff_delay_ms(this.attempt, this.params, 0);
+  nextDelayMs(): number {
+    return backoffDelayMs(this.attempt, this.params, 0);
   }
 
-  private set_status(s: LinkStatus): void {
+  private setStatus(s: LinkStatus): void {
     this.status = s;
-    this.on_status(s);
+    this.onStatus(s);
   }
 
   private open(): void {
-    this.set_status('connecting');
+    this.setStatus('connecting');
     let s: SocketLike;
     try {
       s = this.deps.create(typeof this.url === 'function' ? this.url() : this.url);
@@ -77,25 +77,25 @@ export class ReconnectingSocket {
     s.onopen = () => {
       this.attempt = 0;
       this.connects++;
-      this.set_status('open');
+      this.setStatus('open');
     };
     s.onmessage = (ev) => {
-      if (typeof ev.data === 'string') this.store.ingest_text(ev.data, this.deps.now());
+      if (typeof ev.data === 'string') this.store.ingestText(ev.data, this.deps.now());
     };
     s.onerror = () => {};
     s.onclose = () => {
       if (this.sock !== s) return;
       this.sock = null;
-      this.set_status('closed');
+      this.setStatus('closed');
       this.schedule();
     };
   }
 
   private schedule(): void {
     if (this.stopped) return;
-    const delay = backoff_delay_ms(this.attempt, this.params, this.deps.rand());
+    const delay = backoffDelayMs(this.attempt, this.params, this.deps.rand());
     this.attempt++;
-    this.timer = this.deps.set_timeout(() => {
+    this.timer = this.deps.setTimeout(() => {
       this.timer = null;
       if (!this.stopped) this.open();
     }, delay);

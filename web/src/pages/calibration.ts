@@ -2,15 +2,15 @@
 // progress (WS calibration events, with a 1 s poll as a fallback), quality, retry, and save.
 import { api, ApiError } from '../api';
 import {
-  apply_calibration_event,
-  all_done,
-  current_step_index,
-  optional_step,
-  refusal_text,
+  applyCalibrationEvent,
+  allDone,
+  currentStepIndex,
+  optionalStep,
+  refusalText,
 } from '../calibration_model';
-import { el, set_text, toast } from '../dom';
+import { el, setText, toast } from '../dom';
 import { fmt } from '../format';
-import { pose_svg } from '../illustrations';
+import { poseSvg } from '../illustrations';
 import type { Page } from '../page';
 import type { CalibrationInfo, CalibrationSaved, CalibrationStep, EventMessage } from '../types';
 
@@ -18,11 +18,11 @@ export class CalibrationPage implements Page {
   private root!: HTMLElement;
   private info: CalibrationInfo | null = null;
   private selected = 0;
-  private user_selected = false;
+  private userSelected = false;
   private poll: ReturnType<typeof setInterval> | null = null;
   private alive = true;
-  private rendered_key = '';
-  private saved_to = '';
+  private renderedKey = '';
+  private savedTo = '';
 
   mount(root: HTMLElement): void {
     this.root = root;
@@ -41,13 +41,13 @@ export class CalibrationPage implements Page {
     if (this.poll) clearInterval(this.poll);
   }
 
-  on_events(events: EventMessage[]): void {
+  onEvents(events: EventMessage[]): void {
     if (!this.info) return;
     let steps = this.info.steps;
     let finished = false;
     for (const e of events) {
       if (e.kind !== 'calibration') continue;
-      steps = apply_calibration_event(steps, e);
+      steps = applyCalibrationEvent(steps, e);
       if (e.status === 'done' || e.status === 'refused') finished = true;
     }
     if (steps !== this.info.steps) {
@@ -62,7 +62,7 @@ export class CalibrationPage implements Page {
       const info = await api<CalibrationInfo>('GET', '/api/calibration');
       if (!this.alive) return;
       this.info = { ...info, steps: Array.isArray(info?.steps) ? info.steps : [] };
-      if (!this.user_selected) this.selected = current_step_index(this.info.steps);
+      if (!this.userSelected) this.selected = currentStepIndex(this.info.steps);
       this.render();
     } catch (e) {
       if (!this.alive) return;
@@ -80,15 +80,15 @@ export class CalibrationPage implements Page {
     const info = this.info;
     if (!info) return;
     const key = JSON.stringify([info, this.selected]);
-    if (key === this.rendered_key) return;
+    if (key === this.renderedKey) return;
     // a running step only moves its progress bar: update in place, no rebuild
     const step = info.steps[this.selected];
     const bar = this.root.querySelector('[data-testid=cal-progress] .fill') as HTMLElement | null;
-    const prev = this.rendered_key ? (JSON.parse(this.rendered_key) as [CalibrationInfo, number]) : null;
-    this.rendered_key = key;
-    if (bar && prev && step && prev[1] === this.selected && same_but_progress(prev[0], info)) {
+    const prev = this.renderedKey ? (JSON.parse(this.renderedKey) as [CalibrationInfo, number]) : null;
+    this.renderedKey = key;
+    if (bar && prev && step && prev[1] === this.selected && sameButProgress(prev[0], info)) {
       bar.style.width = `${Math.round((step.progress ?? 0) * 100)}%`;
-      set_text(
+      setText(
         this.root.querySelector('[data-testid=cal-progress-text]'),
         `${Math.round((step.progress ?? 0) * 100)} %`,
       );
@@ -108,17 +108,17 @@ export class CalibrationPage implements Page {
             'data-step': s.id,
             onclick: () => {
               this.selected = i;
-              this.user_selected = true;
+              this.userSelected = true;
               this.render();
             },
           },
-          el('span', {}, `${i + 1}. ${s.title}${optional_step(s) ? ' (optional)' : ''}`),
+          el('span', {}, `${i + 1}. ${s.title}${optionalStep(s) ? ' (optional)' : ''}`),
           el('span', { class: `status ${s.status}` }, s.status),
         ),
       );
     });
-    const done = all_done(info);
-    const missing = info.steps.filter((s) => !optional_step(s) && s.status !== 'done').map((s) => s.title);
+    const done = allDone(info);
+    const missing = info.steps.filter((s) => !optionalStep(s) && s.status !== 'done').map((s) => s.title);
     const save = el(
       'section',
       { class: 'panel', style: 'margin-top:10px' },
@@ -126,7 +126,7 @@ export class CalibrationPage implements Page {
       el(
         'p',
         { 'data-testid': 'cal-saved-to' },
-        this.saved_to ? `Saved to ${this.saved_to}` : 'Not saved in this visit.',
+        this.savedTo ? `Saved to ${this.savedTo}` : 'Not saved in this visit.',
       ),
       el(
         'button',
@@ -140,18 +140,18 @@ export class CalibrationPage implements Page {
         'div',
         { class: 'wizard' },
         el('div', {}, list, save),
-        this.step_view(step, this.selected, info.steps.length),
+        this.stepView(step, this.selected, info.steps.length),
       ),
     );
   }
 
-  private step_view(s: CalibrationStep, i: number, n: number): HTMLElement {
+  private stepView(s: CalibrationStep, i: number, n: number): HTMLElement {
     const pct = Math.round((s.progress ?? (s.status === 'done' ? 1 : 0)) * 100);
     const pose = el('div', { class: 'pose' });
-    pose.innerHTML = pose_svg(s.pose, s.id);
-    const can_start = s.status !== 'running';
-    const start_label = s.status === 'refused' ? 'Retry' : s.status === 'done' ? 'Redo' : 'Start';
-    const skip = optional_step(s) && s.status !== 'done' && s.status !== 'running';
+    pose.innerHTML = poseSvg(s.pose, s.id);
+    const canStart = s.status !== 'running';
+    const startLabel = s.status === 'refused' ? 'Retry' : s.status === 'done' ? 'Redo' : 'Start';
+    const skip = optionalStep(s) && s.status !== 'done' && s.status !== 'running';
     return el(
       'section',
       { class: 'panel', 'data-testid': 'cal-step', 'data-step': s.id, 'data-status': s.status },
@@ -194,7 +194,7 @@ export class CalibrationPage implements Page {
         ? el(
             'div',
             { class: 'refusal', 'data-testid': 'cal-reason' },
-            `Refused: ${refusal_text(s)}. Put the hand in the pose and retry.`,
+            `Refused: ${refusalText(s)}. Put the hand in the pose and retry.`,
           )
         : null,
       el(
@@ -206,10 +206,10 @@ export class CalibrationPage implements Page {
           {
             class: 'primary',
             'data-testid': 'cal-start',
-            disabled: !can_start,
+            disabled: !canStart,
             onclick: () => this.start(s.id),
           },
-          start_label,
+          startLabel,
         ),
         el(
           'button',
@@ -226,14 +226,14 @@ export class CalibrationPage implements Page {
 
   private go(i: number): void {
     this.selected = i;
-    this.user_selected = true;
+    this.userSelected = true;
     this.render();
   }
 
   private async start(id: string): Promise<void> {
     try {
       await api('POST', `/api/calibration/${encodeURIComponent(id)}/start`, {});
-      this.user_selected = true; // stay on this step to show its result; Next moves on
+      this.userSelected = true; // stay on this step to show its result; Next moves on
       if (this.info)
         this.info = {
           ...this.info,
@@ -250,8 +250,8 @@ export class CalibrationPage implements Page {
   private async save(): Promise<void> {
     try {
       const r = await api<CalibrationSaved>('POST', '/api/calibration/save', {});
-      this.saved_to = r?.saved_to ?? 'the operator profile';
-      this.user_selected = false;
+      this.savedTo = r?.saved_to ?? 'the operator profile';
+      this.userSelected = false;
       toast(`Calibration saved${r?.operator ? ` for operator '${r.operator}'` : ''}`);
       await this.load();
     } catch (e) {
@@ -260,7 +260,7 @@ export class CalibrationPage implements Page {
   }
 }
 
-function same_but_progress(a: CalibrationInfo, b: CalibrationInfo): boolean {
+function sameButProgress(a: CalibrationInfo, b: CalibrationInfo): boolean {
   const strip = (i: CalibrationInfo) =>
     JSON.stringify({ ...i, steps: i.steps.map((s) => ({ ...s, progress: 0 })) });
   return strip(a) === strip(b);

@@ -2,20 +2,20 @@
 // glove health, controls with the flight phase and the go/no-go checklist, the autopilot's
 // messages, and 20 s plots. Renders once per animation frame from the newest state.
 import {
-  action_key,
-  answer_outcome,
-  error_outcome,
+  actionKey,
+  answerOutcome,
+  errorOutcome,
   RecentRefusals,
-  uav_event_outcome,
+  uavEventOutcome,
   type ActionOutcome,
 } from '../action_answer';
 import { api, ApiError } from '../api';
-import { AutopilotLog, severity_class, severity_label } from '../autopilot_log';
-import { confirm_dialog, el, set_text, toast, toggle_class, typing_or_modal } from '../dom';
-import { fmt, fmt_clock_ms, fmt_deg, fmt_signed } from '../format';
-import { ned_to_body_velocity } from '../kinematics';
+import { AutopilotLog, severityClass, severityLabel } from '../autopilot_log';
+import { confirmDialog, el, setText, toast, toggleClass, typingOrModal } from '../dom';
+import { fmt, fmtClockMs, fmtDeg, fmtSigned } from '../format';
+import { nedToBodyVelocity } from '../kinematics';
 import type { Page } from '../page';
-import { ITEM_LOOK, item_text, phase_line, preflight_summary, takeoff_gate } from '../preflight_model';
+import { ITEM_LOOK, itemText, phaseLine, preflightSummary, takeoffGate } from '../preflight_model';
 import { RingSeries } from '../ring_buffer';
 import type { StateStore } from '../state_store';
 import type { EventMessage, StateSnapshot } from '../types';
@@ -23,7 +23,7 @@ import { CommandArrow } from '../widgets/command_arrow';
 import { SpeedGauge } from '../widgets/gauge';
 import { Hand3D } from '../widgets/hand3d';
 import { TimePlot } from '../widgets/plot';
-import { FINGER_NAMES, live_layout } from './live_layout';
+import { FINGER_NAMES, liveLayout } from './live_layout';
 
 const PLOT_WINDOW_S = 20;
 const PLOT_CAPACITY = 20 * 60 + 120; // 20 s at up to 60 Hz, bounded whatever the stream rate
@@ -34,17 +34,17 @@ export class LivePage implements Page {
   private hand: Hand3D | null = null;
   private gauge = new SpeedGauge();
   private arrow = new CommandArrow();
-  private angle_plot: TimePlot | null = null;
-  private rate_plot: TimePlot | null = null;
+  private anglePlot: TimePlot | null = null;
+  private ratePlot: TimePlot | null = null;
   private buf = new RingSeries(PLOT_CAPACITY, 9);
-  private last_plot_ms = 0;
-  private last_t_ms = -1;
+  private lastPlotMs = 0;
+  private lastTMs = -1;
   private v = new Map<string, HTMLElement>();
-  private key_handler = (ev: KeyboardEvent) => this.on_key(ev);
-  private last_gesture = '–';
+  private keyHandler = (ev: KeyboardEvent) => this.onKey(ev);
+  private lastGesture = '–';
   private log = new AutopilotLog();
-  private log_drawn = -1;
-  private checklist_ids = '';
+  private logDrawn = -1;
+  private checklistIds = '';
   private refusals = new RecentRefusals();
   private pending = new Set<string>(); // actions waiting for the console's answer
 
@@ -54,7 +54,7 @@ export class LivePage implements Page {
     this.root = root;
     root.append(this.layout());
     this.hand = new Hand3D(this.q('.hand3d'));
-    this.angle_plot = new TimePlot(
+    this.anglePlot = new TimePlot(
       this.q('.plot-angles'),
       [
         { label: 'tilt fwd °', color: '#0b4f9c', scale: 'left' },
@@ -65,15 +65,15 @@ export class LivePage implements Page {
       ],
       {
         title: 'Hand angles vs UAV velocity (last 20 s, t in s)',
-        left_unit: '°',
-        right_unit: 'm/s',
+        leftUnit: '°',
+        rightUnit: 'm/s',
         height: 110,
-        left_min_span: 10,
-        x_label: '',
-        legend_values: false,
+        leftMinSpan: 10,
+        xLabel: '',
+        legendValues: false,
       },
     );
-    this.rate_plot = new TimePlot(
+    this.ratePlot = new TimePlot(
       this.q('.plot-rates'),
       [
         { label: 'ωx °/s', color: '#0b4f9c', scale: 'left' },
@@ -83,24 +83,24 @@ export class LivePage implements Page {
       ],
       {
         title: 'Hand angular rate vs UAV speed (last 20 s, t in s)',
-        left_unit: '°/s',
-        right_unit: 'm/s',
+        leftUnit: '°/s',
+        rightUnit: 'm/s',
         height: 110,
-        left_min_span: 10,
-        x_label: '',
-        legend_values: false,
+        leftMinSpan: 10,
+        xLabel: '',
+        legendValues: false,
       },
     );
-    window.addEventListener('keydown', this.key_handler);
+    window.addEventListener('keydown', this.keyHandler);
     const s = this.store.state();
     if (s) this.render(s);
   }
 
   unmount(): void {
-    window.removeEventListener('keydown', this.key_handler);
+    window.removeEventListener('keydown', this.keyHandler);
     this.hand?.dispose();
-    this.angle_plot?.destroy();
-    this.rate_plot?.destroy();
+    this.anglePlot?.destroy();
+    this.ratePlot?.destroy();
   }
 
   private q(sel: string): HTMLElement {
@@ -115,43 +115,43 @@ export class LivePage implements Page {
   }
 
   private layout(): HTMLElement {
-    return live_layout({
+    return liveLayout({
       val: (id, cls) => this.val(id, cls),
       gauge: this.gauge.root,
       arrow: this.arrow.root,
       arm: () => this.arm(),
       disarm: () => this.disarm(),
-      takeoff: (alt_text) => this.takeoff(alt_text),
+      takeoff: (altText) => this.takeoff(altText),
       post: (path, what) => this.post(path, what),
     });
   }
 
-  on_frame(state: StateSnapshot | null, now_ms: number, stale: boolean): void {
+  onFrame(state: StateSnapshot | null, nowMs: number, stale: boolean): void {
     const note = this.q('[data-testid=stale-note]');
     if (note && note.hidden === stale) note.hidden = !stale;
     if (state) {
-      this.push_plot(state);
+      this.pushPlot(state);
       this.render(state);
     }
-    this.render_log();
-    if (now_ms - this.last_plot_ms >= PLOT_INTERVAL_MS && this.buf.length > 0) {
-      this.last_plot_ms = now_ms;
-      const t_end = this.buf.last_t();
-      const w = this.buf.window(PLOT_WINDOW_S, t_end);
-      const range: [number, number] = [t_end - PLOT_WINDOW_S, t_end];
-      this.angle_plot?.set_data([w[0], w[1], w[2], w[3], w[4], w[5]], range);
-      this.rate_plot?.set_data([w[0], w[6], w[7], w[8], w[9]], range);
+    this.renderLog();
+    if (nowMs - this.lastPlotMs >= PLOT_INTERVAL_MS && this.buf.length > 0) {
+      this.lastPlotMs = nowMs;
+      const tEnd = this.buf.lastT();
+      const w = this.buf.window(PLOT_WINDOW_S, tEnd);
+      const range: [number, number] = [tEnd - PLOT_WINDOW_S, tEnd];
+      this.anglePlot?.setData([w[0], w[1], w[2], w[3], w[4], w[5]], range);
+      this.ratePlot?.setData([w[0], w[6], w[7], w[8], w[9]], range);
     }
   }
 
-  on_events(events: EventMessage[]): void {
+  onEvents(events: EventMessage[]): void {
     const now = performance.now();
     const autopilot: EventMessage[] = [];
     for (const e of events) {
-      if (e.kind === 'gesture') this.last_gesture = String(e.gesture ?? '?');
+      if (e.kind === 'gesture') this.lastGesture = String(e.gesture ?? '?');
       if (e.kind === 'autopilot') autopilot.push(e);
       if (e.kind === 'uav') {
-        const out = uav_event_outcome(e);
+        const out = uavEventOutcome(e);
         // a refusal the console's answer already showed keeps the answer's words
         if (out && !this.refusals.covers(e, now)) this.tell(out);
       }
@@ -159,10 +159,10 @@ export class LivePage implements Page {
     if (autopilot.length) this.log.add(autopilot);
   }
 
-  private push_plot(s: StateSnapshot): void {
-    if (s.t_ms === this.last_t_ms) return;
-    this.last_t_ms = s.t_ms;
-    const body = ned_to_body_velocity(s.uav?.vel_ned_m_s, s.uav?.yaw_deg);
+  private pushPlot(s: StateSnapshot): void {
+    if (s.t_ms === this.lastTMs) return;
+    this.lastTMs = s.t_ms;
+    const body = nedToBodyVelocity(s.uav?.vel_ned_m_s, s.uav?.yaw_deg);
     const r = s.hand?.rate_deg_s ?? [NaN, NaN, NaN];
     this.buf.push(s.t_ms / 1000, [
       s.hand?.tilt_forward_deg,
@@ -180,7 +180,7 @@ export class LivePage implements Page {
   private set(id: string, text: string, cls?: string): void {
     const e = this.v.get(id);
     if (!e) return;
-    set_text(e, text);
+    setText(e, text);
     if (cls !== undefined) {
       const want = `num ${cls}`.trim();
       if (e.className !== want && !e.classList.contains('big')) e.className = want;
@@ -191,14 +191,14 @@ export class LivePage implements Page {
     const h = s.hand;
     if (h) {
       this.hand?.update(h.q_rel, h.fingers);
-      this.set('tilt-forward', fmt_deg(h.tilt_forward_deg));
-      this.set('tilt-right', fmt_deg(h.tilt_right_deg));
-      this.set('yaw-left', fmt_deg(h.yaw_left_deg));
+      this.set('tilt-forward', fmtDeg(h.tilt_forward_deg));
+      this.set('tilt-right', fmtDeg(h.tilt_right_deg));
+      this.set('yaw-left', fmtDeg(h.yaw_left_deg));
       this.set('abs-angles', `${fmt(h.roll_deg)}° / ${fmt(h.pitch_deg)}° / ${fmt(h.yaw_deg)}°`);
       for (const name of FINGER_NAMES) {
         const f = h.fingers?.[name];
         const bar = this.root.querySelector(`[data-finger=${name}]`);
-        toggle_class(bar, 'absent', !f?.present);
+        toggleClass(bar, 'absent', !f?.present);
         const fill = bar?.querySelector('.fill') as HTMLElement | null;
         const pct = f?.present ? Math.round(Math.max(0, Math.min(1, f.closure ?? 0)) * 100) : 0;
         if (fill && fill.style.width !== `${pct}%`) fill.style.width = `${pct}%`;
@@ -214,7 +214,7 @@ export class LivePage implements Page {
     const g = s.gesture;
     if (g) {
       this.set('gripper', String(g.gripper ?? '–'));
-      const last = g.last?.kind ?? this.last_gesture;
+      const last = g.last?.kind ?? this.lastGesture;
       const t =
         g.last?.t_ms !== undefined && Number.isFinite(g.last.t_ms)
           ? ` (${fmt((s.t_ms - g.last.t_ms) / 1000, 1)} s ago)`
@@ -227,10 +227,10 @@ export class LivePage implements Page {
     const c = s.command;
     if (c) {
       this.arrow.update(c.forward_m_s, c.right_m_s, c.yaw_rate_deg_s);
-      this.set('cmd-forward', fmt_signed(c.forward_m_s, 2, 'm/s'));
-      this.set('cmd-right', fmt_signed(c.right_m_s, 2, 'm/s'));
-      this.set('cmd-down', fmt_signed(c.down_m_s, 2, 'm/s'));
-      this.set('cmd-yaw', fmt_signed(c.yaw_rate_deg_s, 1, '°/s'));
+      this.set('cmd-forward', fmtSigned(c.forward_m_s, 2, 'm/s'));
+      this.set('cmd-right', fmtSigned(c.right_m_s, 2, 'm/s'));
+      this.set('cmd-down', fmtSigned(c.down_m_s, 2, 'm/s'));
+      this.set('cmd-yaw', fmtSigned(c.yaw_rate_deg_s, 1, '°/s'));
       this.set('cmd-alt', fmt(c.altitude_target_m, 1, 'm'));
       this.set('cmd-motion', c.motion_enabled ? 'enabled' : 'hover (zero)');
     }
@@ -244,25 +244,25 @@ export class LivePage implements Page {
       this.set('uav-speed', fmt(u.ground_speed_m_s, 2, 'm/s'));
       this.set('uav-battery', `${fmt(u.battery_v, 2, 'V')}  ${fmt(u.battery_pct, 0, '%')}`);
       this.set('uav-gripper', u.gripper_closed ? 'closed' : 'open');
-      this.render_phase(u);
+      this.renderPhase(u);
     }
-    this.render_preflight(s);
-    this.log.sync_clock(s.t_ms);
+    this.renderPreflight(s);
+    this.log.syncClock(s.t_ms);
     if (Array.isArray(s.autopilot_messages)) this.log.add(s.autopilot_messages);
     const hp = s.haptic;
     if (hp) {
       this.gauge.update(u?.ground_speed_m_s ?? NaN, hp.speed_thresholds_m_s, hp.level ?? 0);
       const vib = (hp.level ?? 0) > 0;
-      toggle_class(this.q('[data-testid=gauge-panel]'), 'vibrating', vib);
+      toggleClass(this.q('[data-testid=gauge-panel]'), 'vibrating', vib);
       const alert = this.q('[data-testid=haptic-alert]');
       if (alert.hidden === vib) alert.hidden = !vib;
       if (vib)
-        set_text(
+        setText(
           alert,
           `GLOVE VIBRATING — level ${hp.level} (${hp.pattern}, ${fmt((hp.intensity ?? 0) * 100, 0)} %)`,
         );
       const top = (hp.speed_thresholds_m_s ?? []).slice(-1)[0];
-      if (top) this.arrow.set_scale(top);
+      if (top) this.arrow.setScale(top);
     }
     const gl = s.glove;
     if (gl) {
@@ -278,15 +278,15 @@ export class LivePage implements Page {
       const rej = Object.entries(gl.rejected ?? {}).filter(([, n]) => n > 0);
       const total = rej.reduce((a, [, n]) => a + n, 0);
       this.set('glove-rejected', total ? `${total} (${rej.map(([k, n]) => `${k} ${n}`).join(', ')})` : '0');
-      const rej_el = this.v.get('glove-rejected');
-      if (rej_el && rej_el.title !== rej_el.textContent) rej_el.title = rej_el.textContent ?? ''; // the cell cuts it short
+      const rejEl = this.v.get('glove-rejected');
+      if (rejEl && rejEl.title !== rejEl.textContent) rejEl.title = rejEl.textContent ?? ''; // the cell cuts it short
     }
   }
 
-  private render_phase(u: StateSnapshot['uav']): void {
-    const p = phase_line(u);
+  private renderPhase(u: StateSnapshot['uav']): void {
+    const p = phaseLine(u);
     this.set('phase', p.phase, p.cls);
-    set_text(this.q('[data-testid=takeoff-detail]'), p.detail ? ` · ${p.detail}` : '');
+    setText(this.q('[data-testid=takeoff-detail]'), p.detail ? ` · ${p.detail}` : '');
     const bar = this.q('.phase-bar');
     const show = p.progress !== null;
     if (bar.hidden === show) bar.hidden = !show;
@@ -294,16 +294,16 @@ export class LivePage implements Page {
     if (show && bar.style.width !== width) bar.style.width = width;
   }
 
-  private render_preflight(s: StateSnapshot): void {
-    const p = preflight_summary(s.preflight);
+  private renderPreflight(s: StateSnapshot): void {
+    const p = preflightSummary(s.preflight);
     const chip = this.q('[data-testid=preflight-go]');
-    set_text(chip, p.headline);
-    for (const c of ['go', 'nogo']) toggle_class(chip, c, p.known && (c === 'go') === p.go);
-    chip.title = p.first_failing ? `first failing: ${item_text(p.first_failing)}` : '';
+    setText(chip, p.headline);
+    for (const c of ['go', 'nogo']) toggleClass(chip, c, p.known && (c === 'go') === p.go);
+    chip.title = p.firstFailing ? `first failing: ${itemText(p.firstFailing)}` : '';
     const list = this.q('[data-testid=preflight-items]');
     const ids = p.items.map((i) => i.id).join(',');
-    if (p.known && ids !== this.checklist_ids) {
-      this.checklist_ids = ids;
+    if (p.known && ids !== this.checklistIds) {
+      this.checklistIds = ids;
       list.replaceChildren(
         ...p.items.map((i) =>
           el(
@@ -324,13 +324,13 @@ export class LivePage implements Page {
         li.dataset.state = i.state;
         li.className = look.cls;
       }
-      set_text(li.children[0], look.icon);
-      set_text(li.children[1], i.label);
-      set_text(li.children[2], i.detail || look.text);
-      const tip = `${look.text}: ${item_text(i)}`;
+      setText(li.children[0], look.icon);
+      setText(li.children[1], i.label);
+      setText(li.children[2], i.detail || look.text);
+      const tip = `${look.text}: ${itemText(i)}`;
       if (li.title !== tip) li.title = tip;
     });
-    const gate = takeoff_gate(s);
+    const gate = takeoffGate(s);
     const btn = this.q('[data-testid=btn-takeoff]') as HTMLButtonElement;
     const disabled = !gate.enabled || this.pending.has('takeoff');
     if (btn.disabled !== disabled) btn.disabled = disabled;
@@ -341,9 +341,9 @@ export class LivePage implements Page {
   }
 
   /** The log, newest first; redrawn only when it changed. */
-  private render_log(): void {
-    if (this.log.version === this.log_drawn) return;
-    this.log_drawn = this.log.version;
+  private renderLog(): void {
+    if (this.log.version === this.logDrawn) return;
+    this.logDrawn = this.log.version;
     const box = this.q('[data-testid=autopilot-log]');
     const items = this.log.items();
     if (!items.length) {
@@ -353,13 +353,13 @@ export class LivePage implements Page {
     const lines = [];
     for (let i = items.length - 1; i >= 0; i--) {
       const m = items[i];
-      const cls = severity_class(m.severity);
+      const cls = severityClass(m.severity);
       lines.push(
         el(
           'div',
           { class: `aplog-line ${cls}`.trim(), 'data-severity': m.severity, title: m.severity_name ?? '' },
-          el('span', { class: 't' }, fmt_clock_ms(m.t_ms)),
-          el('span', { class: 'sev' }, severity_label(m)),
+          el('span', { class: 't' }, fmtClockMs(m.t_ms)),
+          el('span', { class: 'sev' }, severityLabel(m)),
           el('span', { class: 'text' }, m.text),
         ),
       );
@@ -371,19 +371,19 @@ export class LivePage implements Page {
    * toast also when the answer comes after the operator went to another page). */
   private tell(out: ActionOutcome): void {
     toast(out.text, out.error);
-    this.action_line(out.text, out.error ? 'bad' : '');
+    this.actionLine(out.text, out.error ? 'bad' : '');
   }
 
-  private action_line(text: string, cls: string): void {
+  private actionLine(text: string, cls: string): void {
     const line = this.root.querySelector('[data-testid=action-result]') as HTMLElement | null;
     if (!line) return;
-    set_text(line, text);
+    setText(line, text);
     line.title = text; // one line on the page: the whole answer on hover (and in the toast)
     line.className = `action-result ${cls}`.trim();
   }
 
-  private on_key(ev: KeyboardEvent): void {
-    if (ev.ctrlKey || ev.altKey || ev.metaKey || typing_or_modal(ev.target)) return;
+  private onKey(ev: KeyboardEvent): void {
+    if (ev.ctrlKey || ev.altKey || ev.metaKey || typingOrModal(ev.target)) return;
     if (ev.code === 'Space' || ev.key === ' ') {
       ev.preventDefault();
       void this.post('/api/uav/hold', 'Hold');
@@ -396,23 +396,23 @@ export class LivePage implements Page {
   /** POSTs an action. A console that waits for the vehicle answers 200 accepted or 409/422 with
    * the refusal (up to ~12 s later); an older one 202 at once, its answer follows as an event. */
   private async post(path: string, what: string, body?: unknown): Promise<void> {
-    const key = action_key(path);
+    const key = actionKey(path);
     this.pending.add(key);
-    this.action_line(`${what}: waiting for the answer…`, 'muted');
+    this.actionLine(`${what}: waiting for the answer…`, 'muted');
     try {
       const answer = await api('POST', path, body ?? {});
-      this.tell(answer_outcome(what, answer));
+      this.tell(answerOutcome(what, answer));
     } catch (e) {
       const err = e instanceof ApiError ? e : new ApiError(0, 'error', String(e));
       if (err.status === 409 || err.status === 422) this.refusals.note(key, performance.now());
-      this.tell(error_outcome(what, err));
+      this.tell(errorOutcome(what, err));
     } finally {
       this.pending.delete(key);
     }
   }
 
   private async arm(): Promise<void> {
-    if (await confirm_dialog('Arm the UAV?', 'The motors will start. Keep clear of the propellers.', 'Arm'))
+    if (await confirmDialog('Arm the UAV?', 'The motors will start. Keep clear of the propellers.', 'Arm'))
       await this.post('/api/uav/arm', 'Arm');
   }
 
@@ -421,22 +421,22 @@ export class LivePage implements Page {
     const body = airborne
       ? 'The UAV reports it is IN THE AIR: disarming stops the motors and it will fall.'
       : 'The motors will stop.';
-    if (await confirm_dialog('Disarm the UAV?', body, 'Disarm')) await this.post('/api/uav/disarm', 'Disarm');
+    if (await confirmDialog('Disarm the UAV?', body, 'Disarm')) await this.post('/api/uav/disarm', 'Disarm');
   }
 
-  private async takeoff(alt_text: string): Promise<void> {
-    const gate = takeoff_gate(this.store.state());
+  private async takeoff(altText: string): Promise<void> {
+    const gate = takeoffGate(this.store.state());
     if (!gate.enabled) {
       toast(`Takeoff: ${gate.reason}`, true);
       return;
     }
-    const alt_m = Number(alt_text);
-    if (!Number.isFinite(alt_m) || alt_m <= 0) {
+    const altM = Number(altText);
+    if (!Number.isFinite(altM) || altM <= 0) {
       toast('Takeoff: enter an altitude in metres', true);
       return;
     }
-    if (await confirm_dialog('Take off?', `The UAV will climb to ${alt_m} m.`, `Take off to ${alt_m} m`)) {
-      await this.post('/api/uav/takeoff', 'Takeoff', { alt_m });
+    if (await confirmDialog('Take off?', `The UAV will climb to ${altM} m.`, `Take off to ${altM} m`)) {
+      await this.post('/api/uav/takeoff', 'Takeoff', { alt_m: altM });
     }
   }
 }

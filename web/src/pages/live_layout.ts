@@ -12,11 +12,11 @@ export interface LiveLayoutParts {
   arrow: SVGSVGElement;
   arm: () => void;
   disarm: () => void;
-  takeoff: (alt_text: string) => void;
+  takeoff: (altText: string) => void;
   post: (path: string, what: string) => void;
 }
 
-export function live_layout(parts: LiveLayoutParts): HTMLElement {
+export function liveLayout(parts: LiveLayoutParts): HTMLElement {
   const val = parts.val;
   const row = (label: string, id: string) => el('tr', {}, el('td', {}, label), el('td', {}, val(id)));
   const angle = (label: string, id: string) =>
@@ -58,9 +58,9 @@ export function live_layout(parts: LiveLayoutParts): HTMLElement {
       el('div', { class: 'muted aplog-empty' }, 'no message from the autopilot'),
     ),
   );
-  const left_col = el('div', { class: 'live-left' }, left, log);
+  const leftCol = el('div', { class: 'live-left' }, left, log);
 
-  const gauge_panel = el(
+  const gaugePanel = el(
     'section',
     { class: 'panel gauge-panel wide', 'data-testid': 'gauge-panel' },
     el('div', { class: 'haptic-alert', 'data-testid': 'haptic-alert', hidden: true }),
@@ -102,7 +102,7 @@ export function live_layout(parts: LiveLayoutParts): HTMLElement {
       row('hand still', 'quasi-static'),
     ),
   );
-  const mid = el('div', { class: 'mid' }, gauge_panel, command, gesture);
+  const mid = el('div', { class: 'mid' }, gaugePanel, command, gesture);
 
   const alt = el('input', {
     type: 'number',
@@ -199,7 +199,7 @@ export function live_layout(parts: LiveLayoutParts): HTMLElement {
       { class: 'stale-note', 'data-testid': 'stale-note', hidden: true },
       'Data stale: the values below are not live.',
     ),
-    el('div', { class: 'live', 'data-testid': 'live' }, left_col, mid, right),
+    el('div', { class: 'live', 'data-testid': 'live' }, leftCol, mid, right),
     el(
       'div',
       { class: 'plots' },

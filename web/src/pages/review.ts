@@ -1,24 +1,24 @@
 // Session review: synchronised plots on one time axis (glove angular rate and hand angles against
 // UAV velocity, gesture/haptic events marked), top-down and 3D trajectory replay with a time
 // slider and play/pause, CSV export, notes and delete.
-import { api, ApiError, with_token } from '../api';
-import { confirm_dialog, el, toast } from '../dom';
-import { fmt, fmt_datetime, fmt_duration } from '../format';
+import { api, ApiError, withToken } from '../api';
+import { confirmDialog, el, toast } from '../dom';
+import { fmt, fmtDatetime, fmtDuration } from '../format';
 import type { Page } from '../page';
 import {
   available,
   PLOT_MAX_POINTS,
   PLOT_SERIES,
-  review_columns,
-  series_url,
-  track_from,
+  reviewColumns,
+  seriesUrl,
+  trackFrom,
   TRACK_MAX_POINTS,
   TRACK_SERIES,
   type Column,
   type ReviewColumns,
   type Track,
 } from '../review_data';
-import { event_marks, index_at } from '../series';
+import { eventMarks, indexAt } from '../series';
 import type { SeriesResponse, SessionDetail } from '../types';
 import { TimePlot } from '../widgets/plot';
 import { TopDownView, Trajectory3D } from '../widgets/trajectory';
@@ -30,10 +30,10 @@ export class ReviewPage implements Page {
   private top: TopDownView | null = null;
   private view3d: Trajectory3D | null = null;
   private track: Track = { t_s: [], n: [], e: [], d: [] };
-  private t_s = 0;
-  private duration_s = 0;
+  private tS = 0;
+  private durationS = 0;
   private playing = false;
-  private last_frame_ms = 0;
+  private lastFrameMs = 0;
   private speed = 1;
   private alive = true;
 
@@ -58,13 +58,13 @@ export class ReviewPage implements Page {
       s = await api<SessionDetail>('GET', `/api/sessions/${this.id}`);
       // ask only for the series the session has (an unknown name is a 400)
       const none: SeriesResponse = { t_s: [], series: {} };
-      const fetch_series = (wanted: readonly string[], n: number) => {
-        const url = series_url(this.id, available(wanted, s.series_names), n);
+      const fetchSeries = (wanted: readonly string[], n: number) => {
+        const url = seriesUrl(this.id, available(wanted, s.series_names), n);
         return url ? api<SeriesResponse>('GET', url) : Promise.resolve(none);
       };
       [plot, trk] = await Promise.all([
-        fetch_series(PLOT_SERIES, PLOT_MAX_POINTS),
-        fetch_series(TRACK_SERIES, TRACK_MAX_POINTS),
+        fetchSeries(PLOT_SERIES, PLOT_MAX_POINTS),
+        fetchSeries(TRACK_SERIES, TRACK_MAX_POINTS),
       ]);
     } catch (e) {
       if (this.alive)
@@ -76,9 +76,9 @@ export class ReviewPage implements Page {
       return;
     }
     if (!this.alive) return;
-    this.track = track_from(trk);
-    this.duration_s = Math.max(s.duration_s ?? 0, this.track.t_s[this.track.t_s.length - 1] ?? 0);
-    this.build(s, review_columns(plot));
+    this.track = trackFrom(trk);
+    this.durationS = Math.max(s.duration_s ?? 0, this.track.t_s[this.track.t_s.length - 1] ?? 0);
+    this.build(s, reviewColumns(plot));
   }
 
   private build(s: SessionDetail, d: ReviewColumns): void {
@@ -91,7 +91,7 @@ export class ReviewPage implements Page {
     const slider = el('input', {
       type: 'range',
       min: 0,
-      max: this.duration_s,
+      max: this.durationS,
       step: 0.05,
       value: 0,
       'data-testid': 'replay-slider',
@@ -99,7 +99,7 @@ export class ReviewPage implements Page {
     slider.addEventListener('input', () => this.seek(Number(slider.value)));
     const play = el(
       'button',
-      { 'data-testid': 'replay-play', onclick: () => this.toggle_play() },
+      { 'data-testid': 'replay-play', onclick: () => this.togglePlay() },
       'Play',
     ) as HTMLButtonElement;
     const speed = el(
@@ -113,8 +113,8 @@ export class ReviewPage implements Page {
       { class: 'cells', 'data-testid': 'summary' },
       ...(
         [
-          ['started', fmt_datetime(s.started_ms)],
-          ['duration', fmt_duration(s.duration_s)],
+          ['started', fmtDatetime(s.started_ms)],
+          ['duration', fmtDuration(s.duration_s)],
           ['glove', s.glove_id],
           ['UAV link', s.uav_link],
           ['distance', fmt(s.distance_m, 1, 'm')],
@@ -128,8 +128,8 @@ export class ReviewPage implements Page {
         el('div', { class: 'cell' }, el('span', {}, k), el('span', { class: 'num' }, v ?? '–')),
       ),
     );
-    const plots_host = el('div', { style: 'display:grid;gap:8px;align-content:start' });
-    const view3d_host = el('div', { class: 'traj3d', 'data-testid': 'traj3d' });
+    const plotsHost = el('div', { style: 'display:grid;gap:8px;align-content:start' });
+    const view3dHost = el('div', { class: 'traj3d', 'data-testid': 'traj3d' });
     this.root.replaceChildren(
       el(
         'div',
@@ -139,7 +139,7 @@ export class ReviewPage implements Page {
         el(
           'a',
           {
-            href: with_token(`/api/sessions/${s.id}/export.csv`),
+            href: withToken(`/api/sessions/${s.id}/export.csv`),
             download: `session-${s.id}.csv`,
             'data-testid': 'export-csv',
           },
@@ -165,7 +165,7 @@ export class ReviewPage implements Page {
         el(
           'div',
           { style: 'display:grid;gap:8px;align-content:start' },
-          plots_host,
+          plotsHost,
           el('section', { class: 'panel' }, el('h3', {}, 'Summary'), summary),
         ),
         el(
@@ -177,7 +177,7 @@ export class ReviewPage implements Page {
             el('h3', {}, `Top-down (north up)${s.world?.name ? ` · world ${s.world.name}` : ''}`),
             el('div', { class: 'topdown-host' }),
           ),
-          el('section', { class: 'panel' }, el('h3', {}, '3D replay (drag to orbit)'), view3d_host),
+          el('section', { class: 'panel' }, el('h3', {}, '3D replay (drag to orbit)'), view3dHost),
           el(
             'section',
             { class: 'panel' },
@@ -185,14 +185,14 @@ export class ReviewPage implements Page {
             notes,
             el(
               'button',
-              { 'data-testid': 'save-notes', onclick: () => this.save_notes(notes.value) },
+              { 'data-testid': 'save-notes', onclick: () => this.saveNotes(notes.value) },
               'Save notes',
             ),
           ),
         ),
       ),
     );
-    const marks = event_marks(s.events);
+    const marks = eventMarks(s.events);
     const mk = (
       title: string,
       left: string,
@@ -202,7 +202,7 @@ export class ReviewPage implements Page {
       scales: ('left' | 'right')[],
     ) => {
       const host = el('div', { class: 'panel', 'data-testid': 'review-plot' });
-      plots_host.append(host);
+      plotsHost.append(host);
       const p = new TimePlot(
         host,
         labels.map((label, k) => ({
@@ -211,10 +211,10 @@ export class ReviewPage implements Page {
           scale: scales[k],
           dash: scales[k] === 'right' ? [8, 4] : undefined,
         })),
-        { title, left_unit: left, right_unit: 'm/s', height: 200, sync_key: `session-${s.id}` },
+        { title, leftUnit: left, rightUnit: 'm/s', height: 200, syncKey: `session-${s.id}` },
       );
       p.marks = marks;
-      p.set_data([d.t, ...cols]);
+      p.setData([d.t, ...cols]);
       this.plots.push(p);
     };
     const blue = '#0b4f9c',
@@ -248,45 +248,45 @@ export class ReviewPage implements Page {
     );
     this.top = new TopDownView(this.track, s.world);
     this.root.querySelector('.topdown-host')?.append(this.top.canvas);
-    this.view3d = new Trajectory3D(view3d_host, this.track, s.world);
+    this.view3d = new Trajectory3D(view3dHost, this.track, s.world);
     this.seek(0);
     requestAnimationFrame((t) => this.tick(t));
   }
 
-  private seek(t_s: number): void {
-    this.t_s = Math.max(0, Math.min(this.duration_s, t_s));
-    const i = index_at(this.track.t_s, this.t_s);
+  private seek(tS: number): void {
+    this.tS = Math.max(0, Math.min(this.durationS, tS));
+    const i = indexAt(this.track.t_s, this.tS);
     this.top?.draw(i);
-    this.view3d?.set_index(i);
+    this.view3d?.setIndex(i);
     for (const p of this.plots) {
-      p.cursor_t = this.t_s;
+      p.cursorT = this.tS;
       p.redraw();
     }
     const slider = this.root.querySelector('[data-testid=replay-slider]') as HTMLInputElement | null;
-    if (slider && Number(slider.value) !== this.t_s) slider.value = String(this.t_s);
+    if (slider && Number(slider.value) !== this.tS) slider.value = String(this.tS);
     const label = this.root.querySelector('[data-testid=replay-time]');
-    if (label) label.textContent = `${this.t_s.toFixed(1)} s / ${this.duration_s.toFixed(1)} s`;
+    if (label) label.textContent = `${this.tS.toFixed(1)} s / ${this.durationS.toFixed(1)} s`;
   }
 
-  private toggle_play(): void {
+  private togglePlay(): void {
     this.playing = !this.playing;
-    if (this.playing && this.t_s >= this.duration_s) this.seek(0);
+    if (this.playing && this.tS >= this.durationS) this.seek(0);
     const b = this.root.querySelector('[data-testid=replay-play]');
     if (b) b.textContent = this.playing ? 'Pause' : 'Play';
   }
 
   private tick(now: number): void {
     if (!this.alive) return;
-    const dt = this.last_frame_ms ? (now - this.last_frame_ms) / 1000 : 0;
-    this.last_frame_ms = now;
+    const dt = this.lastFrameMs ? (now - this.lastFrameMs) / 1000 : 0;
+    this.lastFrameMs = now;
     if (this.playing) {
-      this.seek(this.t_s + dt * this.speed);
-      if (this.t_s >= this.duration_s) this.toggle_play();
+      this.seek(this.tS + dt * this.speed);
+      if (this.tS >= this.durationS) this.togglePlay();
     }
     requestAnimationFrame((t) => this.tick(t));
   }
 
-  private async save_notes(notes: string): Promise<void> {
+  private async saveNotes(notes: string): Promise<void> {
     try {
       await api('PUT', `/api/sessions/${this.id}`, { notes });
       toast('Notes saved');
@@ -297,7 +297,7 @@ export class ReviewPage implements Page {
 
   private async remove(): Promise<void> {
     if (
-      !(await confirm_dialog(
+      !(await confirmDialog(
         `Delete session ${this.id}?`,
         'Its recording is removed from the database for good.',
         'Delete',

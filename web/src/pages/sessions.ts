@@ -1,18 +1,18 @@
 // Session history: summaries with sorting and filtering; a row opens the review page.
 import { api } from '../api';
 import { el } from '../dom';
-import { fmt, fmt_datetime, fmt_duration } from '../format';
+import { fmt, fmtDatetime, fmtDuration } from '../format';
 import type { Page } from '../page';
-import { filter_sessions, sort_sessions, type ListFilter, type SortKey } from '../sessions_model';
+import { filterSessions, sortSessions, type ListFilter, type SortKey } from '../sessions_model';
 import type { SessionSummary } from '../types';
 
 const COLUMNS: { key: SortKey; label: string; cell: (s: SessionSummary) => string }[] = [
   { key: 'id', label: '#', cell: (s) => String(s.id) },
-  { key: 'started_ms', label: 'started', cell: (s) => fmt_datetime(s.started_ms) },
+  { key: 'started_ms', label: 'started', cell: (s) => fmtDatetime(s.started_ms) },
   {
     key: 'duration_s',
     label: 'duration',
-    cell: (s) => (s.live ? `${fmt_duration(s.duration_s)} (live)` : fmt_duration(s.duration_s)),
+    cell: (s) => (s.live ? `${fmtDuration(s.duration_s)} (live)` : fmtDuration(s.duration_s)),
   },
   { key: 'glove_id', label: 'glove', cell: (s) => s.glove_id ?? '–' },
   { key: 'uav_link', label: 'UAV link', cell: (s) => s.uav_link ?? '–' },
@@ -28,9 +28,9 @@ const COLUMNS: { key: SortKey; label: string; cell: (s: SessionSummary) => strin
 export class SessionsPage implements Page {
   private root!: HTMLElement;
   private all: SessionSummary[] = [];
-  private sort_key: SortKey = 'started_ms';
+  private sortKey: SortKey = 'started_ms';
   private ascending = false;
-  private filter: ListFilter = { text: '', only_warnings: false, hide_interrupted: false };
+  private filter: ListFilter = { text: '', onlyWarnings: false, hideInterrupted: false };
 
   mount(root: HTMLElement): void {
     this.root = root;
@@ -46,12 +46,12 @@ export class SessionsPage implements Page {
     });
     const warn = el('input', { type: 'checkbox', 'data-testid': 'only-warnings' }) as HTMLInputElement;
     warn.addEventListener('change', () => {
-      this.filter.only_warnings = warn.checked;
+      this.filter.onlyWarnings = warn.checked;
       this.render();
     });
     const intr = el('input', { type: 'checkbox', 'data-testid': 'hide-interrupted' }) as HTMLInputElement;
     intr.addEventListener('change', () => {
-      this.filter.hide_interrupted = intr.checked;
+      this.filter.hideInterrupted = intr.checked;
       this.render();
     });
     root.append(
@@ -85,7 +85,7 @@ export class SessionsPage implements Page {
   }
 
   private render(): void {
-    const rows = sort_sessions(filter_sessions(this.all, this.filter), this.sort_key, this.ascending);
+    const rows = sortSessions(filterSessions(this.all, this.filter), this.sortKey, this.ascending);
     const head = el(
       'tr',
       {},
@@ -95,15 +95,15 @@ export class SessionsPage implements Page {
           {
             'data-sort': c.key,
             onclick: () => {
-              if (this.sort_key === c.key) this.ascending = !this.ascending;
+              if (this.sortKey === c.key) this.ascending = !this.ascending;
               else {
-                this.sort_key = c.key;
+                this.sortKey = c.key;
                 this.ascending = true;
               }
               this.render();
             },
           },
-          c.label + (this.sort_key === c.key ? (this.ascending ? ' ▲' : ' ▼') : ''),
+          c.label + (this.sortKey === c.key ? (this.ascending ? ' ▲' : ' ▼') : ''),
         ),
       ),
     );

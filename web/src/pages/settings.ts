@@ -2,15 +2,15 @@
 // validation message is shown beside the field it names.
 import { api, ApiError } from '../api';
 import {
-  field_for_error,
-  field_text,
-  flatten_config,
-  parse_field,
-  set_path,
+  fieldForError,
+  fieldText,
+  flattenConfig,
+  parseField,
+  setPath,
   type ConfigField,
 } from '../config_form';
 import { el, toast } from '../dom';
-import { label_from_name, unit_from_name } from '../format';
+import { labelFromName, unitFromName } from '../format';
 import type { Page } from '../page';
 
 export class SettingsPage implements Page {
@@ -46,7 +46,7 @@ export class SettingsPage implements Page {
   }
 
   private render(): void {
-    this.fields = flatten_config(this.config);
+    this.fields = flattenConfig(this.config);
     this.inputs.clear();
     const sections = new Map<string, HTMLElement>();
     const form = el('form', { 'data-testid': 'settings-form' });
@@ -87,9 +87,9 @@ export class SettingsPage implements Page {
         type: f.kind === 'boolean' ? 'checkbox' : 'text',
       }) as HTMLInputElement;
       if (f.kind === 'boolean') input.checked = Boolean(f.value);
-      else input.value = field_text(f);
+      else input.value = fieldText(f);
       this.inputs.set(f.path, input);
-      const unit = unit_from_name(f.name);
+      const unit = unitFromName(f.name);
       sections
         .get(sec)!
         .append(
@@ -99,7 +99,7 @@ export class SettingsPage implements Page {
             el(
               'label',
               { for: f.path },
-              label_from_name(f.name),
+              labelFromName(f.name),
               unit ? el('span', { class: 'muted' }, ` (${unit})`) : null,
             ),
             input,
@@ -110,14 +110,14 @@ export class SettingsPage implements Page {
     this.host().replaceChildren(form);
   }
 
-  private clear_errors(): void {
+  private clearErrors(): void {
     this.root.querySelectorAll('[data-error-for]').forEach((e) => (e.textContent = ''));
     this.inputs.forEach((i) => i.classList.remove('invalid'));
     const top = this.root.querySelector('[data-testid=form-error]');
     if (top) top.textContent = '';
   }
 
-  private show_error(path: string | null, message: string): void {
+  private showError(path: string | null, message: string): void {
     if (path && this.inputs.has(path)) {
       this.inputs.get(path)!.classList.add('invalid');
       const span = this.root.querySelector(`[data-error-for="${CSS.escape(path)}"]`);
@@ -130,16 +130,16 @@ export class SettingsPage implements Page {
   }
 
   private async save(): Promise<void> {
-    this.clear_errors();
+    this.clearErrors();
     let next = this.config;
     for (const f of this.fields) {
       const input = this.inputs.get(f.path)!;
-      const r = parse_field(f.kind, f.kind === 'boolean' ? input.checked : input.value);
+      const r = parseField(f.kind, f.kind === 'boolean' ? input.checked : input.value);
       if (!r.ok) {
-        this.show_error(f.path, r.message ?? 'invalid');
+        this.showError(f.path, r.message ?? 'invalid');
         return;
       }
-      next = set_path(next, f.path, r.value);
+      next = setPath(next, f.path, r.value);
     }
     try {
       const saved = await api('PUT', '/api/config', next);
@@ -148,13 +148,13 @@ export class SettingsPage implements Page {
       toast('Settings saved');
     } catch (e) {
       if (e instanceof ApiError) {
-        const path = field_for_error(
+        const path = fieldForError(
           e.field,
           this.fields.map((f) => f.path),
         );
-        this.show_error(path, e.field && !path ? `${e.field}: ${e.message}` : e.message);
+        this.showError(path, e.field && !path ? `${e.field}: ${e.message}` : e.message);
       } else {
-        this.show_error(null, String(e));
+        this.showError(null, String(e));
       }
     }
   }

@@ -13,10 +13,10 @@ function svg<K extends keyof SVGElementTagNameMap>(
 }
 
 /** Arrow tip in widget px (origin at the centre, y down) for a body-frame velocity. */
-export function arrow_tip(forward_m_s: number, right_m_s: number, full_scale_m_s: number): [number, number] {
-  const f = Number.isFinite(forward_m_s) ? forward_m_s : 0;
-  const r = Number.isFinite(right_m_s) ? right_m_s : 0;
-  const s = full_scale_m_s > 0 ? R / full_scale_m_s : 0;
+export function arrowTip(forwardMps: number, rightMps: number, fullScaleMps: number): [number, number] {
+  const f = Number.isFinite(forwardMps) ? forwardMps : 0;
+  const r = Number.isFinite(rightMps) ? rightMps : 0;
+  const s = fullScaleMps > 0 ? R / fullScaleMps : 0;
   let x = r * s;
   let y = -f * s;
   const len = Math.hypot(x, y);
@@ -42,8 +42,8 @@ export class CommandArrow {
   private yaw = svg('path', { d: '', fill: 'none', stroke: '#6a1b9a', 'stroke-width': 6 });
 
   constructor(
-    private full_scale_m_s = 3,
-    private full_yaw_deg_s = 60,
+    private fullScaleMps = 3,
+    private fullYawDps = 60,
   ) {
     this.root = svg('svg', {
       viewBox: '-95 -95 190 190',
@@ -73,18 +73,18 @@ export class CommandArrow {
     this.root.append(fwd);
   }
 
-  set_scale(full_scale_m_s: number): void {
-    if (full_scale_m_s > 0) this.full_scale_m_s = full_scale_m_s;
+  setScale(fullScaleMps: number): void {
+    if (fullScaleMps > 0) this.fullScaleMps = fullScaleMps;
   }
 
-  update(forward_m_s: number, right_m_s: number, yaw_rate_deg_s: number): void {
-    const [x, y] = arrow_tip(forward_m_s, right_m_s, this.full_scale_m_s);
+  update(forwardMps: number, rightMps: number, yawRateDps: number): void {
+    const [x, y] = arrowTip(forwardMps, rightMps, this.fullScaleMps);
     this.shaft.setAttribute('x2', x.toFixed(1));
     this.shaft.setAttribute('y2', y.toFixed(1));
     this.head.setAttribute('cx', x.toFixed(1));
     this.head.setAttribute('cy', y.toFixed(1));
-    const yr = Number.isFinite(yaw_rate_deg_s) ? yaw_rate_deg_s : 0;
-    const frac = Math.max(-1, Math.min(1, yr / this.full_yaw_deg_s));
+    const yr = Number.isFinite(yawRateDps) ? yawRateDps : 0;
+    const frac = Math.max(-1, Math.min(1, yr / this.fullYawDps));
     if (Math.abs(frac) < 0.01) {
       this.yaw.setAttribute('d', '');
       return;

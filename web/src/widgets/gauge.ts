@@ -1,6 +1,6 @@
 // The speed gauge (SVG): zones between the haptic thresholds, threshold ticks, the ground speed
 // needle, and the glove's current haptic level.
-import { gauge_model } from '../gauge_model';
+import { gaugeModel } from '../gauge_model';
 
 const NS = 'http://www.w3.org/2000/svg';
 const ZONE_COLORS = ['#c8e6c9', '#fff59d', '#ffcc80', '#ef9a9a', '#e57373'];
@@ -22,7 +22,7 @@ function svg<K extends keyof SVGElementTagNameMap>(
 
 export class SpeedGauge {
   readonly root: SVGSVGElement;
-  private scale_key = '';
+  private scaleKey = '';
   private scale = svg('g', {});
   private needle = svg('g', {});
   private label = svg('text', {
@@ -47,26 +47,26 @@ export class SpeedGauge {
     this.root.append(this.scale, this.needle, this.label);
   }
 
-  update(speed_m_s: number, thresholds: number[] | undefined, level: number): void {
-    const m = gauge_model(speed_m_s, thresholds);
+  update(speedMps: number, thresholds: number[] | undefined, level: number): void {
+    const m = gaugeModel(speedMps, thresholds);
     const key = `${m.max_m_s}|${m.ticks.map((t) => t.value).join(',')}`;
-    if (key !== this.scale_key) {
-      this.scale_key = key;
-      this.draw_scale(m.max_m_s, m.ticks);
+    if (key !== this.scaleKey) {
+      this.scaleKey = key;
+      this.drawScale(m.max_m_s, m.ticks);
     }
     const x = X0 + (X1 - X0) * m.needle_frac;
     this.needle.setAttribute('transform', `translate(${x.toFixed(1)},${BAR_Y - 4})`);
-    const txt = `${Number.isFinite(speed_m_s) ? speed_m_s.toFixed(2) : '–'} m/s   ·   haptic level ${level}/${m.ticks.length}`;
+    const txt = `${Number.isFinite(speedMps) ? speedMps.toFixed(2) : '–'} m/s   ·   haptic level ${level}/${m.ticks.length}`;
     if (this.label.textContent !== txt) this.label.textContent = txt;
     // the label beside the needle, on the side with room, never under it
-    const right_of_needle = x < W / 2;
-    const lx = (right_of_needle ? x + 16 : x - 16).toFixed(0);
+    const rightOfNeedle = x < W / 2;
+    const lx = (rightOfNeedle ? x + 16 : x - 16).toFixed(0);
     if (this.label.getAttribute('x') !== lx) this.label.setAttribute('x', lx);
-    const anchor = right_of_needle ? 'start' : 'end';
+    const anchor = rightOfNeedle ? 'start' : 'end';
     if (this.label.getAttribute('text-anchor') !== anchor) this.label.setAttribute('text-anchor', anchor);
   }
 
-  private draw_scale(max: number, ticks: { value: number; frac: number; level: number }[]): void {
+  private drawScale(max: number, ticks: { value: number; frac: number; level: number }[]): void {
     this.scale.replaceChildren();
     const bounds = [0, ...ticks.map((t) => t.frac), 1];
     for (let i = 0; i + 1 < bounds.length; i++) {

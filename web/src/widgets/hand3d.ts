@@ -1,9 +1,9 @@
 // A 3D hand in three.js: a palm box and finger segments bending with flex, oriented by hand.q_rel
 // (frame conversion in frames.ts: fingertips along -z, thumb on -x, back of the hand +y).
 import * as THREE from 'three';
-import { flu_quat_to_three } from '../frames';
+import { fluQuatToThree } from '../frames';
 import type { FingerSnapshot, QuatArr } from '../types';
-import { webgl_available } from './webgl';
+import { webglAvailable } from './webgl';
 
 const FINGERS: { name: string; x: number; len: number; base_z: number }[] = [
   { name: 'index', x: -0.27, len: 0.38, base_z: -0.5 },
@@ -31,7 +31,7 @@ export class Hand3D {
   readonly ok: boolean;
 
   constructor(private container: HTMLElement) {
-    this.ok = webgl_available();
+    this.ok = webglAvailable();
     if (!this.ok) {
       container.textContent = '3D view unavailable (no WebGL in this browser)';
       return;
@@ -50,12 +50,12 @@ export class Hand3D {
     // camera behind and above the wrist, looking toward the fingertips (-z)
     this.camera.position.set(0.9, 1.1, 1.9);
     this.camera.lookAt(0, 0, -0.2);
-    this.build_hand();
+    this.buildHand();
     this.scene.add(this.hand);
     this.resize();
   }
 
-  private build_hand(): void {
+  private buildHand(): void {
     const skin = new THREE.MeshLambertMaterial({ color: 0xd9a066 });
     const back = new THREE.MeshLambertMaterial({ color: 0x0b4f9c });
     const palm = new THREE.Mesh(new THREE.BoxGeometry(0.78, 0.16, 1.0), [skin, skin, back, skin, skin, skin]);
@@ -68,16 +68,16 @@ export class Hand3D {
     mark.rotation.x = -Math.PI / 2;
     mark.position.set(0, 0.09, -0.15);
     this.hand.add(mark);
-    for (const f of FINGERS) this.fingers.set(f.name, this.build_finger(f.x, f.base_z, f.len, 0.075));
+    for (const f of FINGERS) this.fingers.set(f.name, this.buildFinger(f.x, f.base_z, f.len, 0.075));
     // thumb: on the -x side, pointing forward-left
-    const thumb_root = new THREE.Group();
-    thumb_root.position.set(-0.42, -0.02, -0.05);
-    thumb_root.rotation.y = 0.7;
-    this.hand.add(thumb_root);
-    this.fingers.set('thumb', this.build_finger(0, 0, 0.36, 0.085, thumb_root));
+    const thumbRoot = new THREE.Group();
+    thumbRoot.position.set(-0.42, -0.02, -0.05);
+    thumbRoot.rotation.y = 0.7;
+    this.hand.add(thumbRoot);
+    this.fingers.set('thumb', this.buildFinger(0, 0, 0.36, 0.085, thumbRoot));
   }
 
-  private build_finger(
+  private buildFinger(
     x: number,
     z: number,
     len: number,
@@ -91,10 +91,10 @@ export class Hand3D {
       const joint = new THREE.Group();
       if (i === 0) joint.position.set(x, 0, z);
       else joint.position.set(0, 0, -len * SEGMENT_SHARE[i - 1]);
-      const seg_len = len * share;
+      const segLen = len * share;
       const mat = new THREE.MeshLambertMaterial({ color: 0xd9a066 });
-      const seg = new THREE.Mesh(new THREE.BoxGeometry(r * 2, r * 1.6, seg_len * 0.94), mat);
-      seg.position.z = -seg_len / 2;
+      const seg = new THREE.Mesh(new THREE.BoxGeometry(r * 2, r * 1.6, segLen * 0.94), mat);
+      seg.position.z = -segLen / 2;
       joint.add(seg);
       attach.add(joint);
       attach = joint;
@@ -117,9 +117,9 @@ export class Hand3D {
   }
 
   /** Orients the hand by q_rel (console scalar-first, reference frame) and bends the fingers. */
-  update(q_rel: QuatArr, fingers: Record<string, FingerSnapshot> | undefined): void {
+  update(qRel: QuatArr, fingers: Record<string, FingerSnapshot> | undefined): void {
     if (!this.renderer) return;
-    const t = flu_quat_to_three(q_rel);
+    const t = fluQuatToThree(qRel);
     this.q.set(t.x, t.y, t.z, t.w);
     this.hand.quaternion.copy(this.q);
     for (const [name, model] of this.fingers) {

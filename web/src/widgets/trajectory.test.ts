@@ -1,22 +1,22 @@
 import { describe, expect, it } from 'vitest';
-import { gate_half_span, plan_bounds } from './trajectory';
+import { gateHalfSpan, planBounds } from './trajectory';
 
-describe('gate_half_span', () => {
+describe('gateHalfSpan', () => {
   it.each([
     // heading (deg clockwise from north), width -> north, east offset of one end
     [0, 2, 0, 1],
     [90, 2, -1, 0],
     [180, 4, 0, -2],
   ])('heading %d°, width %d m -> (%d, %d)', (h, w, dn, de) => {
-    const [n, e] = gate_half_span(h, w);
+    const [n, e] = gateHalfSpan(h, w);
     expect(n).toBeCloseTo(dn, 12);
     expect(e).toBeCloseTo(de, 12);
   });
 });
 
-describe('plan_bounds', () => {
+describe('planBounds', () => {
   it('covers the track, the obstacles, the gates and the objects, square', () => {
-    const b = plan_bounds(
+    const b = planBounds(
       { t_s: [0], n: [0], e: [0], d: [0] },
       {
         obstacles: [{ kind: 'cylinder', center_ned_m: [25, 0, -3], radius_m: 0.4, height_m: 6 }],
@@ -31,15 +31,15 @@ describe('plan_bounds', () => {
   });
 });
 
-describe('plan_bounds and the geofence', () => {
+describe('planBounds and the geofence', () => {
   const track = { t_s: [0], n: [0], e: [0], d: [0] };
   it('shows a room-size fence whole', () => {
-    const b = plan_bounds(track, { obstacles: [], bounds_ned_m: { min: [-2, -10, -6], max: [28, 10, 0] } });
+    const b = planBounds(track, { obstacles: [], bounds_ned_m: { min: [-2, -10, -6], max: [28, 10, 0] } });
     expect(b.n0).toBeLessThanOrEqual(-2);
     expect(b.n1).toBeGreaterThanOrEqual(28);
   });
   it('ignores the default ±100 m fence', () => {
-    const b = plan_bounds(track, {
+    const b = planBounds(track, {
       obstacles: [],
       bounds_ned_m: { min: [-100, -100, -50], max: [100, 100, 0] },
     });

@@ -2,10 +2,10 @@
 // with the world's obstacles and the UAV marker at the replay time.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
-import { ned_to_three } from '../frames';
+import { nedToThree } from '../frames';
 import type { Track } from '../review_data';
 import type { Vec3, World } from '../types';
-import { webgl_available } from './webgl';
+import { webglAvailable } from './webgl';
 
 export type { Track };
 
@@ -13,7 +13,7 @@ export type { Track };
 export const MAX_DRAWN_FENCE_M = 100;
 
 /** Bounds (north/east, m) covering the track and the obstacles, with a margin, square. */
-export function plan_bounds(
+export function planBounds(
   track: Track,
   world: World | null | undefined,
 ): { n0: number; n1: number; e0: number; e1: number } {
@@ -38,7 +38,7 @@ export function plan_bounds(
     add(o.center_ned_m[0] + hs[0], o.center_ned_m[1] + hs[1]);
   }
   for (const g of world?.gates ?? []) {
-    const [dn, de] = gate_half_span(g.heading_deg, g.width_m);
+    const [dn, de] = gateHalfSpan(g.heading_deg, g.width_m);
     add(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
     add(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
   }
@@ -63,9 +63,9 @@ export function plan_bounds(
 }
 
 /** North and east offsets from a gate's centre to one end of its opening (across the heading). */
-export function gate_half_span(heading_deg: number, width_m: number): [number, number] {
-  const h = ((Number.isFinite(heading_deg) ? heading_deg : 0) * Math.PI) / 180;
-  const w = (Number.isFinite(width_m) ? width_m : 2) / 2;
+export function gateHalfSpan(headingDeg: number, widthM: number): [number, number] {
+  const h = ((Number.isFinite(headingDeg) ? headingDeg : 0) * Math.PI) / 180;
+  const w = (Number.isFinite(widthM) ? widthM : 2) / 2;
   return [-Math.sin(h) * w, Math.cos(h) * w];
 }
 
@@ -83,7 +83,7 @@ export class TopDownView {
     this.canvas.width = size;
     this.canvas.height = size;
     this.canvas.dataset.testid = 'topdown';
-    this.b = plan_bounds(track, world);
+    this.b = planBounds(track, world);
   }
 
   private px(n: number, e: number): [number, number] {
@@ -154,7 +154,7 @@ export class TopDownView {
     }
     // gates: the opening as a thick green bar; objects: orange squares
     for (const g of this.world?.gates ?? []) {
-      const [dn, de] = gate_half_span(g.heading_deg, g.width_m);
+      const [dn, de] = gateHalfSpan(g.heading_deg, g.width_m);
       const [xa, ya] = this.px(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
       const [xb, yb] = this.px(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
       ctx.strokeStyle = '#1b6e20';
@@ -230,7 +230,7 @@ export class Trajectory3D {
     track: Track,
     world: World | null | undefined,
   ) {
-    if (!webgl_available()) {
+    if (!webglAvailable()) {
       container.textContent = '3D view unavailable (no WebGL in this browser)';
       return;
     }
@@ -241,15 +241,15 @@ export class Trajectory3D {
     const sun = new THREE.DirectionalLight(0xffffff, 2);
     sun.position.set(5, 10, 4);
     this.scene.add(sun);
-    const b = plan_bounds(track, world);
+    const b = planBounds(track, world);
     const span = b.n1 - b.n0;
-    const centre = ned_to_three([(b.n0 + b.n1) / 2, (b.e0 + b.e1) / 2, 0]);
+    const centre = nedToThree([(b.n0 + b.n1) / 2, (b.e0 + b.e1) / 2, 0]);
     const grid = new THREE.GridHelper(span, Math.max(4, Math.round(span)), 0x888888, 0xcccccc);
     grid.position.set(centre[0], 0, centre[2]);
     this.scene.add(grid);
     const mat = new THREE.MeshLambertMaterial({ color: 0x8d6e63 });
     for (const o of world?.obstacles ?? []) {
-      const c = ned_to_three(o.center_ned_m);
+      const c = nedToThree(o.center_ned_m);
       let mesh: THREE.Mesh;
       if (o.kind === 'cylinder') {
         const h = o.height_m ?? 2;
@@ -261,7 +261,7 @@ export class Trajectory3D {
       mesh.position.set(c[0], c[1], c[2]);
       this.scene.add(mesh);
     }
-    const gate_mat = new THREE.MeshLambertMaterial({ color: 0x1b6e20 });
+    const gateMat = new THREE.MeshLambertMaterial({ color: 0x1b6e20 });
     for (const g of world?.gates ?? []) {
       // the opening's frame: two posts and a top and bottom bar, across the heading
       const frame = new THREE.Group();
@@ -269,7 +269,7 @@ export class Trajectory3D {
         h = g.height_m,
         bar = 0.08;
       const part = (sx: number, sy: number, x: number, y: number) => {
-        const m = new THREE.Mesh(new THREE.BoxGeometry(sx, sy, bar), gate_mat);
+        const m = new THREE.Mesh(new THREE.BoxGeometry(sx, sy, bar), gateMat);
         m.position.set(x, y, 0);
         frame.add(m);
       };
@@ -277,23 +277,23 @@ export class Trajectory3D {
       part(bar, h, w / 2, 0);
       part(w, bar, 0, h / 2);
       part(w, bar, 0, -h / 2);
-      const c = ned_to_three(g.center_ned_m);
+      const c = nedToThree(g.center_ned_m);
       frame.position.set(c[0], c[1], c[2]);
       // three: x east, z south; the frame's plane faces the gate heading (clockwise from north)
       frame.rotation.y = -(g.heading_deg * Math.PI) / 180;
       this.scene.add(frame);
     }
-    const obj_mat = new THREE.MeshLambertMaterial({ color: 0xef6c00 });
+    const objMat = new THREE.MeshLambertMaterial({ color: 0xef6c00 });
     for (const o of world?.objects ?? []) {
       const h = o.height_m ?? 0.2;
-      const m = new THREE.Mesh(new THREE.BoxGeometry(0.3, h, 0.3), obj_mat);
-      const c = ned_to_three(o.pos_ned_m);
+      const m = new THREE.Mesh(new THREE.BoxGeometry(0.3, h, 0.3), objMat);
+      const c = nedToThree(o.pos_ned_m);
       m.position.set(c[0], c[1] - h / 2, c[2]);
       this.scene.add(m);
     }
     this.pts = track.n.map((n, i) =>
       Number.isFinite(n) && Number.isFinite(track.e[i]) && Number.isFinite(track.d[i])
-        ? ned_to_three([n, track.e[i], track.d[i]])
+        ? nedToThree([n, track.e[i], track.d[i]])
         : null,
     );
     const valid = this.pts.filter((p): p is Vec3 => p !== null).map((p) => new THREE.Vector3(...p));
@@ -322,7 +322,7 @@ export class Trajectory3D {
     this.camera.updateProjectionMatrix();
   }
 
-  set_index(i: number): void {
+  setIndex(i: number): void {
     const p = this.pts[i];
     if (p) this.marker.position.set(p[0], p[1], p[2]);
     this.render();

@@ -2,7 +2,7 @@
 // WebGL gets a note on the page instead of an exception in the console).
 let cached: boolean | null = null;
 
-export function webgl_available(): boolean {
+export function webglAvailable(): boolean {
   if (cached !== null) return cached;
   try {
     const c = document.createElement('canvas');
