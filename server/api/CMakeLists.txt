@@ -14,3 +14,17 @@ target_link_libraries(g2u_http PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohman
 add_library(g2u_api_json STATIC snapshot_json.cpp)
 target_include_directories(g2u_api_json PUBLIC ${CMAKE_SOURCE_DIR}/server ${CMAKE_SOURCE_DIR}/include)
 target_link_libraries(g2u_api_json PUBLIC nlohmann_json::nlohmann_json PRIVATE g2u_warnings)
+
+# docs/openapi.json embedded in the binary for GET /api/openapi.json (server/api/openapi_route.cpp),
+# regenerated whenever the document changes.
+set(G2U_OPENAPI_GENERATED ${CMAKE_CURRENT_BINARY_DIR}/openapi_data.cpp)
+add_custom_command(
+  OUTPUT ${G2U_OPENAPI_GENERATED}
+  COMMAND ${CMAKE_COMMAND} -DIN=${CMAKE_SOURCE_DIR}/docs/openapi.json -DOUT=${G2U_OPENAPI_GENERATED}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+  DEPENDS ${CMAKE_SOURCE_DIR}/docs/openapi.json ${CMAKE_CURRENT_SOURCE_DIR}/embed_openapi.cmake
+  COMMENT "Embedding docs/openapi.json"
+  VERBATIM)
+target_sources(g2u_http PRIVATE openapi_route.cpp ${G2U_OPENAPI_GENERATED})
+# the generated literal is data, not code: no optimisation needed, keeps the compile fast
+set_source_files_properties(${G2U_OPENAPI_GENERATED} PROPERTIES COMPILE_OPTIONS "-O0;-w")

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "api/http_server.hpp"
+#include "api/openapi_route.hpp"
 #include "api/snapshot_json.hpp"
 #include "app/engine.hpp"
 #include "app/route_util.hpp"
@@ -157,6 +158,7 @@ void register_routes(api::HttpServer& http, Engine& engine) {
   register_uav_routes(http, engine);
   register_config_routes(http, engine);
   register_calibration_routes(http, engine);
+  api::register_openapi_route(http);
 }
 
 }  // namespace g2u::app
