@@ -110,7 +110,11 @@ class SafetyArbiter {
   void set_state(const SafetyArbiterState& state) { state_ = state; }
   void reset() { state_ = {}; }
 
-  /// True when an intent of that frame is fresh at now_us.
+  /// The one staleness rule (the engine, the snapshot and the pinned-glove check use it too): a
+  /// glove frame received at frame_us is fresh at now_us while at most stale_after_ms old (and
+  /// not from the future by as much: that is a bug, not fresh data).
+  static bool glove_fresh(TimeUs frame_us, TimeUs now_us, const SafetyArbiterParams& params);
+  /// True when an intent of that frame is fresh at now_us (glove_fresh of its frame's time).
   static bool glove_fresh(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& params);
   /// The glove-gap factor on forward, right and yaw rate at now_us: 1 up to ramp_after_ms, linear
   /// to 0 at zero_after_ms, 0 beyond and when the intent is not fresh.

@@ -6,7 +6,7 @@ set_target_properties(g2u_ws PROPERTIES CXX_STANDARD 17)
 target_include_directories(g2u_ws PUBLIC ${CMAKE_SOURCE_DIR}/server)
 target_link_libraries(g2u_ws PUBLIC g2u_asio PRIVATE websocketpp::websocketpp g2u_warnings)
 
-add_library(g2u_http STATIC http_server.cpp)
+add_library(g2u_http STATIC http_server.cpp access_policy.cpp)
 target_include_directories(g2u_http PUBLIC ${CMAKE_SOURCE_DIR}/server)
 target_link_libraries(g2u_http PRIVATE PkgConfig::HTTPLIB nlohmann_json::nlohmann_json g2u_warnings)
 

@@ -1,6 +1,8 @@
 // HTTP server on cpp-httplib: access rules (token, same origin, loopback Host), limits, routing.
 #include "api/http_server.hpp"
 
+#include "api/access_policy.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <regex>
@@ -36,15 +38,6 @@ struct Route {
   HttpServer::Handler handler;
 };
 
-std::string_view host_part(std::string_view host_header) {
-  if (!host_header.empty() && host_header.front() == '[') {
-    const auto end = host_header.find(']');
-    return end == std::string_view::npos ? host_header : host_header.substr(0, end + 1);
-  }
-  const auto colon = host_header.rfind(':');
-  return colon == std::string_view::npos ? host_header : host_header.substr(0, colon);
-}
-
 bool is_loopback_address(const std::string& host) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
@@ -57,22 +50,6 @@ void write(httplib::Response& res, const HttpResponse& r) {
 
 }  // namespace
 
-bool HttpServer::loopback_host(std::string_view host_header) {
-  const std::string_view h = host_part(host_header);
-  return h == "localhost" || h == "[::1]" || h.substr(0, 4) == "127.";
-}
-
-bool HttpServer::same_origin(std::string_view origin, std::string_view host_header, std::uint16_t port,
-                             bool token_required) {
-  if (host_header.empty()) return false;
-  if (origin != "http://" + std::string(host_header)) return false;
-  // Without a token only loopback names count: an attacker's DNS name rebound to 127.0.0.1 must
-  // not pass as our origin.
-  if (!token_required && !loopback_host(host_header)) return false;
-  const std::string_view h = host_header.substr(host_part(host_header).size());
-  return h == ":" + std::to_string(port) || (h.empty() && port == 80);
-}
-
 struct HttpServer::Impl {
   Options options;
   httplib::Server server;
@@ -80,35 +57,19 @@ struct HttpServer::Impl {
   FileLookup files;
   std::thread thread;
   std::uint16_t port = 0;
+  AccessPolicy policy;
   std::atomic<std::uint64_t> requests{0};
   std::atomic<std::uint64_t> rejected{0};
 
-  bool token_required() const { return !options.token.empty(); }
-
-  bool token_ok(const httplib::Request& req) const {
-    if (!token_required()) return true;
-    if (req.get_header_value("Authorization") == "Bearer " + options.token) return true;
-    return req.has_param("token") && req.get_param_value("token") == options.token;
-  }
-
-  // Access rules shared by every request; returns an error response when refused.
+  // Access rules shared by every request (api/access_policy.hpp); an error response when refused.
   std::optional<HttpResponse> check_access(const httplib::Request& req) const {
     const std::string host = req.get_header_value("Host");
-    const bool api = req.path.rfind("/api/", 0) == 0;
-    if (!token_required() && !host.empty() && !loopback_host(host)) {
-      return json_error(403, "bad_host", "this console serves loopback names only (Host: " + host + ")");
-    }
-    if (api && !token_ok(req)) {
-      return json_error(401, "unauthorized",
-                        "a token is required: Authorization: Bearer TOKEN or ?token=TOKEN");
-    }
-    const bool changes_state = req.method == "POST" || req.method == "PUT" || req.method == "DELETE";
-    if (changes_state && req.has_header("Origin") &&
-        !same_origin(req.get_header_value("Origin"), host, port, token_required())) {
-      return json_error(403, "bad_origin",
-                        "a state-changing request must come from the console's own origin");
-    }
-    return std::nullopt;
+    const std::string origin = req.get_header_value("Origin");
+    const std::string authorization = req.get_header_value("Authorization");
+    const std::string token = req.has_param("token") ? req.get_param_value("token") : std::string();
+    const AccessDecision d = policy.http({req.method, req.path, host, origin, authorization, token});
+    if (d.allowed()) return std::nullopt;
+    return json_error(d.status, d.code, d.message);
   }
 
   void dispatch(const httplib::Request& req, httplib::Response& res) {
@@ -214,12 +175,14 @@ void HttpServer::start() {
     const int p = impl_->server.bind_to_any_port(o.host);
     if (p <= 0) throw std::runtime_error("HTTP: cannot listen on " + o.host + ":0");
     impl_->port = static_cast<std::uint16_t>(p);
+    impl_->policy = AccessPolicy(o.token, impl_->port);
   } else {
     if (!impl_->server.bind_to_port(o.host, o.port)) {
       throw std::runtime_error("HTTP: cannot listen on " + o.host + ":" + std::to_string(o.port) +
                                " (in use, or not an address of this machine)");
     }
     impl_->port = o.port;
+    impl_->policy = AccessPolicy(o.token, impl_->port);
   }
   impl_->thread = std::thread([this] { impl_->server.listen_after_bind(); });
   // Until its accept loop runs, cpp-httplib's stop() is lost and listen then never returns (a

@@ -77,12 +77,6 @@ class HttpServer {
   std::uint64_t requests() const;
   std::uint64_t rejected() const;
 
-  /// Whether a request with this Origin and Host is from the console's own origin. Public for tests.
-  static bool same_origin(std::string_view origin, std::string_view host_header, std::uint16_t port,
-                          bool token_required);
-  /// Whether a Host header names this machine's loopback (127.0.0.0/8, localhost, [::1]).
-  static bool loopback_host(std::string_view host_header);
-
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -8,7 +8,6 @@
 #include <deque>
 #include <functional>
 #include <future>
-#include <map>
 #include <memory>
 #include <optional>
 #include <stdexcept>
@@ -22,12 +21,18 @@
 #include <asio/steady_timer.hpp>
 #include <nlohmann/json.hpp>
 
+#include "api/access_policy.hpp"
 #include "api/snapshot.hpp"
+#include "app/alarm_registry.hpp"
 #include "app/calibration_wizard.hpp"
 #include "app/config.hpp"
+#include "app/glove_roster.hpp"
 #include "app/latency_stats.hpp"
 #include "app/preflight.hpp"
+#include "app/profile_io.hpp"
 #include "app/session_core.hpp"
+#include "app/session_lifecycle.hpp"
+#include "app/snapshot_builder.hpp"
 #include "g2u/frame_decoder.hpp"
 #include "g2u/pipeline.hpp"
 #include "uav/uav_link.hpp"
@@ -41,7 +46,6 @@ class VirtualGlove;
 }  // namespace g2u::glove
 namespace g2u::storage {
 class Recorder;
-class ProfileStore;
 }  // namespace g2u::storage
 
 namespace g2u::app {
@@ -100,7 +104,10 @@ class Engine {
   nlohmann::json info() const;
   api::Snapshot snapshot() const;
   void reset_pose();
-  void set_http_port(std::uint16_t port) { http_port_ = port; }
+  void set_http_port(std::uint16_t port) {
+    http_port_ = port;
+    access_.set_http_port(port);
+  }
   /// Starts an action. Returns a refusal right away when the console itself refuses (takeoff
   /// without a reference pose, or not ready: the first failing preflight item); otherwise
   /// `answer` is called on the loop with the vehicle's answer (also broadcast as a "uav" event).
@@ -113,7 +120,7 @@ class Engine {
   std::optional<CalibrationWizard::Refusal> start_calibration(const std::string& step);
   /// Saves the wizard's results to the operator profile and applies them.
   nlohmann::json save_calibration();
-  std::optional<std::int64_t> session_id() const;
+  std::optional<std::int64_t> session_id() const { return sessions_.id(); }
   /// POST /api/sessions/start: a session now, before the glove streams.
   uav::ActionResult start_session();
   void stop_session(const std::string& reason);
@@ -123,15 +130,13 @@ class Engine {
   std::uint16_t glove_port() const;
 
  private:
-  /// The WebSocket handshake rule (0 = accept, else the HTTP status): token, same origin.
-  int authorize_ws(const std::string& resource, const std::string& origin) const;
   void on_glove_datagram(std::string_view datagram, const asio::ip::udp::endpoint& from, TimeUs now_us);
   void on_frame(const GloveFrame& frame, TimeUs receive_us);
   void on_telemetry(const Telemetry& t);
   void on_link_event(const uav::LinkEvent& e);
   /// The go/no-go checklist now (app/preflight.hpp).
   Preflight preflight(TimeUs now_us) const;
-  bool glove_fresh(TimeUs now_us) const;
+  bool glove_fresh(TimeUs now_us) const { return roster_.fresh(now_us, config().pipeline.arbiter); }
   void control_tick();
   void state_tick();
   void apply_command(const Pipeline::Decision& d, TimeUs now_us);
@@ -144,14 +149,12 @@ class Engine {
   std::unique_ptr<uav::UavLink> make_uav_link();
   void start_sim_glove();
   void load_profile();
-  void begin_session(TimeUs now_us);
-  nlohmann::json session_config_json() const;
+  /// The session row for a session starting now (SessionLifecycle::Describe).
+  storage::SessionInfo session_info(TimeUs now_us) const;
   /// Records an operator request as a session input and applies it (the one path replay takes).
   void operator_input(const nlohmann::json& request, TimeUs now_us);
 
   // Faults (app/engine_safety.cpp).
-  /// The obeyed glove's frames must come from its pinned address; false: not obeyed (counted).
-  bool glove_source_ok(const asio::ip::udp::endpoint& from, TimeUs now_us);
   /// On the control tick: glove_intruder expiry, control_mode_lost (the vehicle left OFFBOARD/GUIDED).
   void safety_tick(TimeUs now_us);
   bool vehicle_flying() const;  ///< armed, or not on the ground
@@ -159,8 +162,6 @@ class Engine {
   void shutdown(int signal);
   /// The command as sent: a hold once shutting down.
   FlightCommand outgoing(const FlightCommand& c) const;
-  /// The sequence tracker's drops and the wrong-source frames, in the snapshot's glove.rejected.
-  void add_glove_counters(api::Snapshot& s) const;
 
   ServeOptions options_;
   asio::io_context io_;
@@ -176,41 +177,30 @@ class Engine {
   std::unique_ptr<uav::UavLink> uav_;
   std::unique_ptr<api::WsHub> ws_;
   std::unique_ptr<storage::Recorder> recorder_;
-  std::unique_ptr<storage::ProfileStore> profiles_;
+  std::unique_ptr<ProfileIo> profiles_;
+  SessionLifecycle sessions_;
+  api::AccessPolicy access_;
   std::uint16_t http_port_ = 0;
   TimeUs start_us_ = 0;
 
-  // The obeyed glove and the others heard.
-  std::string obeyed_glove_;
-  std::optional<asio::ip::udp::endpoint> glove_endpoint_;
-  std::map<std::string, TimeUs> other_gloves_;
-  std::uint64_t other_gloves_dropped_ = 0;  ///< frames of other gloves beyond the listed ones
-  TimeUs last_frame_us_ = 0;
+  // The obeyed glove (and the others heard), and what its stream gave.
+  GloveRoster roster_;
+  std::optional<asio::ip::udp::endpoint> glove_endpoint_;  ///< where haptic datagrams go
+  GloveStreamStats stream_;
   TimeUs last_estimate_us_ = 0;
-  std::uint64_t frames_ = 0;
-  double glove_battery_v_ = 0.0;
-  bool glove_battery_known_ = false;
 
   // Latest outputs.
   FlightCommand last_command_;
   HapticCue haptic_;
   TimeUs haptic_sent_us_ = 0;
   std::uint32_t haptic_seq_ = 0;
-  std::optional<std::pair<GestureKind, std::int64_t>> last_gesture_;
-  std::map<std::string, api::Alarm> alarms_;
+  AlarmRegistry alarms_;
   std::deque<api::AutopilotMessage> autopilot_messages_;  ///< the last kAutopilotMessages
   LatencyStats pipeline_latency_;
   LatencyStats glove_to_setpoint_;
   bool stale_action_taken_ = false;
-  bool auto_session_paused_ = false;
 
   // Faults (app/engine_safety.cpp).
-  TimeUs pinned_last_us_ = 0;     ///< last frame from the pinned glove address
-  bool repin_requested_ = false;  ///< Reset pose while the pinned glove was stale
-  std::optional<asio::ip::udp::endpoint>
-      rival_;  ///< heard with the obeyed id while the pinned glove streamed
-  std::uint64_t intruder_frames_ = 0;
-  TimeUs intruder_last_us_ = 0;
   std::string control_mode_;  ///< OFFBOARD / GUIDED once seen in this flight
   bool shutting_down_ = false;
   asio::steady_timer shutdown_timer_{io_};

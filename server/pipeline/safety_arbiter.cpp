@@ -17,10 +17,13 @@ double age_ms(TimeUs now_us, TimeUs then_us) { return static_cast<double>(now_us
 
 SafetyArbiter::SafetyArbiter(const SafetyArbiterParams& params) : params_(params) {}
 
-bool SafetyArbiter::glove_fresh(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& p) {
-  if (!in.has_intent) return false;
-  const double age = age_ms(now_us, in.frame_now_us);
+bool SafetyArbiter::glove_fresh(TimeUs frame_us, TimeUs now_us, const SafetyArbiterParams& p) {
+  const double age = age_ms(now_us, frame_us);
   return age <= p.stale_after_ms && age >= -p.stale_after_ms;  // a frame "from the future" is a bug
+}
+
+bool SafetyArbiter::glove_fresh(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& p) {
+  return in.has_intent && glove_fresh(in.frame_now_us, now_us, p);
 }
 
 double SafetyArbiter::gap_scale(const SafetyInput& in, TimeUs now_us, const SafetyArbiterParams& p) {
