@@ -9,9 +9,9 @@
 #include <string>
 
 #include "app/cli.hpp"
-#include "app/clock.hpp"
 #include "app/commands.hpp"
 #include "app/worlds.hpp"
+#include "common/clock.hpp"
 #include "uav/drone_sim.hpp"
 #include "uav/mavlink_link.hpp"
 #include "uav/serial_transport.hpp"

@@ -3,7 +3,7 @@
 
 #include <stdexcept>
 
-#include "app/clock.hpp"
+#include "common/clock.hpp"
 
 namespace g2u::glove {
 
@@ -55,7 +55,7 @@ void GloveSocket::receive() {
     } else {
       ++stats_.datagrams;
       stats_.bytes += n;
-      handler_(std::string_view(buffer_.data(), n), from_, app::monotonic_now_us());
+      handler_(std::string_view(buffer_.data(), n), from_, monotonic_now_us());
     }
     if (socket_.is_open()) receive();
   });

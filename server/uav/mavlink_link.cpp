@@ -11,7 +11,7 @@
 #include <asio/ip/udp.hpp>
 #include <asio/steady_timer.hpp>
 
-#include "app/clock.hpp"
+#include "common/clock.hpp"
 #include "uav/mavlink/gcs_protocol.hpp"
 #include "uav/serial_transport.hpp"
 
@@ -132,7 +132,7 @@ class MavlinkLink final : public UavLink {
     on_telemetry_ = std::move(on_telemetry);
     open();
     running_ = true;
-    pump(app::monotonic_now_us());
+    pump(monotonic_now_us());
   }
 
   void stop() override {
@@ -149,7 +149,7 @@ class MavlinkLink final : public UavLink {
   }
 
   void request(Action action, double param, ActionDone done) override {
-    const TimeUs now = app::monotonic_now_us();
+    const TimeUs now = monotonic_now_us();
     std::uint32_t ticket = 0;
     switch (action) {
       case Action::arm:
@@ -232,7 +232,7 @@ class MavlinkLink final : public UavLink {
     if (serial_) {
       try {
         serial_->start([this](std::span<const std::uint8_t> bytes) { on_serial_bytes(bytes); },
-                       [this](bool) { pump(app::monotonic_now_us()); });  // link_ok changes at once
+                       [this](bool) { pump(monotonic_now_us()); });  // link_ok changes at once
       } catch (const std::runtime_error& e) {
         throw std::runtime_error(std::string("mavlink: ") + e.what());
       }
@@ -261,7 +261,7 @@ class MavlinkLink final : public UavLink {
       if (ec == asio::error::operation_aborted || !running_) return;
       if (!ec) {
         if (ep_.kind == MavlinkEndpoint::Kind::udp_listen) peer_ = from_;
-        const TimeUs now = app::monotonic_now_us();
+        const TimeUs now = monotonic_now_us();
         gcs_.on_datagram(std::span<const std::uint8_t>(rx_.data(), n), now);
         pump(now);
       }
@@ -272,7 +272,7 @@ class MavlinkLink final : public UavLink {
   // Serial bytes (any chunking) from the transport; it closes and reopens the port on errors.
   void on_serial_bytes(std::span<const std::uint8_t> bytes) {
     if (!running_) return;
-    const TimeUs now = app::monotonic_now_us();
+    const TimeUs now = monotonic_now_us();
     for (const mavlink::Frame& f : serial_parser_.feed(bytes)) gcs_.on_frame(f, now);
     pump(now);
   }
@@ -334,13 +334,13 @@ class MavlinkLink final : public UavLink {
   }
 
   void arm_timer() {
-    const TimeUs now = app::monotonic_now_us();
+    const TimeUs now = monotonic_now_us();
     TimeUs wait = gcs_.next_deadline_us() - now;
     // Also wake at 10 Hz so link loss is noticed and telemetry age is reported.
     wait = std::clamp<TimeUs>(wait, 0, 100'000);
     timer_.expires_after(std::chrono::microseconds(wait));
     timer_.async_wait([this](std::error_code ec) {
-      if (!ec) pump(app::monotonic_now_us());
+      if (!ec) pump(monotonic_now_us());
     });
   }
 

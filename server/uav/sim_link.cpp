@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "app/clock.hpp"
+#include "common/clock.hpp"
 
 namespace g2u::uav {
 
@@ -33,7 +33,7 @@ void SimLink::start(TelemetryHandler on_telemetry) {
   last_step_ = std::chrono::steady_clock::now();
   next_ = last_step_ + period_;
   last_ = model_.telemetry();
-  last_.now_us = app::monotonic_now_us();
+  last_.now_us = monotonic_now_us();
   timer_.expires_at(next_);
   timer_.async_wait([this](std::error_code ec) {
     if (!ec) tick();
@@ -53,7 +53,7 @@ void SimLink::tick() {
   last_step_ = now;
   model_.step(dt_s);
   last_ = model_.telemetry();
-  last_.now_us = app::monotonic_now_us();
+  last_.now_us = monotonic_now_us();
   ++telemetry_sent_;
   for (const sim::SimEvent& e : model_.take_events()) {
     if (on_event_) on_event_(e);
