@@ -12,7 +12,7 @@ namespace g2u {
 
 /// Calibration of one IMU. Plain data: the app layer maps it to and from JSON.
 struct ImuCalibration {
-  /// Sensor frame -> hand frame rotation (DESIGN §5 hand frame). Default identity.
+  /// Sensor frame -> hand frame rotation (docs/gestures.md, "Frames and signs"). Default identity.
   Quat mounting;
   /// Gyro zero-rate offset, sensor frame, deg/s; subtracted. Default 0.
   Vec3 gyro_bias_deg_s;

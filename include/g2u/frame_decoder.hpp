@@ -1,4 +1,4 @@
-// Glove protocol v1 decoder (DESIGN §5, docs/protocol.md): one JSON datagram -> a validated GloveFrame.
+// Glove protocol v1 decoder (docs/protocol.md): one JSON datagram -> a validated GloveFrame.
 #pragma once
 
 #include <array>
@@ -35,7 +35,7 @@ inline constexpr std::size_t kRejectReasonCount = static_cast<std::size_t>(Rejec
 /// Stable snake_case name of a reason ("none", "oversized", ...); "unknown" beyond count.
 const char* to_string(RejectReason reason);
 
-/// Protocol limits (DESIGN §5). Values equal to a limit are accepted.
+/// Protocol limits (docs/protocol.md, "Limits in one place"). Values equal to a limit are accepted.
 struct DecoderLimits {
   std::size_t max_datagram_bytes = 1400;  ///< datagram size limit, bytes. Default 1400.
   double max_abs_acc_g = 16.0;            ///< per-component |acc| limit, g. Default 16 (MPU-9250 full scale).

@@ -1,4 +1,5 @@
-// Safety arbiter: the only path from the operator's intent to a FlightCommand (DESIGN §6).
+// Safety arbiter: the only path from the operator's intent to a FlightCommand (docs/gestures.md, "Safety
+// arbiter").
 //
 // Rules, whatever the input:
 // - Only fresh glove data drives motion: an intent whose frame is older than stale_after_ms (or

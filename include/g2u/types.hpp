@@ -3,7 +3,8 @@
 // Conventions (see docs/architecture.md):
 // - Time: glove time is `t_us` (glove clock, microseconds, monotonic, uint64). Console time is
 //   `now_us` (console monotonic clock, microseconds, int64), read once at the edge and passed in.
-// - Hand frame (DESIGN §5): x toward the fingertips, y toward the thumb side of a right hand (left),
+// - Hand frame (docs/gestures.md, "Frames and signs"): x toward the fingertips, y toward the thumb side of a
+// right hand (left),
 //   z out of the back of the hand. Flat and palm down reads acc = (0, 0, +1 g).
 // - Earth frame: ENU. Orientation quaternions map sensor vectors to earth (scalar first).
 // - Vehicle commands are in the body frame of the UAV: forward, right, down (MAVLink BODY_NED);
@@ -38,7 +39,7 @@ struct ImuSample {
   bool has_mag = false;
 };
 
-/// A decoded glove frame (protocol v1, DESIGN §5).
+/// A decoded glove frame (protocol v1, docs/protocol.md).
 struct GloveFrame {
   std::string glove_id;    ///< "glove" field
   std::uint32_t seq = 0;   ///< frame counter, wraps
@@ -65,7 +66,7 @@ struct HandPose {
   Quat wrist_q;                ///< wrist orientation, sensor-to-earth (ENU)
   Quat wrist_rel_q;            ///< wrist orientation relative to the reference pose
   bool reference_set = false;  ///< a reference pose exists (Reset pose or calibration)
-  /// Attitude relative to the reference, with the signs of the mapping (DESIGN §5):
+  /// Attitude relative to the reference, with the signs of the mapping (docs/gestures.md):
   double tilt_forward_deg = 0.0;  ///< fingertips down is positive
   double tilt_right_deg = 0.0;    ///< right side down is positive
   double yaw_left_deg = 0.0;      ///< counter-clockwise seen from above is positive
@@ -139,7 +140,7 @@ struct FlightCommand {
 
 enum class HapticPattern : std::uint8_t { off, pulse, continuous };
 
-/// A vibrotactile cue to send to the glove (DESIGN §5 haptic datagram).
+/// A vibrotactile cue to send to the glove (docs/protocol.md, "Console -> glove: haptic command").
 struct HapticCue {
   int level = 0;           ///< 0 = off, 1..N graded
   double intensity = 0.0;  ///< 0..1

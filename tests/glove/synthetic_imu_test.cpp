@@ -58,7 +58,7 @@ TEST(SyntheticImu, AtRestAccIsOneGAndGyroIsTheBias) {
       }
     }
   }
-  // Flat and palm down reads (0, 0, +1 g) (DESIGN §5).
+  // Flat and palm down reads (0, 0, +1 g) (docs/gestures.md, "Frames and signs").
   const FunctionMotion flat([](double) { return HandState{}; });
   const ImuSample r = ideal_sample(flat, 0.0, ImuId::wrist, kDefaultEarthField_uT);
   EXPECT_NEAR(r.acc_g.z, 1.0, 1e-9);

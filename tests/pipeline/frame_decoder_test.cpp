@@ -22,7 +22,7 @@ using g2u::GloveFrame;
 using g2u::ImuId;
 using g2u::RejectReason;
 
-// The DESIGN §5 example with its "..." filled in.
+// The example frame of docs/protocol.md.
 const std::string kDesignExample =
     R"({"v":1, "glove":"G2U-01", "seq":1234, "t_us":123456789,
      "imu":{"wrist":{"acc":[0.01,-0.02,1.00],"gyr":[0.3,-0.1,0.0],"mag":[21.0,-3.5,-40.2]},

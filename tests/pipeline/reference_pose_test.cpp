@@ -20,7 +20,8 @@ ReferencePoseInput input(std::uint64_t t_us, Quat q, Vec3 rate = {}, std::uint32
 
 Quat deg_about(Vec3 axis, double deg) { return from_axis_angle(axis, deg * kDegToRad); }
 
-// Explicit quaternions (hand -> earth ENU) against the mapping signs of DESIGN §5.
+// Explicit quaternions (hand -> earth ENU) against the mapping signs of docs/gestures.md ("Frames and
+// signs").
 TEST(ReferencePose, AttitudeSignsFromExplicitQuaternions) {
   struct Case {
     const char* what;

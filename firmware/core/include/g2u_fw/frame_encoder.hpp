@@ -1,4 +1,4 @@
-// Protocol v1 frame encoder (DESIGN §5): writes one JSON frame into a fixed buffer, never more
+// Protocol v1 frame encoder (docs/protocol.md): writes one JSON frame into a fixed buffer, never more
 // than 1400 bytes, with fixed-point numbers (no printf, no locale, no allocation).
 #pragma once
 

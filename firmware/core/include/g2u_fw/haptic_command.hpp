@@ -1,5 +1,6 @@
-// Console -> glove haptic command decoder (DESIGN §5): a small, strict JSON reader for one object,
-// tolerant of unknown keys and whitespace, strict on types and bounds. No allocation.
+// Console -> glove haptic command decoder (docs/protocol.md, "Console -> glove: haptic command"): a small,
+// strict JSON reader for one object, tolerant of unknown keys and whitespace, strict on types and bounds. No
+// allocation.
 #pragma once
 
 #include <cstddef>

@@ -27,7 +27,7 @@ struct ImuReading {
   bool has_mag = false;
 };
 
-/// Everything one protocol v1 frame carries (DESIGN §5).
+/// Everything one protocol v1 frame carries (docs/protocol.md).
 struct FrameContent {
   std::uint32_t seq = 0;          ///< frame counter, wraps
   std::uint64_t t_us = 0;         ///< glove clock at sampling, microseconds
