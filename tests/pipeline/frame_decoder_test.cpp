@@ -1,4 +1,4 @@
-// Tests of the protocol v1 decoder: the DESIGN example, every reject reason, limits, fuzzing.
+// Tests of the protocol v1 decoder: the docs/protocol.md example, every reject reason, limits, fuzzing.
 #include "g2u/frame_decoder.hpp"
 
 #include <gtest/gtest.h>
