@@ -133,16 +133,20 @@ test('flight with --uav sim: tilt sign and magnitude, haptic hysteresis, gripper
     await glove.exited;
     const killedAt = Date.now();
     const alarm = await waitFor('glove_stale alarm', () => events('alarm').find((e) => e.code === 'glove_stale' && e.active), 2000);
-    await sleep(600);
-    const after = ws.messages.filter((m) => m.msg.type === 'state' && m.at >= killedAt).map((m) => m.msg);
-    const lastFrameMs = after.at(-1).t_ms - after.at(-1).glove.last_frame_age_ms;
-    assert.ok(alarm.t_ms - lastFrameMs <= 300, `glove_stale raised ${alarm.t_ms - lastFrameMs} ms after the last frame`);
-    const late = after.filter((s) => s.t_ms - lastFrameMs > 300);
-    assert.ok(late.length >= 5);
+    const after = () => ws.messages.filter((m) => m.msg.type === 'state' && m.at >= killedAt).map((m) => m.msg);
+    const lastFrameMs = (s) => s.t_ms - s.glove.last_frame_age_ms;
+    // every snapshot from 300 ms after the last frame on must be zero: wait for 5 of them
+    const late = await waitFor('5 snapshots more than 300 ms after the last frame', () => {
+      const a = after();
+      const l = a.filter((s) => s.t_ms - lastFrameMs(a.at(-1)) > 300);
+      return l.length >= 5 ? l : null;
+    }, 3000);
+    const lastFrame = lastFrameMs(late.at(-1));
+    assert.ok(alarm.t_ms - lastFrame <= 300, `glove_stale raised ${alarm.t_ms - lastFrame} ms after the last frame`);
     for (const s of late) {
       const c = s.command;
       assert.ok(!c.motion_enabled && c.forward_m_s === 0 && c.right_m_s === 0 && c.yaw_rate_deg_s === 0,
-        `${s.t_ms - lastFrameMs} ms after the last frame: ${JSON.stringify(c)}`);
+        `${s.t_ms - lastFrame} ms after the last frame: ${JSON.stringify(c)}`);
     }
     const stale = await serve.state();
     assert.ok(stale.alarms.some((a) => a.code === 'glove_stale'), JSON.stringify(stale.alarms));
@@ -176,10 +180,22 @@ test('a still hand after an early Reset pose commands no yaw once the magnetomet
     await waitFor('glove frames', async () => (await serve.state()).glove.frames > 20, 3000);
     assert.equal((await serve.post('/api/pose/reset')).status, 202);
     await waitFor('reference pose', async () => (await serve.state()).hand.reference_set, 2000);
-    await sleep(6500);
-    const s = await serve.state();
-    assert.ok(Math.abs(s.hand.yaw_left_deg) < 5, `still hand reads yaw_left ${s.hand.yaw_left_deg.toFixed(1)} deg (heading ${s.hand.yaw_deg.toFixed(1)})`);
-    assert.equal(s.hand.finger_lock, false, 'Finger Lock engaged under a still hand');
+    // Every snapshot of the 6.5 s after the Reset pose (the window in which the magnetometer comes
+    // into use; the wait is the thing under test), judged by its worst value.
+    const ws = await connectWs(serve.wsPort);
+    let states;
+    try {
+      await sleep(6500);
+      states = ws.messages.filter((m) => m.msg.type === 'state').map((m) => m.msg);
+    } finally {
+      ws.close();
+    }
+    assert.ok(states.length >= 6.5 * 20, `${states.length} snapshots in 6.5 s (30 Hz expected)`);
+    const worst = states.reduce((w, s) => (Math.abs(s.hand.yaw_left_deg) > Math.abs(w.hand.yaw_left_deg) ? s : w));
+    assert.ok(Math.abs(worst.hand.yaw_left_deg) < 5,
+      `still hand reads yaw_left up to ${worst.hand.yaw_left_deg.toFixed(1)} deg (heading ${worst.hand.yaw_deg.toFixed(1)}, t_ms ${worst.t_ms})`);
+    const locked = states.filter((s) => s.hand.finger_lock).length;
+    assert.equal(locked, 0, `Finger Lock engaged under a still hand in ${locked} of ${states.length} snapshots`);
   } finally {
     await glove?.stop();
     await serve.stop('SIGTERM');

@@ -6,7 +6,7 @@
 //   operator arms and takes off again the glove flies it.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { sleep, startGloveSim, tempDir, waitFor, writeScript } from './lib.mjs';
+import { startGloveSim, tempDir, waitFor, writeScript } from './lib.mjs';
 import { armAndTakeoff, bodyVelocity, droneLines, startDroneSim, startMavlinkConsole, timeline, waitConnected } from './mavlink_lib.mjs';
 
 const hasAlarm = (st, code) => st.alarms.some((a) => a.code === code);
@@ -32,35 +32,33 @@ test('mavlink failsafes: glove silence, autopilot loss and reconnection', { time
 
     await glove.stop('SIGKILL');
     const killedAt = Date.now();
-    let zeroAt = null;
-    let zeroAgeMs = null;
-    while (Date.now() - killedAt < 2000) {
+    // Polled every 5 ms (the figure below is the first snapshot showing it), for at most 2 s.
+    const zero = await waitFor('a zero-velocity setpoint after glove silence', async () => {
       const st = await serve.state();
-      if (!st.command.motion_enabled && st.command.forward_m_s === 0 && st.command.right_m_s === 0) {
-        zeroAt = Date.now();
-        zeroAgeMs = st.glove.last_frame_age_ms;
-        assert.ok(st.glove.stale && hasAlarm(st, 'glove_stale'), JSON.stringify(st.alarms));
-        break;
-      }
-      await sleep(5);
-    }
-    assert.ok(zeroAt !== null, 'zero-velocity setpoint after glove silence');
+      const c = st.command;
+      return !c.motion_enabled && c.forward_m_s === 0 && c.right_m_s === 0 ? { at: Date.now(), st } : null;
+    }, 2000, 5);
+    const zeroAt = zero.at;
+    const zeroAgeMs = zero.st.glove.last_frame_age_ms;
+    assert.ok(zero.st.glove.stale && hasAlarm(zero.st, 'glove_stale'), JSON.stringify(zero.st.alarms));
     // The console's own clock: the first snapshot with the zero command was taken zeroAgeMs after
     // the last glove frame (an upper bound of frame -> zero command). The wall time from the kill to
     // seeing it also holds the HTTP polling delay on a loaded machine.
     const zeroMs = zeroAt - killedAt;
     console.log(`glove silence -> zero-velocity setpoint: seen ${zeroAgeMs} ms after the last glove frame, ${zeroMs} ms after the kill`);
     // Exact figure from the console's own record (its clock, no polling delay): the last glove
-    // datagram received and the first zero-velocity command after it.
-    await sleep(600);  // the recorder commits every 200 ms
+    // datagram received and the first zero-velocity command after it, once the recorder (a commit
+    // every 200 ms, in queue order: the frames before the command are in by then) has stored it.
     const sid = (await serve.state()).session_id;
     const csv = async (stream) => (await serve.get(`/api/sessions/${sid}/export.csv?stream=${stream}`)).text
       .trim().split('\n').slice(1).map((l) => l.split(','));
-    const frames = (await csv('inputs')).filter((r) => r[2] === 'glove_datagram').map((r) => Number(r[1]));
-    const lastFrameUs = Math.max(...frames);
-    const firstZero = (await csv('commands')).map((r) => ({ t: Number(r[1]), fwd: Number(r[3]), right: Number(r[4]) }))
-      .find((c) => c.t > lastFrameUs && c.fwd === 0 && c.right === 0);
-    assert.ok(firstZero, 'a zero-velocity command recorded after the last frame');
+    const { lastFrameUs, firstZero } = await waitFor('a zero-velocity command recorded after the last frame', async () => {
+      const frames = (await csv('inputs')).filter((r) => r[2] === 'glove_datagram').map((r) => Number(r[1]));
+      const last = Math.max(...frames);
+      const first = (await csv('commands')).map((r) => ({ t: Number(r[1]), fwd: Number(r[3]), right: Number(r[4]) }))
+        .find((c) => c.t > last && c.fwd === 0 && c.right === 0);
+      return first ? { lastFrameUs: last, firstZero: first } : null;
+    }, 5000, 100);
     const exactMs = (firstZero.t - lastFrameUs) / 1000;
     console.log(`glove silence -> first zero-velocity command (recorded): ${exactMs.toFixed(1)} ms`);
     assert.ok(exactMs <= 300, `zero velocity ${exactMs} ms after the last frame (> 300 ms)`);

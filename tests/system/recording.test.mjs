@@ -7,7 +7,7 @@ import { execFile } from 'node:child_process';
 import fs from 'node:fs';
 import path from 'node:path';
 import { test } from 'node:test';
-import { G2U, sleep, startGloveSim, startServe, tempDir, waitFor, writeScript } from './lib.mjs';
+import { G2U, startGloveSim, startServe, tempDir, waitFor, writeScript } from './lib.mjs';
 
 // A looping hand: neutral, forward, neutral, right, neutral, a grip; 14 s per loop.
 const SCRIPT = {
@@ -52,11 +52,22 @@ async function land(serve) {
   await waitFor('landed', async () => (await serve.state()).uav.landed === 'on_ground', 10000);
 }
 
+// `live` is read from the database (end_us still NULL): false once the writer committed the end,
+// which it does after every record queued before it (one FIFO queue, docs/storage.md "Writing").
 async function stopSession(serve, id) {
   const r = await serve.post(`/api/sessions/${id}/stop`);
   assert.equal(r.status, 200, r.text);
   await waitFor('session closed', async () => (await serve.get(`/api/sessions/${id}`)).json.live === false, 3000);
-  await sleep(400);  // the writer's last batch (flush every 200 ms)
+}
+
+// The session's glove frames as committed to the database (its summary row, written with every batch).
+const recordedFrames = async (serve, id) => (await serve.get(`/api/sessions/${id}`)).json.frames;
+
+// Waits until the database holds `n` more glove frames of session `id` than now: inputs recorded
+// after the operator action just taken, so its replay exercises that action.
+async function recordedMore(serve, id, n, what) {
+  const from = await recordedFrames(serve, id);
+  await waitFor(`${n} frames recorded after ${what}`, async () => (await recordedFrames(serve, id)) >= from + n, 5000);
 }
 
 test('sessions from the virtual glove with the sim replay identically, with operator actions too; a tampered one differs', async () => {
@@ -93,11 +104,15 @@ test('sessions from the virtual glove with the sim replay identically, with oper
     await waitFor('moving', async () => (await serve.state()).command.motion_enabled &&
       Math.abs((await serve.state()).command.forward_m_s) + Math.abs((await serve.state()).command.right_m_s) > 0.5, 14000);
     assert.equal((await serve.post('/api/uav/hold')).status, 200);
+    await waitFor('the hold zeroing the command', async () => {
+      const c = (await serve.state()).command;
+      return c.forward_m_s === 0 && c.right_m_s === 0;
+    }, 2000);
     const put = await serve.put('/api/config', { mapping: { max_speed_m_s: 2 }, haptics: { speed_thresholds_m_s: [1, 1.5, 1.8] } });
     assert.equal(put.status, 200, put.text);
-    await sleep(1500);
+    await recordedMore(serve, second, 300, 'the config change');
     assert.equal((await serve.post('/api/pose/reset')).status, 202);
-    await sleep(1000);
+    await recordedMore(serve, second, 200, 'the Reset pose');
     await land(serve);
     await stopSession(serve, second);
     const r2 = await replay(second, serve.db);
@@ -183,7 +198,8 @@ test('SIGKILL mid-flight: integrity ok, the session marked interrupted, its data
     const id = (await serve.state()).session_id;
     await takeOff(serve);
     await waitFor('flying forward', async () => (await serve.state()).uav.ground_speed_m_s > 1.5, 6000);
-    await sleep(500);
+    // the flight committed: the summary row (written with every batch) has seen the speed
+    await waitFor('the flight in the database', async () => (await serve.get(`/api/sessions/${id}`)).json.max_speed_m_s > 1.5, 3000);
     const before = (await serve.get(`/api/sessions/${id}`)).json;
     assert.equal(before.live, true);
     serve.proc.kill('SIGKILL');
