@@ -1,5 +1,6 @@
-// Recorder and SessionStore on real SQLite files: schema, start-up errors, a recorded session read
-// back exactly, drops, summaries, series, export, notes, delete, retention, profiles, crash.
+// Recorder on real SQLite files: schema, start-up errors, a recorded session read back exactly,
+// drops, an interrupted session, a crash. SessionStore queries: session_store_test.cpp; retention:
+// retention_test.cpp; profiles: profile_store_test.cpp.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sqlite3.h>
@@ -12,8 +13,8 @@
 #include <sstream>
 #include <thread>
 
-#include "storage/profile_store.hpp"
 #include "storage/recorder.hpp"
+#include "storage/recorder_test_util.hpp"
 #include "storage/session_store.hpp"
 #include "storage/storage_test_util.hpp"
 #include "storage/telemetry_pack.hpp"
@@ -21,37 +22,12 @@
 namespace g2u::storage {
 namespace {
 
+using test::info;
+using test::query_int;
+using test::query_text;
+using test::record_session;
+using test::Synthetic;
 using test::TempDir;
-
-// Raw sqlite access for checks independent of the code under test.
-std::int64_t query_int(const std::string& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
-  std::int64_t v = -1;
-  if (st && sqlite3_step(st) == SQLITE_ROW) v = sqlite3_column_int64(st, 0);
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  return v;
-}
-std::string query_text(const std::string& path, const std::string& sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2(path.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* st = nullptr;
-  sqlite3_prepare_v2(db, sql.c_str(), -1, &st, nullptr);
-  std::string v;
-  if (st && sqlite3_step(st) == SQLITE_ROW) v = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-  sqlite3_finalize(st);
-  sqlite3_close(db);
-  return v;
-}
-
-SessionInfo info(TimeUs start_us = 1'000'000) {
-  return SessionInfo{
-      "G2U-01", "sim", R"({"haptic":{"speed_thresholds_m_s":[1.5,2.5,3.5]}})", "0.1.0", 1'700'000'000'000,
-      start_us, ""};
-}
 
 std::string error_of(const std::string& path) {
   try {
@@ -132,66 +108,6 @@ TEST(StartupErrors, CorruptReadOnlyLockedAndUncreatableDirectory) {
   std::ofstream(blocker) << "x";
   e = error_of(blocker + "/sub/g2u.db");  // a parent is a regular file
   EXPECT_NE(e.find("cannot create the directory"), std::string::npos) << e;
-}
-
-// A synthetic 200 Hz session: datagrams, estimates, commands, telemetry at 50 Hz, ticks, haptics,
-// gestures; returns the inputs it recorded.
-struct Synthetic {
-  std::vector<InputRow> inputs;
-  std::vector<CommandRow> commands;
-  std::vector<HapticRow> haptics;
-  int haptic_rises = 0;
-  int gestures = 0;
-  int lost = 0;
-  double distance = 0, max_speed = 0;
-};
-
-Synthetic record_session(Recorder& r, int frames, TimeUs start_us = 1'000'000) {
-  Synthetic s;
-  test::DatagramMaker maker(9);
-  r.begin_session(info(start_us));
-  std::optional<Vec3> last_pos;
-  int level = 0;
-  std::uint32_t seq = 100;
-  for (int i = 0; i < frames; ++i) {
-    const TimeUs now = start_us + 5000 * i + 200;
-    const double t_s = 0.005 * i;
-    seq += (i > 0 && i % 500 == 0) ? 3 : 1;  // two frames lost every 500
-    if (i > 0 && i % 500 == 0) s.lost += 2;
-    const std::string d = maker.next(seq, 7'000'000 + 5000ull * static_cast<std::uint64_t>(i));
-    EXPECT_TRUE(r.input(InputKind::glove_datagram, now, d));
-    s.inputs.push_back({InputKind::glove_datagram, now, d});
-    EXPECT_TRUE(r.estimate(now, test::make_pose(t_s, 7'000'000 + 5000ull * static_cast<std::uint64_t>(i))));
-    const FlightCommand c = test::make_command(now, t_s);
-    EXPECT_TRUE(r.command(now, c));
-    s.commands.push_back({now, c});
-    if (i % 4 == 0) {
-      const Telemetry t = test::make_telemetry(now + 10, t_s);
-      const std::string p = pack_telemetry(t);
-      r.input(InputKind::telemetry, t.now_us, p);
-      s.inputs.push_back({InputKind::telemetry, t.now_us, p});
-      r.telemetry(t);
-      if (last_pos) s.distance += norm(t.pos_ned_m - *last_pos);
-      last_pos = t.pos_ned_m;
-      s.max_speed = std::max(s.max_speed, t.ground_speed_m_s());
-      r.input(InputKind::tick, now + 20, {});
-      s.inputs.push_back({InputKind::tick, now + 20, {}});
-    }
-    if (i % 40 == 0) {
-      const int new_level = (i / 400) % 2 == 1 ? 1 + (i / 40) % 3 : 0;
-      if (level == 0 && new_level > 0) ++s.haptic_rises;
-      level = new_level;
-      HapticCue cue{new_level, 0.3 * new_level, new_level ? HapticPattern::pulse : HapticPattern::off, 250,
-                    600};
-      r.haptic(now, cue);
-      s.haptics.push_back({now, cue});
-    }
-    if (i % 300 == 150) {
-      r.event(now, "gesture", R"({"type":"event","kind":"gesture","t_ms":1,"gesture":"gripper_close"})");
-      ++s.gestures;
-    }
-  }
-  return s;
 }
 
 TEST(Recorder, SessionReadsBackExactlyWithSummary) {
@@ -319,221 +235,6 @@ TEST(Recorder, InterruptedSessionIsClosedAtTheNextOpen) {
   EXPECT_EQ(j["end_reason"], "interrupted");
   EXPECT_EQ(j["live"], false);
   EXPECT_NEAR(j["duration_s"].get<double>(), 0.99, 1e-9);  // ended at the last recorded row
-}
-
-TEST(SessionStore, SeriesRangeDownsamplingAndNulls) {
-  TempDir dir;
-  const std::string db = dir.file("g2u.db");
-  std::int64_t id = 0;
-  {
-    Recorder r(db);
-    record_session(r, 4000);  // 20 s
-    id = *r.session_id();
-    r.end_session(21'000'000, "stop");
-  }
-  SessionStore store(db);
-  // Full resolution over [5, 6] s: 200 estimates, every 5 ms.
-  auto j = store.series(id, {"hand.tilt_forward_deg"}, 5.0, 6.0, 10000);
-  ASSERT_TRUE(j);
-  const auto& t = (*j)["t_s"];
-  ASSERT_EQ(t.size(), 200u);
-  EXPECT_GE(t.front().get<double>(), 5.0);
-  EXPECT_LE(t.back().get<double>(), 6.0);
-  EXPECT_EQ((*j)["downsampled"], false);
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    const double ts = t[i].get<double>();
-    const double expect = 20.0 * std::sin(0.7 * (ts - 0.0002));
-    EXPECT_NEAR((*j)["series"]["hand.tilt_forward_deg"][i].get<double>(), expect, 1e-4);
-  }
-  // Two streams, downsampled: within budget, sorted time, extremes of the whole range kept.
-  j = store.series(id, {"hand.tilt_forward_deg", "uav.north_m", "finger.little.flex_deg"}, std::nullopt,
-                   std::nullopt, 300);
-  ASSERT_TRUE(j);
-  EXPECT_EQ((*j)["downsampled"], true);
-  const auto& tt = (*j)["t_s"];
-  EXPECT_LE(tt.size(), 300u);
-  EXPECT_TRUE(std::is_sorted(tt.begin(), tt.end()));
-  double hi = -1e9, lo = 1e9;
-  for (const auto& v : (*j)["series"]["hand.tilt_forward_deg"]) {
-    if (v.is_null()) continue;
-    hi = std::max(hi, v.get<double>());
-    lo = std::min(lo, v.get<double>());
-  }
-  auto full = store.series(id, {"hand.tilt_forward_deg"}, std::nullopt, std::nullopt, 0);
-  double fhi = -1e9, flo = 1e9;
-  for (const auto& v : (*full)["series"]["hand.tilt_forward_deg"]) {
-    fhi = std::max(fhi, v.get<double>());
-    flo = std::min(flo, v.get<double>());
-  }
-  EXPECT_EQ(hi, fhi);
-  EXPECT_EQ(lo, flo);
-  for (const auto& v : (*j)["series"]["finger.little.flex_deg"]) EXPECT_TRUE(v.is_null());  // absent finger
-  // The dashboard's aliases: pos_d is minus the altitude, command.* is cmd.*.
-  j = store.series(id, {"uav.pos_d_m", "uav.altitude_m", "command.forward_m_s", "cmd.forward_m_s"}, 2.0, 3.0,
-                   0);
-  ASSERT_TRUE(j);
-  ASSERT_FALSE((*j)["t_s"].empty());
-  for (std::size_t i = 0; i < (*j)["t_s"].size(); ++i) {
-    const auto& sr = (*j)["series"];
-    if (!sr["uav.altitude_m"][i].is_null()) {
-      EXPECT_EQ(sr["uav.pos_d_m"][i].get<double>(), -sr["uav.altitude_m"][i].get<double>());
-    }
-    EXPECT_EQ(sr["command.forward_m_s"][i], sr["cmd.forward_m_s"][i]);
-  }
-  EXPECT_THROW(store.series(id, {"no.such"}, std::nullopt, std::nullopt, 10), std::invalid_argument);
-  EXPECT_FALSE(store.series(id + 5, {"hand.tilt_forward_deg"}, std::nullopt, std::nullopt, 10));
-}
-
-TEST(SessionStore, ExportCsvNotesDelete) {
-  TempDir dir;
-  const std::string db = dir.file("g2u.db");
-  std::int64_t a = 0, b = 0;
-  {
-    Recorder r(db);
-    record_session(r, 400);
-    a = *r.session_id();
-    r.end_session(3'000'000, "stop");
-    record_session(r, 200, 5'000'000);
-    b = *r.session_id();
-    r.end_session(7'000'000, "stop");
-  }
-  SessionStore store(db);
-  std::ostringstream cmd;
-  ASSERT_TRUE(store.export_csv(a, "commands", cmd));
-  std::istringstream lines(cmd.str());
-  std::string header, first;
-  std::getline(lines, header);
-  std::getline(lines, first);
-  EXPECT_EQ(header,
-            "t_s,t_us,cmd_now_offset_us,forward_m_s,right_m_s,down_m_s,yaw_rate_deg_s,altitude_target_m,"
-            "gripper,flags");
-  EXPECT_EQ(first.substr(0, first.find(',', first.find(',') + 1)), "0.0002,1000200");
-  const std::string cmd_csv = cmd.str();
-  EXPECT_EQ(std::count(cmd_csv.begin(), cmd_csv.end(), '\n'), 401);
-  std::ostringstream in;
-  ASSERT_TRUE(store.export_csv(a, "inputs", in));
-  EXPECT_NE(in.str().find("glove_datagram,\"{\"\"v\"\":1"), std::string::npos);
-  for (const std::string& s : SessionStore::export_streams()) {
-    std::ostringstream o;
-    EXPECT_TRUE(store.export_csv(a, s, o)) << s;
-    EXPECT_GT(o.str().size(), 10u) << s;
-  }
-  std::ostringstream none;
-  EXPECT_THROW(store.export_csv(a, "nope", none), std::invalid_argument);
-  EXPECT_FALSE(store.export_csv(99, "commands", none));
-
-  EXPECT_TRUE(store.set_notes(a, "gusty, second battery"));
-  EXPECT_FALSE(store.set_notes(99, "x"));
-  EXPECT_EQ((*store.get(a))["notes"], "gusty, second battery");
-  EXPECT_TRUE(store.remove(a));
-  EXPECT_FALSE(store.remove(a));
-  EXPECT_FALSE(store.get(a));
-  EXPECT_TRUE(store.get(b));
-  EXPECT_EQ(query_int(db, "SELECT count(*) FROM chunks WHERE session_id = " + std::to_string(a)), 0);
-  EXPECT_EQ(query_int(db, "SELECT count(*) FROM events WHERE session_id = " + std::to_string(a)), 0);
-  EXPECT_GT(query_int(db, "SELECT count(*) FROM chunks WHERE session_id = " + std::to_string(b)), 0);
-}
-
-TEST(Retention, SizeLimitRemovesOldestFinishedNeverTheRunning) {
-  TempDir dir;
-  const std::string db = dir.file("g2u.db");
-  RecorderOptions o;
-  {
-    Recorder r(db, o);
-    for (int k = 0; k < 4; ++k) {
-      record_session(r, 1000, 1'000'000 + k * 100'000'000LL);  // same wall start: ids break the tie
-      r.end_session(6'000'000 + k * 100'000'000LL, "stop");
-    }
-  }
-  ASSERT_EQ(SessionStore(db).list().size(), 4u);
-  const std::int64_t size_all =
-      query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size");
-  o.retention_max_bytes = size_all / 2;
-  {
-    Recorder r(db, o);  // retention runs at start
-    SessionInfo si = info(9'000'000'000);
-    si.started_unix_ms += 60'000;
-    const std::int64_t running = r.begin_session(si);
-    r.command(9'000'000'100, FlightCommand{});
-    r.flush();
-    const auto kept = SessionStore(db).list();  // newest first
-    EXPECT_GT(r.stats().sessions_removed, 0u);
-    ASSERT_GE(kept.size(), 2u);
-    ASSERT_LE(kept.size(), 3u);
-    EXPECT_EQ(kept[0]["id"], running);
-    EXPECT_EQ(kept[1]["id"], 4);  // the newest finished one survives; the oldest went first
-    if (kept.size() == 3) {
-      EXPECT_EQ(kept[2]["id"], 3);
-    }
-    EXPECT_LT(query_int(db, "SELECT page_count * page_size FROM pragma_page_count, pragma_page_size"),
-              size_all);
-    // Even a limit nothing can meet never touches the running session.
-    RecorderOptions tiny;
-    tiny.retention_max_bytes = 1;
-    o = tiny;
-  }
-  {
-    Recorder r(db, o);  // the session closed at shutdown is finished now: it goes too
-    EXPECT_EQ(SessionStore(db).list().size(), 0u);
-    r.begin_session(info());
-    r.command(1'000'001, FlightCommand{});
-    r.flush();
-    r.end_session(2'000'000, "stop");  // retention after a session end
-    r.begin_session(info(3'000'000));
-    r.flush();
-    const auto left = SessionStore(db).list();
-    ASSERT_EQ(left.size(), 1u);
-    EXPECT_EQ(left[0]["live"], true);
-  }
-  EXPECT_EQ(query_text(db, "PRAGMA integrity_check"), "ok");
-}
-
-TEST(Retention, AgeLimit) {
-  TempDir dir;
-  const std::string db = dir.file("g2u.db");
-  {
-    Recorder r(db);
-    SessionInfo old = info();
-    old.started_unix_ms = 1000;  // 1970
-    r.begin_session(old);
-    r.end_session(2'000'000, "stop");
-    SessionInfo now = info();
-    now.started_unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(
-                              std::chrono::system_clock::now().time_since_epoch())
-                              .count();
-    r.begin_session(now);
-    r.end_session(2'000'000, "stop");
-  }
-  RecorderOptions o;
-  o.retention_max_age_days = 30;
-  { Recorder r(db, o); }
-  const auto list = SessionStore(db).list();
-  ASSERT_EQ(list.size(), 1u);
-  EXPECT_GT(list[0]["started_unix_ms"].get<std::int64_t>(), 1000);
-}
-
-TEST(Profiles, SaveLoadAndOneTimeImport) {
-  TempDir dir;
-  const std::string db = dir.file("g2u.db");
-  ProfileStore p(db);
-  EXPECT_FALSE(p.load_profile("alice"));
-  p.save_profile("alice", {{"gyro_bias_deg_s", {0.1, 0.2, 0.3}}});
-  EXPECT_EQ((*p.load_profile("alice"))["gyro_bias_deg_s"][2], 0.3);
-  p.save_profile("alice", {{"gyro_bias_deg_s", {1, 2, 3}}});
-  EXPECT_EQ((*p.load_profile("alice"))["gyro_bias_deg_s"][2], 3);
-
-  const std::string file = dir.file("profile.json");
-  std::ofstream(file) << R"({"finger_open_deg":[1,2,3,4,5]})";
-  EXPECT_TRUE(p.import_profile_file("bob", file));
-  EXPECT_EQ((*p.load_profile("bob"))["finger_open_deg"][4], 5);
-  p.save_profile("bob", {{"newer", true}});
-  EXPECT_FALSE(p.import_profile_file("bob", file));  // once only: the database copy wins
-  EXPECT_EQ((*p.load_profile("bob"))["newer"], true);
-  EXPECT_FALSE(p.import_profile_file("carol", dir.file("absent.json")));
-  const std::string bad = dir.file("bad.json");
-  std::ofstream(bad) << "{not json";
-  EXPECT_THROW(p.import_profile_file("dave", bad), StartupError);
-  EXPECT_EQ(p.operators(), (std::vector<std::string>{"alice", "bob"}));
 }
 
 // A child records at 200 Hz and is SIGKILLed mid-session; the parent reopens the file.
