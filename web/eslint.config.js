@@ -5,23 +5,29 @@ import { defineConfig } from 'eslint/config';
 import globals from 'globals';
 import tseslint from 'typescript-eslint';
 
-// camelCase code, PascalCase types; properties keep the console's JSON spelling (docs/api.md).
+// camelCase code, PascalCase types, UPPER_CASE constants allowed. Data properties (of objects and
+// types) may keep the console's JSON spelling, snake_case with units (pos_ned_m, speed_m_s,
+// docs/api.md): they are the API, not style, and the dashboard's own value shapes derived from them
+// (Track.t_s, GaugeModel.max_m_s) read the same. Methods and function-valued properties are code:
+// camelCase. Units in camelCase names: tMs, durationS, altM, yawDeg, speedMps (m/s), yawRateDps (deg/s).
 const naming = [
   'error',
   { selector: 'default', format: ['camelCase'], leadingUnderscore: 'allow' },
   { selector: 'import', format: ['camelCase', 'PascalCase'] },
   { selector: 'typeLike', format: ['PascalCase'] },
   { selector: 'enumMember', format: ['PascalCase', 'UPPER_CASE'] },
-  // module constants: DEFAULT_BACKOFF, PLOT_WINDOW_S
   { selector: 'variable', modifiers: ['const'], format: ['camelCase', 'UPPER_CASE'] },
   { selector: 'classProperty', modifiers: ['static', 'readonly'], format: ['camelCase', 'UPPER_CASE'] },
-  // Object and type properties mirror the wire format (pos_ned_m, speed_m_s): the API, not style.
-  {
-    selector: ['objectLiteralProperty', 'typeProperty', 'objectLiteralMethod', 'typeMethod'],
-    format: ['camelCase', 'snake_case'],
-  },
-  // quoted keys are DOM attributes ('data-testid', 'aria-label') or dotted series names
+  { selector: ['objectLiteralProperty', 'typeProperty'], format: ['camelCase', 'snake_case'] },
+  { selector: ['objectLiteralProperty', 'typeProperty'], types: ['function'], format: ['camelCase'] },
+  // quoted keys: DOM attributes ('data-testid', 'aria-label'), dotted series names, HTTP headers
   { selector: ['objectLiteralProperty', 'typeProperty'], modifiers: ['requiresQuotes'], format: null },
+  // HTTP request headers are spelt as HTTP spells them
+  {
+    selector: 'objectLiteralProperty',
+    filter: { regex: '^(Accept|Authorization)$', match: true },
+    format: null,
+  },
 ];
 
 export default defineConfig(
@@ -31,8 +37,12 @@ export default defineConfig(
   {
     languageOptions: {
       parserOptions: {
-        // src/ through tsconfig.json; the config files (outside its "include") through the default project
-        projectService: { allowDefaultProject: ['eslint.config.js', 'vite.config.ts'] },
+        // src/ through tsconfig.json (browser, no Node types); the config files, outside its "include",
+        // through tsconfig.node.json (Node types)
+        projectService: {
+          allowDefaultProject: ['eslint.config.js', 'vite.config.ts'],
+          defaultProject: 'tsconfig.node.json',
+        },
         tsconfigRootDir: import.meta.dirname,
       },
     },

@@ -1,6 +1,7 @@
 // What the live page tells the operator after an action (POST /api/uav/..., /api/pose/reset):
 // the console's answer (200 accepted once the vehicle said yes; 202 requested from older
 // consoles, whose answer follows as a `uav` event; 409/422 with the refusal), and `uav` events.
+import { asText } from './format';
 import type { ActionAnswer, EventMessage } from './types';
 
 export interface ActionOutcome {
@@ -51,15 +52,15 @@ const QUIET_RESULTS = ['accepted', 'requested', 'climbing', 'in_progress'];
 /** A `uav` event for the operator: refusals and failures (error), takeoff complete and landed;
  * null for accepted (the answer said so) and progress (the phase line shows it). */
 export function uavEventOutcome(e: EventMessage): ActionOutcome | null {
-  if (e.kind !== 'uav' || !e.result || QUIET_RESULTS.includes(String(e.result))) return null;
-  const action = String(e.action ?? '?');
+  if (e.kind !== 'uav' || !e.result || QUIET_RESULTS.includes(asText(e.result))) return null;
+  const action = asText(e.action, '?');
   const msg = typeof e.message === 'string' && e.message ? ` — ${e.message}` : '';
   if (action === 'takeoff' && e.result === 'complete')
     return { text: `Takeoff complete${msg}`, error: false, final: true };
   if (action === 'takeoff' && e.result === 'failed')
     return { text: `Takeoff failed${msg}`, error: true, final: true };
   if (action === 'land' && e.result === 'landed') return { text: `Landed${msg}`, error: false, final: true };
-  return { text: `UAV ${action}: ${e.result}${msg}`, error: true, final: true };
+  return { text: `UAV ${action}: ${asText(e.result)}${msg}`, error: true, final: true };
 }
 
 /** Remembers refusals the console answered, so the same refusal arriving as a `uav` event does
@@ -77,12 +78,12 @@ export class RecentRefusals {
   covers(e: EventMessage, nowMs: number): boolean {
     if (
       e.kind !== 'uav' ||
-      QUIET_RESULTS.includes(String(e.result)) ||
+      QUIET_RESULTS.includes(asText(e.result)) ||
       e.result === 'complete' ||
       e.result === 'landed'
     )
       return false;
-    const t = this.at.get(actionKey(String(e.action ?? '')));
+    const t = this.at.get(actionKey(asText(e.action)));
     return t !== undefined && nowMs - t >= 0 && nowMs - t <= this.windowMs;
   }
 }

@@ -1,4 +1,5 @@
 // Calibration wizard state: steps from GET /api/calibration merged with WS calibration events.
+import { asText } from './format';
 import type { CalibrationInfo, CalibrationStep, EventMessage, StepStatus } from './types';
 
 const STATUSES: StepStatus[] = ['pending', 'running', 'done', 'refused'];
@@ -15,8 +16,8 @@ export function applyCalibrationEvent(steps: CalibrationStep[], ev: EventMessage
       out.progress = Math.max(0, Math.min(1, ev.progress));
     if (out.status === 'done') out.progress = 1;
     if (ev.quality !== undefined) out.quality = typeof ev.quality === 'number' ? ev.quality : null;
-    if (ev.reason !== undefined) out.reason = ev.reason === null ? null : String(ev.reason);
-    if (ev.detail !== undefined) out.detail = ev.detail === null ? null : String(ev.detail);
+    if (ev.reason !== undefined) out.reason = ev.reason === null ? null : asText(ev.reason);
+    if (ev.detail !== undefined) out.detail = ev.detail === null ? null : asText(ev.detail);
     if (out.status === 'running') {
       out.reason = null;
       out.detail = null;

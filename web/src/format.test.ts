@@ -1,5 +1,15 @@
 import { describe, expect, it } from 'vitest';
-import { DASH, fmt, fmtClockMs, fmtDeg, fmtDuration, fmtSigned, labelFromName, unitFromName } from './format';
+import {
+  asText,
+  DASH,
+  fmt,
+  fmtClockMs,
+  fmtDeg,
+  fmtDuration,
+  fmtSigned,
+  labelFromName,
+  unitFromName,
+} from './format';
 
 describe('format', () => {
   it.each([
@@ -52,5 +62,25 @@ describe('format', () => {
   ])('%s: unit %s, label %s', (name, unit, label) => {
     expect(unitFromName(name)).toBe(unit);
     expect(labelFromName(name)).toBe(label);
+  });
+});
+
+describe('asText', () => {
+  it.each([
+    ['hold', '?', 'hold'],
+    [3, '?', '3'],
+    [false, '?', 'false'],
+    [null, '?', '?'],
+    [undefined, '', ''],
+    [{ a: 1 }, '?', '{"a":1}'],
+    [[1, 'x'], '?', '[1,"x"]'],
+  ])('%j (fallback %j) -> %j', (v, fallback, out) => {
+    expect(asText(v, fallback)).toBe(out);
+  });
+  it('a value JSON cannot print gives the fallback', () => {
+    const cyclic: { self?: unknown } = {};
+    cyclic.self = cyclic;
+    expect(asText(cyclic, '?')).toBe('?');
+    expect(asText(() => 1, '?')).toBe('?');
   });
 });

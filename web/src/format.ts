@@ -6,6 +6,22 @@ function finite(v: unknown): v is number {
   return typeof v === 'number' && Number.isFinite(v);
 }
 
+/**
+ * A loosely typed JSON value (an event's `action`, `gesture`, `reason`) as text: a string as it is,
+ * a number or boolean printed, null or undefined as `fallback`, anything else as its JSON (never
+ * "[object Object]").
+ */
+export function asText(v: unknown, fallback = ''): string {
+  if (v === null || v === undefined) return fallback;
+  if (typeof v === 'string') return v;
+  if (typeof v === 'number' || typeof v === 'boolean' || typeof v === 'bigint') return String(v);
+  try {
+    return JSON.stringify(v) ?? fallback;
+  } catch {
+    return fallback;
+  }
+}
+
 /** `v` with `digits` decimals and a unit, or a dash when missing/NaN. "-0.0" prints as "0.0". */
 export function fmt(v: unknown, digits = 1, unit = ''): string {
   if (!finite(v)) return DASH;

@@ -29,14 +29,17 @@ export function nedToThree(v: Vec3): Vec3 {
   return [v[1], -v[2], -v[0]];
 }
 
+function isQuat(q: unknown): q is QuatArr {
+  return Array.isArray(q) && q.length === 4 && q.every((c) => typeof c === 'number' && Number.isFinite(c));
+}
+
 /** Unit quaternion; identity for a zero, non-finite or malformed input. */
 export function normalizeQuat(q: unknown): QuatArr {
-  if (!Array.isArray(q) || q.length !== 4 || !q.every((c) => typeof c === 'number' && Number.isFinite(c))) {
-    return [1, 0, 0, 0];
-  }
-  const n = Math.hypot(q[0], q[1], q[2], q[3]);
+  if (!isQuat(q)) return [1, 0, 0, 0];
+  const [w, x, y, z] = q;
+  const n = Math.hypot(w, x, y, z);
   if (n < 1e-9) return [1, 0, 0, 0];
-  return [q[0] / n, q[1] / n, q[2] / n, q[3] / n];
+  return [w / n, x / n, y / n, z / n];
 }
 
 /** Rotates v by the unit quaternion {x,y,z,w} (same convention as three.js applyQuaternion). */

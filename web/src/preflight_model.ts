@@ -122,7 +122,7 @@ export function phaseLine(uav: StateSnapshot['uav'] | null | undefined): PhaseLi
   const phase = uav?.flight_phase;
   const t: TakeoffProgress | null | undefined = uav?.takeoff;
   const known = typeof phase === 'string' || (!!t && typeof t.state === 'string');
-  const words = typeof phase === 'string' ? (PHASE_TEXT[phase as FlightPhase] ?? String(phase)) : '–';
+  const words = typeof phase === 'string' ? (PHASE_TEXT[phase] ?? String(phase)) : '–';
   let cls = phase === 'taking_off' || phase === 'landing' ? 'warn' : phase === 'flying' ? 'bad' : '';
   let detail = '';
   let progress: number | null = null;

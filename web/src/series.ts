@@ -1,4 +1,5 @@
 // Session series from the review API in uPlot's layout, and event marks on the same time axis.
+import { asText } from './format';
 import type { SeriesResponse, SessionEvent } from './types';
 
 /**
@@ -49,7 +50,7 @@ export function eventMarks(events: SessionEvent[] | undefined): EventMark[] {
   for (const e of events ?? []) {
     if (typeof e.t_s !== 'number' || !Number.isFinite(e.t_s)) continue;
     if (e.kind === 'gesture') {
-      out.push({ t_s: e.t_s, label: String(e.gesture ?? 'gesture'), color: '#6a1b9a' });
+      out.push({ t_s: e.t_s, label: asText(e.gesture, 'gesture'), color: '#6a1b9a' });
     } else if (e.kind === 'haptic') {
       const level = Number(e.level ?? 0);
       out.push({
@@ -58,7 +59,7 @@ export function eventMarks(events: SessionEvent[] | undefined): EventMark[] {
         color: level > 0 ? '#c62828' : '#9e9e9e',
       });
     } else if (e.kind === 'alarm') {
-      out.push({ t_s: e.t_s, label: String(e.code ?? 'alarm'), color: '#e65100' });
+      out.push({ t_s: e.t_s, label: asText(e.code, 'alarm'), color: '#e65100' });
     }
   }
   return out.sort((a, b) => a.t_s - b.t_s);

@@ -75,7 +75,7 @@ describe('ReconnectingSocket', () => {
       clearTimeout: () => {},
       rand: () => 0,
     });
-    return { sockets, timers, store, rs, set_now: (t: number) => (now = t) };
+    return { sockets, timers, store, rs, setNow: (t: number) => (now = t) };
   }
 
   it('reconnects with growing delays and resets them after a successful open', () => {
@@ -100,7 +100,7 @@ describe('ReconnectingSocket', () => {
     const h = harness();
     h.rs.start();
     h.sockets[0].onopen!({});
-    h.set_now(42);
+    h.setNow(42);
     h.sockets[0].onmessage!({ data: state(9) });
     expect(h.store.state()?.t_ms).toBe(9);
     expect(h.store.ageMs(42)).toBe(0);

@@ -83,7 +83,7 @@ export class CalibrationPage implements Page {
     if (key === this.renderedKey) return;
     // a running step only moves its progress bar: update in place, no rebuild
     const step = info.steps[this.selected];
-    const bar = this.root.querySelector('[data-testid=cal-progress] .fill') as HTMLElement | null;
+    const bar = this.root.querySelector<HTMLElement>('[data-testid=cal-progress] .fill');
     const prev = this.renderedKey ? (JSON.parse(this.renderedKey) as [CalibrationInfo, number]) : null;
     this.renderedKey = key;
     if (bar && prev && step && prev[1] === this.selected && sameButProgress(prev[0], info)) {
@@ -130,7 +130,7 @@ export class CalibrationPage implements Page {
       ),
       el(
         'button',
-        { class: 'primary', 'data-testid': 'cal-save', disabled: !done, onclick: () => this.save() },
+        { class: 'primary', 'data-testid': 'cal-save', disabled: !done, onclick: () => void this.save() },
         'Save calibration',
       ),
       done ? null : el('p', { class: 'muted' }, `To do before saving: ${missing.join(', ')}.`),
@@ -207,7 +207,7 @@ export class CalibrationPage implements Page {
             class: 'primary',
             'data-testid': 'cal-start',
             disabled: !canStart,
-            onclick: () => this.start(s.id),
+            onclick: () => void this.start(s.id),
           },
           startLabel,
         ),

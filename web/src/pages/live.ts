@@ -12,7 +12,7 @@ import {
 import { api, ApiError } from '../api';
 import { AutopilotLog, severityClass, severityLabel } from '../autopilot_log';
 import { confirmDialog, el, setText, toast, toggleClass, typingOrModal } from '../dom';
-import { fmt, fmtClockMs, fmtDeg, fmtSigned } from '../format';
+import { asText, fmt, fmtClockMs, fmtDeg, fmtSigned } from '../format';
 import { nedToBodyVelocity } from '../kinematics';
 import type { Page } from '../page';
 import { ITEM_LOOK, itemText, phaseLine, preflightSummary, takeoffGate } from '../preflight_model';
@@ -119,10 +119,11 @@ export class LivePage implements Page {
       val: (id, cls) => this.val(id, cls),
       gauge: this.gauge.root,
       arrow: this.arrow.root,
-      arm: () => this.arm(),
-      disarm: () => this.disarm(),
-      takeoff: (altText) => this.takeoff(altText),
-      post: (path, what) => this.post(path, what),
+      // each action reports its own failure (toast and action line): nothing to await here
+      arm: () => void this.arm(),
+      disarm: () => void this.disarm(),
+      takeoff: (altText) => void this.takeoff(altText),
+      post: (path, what) => void this.post(path, what),
     });
   }
 
@@ -148,7 +149,7 @@ export class LivePage implements Page {
     const now = performance.now();
     const autopilot: EventMessage[] = [];
     for (const e of events) {
-      if (e.kind === 'gesture') this.lastGesture = String(e.gesture ?? '?');
+      if (e.kind === 'gesture') this.lastGesture = asText(e.gesture, '?');
       if (e.kind === 'autopilot') autopilot.push(e);
       if (e.kind === 'uav') {
         const out = uavEventOutcome(e);
@@ -375,7 +376,7 @@ export class LivePage implements Page {
   }
 
   private actionLine(text: string, cls: string): void {
-    const line = this.root.querySelector('[data-testid=action-result]') as HTMLElement | null;
+    const line = this.root.querySelector<HTMLElement>('[data-testid=action-result]');
     if (!line) return;
     setText(line, text);
     line.title = text; // one line on the page: the whole answer on hover (and in the toast)

@@ -112,7 +112,7 @@ export function liveLayout(parts: LiveLayoutParts): HTMLElement {
     value: 1.5,
     'data-testid': 'takeoff-alt',
     'aria-label': 'takeoff altitude (m)',
-  }) as HTMLInputElement;
+  });
   const b = (label: string, id: string, cls: string, fn: () => void) =>
     el('button', { class: cls, 'data-testid': id, onclick: fn }, label);
   const controls = el(

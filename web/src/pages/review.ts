@@ -86,7 +86,7 @@ export class ReviewPage implements Page {
       rows: 3,
       style: 'width:100%',
       'data-testid': 'notes',
-    }) as HTMLTextAreaElement;
+    });
     notes.value = s.notes ?? '';
     const slider = el('input', {
       type: 'range',
@@ -95,18 +95,14 @@ export class ReviewPage implements Page {
       step: 0.05,
       value: 0,
       'data-testid': 'replay-slider',
-    }) as HTMLInputElement;
+    });
     slider.addEventListener('input', () => this.seek(Number(slider.value)));
-    const play = el(
-      'button',
-      { 'data-testid': 'replay-play', onclick: () => this.togglePlay() },
-      'Play',
-    ) as HTMLButtonElement;
+    const play = el('button', { 'data-testid': 'replay-play', onclick: () => this.togglePlay() }, 'Play');
     const speed = el(
       'select',
       { 'data-testid': 'replay-speed' },
       ...[1, 2, 4, 8].map((v) => el('option', { value: v }, `${v}×`)),
-    ) as HTMLSelectElement;
+    );
     speed.addEventListener('change', () => (this.speed = Number(speed.value)));
     const summary = el(
       'div',
@@ -147,7 +143,7 @@ export class ReviewPage implements Page {
         ),
         el(
           'button',
-          { class: 'danger', 'data-testid': 'delete-session', onclick: () => this.remove() },
+          { class: 'danger', 'data-testid': 'delete-session', onclick: () => void this.remove() },
           'Delete…',
         ),
       ),
@@ -185,7 +181,7 @@ export class ReviewPage implements Page {
             notes,
             el(
               'button',
-              { 'data-testid': 'save-notes', onclick: () => this.saveNotes(notes.value) },
+              { 'data-testid': 'save-notes', onclick: () => void this.saveNotes(notes.value) },
               'Save notes',
             ),
           ),
@@ -262,7 +258,7 @@ export class ReviewPage implements Page {
       p.cursorT = this.tS;
       p.redraw();
     }
-    const slider = this.root.querySelector('[data-testid=replay-slider]') as HTMLInputElement | null;
+    const slider = this.root.querySelector<HTMLInputElement>('[data-testid=replay-slider]');
     if (slider && Number(slider.value) !== this.tS) slider.value = String(this.tS);
     const label = this.root.querySelector('[data-testid=replay-time]');
     if (label) label.textContent = `${this.tS.toFixed(1)} s / ${this.durationS.toFixed(1)} s`;

@@ -39,17 +39,17 @@ export class SessionsPage implements Page {
       placeholder: 'filter: glove, link, notes, #',
       'data-testid': 'session-filter',
       style: 'width:300px',
-    }) as HTMLInputElement;
+    });
     text.addEventListener('input', () => {
       this.filter.text = text.value;
       this.render();
     });
-    const warn = el('input', { type: 'checkbox', 'data-testid': 'only-warnings' }) as HTMLInputElement;
+    const warn = el('input', { type: 'checkbox', 'data-testid': 'only-warnings' });
     warn.addEventListener('change', () => {
       this.filter.onlyWarnings = warn.checked;
       this.render();
     });
-    const intr = el('input', { type: 'checkbox', 'data-testid': 'hide-interrupted' }) as HTMLInputElement;
+    const intr = el('input', { type: 'checkbox', 'data-testid': 'hide-interrupted' });
     intr.addEventListener('change', () => {
       this.filter.hideInterrupted = intr.checked;
       this.render();

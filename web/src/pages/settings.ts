@@ -85,7 +85,7 @@ export class SettingsPage implements Page {
         name: f.path,
         'data-field': f.path,
         type: f.kind === 'boolean' ? 'checkbox' : 'text',
-      }) as HTMLInputElement;
+      });
       if (f.kind === 'boolean') input.checked = Boolean(f.value);
       else input.value = fieldText(f);
       this.inputs.set(f.path, input);
@@ -143,7 +143,7 @@ export class SettingsPage implements Page {
     }
     try {
       const saved = await api('PUT', '/api/config', next);
-      this.config = saved && typeof saved === 'object' && !('ok' in (saved as object)) ? saved : next;
+      this.config = saved && typeof saved === 'object' && !('ok' in saved) ? saved : next;
       this.render();
       toast('Settings saved');
     } catch (e) {

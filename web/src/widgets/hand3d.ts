@@ -125,7 +125,7 @@ export class Hand3D {
     for (const [name, model] of this.fingers) {
       const f = fingers?.[name];
       const present = !!f?.present;
-      const flex = present && Number.isFinite(f!.flex_deg) ? Math.max(-20, Math.min(110, f!.flex_deg)) : 0;
+      const flex = present && Number.isFinite(f.flex_deg) ? Math.max(-20, Math.min(110, f.flex_deg)) : 0;
       model.joints.forEach((j, i) => {
         // flexion curls the finger toward the palm (-y): a negative rotation about +x
         j.rotation.x = (-(flex * FLEX_SHARE[i]) * Math.PI) / 180;
