@@ -37,13 +37,20 @@ Vec3 quantise(Vec3 v, double lsb, double full_scale, bool on) {
 
 Vec3 mul(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
 
-double envelope(double t_s, double t0_s, double duration_s) {
+/// Raised-cosine envelope over [t0, t0 + duration]: ramps of ramp_s (0: 20 % of the duration).
+double envelope(double t_s, double t0_s, double duration_s, double ramp_s = 0.0) {
   if (duration_s <= 0.0 || t_s <= t0_s || t_s >= t0_s + duration_s) return 0.0;
   const double u = (t_s - t0_s) / duration_s;
-  constexpr double r = 0.2;  // 20 % ramp in, 20 % ramp out
+  const double r = ramp_s > 0.0 ? std::min(0.5, ramp_s / duration_s) : 0.2;
   if (u < r) return 0.5 * (1.0 - std::cos(kPi * u / r));
   if (u > 1.0 - r) return 0.5 * (1.0 - std::cos(kPi * (1.0 - u) / r));
   return 1.0;
+}
+
+/// Symmetric soft-iron matrix with diagonal d and off-diagonals c = (xy, xz, yz), times v.
+Vec3 soft_iron(Vec3 d, Vec3 c, Vec3 v) {
+  return {d.x * v.x + c.x * v.y + c.y * v.z, c.x * v.x + d.y * v.y + c.z * v.z,
+          c.y * v.x + c.z * v.y + d.z * v.z};
 }
 
 double& axis(Vec3& v, int i) { return i == 0 ? v.x : (i == 1 ? v.y : v.z); }
@@ -103,6 +110,13 @@ SyntheticImu::SyntheticImu(const SyntheticImuParams& p, std::uint64_t seed)
       axis(s.acc_scale, i) = 1.0 + real.normal(e.acc_scale_sigma);
       axis(s.mag_scale, i) = 1.0 + real.normal(e.mag_scale_sigma);
     }
+    s.mag_offset_uT = s.mag_offset_uT + e.mag_hard_iron_uT;
+  }
+  // Drawn after every other realisation (and only when asked for), so the default sensors'
+  // readings are unchanged by this option.
+  if (e.mag_soft_iron_cross_sigma > 0.0) {
+    for (ImuState& s : state_.imu)
+      for (int i = 0; i < 3; ++i) axis(s.mag_cross, i) = real.normal(e.mag_soft_iron_cross_sigma);
   }
   state_.next_episode_t_s = -1.0;  // drawn on the first sample
 }
@@ -128,9 +142,26 @@ void SyntheticImu::draw_episodes_until(double t_s) {
 Vec3 SyntheticImu::disturbance_at(double t_s) const {
   Vec3 d;
   for (const MagDisturbance& m : params_.disturbances)
-    d = d + m.field_uT * envelope(t_s, m.t_s, m.duration_s);
+    if (!m.sensor_frame) d = d + m.field_uT * envelope(t_s, m.t_s, m.duration_s, m.ramp_s);
   for (const Episode& ep : state_.random_episodes) d = d + ep.field_uT * envelope(t_s, ep.t_s, ep.duration_s);
   return d;
+}
+
+Vec3 SyntheticImu::sensor_disturbance_at(double t_s) const {
+  Vec3 d;
+  for (const MagDisturbance& m : params_.disturbances)
+    if (m.sensor_frame) d = d + m.field_uT * envelope(t_s, m.t_s, m.duration_s, m.ramp_s);
+  return d;
+}
+
+void SyntheticImu::add_vibration(ImuSample& s, double t_s) const {
+  for (const Vibration& v : params_.vibrations) {
+    if (t_s < v.t_s || t_s > v.t_s + v.duration_s) continue;
+    const double a = std::sin(2.0 * kPi * v.freq_hz * (t_s - v.t_s));
+    s.acc_g = s.acc_g + v.acc_amp_g * a;
+    s.gyr_deg_s = s.gyr_deg_s + v.gyr_amp_deg_s * a;
+    s.mag_uT = s.mag_uT + v.mag_amp_uT * a;
+  }
 }
 
 ImuSample SyntheticImu::corrupt(int slot, const ImuSample& ideal, double t_s, double dt_s) {
@@ -157,7 +188,7 @@ ImuSample SyntheticImu::corrupt(int slot, const ImuSample& ideal, double t_s, do
       const Vec3 noise{rng_.normal(e.noise_scale * e.mag_noise_uT),
                        rng_.normal(e.noise_scale * e.mag_noise_uT),
                        rng_.normal(e.noise_scale * e.mag_noise_uT)};
-      s.mag_held_uT = mul(s.mag_scale, ideal.mag_uT) + s.mag_offset_uT + noise;
+      s.mag_held_uT = soft_iron(s.mag_scale, s.mag_cross, ideal.mag_uT) + s.mag_offset_uT + noise;
       if (e.mag_rate_hz > 0.0) {
         const double period = 1.0 / e.mag_rate_hz;
         s.mag_next_t_s = std::max(s.mag_next_t_s + period, t_s + 0.5 * period);
@@ -193,7 +224,11 @@ ImuSet SyntheticImu::sample(const HandMotion& m, double t_s) {
   ImuSet out{};
   for (int slot = 0; slot < kImuCount; ++slot) {
     if (((params_.layout_mask >> slot) & 1u) == 0) continue;
-    const ImuSample ideal = ideal_sample(m, t_s, static_cast<ImuId>(slot), field);
+    ImuSample ideal = ideal_sample(m, t_s, static_cast<ImuId>(slot), field);
+    if (slot == 0) {  // the wrist: fields carried with the hand, vibration
+      ideal.mag_uT = ideal.mag_uT + sensor_disturbance_at(t_s);
+      add_vibration(ideal, t_s);
+    }
     out[static_cast<std::size_t>(slot)] = corrupt(slot, ideal, t_s, dt_s);
   }
   return out;

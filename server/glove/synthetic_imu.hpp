@@ -1,6 +1,7 @@
 // Synthetic GY-91 IMUs (MPU-9250 accel/gyro + AK8963 magnetometer) on the back of the hand and
 // the fingers: ideal readings from a hand motion, then datasheet-like errors (white noise, bias,
-// bias random walk, scale error, quantisation, saturation, spikes, magnetic disturbances).
+// bias random walk, scale error, quantisation, saturation, spikes, magnetic disturbances, a
+// residual hard/soft-iron error, vibration).
 // Pure and deterministic: readings depend only on the motion, the params, the seed and the
 // sample times.
 #pragma once
@@ -41,10 +42,16 @@ struct ImuErrorParams {
   double mag_noise_uT = 0.4;            ///< white noise, uT rms per axis
   double mag_hard_iron_sigma_uT = 4.0;  ///< board hard-iron offset sigma per axis, uT
   double mag_scale_sigma = 0.02;        ///< soft-iron scale error sigma per axis
-  double mag_lsb_uT = 0.15;             ///< resolution, uT/LSB (16-bit mode)
-  double mag_range_uT = 4912.0;         ///< measurement range, uT
-  double mag_rate_hz = 100.0;           ///< continuous mode 2: new data at 100 Hz (sample and hold)
-  bool quantise = true;                 ///< round to the LSB and saturate at full scale
+  /// Soft-iron cross-coupling sigma: the off-diagonal terms of a symmetric soft-iron matrix (what
+  /// an imperfect ellipsoid calibration leaves), drawn only when > 0. Default 0.
+  double mag_soft_iron_cross_sigma = 0.0;
+  /// A fixed hard-iron offset added to the drawn one, sensor frame, uT (a known residual
+  /// calibration error for tests). Default 0.
+  Vec3 mag_hard_iron_uT{};
+  double mag_lsb_uT = 0.15;      ///< resolution, uT/LSB (16-bit mode)
+  double mag_range_uT = 4912.0;  ///< measurement range, uT
+  double mag_rate_hz = 100.0;    ///< continuous mode 2: new data at 100 Hz (sample and hold)
+  bool quantise = true;          ///< round to the LSB and saturate at full scale
   // Faults
   double spike_rate_hz = 0.2;            ///< single-sample spikes per IMU per second (I2C glitches)
   double mag_disturbance_per_min = 0.0;  ///< random magnetic disturbance episodes per minute
@@ -63,6 +70,24 @@ struct MagDisturbance {
   double t_s = 0.0;
   double duration_s = 2.0;
   Vec3 field_uT{20.0, 0.0, 0.0};
+  /// The field is fixed in the wrist sensor's frame (a magnet carried with the hand: a watch, a
+  /// phone), not in ENU. Applies to the wrist IMU only. Default false.
+  bool sensor_frame = false;
+  /// Length of the raised-cosine approach and departure, s; 0 = 20 % of duration_s each.
+  double ramp_s = 0.0;
+};
+
+/// A vibration of the wrist IMU (a phone's vibration motor, a tool): sinusoidal terms added to
+/// its readings over [t_s, t_s + duration_s]. Amplitudes are as they reach the samples (after the
+/// sensor's own low-pass). At 50-200 Hz the orientation change it implies is negligible
+/// (gyr_amp / (2 pi f): 20 deg/s at 50 Hz is 0.06 deg), so the truth is unchanged.
+struct Vibration {
+  double t_s = 0.0;
+  double duration_s = 1e9;
+  double freq_hz = 100.0;
+  Vec3 acc_amp_g{0.0, 0.0, 1.0};  ///< per axis, sensor frame
+  Vec3 gyr_amp_deg_s{};           ///< per axis, sensor frame
+  Vec3 mag_amp_uT{};              ///< per axis (the motor's own magnet), sensor frame
 };
 
 struct SyntheticImuParams {
@@ -72,6 +97,7 @@ struct SyntheticImuParams {
   Vec3 earth_field_uT = kDefaultEarthField_uT;
   ImuErrorParams errors{};
   std::vector<MagDisturbance> disturbances;  ///< scripted episodes (in addition to random ones)
+  std::vector<Vibration> vibrations;         ///< wrist IMU vibrations (none by default)
 };
 
 /// One synthetic sample of every IMU (only layout slots are meaningful).
@@ -87,6 +113,7 @@ class SyntheticImu {
   struct ImuState {
     Vec3 gyr_bias_dps, acc_bias_g, mag_offset_uT;
     Vec3 gyr_scale{1, 1, 1}, acc_scale{1, 1, 1}, mag_scale{1, 1, 1};
+    Vec3 mag_cross;  ///< soft-iron off-diagonals (xy, xz, yz) of the symmetric soft-iron matrix
     Vec3 mag_held_uT;
     double mag_next_t_s = 0.0;
   };
@@ -110,6 +137,8 @@ class SyntheticImu {
 
   /// Magnetic disturbance (ENU, uT) at t_s from the scripted and the random episodes drawn so far.
   Vec3 disturbance_at(double t_s) const;
+  /// The scripted disturbances fixed in the wrist sensor's frame at t_s, sensor frame, uT.
+  Vec3 sensor_disturbance_at(double t_s) const;
 
   const SyntheticImuParams& params() const { return params_; }
   const State& state() const { return state_; }
@@ -118,6 +147,7 @@ class SyntheticImu {
   void draw_realisation();
   void draw_episodes_until(double t_s);
   ImuSample corrupt(int slot, const ImuSample& ideal, double t_s, double dt_s);
+  void add_vibration(ImuSample& s, double t_s) const;
   SyntheticImuParams params_;
   DetRng rng_;        ///< noise, walk, spikes
   DetRng fault_rng_;  ///< disturbance episodes (kept apart so they do not shift the noise)
