@@ -1,10 +1,11 @@
-// Every REST route of docs/api.md and its error paths, against a real g2u serve fed by g2u glove-sim.
+// Every route of docs/openapi.json and its error paths, against a real g2u serve fed by g2u glove-sim.
+// lib.mjs checks every answer against the document; the last test fails when an operation of the
+// document was never called here.
 import assert from 'node:assert/strict';
-import net from 'node:net';
 import { after, before, test } from 'node:test';
-import WebSocket from 'ws';
 import {
-  rawHttp, snapshotProblems, startConsoleWithGlove, startServe, stopConsoleWithGlove, waitFor,
+  allOperations, calledOperations, openapiText, rawHttp, rawSocketRequest, snapshotProblems, startConsoleWithGlove,
+  startServe, stopConsoleWithGlove, waitFor, wsHandshake,
 } from './lib.mjs';
 
 let serve;
@@ -275,17 +276,36 @@ test('unknown route 404, wrong method 405, huge body 413, POST without a length 
   assert.equal((await serve.get('/api/info')).status, 200, 'still serving after the huge body');
 
   // A raw POST with neither Content-Length nor a body: cpp-httplib waits for it, then says why.
-  const text = await new Promise((resolve, reject) => {
-    const s = net.connect(serve.httpPort, '127.0.0.1', () =>
-      s.write(`POST /api/pose/reset HTTP/1.1\r\nHost: 127.0.0.1:${serve.httpPort}\r\nConnection: close\r\n\r\n`));
-    let got = '';
-    s.on('data', (d) => { got += d; });
-    s.on('end', () => resolve(got));
-    s.on('error', reject);
-    setTimeout(() => { s.destroy(); resolve(got); }, 9000);
-  });
-  assert.match(text, /^HTTP\/1\.1 400/, text);
-  assert.match(text, /length_required/);
+  const raw = await rawSocketRequest(serve.httpPort,
+    `POST /api/pose/reset HTTP/1.1\r\nHost: 127.0.0.1:${serve.httpPort}\r\nConnection: close\r\n\r\n`);
+  assertError(raw, 400, 'length_required');
+});
+
+test('the dashboard, its files, this API\'s document, and plain HTTP on the WebSocket port', async () => {
+  const page = await serve.get('/');
+  assert.equal(page.status, 200);
+  assert.match(page.headers.get('content-type'), /^text\/html/);
+  assert.equal(page.headers.get('cache-control'), 'no-cache');
+  const script = page.text.match(/src="(\/assets\/[^"]+\.js)"/)?.[1];
+  assert.ok(script, page.text.slice(0, 400));
+  const js = await serve.get(script);
+  assert.equal(js.status, 200);
+  assert.match(js.headers.get('content-type'), /^text\/javascript/);
+  assertError(await serve.get('/assets/no-such-file.js'), 404, 'not_found');
+  assert.equal((await serve.get('/index.html')).text, page.text);
+  assert.equal((await serve.get('/live')).text, page.text, 'a path without an extension is the page');
+  assertError(await serve.get('/no-such-file.png'), 404, 'not_found');
+
+  // The document the binary was built with is docs/openapi.json, byte for byte.
+  const doc = await serve.get('/api/openapi.json');
+  assert.equal(doc.status, 200);
+  assert.match(doc.headers.get('content-type'), /application\/json/);
+  assert.ok(doc.text === openapiText, 'GET /api/openapi.json differs from docs/openapi.json (rebuild g2u?)');
+  assertError(await serve.post('/api/openapi.json'), 405, 'method_not_allowed');
+
+  assertError(await rawHttp(serve.wsPort, { path: '/ws' }), 426, 'upgrade_required');
+  assert.equal(await wsHandshake(serve.wsPort), 'open');
+  assert.equal(await wsHandshake(serve.wsPort, '/ws', { Origin: 'http://evil.example' }), 403);
 });
 
 test('Origin and Host rules', async () => {
@@ -308,15 +328,6 @@ test('Origin and Host rules', async () => {
   assertError(await post({ Host: `evil.example:${port}`, Origin: `http://evil.example:${port}` }), 403, 'bad_host');
 });
 
-function wsOpens(url) {
-  return new Promise((resolve) => {
-    const ws = new WebSocket(url);
-    ws.once('open', () => { ws.close(); resolve('open'); });
-    ws.once('unexpected-response', (_req, res) => { resolve(res.statusCode); ws.terminate(); });
-    ws.once('error', (e) => resolve(`error ${e.message}`));
-  });
-}
-
 test('off loopback a token is required on every API and WebSocket request', async () => {
   const s = await startServe(['--no-record', '--token', 'sekrit-42'], { httpHost: '0.0.0.0' });
   try {
@@ -329,9 +340,12 @@ test('off loopback a token is required on every API and WebSocket request', asyn
     assert.equal(bearer.json.token_required, true);
     assert.equal((await s.get('/api/state?token=sekrit-42')).status, 200);
     assert.equal((await s.post('/api/pose/reset', undefined, { Authorization: 'Bearer sekrit-42' })).status, 202);
-    assert.equal(await wsOpens(`ws://127.0.0.1:${s.wsPort}/ws`), 401);
-    assert.equal(await wsOpens(`ws://127.0.0.1:${s.wsPort}/ws?token=wrong`), 401);
-    assert.equal(await wsOpens(`ws://127.0.0.1:${s.wsPort}/ws?token=sekrit-42`), 'open');
+    assert.equal(await wsHandshake(s.wsPort), 401);
+    assert.equal(await wsHandshake(s.wsPort, '/ws?token=wrong'), 401);
+    assert.equal(await wsHandshake(s.wsPort, '/ws?token=sekrit-42'), 'open');
+    assertError(await s.get('/api/openapi.json'), 401, 'unauthorized');
+    assert.equal((await s.get('/')).status, 200, 'the page itself needs no token');
+    assert.equal((await s.get('/api/openapi.json?token=sekrit-42')).text, openapiText);
   } finally {
     assert.equal((await s.stop()).code, 0, s.output());
   }
@@ -346,4 +360,9 @@ test('off loopback a token is required on every API and WebSocket request', asyn
   } finally {
     assert.equal((await g.stop()).code, 0, g.output());
   }
+});
+
+test('every operation of docs/openapi.json was called by the tests above', () => {
+  const missing = allOperations().filter((op) => !calledOperations.has(op));
+  assert.deepEqual(missing, [], `never called: ${missing.join(', ')}`);
 });

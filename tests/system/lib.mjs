@@ -1,5 +1,7 @@
 // Helpers for system tests: start real g2u processes on loopback, talk to them over HTTP, WebSocket
 // and UDP, and always clean up. Every process gets ephemeral ports, so tests can run in parallel.
+// Every HTTP answer and WebSocket message that passes through these helpers is checked against
+// docs/openapi.json (api_contract.mjs): an undocumented route, status or field fails the test.
 import { spawn } from 'node:child_process';
 import dgram from 'node:dgram';
 import fs from 'node:fs';
@@ -8,6 +10,11 @@ import net from 'node:net';
 import os from 'node:os';
 import path from 'node:path';
 import WebSocket from 'ws';
+import {
+  checkClientMessage, checkHandshake, checkHttpAnswer, checkServerMessage, componentSchema, schemaProblems,
+} from './api_contract.mjs';
+
+export { allOperations, calledOperations, componentSchema, openapiText, schemaProblems } from './api_contract.mjs';
 
 export const G2U = process.env.G2U_BINARY;
 if (!G2U) throw new Error('G2U_BINARY is not set (ctest sets it; or export G2U_BINARY=build/server/g2u)');
@@ -100,6 +107,7 @@ export async function startServe(extraArgs = [], { dataDir = tempDir(), gloveHos
   const args = ['serve', '--http', `${httpHost}:0`, '--glove', `udp://${gloveHost}:0`, '--data-dir', dataDir, ...extraArgs];
   const h = await start(args, { ready: /^g2u serve: listening http=http:\/\/[^:]+:(\d+) ws=(\d+) glove=udp:\/\/[^:]+:(\d+)/ });
   const base = `http://127.0.0.1:${h.match[1]}`;
+  wsPorts.add(Number(h.match[2]));
   const request = async (method, route, body, headers = {}) => {
     const init = { method, headers: { ...headers } };
     if (body !== undefined) {
@@ -110,6 +118,7 @@ export async function startServe(extraArgs = [], { dataDir = tempDir(), gloveHos
     }
     const res = await fetch(base + route, init);
     const text = await res.text();
+    checkHttpAnswer({ method, url: route, status: res.status, contentType: res.headers.get('content-type'), text });
     let json = null;
     try { json = JSON.parse(text); } catch { /* not JSON */ }
     return { status: res.status, json, text, headers: res.headers };
@@ -145,15 +154,51 @@ export function writeScript(dir, name, spec) {
   return file;
 }
 
-/** A WebSocket client of the console's state stream; keeps every message it receives. */
+/** WebSocket ports of the consoles started here: their answers are checked against the /ws path. */
+const wsPorts = new Set();
+const serverOf = (port) => (wsPorts.has(Number(port)) ? 'ws' : 'http');
+
+/**
+ * A WebSocket client of the console's state stream; keeps every message it receives, each checked
+ * against the document's server messages (and every message sent against its client messages).
+ */
 export async function connectWs(wsPort, query = '') {
-  const ws = new WebSocket(`ws://127.0.0.1:${wsPort}/ws${query}`);
+  const route = `/ws${query}`;
+  const ws = new WebSocket(`ws://127.0.0.1:${wsPort}${route}`);
   const messages = [];
   ws.on('message', (data) => {
-    try { messages.push({ at: Date.now(), msg: JSON.parse(data.toString()) }); } catch { /* ignore */ }
+    let msg;
+    try { msg = JSON.parse(data.toString()); } catch { msg = data.toString(); }
+    try { checkServerMessage(msg); } catch { /* recorded: api_contract's after() hook fails the file */ }
+    messages.push({ at: Date.now(), msg });
   });
-  await new Promise((resolve, reject) => { ws.once('open', resolve); ws.once('error', reject); });
+  const send = ws.send.bind(ws);
+  ws.send = (data, ...rest) => { checkClientMessage(data); return send(data, ...rest); };
+  await new Promise((resolve, reject) => {
+    ws.once('open', resolve);
+    ws.once('unexpected-response', (_req, res) => {
+      ws.terminate();
+      try { checkHandshake(route, res.statusCode); } catch (e) { reject(e); return; }
+      reject(new Error(`WebSocket handshake refused: ${res.statusCode}`));
+    });
+    ws.once('error', reject);
+  });
+  checkHandshake(route, 101);
   return { ws, messages, close: () => ws.close() };
+}
+
+/** Opens and closes a WebSocket: resolves 'open', or the handshake's refusal status (checked). */
+export function wsHandshake(wsPort, route = '/ws', headers = {}) {
+  return new Promise((resolve) => {
+    const ws = new WebSocket(`ws://127.0.0.1:${wsPort}${route}`, { headers });
+    ws.once('open', () => { checkHandshake(route, 101); ws.close(); resolve('open'); });
+    ws.once('unexpected-response', (_req, res) => {
+      ws.terminate();
+      try { checkHandshake(route, res.statusCode); } catch (e) { resolve(`contract: ${e.message}`); return; }
+      resolve(res.statusCode);
+    });
+    ws.once('error', (e) => resolve(`error ${e.message}`));
+  });
 }
 
 /** A UDP socket bound on loopback: {socket, port, received[], send(buf, port)}. */
@@ -173,7 +218,7 @@ export async function udpSocket() {
 
 /**
  * One HTTP request with full control of the headers (Host, Origin, no Content-Length...), over
- * node:http. Resolves to {status, json, text, headers}.
+ * node:http, to the console's HTTP or WebSocket port. Resolves to {status, json, text, headers}.
  */
 export function rawHttp(port, { method = 'GET', path: route = '/', headers = {}, body = null } = {}) {
   return new Promise((resolve, reject) => {
@@ -182,6 +227,12 @@ export function rawHttp(port, { method = 'GET', path: route = '/', headers = {},
       res.on('data', (c) => chunks.push(c));
       res.on('end', () => {
         const text = Buffer.concat(chunks).toString();
+        try {
+          checkHttpAnswer({ server: serverOf(port), method, url: route, status: res.statusCode, contentType: res.headers['content-type'], text });
+        } catch (e) {
+          reject(e);
+          return;
+        }
         let json = null;
         try { json = JSON.parse(text); } catch { /* not JSON */ }
         resolve({ status: res.statusCode, json, text, headers: res.headers });
@@ -190,6 +241,42 @@ export function rawHttp(port, { method = 'GET', path: route = '/', headers = {},
     req.on('error', reject);
     if (body !== null) req.write(body);
     req.end();
+  });
+}
+
+/**
+ * Writes `head` (a request's text, e.g. without Content-Length) on a raw TCP connection and reads
+ * the answer until the server closes or timeoutMs: {status, text, json} (checked like every answer).
+ */
+export function rawSocketRequest(port, head, timeoutMs = 9000) {
+  return new Promise((resolve, reject) => {
+    const s = net.connect(port, '127.0.0.1', () => s.write(head));
+    let got = '';
+    let finished = false;
+    const done = () => {
+      if (finished) return;
+      finished = true;
+      clearTimeout(timer);
+      s.destroy();
+      const [headers, ...rest] = got.split('\r\n\r\n');
+      const status = Number(headers.match(/^HTTP\/1\.1 (\d+)/)?.[1]);
+      const type = headers.match(/^content-type: *(.*)$/im)?.[1] ?? '';
+      const text = rest.join('\r\n\r\n');
+      const [method, url] = head.split(' ');
+      try {
+        checkHttpAnswer({ server: serverOf(port), method, url, status, contentType: type, text });
+      } catch (e) {
+        reject(e);
+        return;
+      }
+      let json = null;
+      try { json = JSON.parse(text); } catch { /* not JSON */ }
+      resolve({ status, text, json, raw: got });
+    };
+    const timer = setTimeout(done, timeoutMs);
+    s.on('data', (d) => { got += d; });
+    s.on('end', done);
+    s.on('error', reject);
   });
 }
 
@@ -221,6 +308,7 @@ while True: time.sleep(3600)
     children.add(child);
     child.stdout.once('data', (d) => {
       const line = d.toString().trim();
+      checkHandshake(route, Number(line.split(' ')[1]));
       if (!line.startsWith('HTTP/1.1 101')) reject(new Error(`handshake refused: ${line}`));
       else resolve({ close: () => child.kill('SIGKILL') });
     });
@@ -235,51 +323,8 @@ export function percentile(values, p) {
   return s[Math.min(s.length - 1, Math.max(0, Math.ceil((p / 100) * s.length) - 1))];
 }
 
-// Every key of the documented snapshot (docs/api.md "The state snapshot"), with its JSON type.
-const SNAPSHOT_KEYS = {
-  type: 'string', t_ms: 'number', session_id: 'number|null',
-  'glove.id': 'string', 'glove.connected': 'boolean', 'glove.stale': 'boolean', 'glove.last_frame_age_ms': 'number',
-  'glove.rate_hz': 'number', 'glove.loss_pct': 'number', 'glove.battery_v': 'number', 'glove.frames': 'number',
-  'glove.rejected': 'object', 'glove.other_gloves': 'array',
-  'hand.reference_set': 'boolean', 'hand.q': 'array', 'hand.q_rel': 'array', 'hand.roll_deg': 'number',
-  'hand.pitch_deg': 'number', 'hand.yaw_deg': 'number', 'hand.tilt_forward_deg': 'number',
-  'hand.tilt_right_deg': 'number', 'hand.yaw_left_deg': 'number', 'hand.rate_deg_s': 'array',
-  'hand.quasi_static': 'boolean', 'hand.finger_lock': 'boolean', 'hand.fingers': 'object',
-  'hand.fingers.index.present': 'boolean', 'hand.fingers.index.flex_deg': 'number', 'hand.fingers.index.closure': 'number',
-  'hand.fingers.middle.closure': 'number', 'hand.fingers.thumb.closure': 'number',
-  'gesture.gripper': 'string', 'gesture.last': 'null|object',
-  'command.forward_m_s': 'number', 'command.right_m_s': 'number', 'command.down_m_s': 'number',
-  'command.yaw_rate_deg_s': 'number', 'command.altitude_target_m': 'number', 'command.motion_enabled': 'boolean',
-  'uav.link': 'string', 'uav.link_ok': 'boolean', 'uav.armed': 'boolean', 'uav.mode': 'string', 'uav.landed': 'string',
-  'uav.altitude_m': 'number', 'uav.ground_speed_m_s': 'number', 'uav.pos_ned_m': 'array', 'uav.vel_ned_m_s': 'array',
-  'uav.roll_deg': 'number', 'uav.pitch_deg': 'number', 'uav.yaw_deg': 'number', 'uav.battery_v': 'number',
-  'uav.battery_pct': 'number', 'uav.gripper_closed': 'boolean',
-  'haptic.level': 'number', 'haptic.intensity': 'number', 'haptic.pattern': 'string', 'haptic.speed_thresholds_m_s': 'array',
-  alarms: 'array',
-  'health.pipeline_latency_us.p50': 'number', 'health.pipeline_latency_us.p99': 'number',
-  'health.glove_to_setpoint_us.p50': 'number', 'health.glove_to_setpoint_us.p99': 'number',
-  'health.setpoint_rate_hz': 'number', 'health.ws_clients': 'number', 'health.ws_messages_skipped': 'number',
-};
-
-function typeOf(v) {
-  if (v === null) return 'null';
-  return Array.isArray(v) ? 'array' : typeof v;
-}
-
-function at(obj, dotted) {
-  return dotted.split('.').reduce((o, k) => (o !== undefined && o !== null && k in o ? o[k] : undefined), obj);
-}
-
-/** Every documented key present with its type; returns the list of problems. */
-export function snapshotProblems(s) {
-  const problems = [];
-  for (const [key, type] of Object.entries(SNAPSHOT_KEYS)) {
-    const v = at(s, key);
-    if (v === undefined) problems.push(`${key} missing`);
-    else if (!type.split('|').includes(typeOf(v))) problems.push(`${key} is ${typeOf(v)}, expected ${type}`);
-  }
-  return problems;
-}
+/** The problems of a state snapshot against docs/openapi.json's StateSnapshot; [] when it is one. */
+export const snapshotProblems = (s) => schemaProblems(componentSchema('StateSnapshot'), s);
 
 /** `g2u serve --uav sim` fed by a `g2u glove-sim` (still hand), once frames arrive: {serve, glove}. */
 export async function startConsoleWithGlove(serveArgs = ['--uav', 'sim'], scenario = 'still') {

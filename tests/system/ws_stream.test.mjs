@@ -1,5 +1,6 @@
 // The WebSocket state stream of a real g2u serve: its rate, its shape, its events, and a client
-// that never reads, which must not delay the other clients or control.
+// that never reads, which must not delay the other clients or control. Every message received is
+// checked against docs/openapi.json by lib.mjs's connectWs.
 import assert from 'node:assert/strict';
 import { after, before, test } from 'node:test';
 import {
@@ -26,7 +27,7 @@ function rateOf(list, fromMs, toMs) {
   return { hz: inWindow.length / ((toMs - fromMs) / 1000), maxGapMs: maxGap, n: inWindow.length };
 }
 
-test('state messages at 30 Hz +-15 % over 3 s, each with every key of the snapshot', async () => {
+test('state messages at 30 Hz +-15 % over 3 s, each a StateSnapshot of docs/openapi.json', async () => {
   const client = await connectWs(serve.wsPort);
   try {
     await sleep(300);  // settle after the handshake
