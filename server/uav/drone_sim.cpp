@@ -26,9 +26,9 @@ const char* landed_name(std::uint8_t s) {
       return "on_ground";
     case kLandedInAir:
       return "in_air";
-    case 3:
+    case kLandedTakeoff:
       return "taking_off";
-    case 4:
+    case kLandedLanding:
       return "landing";
     default:
       return "undefined";
@@ -126,9 +126,7 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
       return;
     }
     ++counters_.setpoints;
-    const sim::VelocityTarget vt{sp->coordinate_frame, sp->type_mask, sp->vx_m_s,
-                                 sp->vy_m_s,           sp->vz_m_s,    sp->yaw_rate_rad_s};
-    if (facade_->on_setpoint(vt, now_us) != sim::SetpointResult::accepted) ++counters_.setpoints_rejected;
+    if (facade_->on_setpoint(*sp, now_us) != sim::SetpointResult::accepted) ++counters_.setpoints_rejected;
     return;
   }
   ++counters_.ignored;
@@ -136,24 +134,23 @@ void DroneSim::on_frame(const Frame& f, TimeUs now_us, DroneSimOutput& out) {
 
 void DroneSim::on_command(const Frame& f, const CommandLong& c, TimeUs now_us, DroneSimOutput& out) {
   ++counters_.commands;
-  sim::CommandLong in{c.command, c.param};
-  if (c.command == sim::kCmdNavTakeoff && px4_)
-    in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
-  const bool requested = c.command == sim::kCmdRequestMessage;
+  CommandLong in = c;
+  if (c.command == kCmdNavTakeoff && px4_) in.param[6] = takeoff_p7_to_relative(c.param[6], p_.home_amsl_m);
+  const bool requested = c.command == kCmdRequestMessage;
   const auto requested_id =
       static_cast<std::uint32_t>(std::isfinite(c.param[0]) && c.param[0] >= 0 ? c.param[0] : 0);
   // A message we never send cannot be requested (ArduPilot: FAILED); the facade decides the rest.
-  const sim::CommandAck ack = requested && !can_emit(requested_id)
-                                  ? sim::CommandAck{c.command, sim::MavResult::failed}
-                                  : facade_->on_command(in, now_us);
-  CommandAck m;
-  m.command = ack.command;
-  m.result = static_cast<std::uint8_t>(ack.result);
-  m.target_system = f.sysid;
-  m.target_component = f.compid;
-  send(m, out);
-  out.notes.push_back({now_us, "ack " + std::to_string(c.command) + " " + sim::to_string(ack.result)});
-  if (c.command == sim::kCmdSetMessageInterval && ack.result == sim::MavResult::accepted) {
+  const MavResult result =
+      requested && !can_emit(requested_id) ? MavResult::failed : facade_->on_command(in, now_us);
+  // The one place a typed result becomes the wire byte.
+  CommandAck ack;
+  ack.command = c.command;
+  ack.result = static_cast<std::uint8_t>(result);
+  ack.target_system = f.sysid;
+  ack.target_component = f.compid;
+  send(ack, out);
+  out.notes.push_back({now_us, "ack " + std::to_string(c.command) + " " + to_string(result)});
+  if (c.command == kCmdSetMessageInterval && result == MavResult::accepted) {
     // A new interval applies from now: the stream's next message is due one new period later.
     for (Stream& s : streams_) {
       if (s.msgid == static_cast<std::uint32_t>(c.param[0])) {
@@ -162,7 +159,7 @@ void DroneSim::on_command(const Frame& f, const CommandLong& c, TimeUs now_us, D
       }
     }
   }
-  if (requested && ack.result == sim::MavResult::accepted) emit(requested_id, now_us, out);  // once, now
+  if (requested && result == MavResult::accepted) emit(requested_id, now_us, out);  // once, now
 }
 
 // ---- output ------------------------------------------------------------------------------------
@@ -176,7 +173,7 @@ TimeUs DroneSim::period_of(const Stream& s) const {
 
 void DroneSim::pilot_takeover(TimeUs now_us, DroneSimOutput& out) {
   facade_->pilot_takeover(now_us);
-  emit(mavlink::Heartbeat::kId, now_us, out);  // the new mode at once, as after a mode change
+  emit(Heartbeat::kId, now_us, out);  // the new mode at once, as after a mode change
   send_notices(now_us, out);
   report_changes(now_us, out);
 }
@@ -303,9 +300,10 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
     }
     case SysStatus::kId: {
       SysStatus s;
-      constexpr std::uint32_t kGps = 32, kSensors = 1 | 2 | 4 | 8 | kGps;  // gyro, accel, mag, baro, GPS
+      constexpr std::uint32_t kSensors =
+          kSensor3dGyro | kSensor3dAccel | kSensor3dMag | kSensorAbsolutePressure | kSensorGps;
       s.sensors_present = s.sensors_enabled = kSensors | kSensorPrearmCheck;
-      s.sensors_health = (kSensors & ~kGps) | (st.gps_fix_type >= kGpsFix3d ? kGps : 0) |
+      s.sensors_health = (kSensors & ~kSensorGps) | (st.gps_fix_type >= kGpsFix3d ? kSensorGps : 0) |
                          (st.prearm_ok ? kSensorPrearmCheck : 0);
       s.load_permille = 250;
       s.voltage_battery_mV =
@@ -326,8 +324,8 @@ void DroneSim::emit(std::uint32_t msgid, TimeUs now_us, DroneSimOutput& out) {
       b.current_battery_cA =
           static_cast<std::int16_t>(std::clamp(std::lround(vs.battery.current_a * 100.0), 0L, 32767L));
       b.current_consumed_mAh = static_cast<std::int32_t>(std::lround(vs.battery.consumed_mah));
-      b.battery_function = 1;  // MAV_BATTERY_FUNCTION_ALL
-      b.type = 1;              // MAV_BATTERY_TYPE_LIPO
+      b.battery_function = kBatteryFunctionAll;
+      b.type = kBatteryTypeLipo;
       b.battery_remaining_pct = static_cast<std::int8_t>(std::clamp(std::lround(t.battery_pct), 0L, 100L));
       send(b, out);
       break;

@@ -4,10 +4,10 @@
 // app/drone_sim_cmd.cpp owns the socket, clock and signals.
 //
 // On the wire it behaves as PX4 SITL / ArduCopter SITL do toward a ground station (sysid 1, compid
-// 1, type 2, autopilot 12 or 3 from the facade): HEARTBEAT at 1 Hz; ATTITUDE and LOCAL_POSITION_NED
-// at the telemetry rate; GLOBAL_POSITION_INT, SYS_STATUS (pre-arm bit), BATTERY_STATUS,
-// EXTENDED_SYS_STATE at the status rate; GPS_RAW_INT, HOME_POSITION (once home is set) and, for
-// ArduPilot, EKF_STATUS_REPORT at the readiness rate; SET_MESSAGE_INTERVAL changes any of them,
+// MAV_COMP_ID_AUTOPILOT1, MAV_TYPE_QUADROTOR, MAV_AUTOPILOT PX4 or ArduPilot from the facade): HEARTBEAT at 1
+// Hz; ATTITUDE and LOCAL_POSITION_NED at the telemetry rate; GLOBAL_POSITION_INT, SYS_STATUS (pre-arm bit),
+// BATTERY_STATUS, EXTENDED_SYS_STATE at the status rate; GPS_RAW_INT, HOME_POSITION (once home is set) and,
+// for ArduPilot, EKF_STATUS_REPORT at the readiness rate; SET_MESSAGE_INTERVAL changes any of them,
 // REQUEST_MESSAGE sends one at once; COMMAND_ACK at once for every COMMAND_LONG addressed to it;
 // STATUSTEXT for the facade's notices (PX4: texts over 50 characters in chunks sharing a non-zero
 // id, as PX4 sends them). NAV_TAKEOFF param7: PX4 reads it as AMSL, so the home altitude
@@ -29,11 +29,11 @@
 namespace g2u::uav {
 
 struct DroneSimParams {
-  std::uint8_t sysid = 1;                  ///< our system id. Default 1 (PX4 MAV_SYS_ID)
-  std::uint8_t compid = 1;                 ///< MAV_COMP_ID_AUTOPILOT1
-  double home_amsl_m = 34.0;               ///< home altitude above mean sea level, m. Default 34
-  double home_lat_deg = 52.5163;           ///< home latitude, deg. Default 52.5163 (Berlin)
-  double home_lon_deg = 13.3777;           ///< home longitude, deg. Default 13.3777
+  std::uint8_t sysid = 1;                            ///< our system id. Default 1 (PX4 MAV_SYS_ID)
+  std::uint8_t compid = mavlink::kCompIdAutopilot1;  ///< MAV_COMP_ID_AUTOPILOT1
+  double home_amsl_m = 34.0;                         ///< home altitude above mean sea level, m. Default 34
+  double home_lat_deg = 52.5163;                     ///< home latitude, deg. Default 52.5163 (Berlin)
+  double home_lon_deg = 13.3777;                     ///< home longitude, deg. Default 13.3777
   double telemetry_rate_hz = 50.0;         ///< ATTITUDE, LOCAL_POSITION_NED default rate, Hz. Default 50
   double status_rate_hz = 2.0;             ///< SYS_STATUS, BATTERY_STATUS, EXTENDED_SYS_STATE, Hz. Default 2
   double global_rate_hz = 5.0;             ///< GLOBAL_POSITION_INT default rate, Hz. Default 5

@@ -203,9 +203,9 @@ class MavlinkLink final : public UavLink {
     h.errors_in = gcs_.parser().counters().bad_crc + serial_parser_.counters().bad_crc;
     h.reconnects = c.link_losses;
     h.setpoint_rate_hz = setpoint_rate_hz_;
-    h.detail = std::string(gcs_.autopilot() == 12  ? "PX4"
-                           : gcs_.autopilot() == 3 ? "ArduPilot"
-                                                   : "no autopilot yet") +
+    h.detail = std::string(gcs_.autopilot() == mavlink::kAutopilotPx4         ? "PX4"
+                           : gcs_.autopilot() == mavlink::kAutopilotArdupilot ? "ArduPilot"
+                                                                              : "no autopilot yet") +
                (gcs_.vehicle_known() ? " sys " + std::to_string(gcs_.vehicle_sysid()) : "");
     if (serial_) h.detail = serial_detail(h.detail);
     return h;
@@ -298,7 +298,8 @@ class MavlinkLink final : public UavLink {
     }
     for (const mavlink::FlowEvent& e : out.flow) {
       emit_event({kind_of(e.kind),
-                  e.kind == mavlink::FlowEventKind::takeoff_failed ? std::uint8_t{4} : std::uint8_t{6},
+                  e.kind == mavlink::FlowEventKind::takeoff_failed ? mavlink::kSeverityWarning
+                                                                   : mavlink::kSeverityInfo,
                   e.message});
     }
     for (const mavlink::CommandResult& r : out.results) {

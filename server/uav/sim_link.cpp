@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "common/clock.hpp"
+#include "uav/mavlink/enums.hpp"
 
 namespace g2u::uav {
 
@@ -78,12 +79,13 @@ void SimLink::follow_phase() {
     takeoff_state_ = "complete";
     std::snprintf(b, sizeof b, "takeoff complete at %.1f m (target %.1f m)", last_.altitude_m(),
                   takeoff_target_m_);
-    emit_event({LinkEvent::Kind::takeoff_complete, 6, b});
+    emit_event({LinkEvent::Kind::takeoff_complete, mavlink::kSeverityInfo, b});
   } else if (last_phase_ == sim::Phase::taking_off && ph == sim::Phase::on_ground) {
     takeoff_state_ = "failed";
-    emit_event({LinkEvent::Kind::takeoff_failed, 4, "takeoff failed: the vehicle is on the ground"});
+    emit_event({LinkEvent::Kind::takeoff_failed, mavlink::kSeverityWarning,
+                "takeoff failed: the vehicle is on the ground"});
   } else if (last_phase_ == sim::Phase::landing && ph == sim::Phase::on_ground) {
-    emit_event({LinkEvent::Kind::landed, 6, "landed"});
+    emit_event({LinkEvent::Kind::landed, mavlink::kSeverityInfo, "landed"});
   }
   last_phase_ = ph;
 }

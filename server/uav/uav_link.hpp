@@ -9,6 +9,7 @@
 #include <string>
 
 #include "g2u/types.hpp"
+#include "uav/mavlink/enums.hpp"
 
 namespace g2u::uav {
 
@@ -95,7 +96,8 @@ struct LinkEvent {
     landed
   };
   Kind kind = Kind::autopilot_text;
-  std::uint8_t severity = 6;  ///< MAV_SEVERITY for autopilot_text (0 emergency .. 7 debug)
+  /// MAV_SEVERITY for autopilot_text (0 emergency .. 7 debug); default info.
+  std::uint8_t severity = mavlink::kSeverityInfo;
   std::string text;
 };
 

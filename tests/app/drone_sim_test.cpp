@@ -247,14 +247,14 @@ TEST(DroneSim, ArduPilotHeartbeatShowsTheModeAfterTheAck) {
             kModeFlagCustomModeEnabled);
   EXPECT_EQ(hbs.back().system_status, kStateStandby);
   // GUIDED before the EKF has a position: FAILED, with ArduCopter's text.
-  EXPECT_EQ(r.command(kCmdDoSetMode, {1, 4}), kResultFailed);
+  EXPECT_EQ(r.command(kCmdDoSetMode, {kModeFlagCustomModeEnabled, kCopterGuided}), kResultFailed);
   const auto texts = r.all<Statustext>();
   ASSERT_EQ(texts.size(), 1u);
   EXPECT_EQ(texts[0].text_string(), "Mode change to GUIDED failed: requires position");
   EXPECT_EQ(texts[0].severity, kSeverityWarning);
   EXPECT_EQ(texts[0].id, 0);
   r.step(7'000'000);
-  EXPECT_EQ(r.command(kCmdDoSetMode, {1, 4}), kResultAccepted);
+  EXPECT_EQ(r.command(kCmdDoSetMode, {kModeFlagCustomModeEnabled, kCopterGuided}), kResultAccepted);
   r.step(1'100'000);
   hbs = r.all<Heartbeat>();
   ASSERT_FALSE(hbs.empty());
@@ -307,7 +307,7 @@ TEST(DroneSim, ArduPilotPrearmBitEkfReportHomeAndGpsFollowReadiness) {
 TEST(DroneSim, ArduPilotTakeoffParam7IsAboveHome) {
   Raw r(ardupilot());
   r.step(8'500'000);
-  ASSERT_EQ(r.command(kCmdDoSetMode, {1, 4}), kResultAccepted);
+  ASSERT_EQ(r.command(kCmdDoSetMode, {kModeFlagCustomModeEnabled, kCopterGuided}), kResultAccepted);
   ASSERT_EQ(r.command(kCmdComponentArmDisarm, {1}), kResultAccepted);
   ASSERT_EQ(r.command(kCmdNavTakeoff, {0, 0, 0, NAN, NAN, NAN, 2.0f}), kResultAccepted);  // 2 m, not AMSL
   r.step(6'000'000);

@@ -10,17 +10,25 @@
 #include <cmath>
 #include <functional>
 
+#include "sim/sim_helpers.hpp"
+
 namespace g2u::sim {
 namespace {
 
-constexpr TimeUs kS = 1'000'000;
-constexpr std::uint16_t kMaskVel = 1479;  // vx, vy, vz and yaw rate used
+using namespace g2u::mavlink;
 
-CommandLong cmd(std::uint16_t id, std::array<float, 7> p = {}) { return {id, p}; }
+constexpr TimeUs kS = 1'000'000;
+constexpr std::uint16_t kMaskVel = type_mask::kVelocityYawRate;  // vx, vy, vz and yaw rate used
+
+using testing::cmd;
+using testing::target;
+
 CommandLong arm_cmd(bool arm, bool force = false) {
-  return cmd(kCmdComponentArmDisarm, {arm ? 1.0f : 0.0f, force ? kArmForceMagic : 0.0f});
+  return cmd(kCmdComponentArmDisarm, {arm ? 1.0f : 0.0f, force ? kArmDisarmForce : 0.0f});
 }
-CommandLong mode_cmd(CopterMode m) { return cmd(kCmdDoSetMode, {1.0f, static_cast<float>(m)}); }
+CommandLong mode_cmd(CopterMode m) {
+  return cmd(kCmdDoSetMode, {kModeFlagCustomModeEnabled, static_cast<float>(m)});
+}
 CommandLong takeoff_cmd(float alt) { return cmd(kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, alt}); }
 
 /// A scripted ground station: heartbeats at 1 Hz and (optionally) a 20 Hz setpoint stream, with
@@ -30,7 +38,7 @@ struct Gcs {
   TimeUs t_us = 0;
   bool heartbeats = true;
   bool streaming = false;
-  VelocityTarget sp{8, kMaskVel, 0, 0, 0, 0};
+  PositionTargetFields sp = target(kFrameBodyNed, kMaskVel, 0, 0, 0, 0);
   TimeUs next_hb_us = 0, next_sp_us = 0;
   std::vector<AutopilotNotice> notices{};
 
@@ -58,7 +66,7 @@ struct Gcs {
     return pred();
   }
   MavResult send(const CommandLong& c) {
-    const MavResult r = f.on_command(c, t_us).result;
+    const MavResult r = f.on_command(c, t_us);
     for (auto& n : f.take_notices()) notices.push_back(n);
     return r;
   }
@@ -78,7 +86,7 @@ void to_guided_hover(Gcs& g) {
   ASSERT_EQ(g.send(mode_cmd(CopterMode::guided)), MavResult::accepted);
   ASSERT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
   ASSERT_EQ(g.send(takeoff_cmd(3.0f)), MavResult::accepted);
-  ASSERT_TRUE(g.run_until([&] { return g.f.status().landed_state == 2; }, 10.0));
+  ASSERT_TRUE(g.run_until([&] { return g.f.status().landed_state == kLandedInAir; }, 10.0));
   g.run(1.0);
 }
 
@@ -87,14 +95,14 @@ TEST(ArduCopterFacade, HeartbeatFieldsAtBoot) {
   Gcs g{f};
   g.run(0.5);
   const AutopilotStatus st = f.status();
-  EXPECT_EQ(st.autopilot, 3);  // MAV_AUTOPILOT_ARDUPILOTMEGA
-  EXPECT_EQ(st.type, 2);
+  EXPECT_EQ(st.autopilot, kAutopilotArdupilot);
+  EXPECT_EQ(st.type, kMavTypeQuadrotor);
   EXPECT_EQ(st.custom_mode, 0u);  // STABILIZE
   EXPECT_EQ(st.mode_name, "STABILIZE");
   EXPECT_EQ(st.base_mode & kModeFlagCustomModeEnabled, kModeFlagCustomModeEnabled);
   EXPECT_EQ(st.base_mode & kModeFlagSafetyArmed, 0);
-  EXPECT_EQ(st.system_status, 3);
-  EXPECT_EQ(st.landed_state, 1);
+  EXPECT_EQ(st.system_status, kStateStandby);
+  EXPECT_EQ(st.landed_state, kLandedOnGround);
   EXPECT_TRUE(st.gcs_link_ok);
 }
 
@@ -126,7 +134,7 @@ TEST(ArduCopterFacade, PreArmFailsWithTextUntilTheEkfHasAPosition) {
   st = f.status();
   EXPECT_TRUE(st.armed);
   EXPECT_EQ(st.base_mode & kModeFlagSafetyArmed, kModeFlagSafetyArmed);
-  EXPECT_EQ(st.system_status, 4);
+  EXPECT_EQ(st.system_status, kStateActive);
 }
 
 TEST(ArduCopterFacade, GuidedRefusedWithoutPositionThenAccepted) {
@@ -146,7 +154,7 @@ TEST(ArduCopterFacade, GuidedRefusedWithoutPositionThenAccepted) {
   EXPECT_EQ(g.send(mode_cmd(CopterMode::guided)), MavResult::accepted);
   EXPECT_EQ(f.status().custom_mode, 4u);
   EXPECT_EQ(f.status().mode_name, "GUIDED");
-  EXPECT_EQ(f.status().base_mode & 8, 8);                                    // MAV_MODE_FLAG_GUIDED_ENABLED
+  EXPECT_EQ(f.status().base_mode & kModeFlagGuidedEnabled, kModeFlagGuidedEnabled);
   EXPECT_EQ(g.send(mode_cmd(CopterMode::auto_mission)), MavResult::failed);  // no mission
   EXPECT_EQ(f.mode(), CopterMode::guided);
 }
@@ -208,7 +216,7 @@ TEST(ArduCopterFacade, DisarmOnlyOnTheGroundUnlessForced) {
   EXPECT_EQ(g.send(arm_cmd(false, true)), MavResult::accepted);
   g.run(2.0);
   EXPECT_FALSE(f.status().armed);
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
   EXPECT_EQ(alt(f), 0.0);
 }
 
@@ -226,9 +234,9 @@ TEST(ArduCopterFacade, TakeoffOnlyArmedInGuidedWithParam7AboveHome) {
   EXPECT_EQ(g.send(takeoff_cmd(0.0f)), MavResult::failed);    // not upwards
   ASSERT_EQ(g.send(takeoff_cmd(3.0f)), MavResult::accepted);  // 3 m above home, not AMSL
   g.run(0.1);
-  EXPECT_EQ(f.status().landed_state, 3);
+  EXPECT_EQ(f.status().landed_state, kLandedTakeoff);
   EXPECT_EQ(g.send(takeoff_cmd(5.0f)), MavResult::failed);  // already flying
-  ASSERT_TRUE(g.run_until([&] { return f.status().landed_state == 2; }, 10.0));
+  ASSERT_TRUE(g.run_until([&] { return f.status().landed_state == kLandedInAir; }, 10.0));
   g.run(3.0);
   EXPECT_NEAR(alt(f), 3.0, 0.1);
   EXPECT_EQ(f.mode(), CopterMode::guided);
@@ -244,7 +252,7 @@ TEST(ArduCopterFacade, ZeroVelocitySetpointsDuringTakeoffKeepItOnTheGroundAndItD
   ASSERT_EQ(g.send(takeoff_cmd(2.5f)), MavResult::accepted);
   g.streaming = true;  // a GCS streaming zero velocity from the next tick, as a hovering console does
   g.run(0.5);
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
   EXPECT_LT(alt(f), 0.2);
   EXPECT_TRUE(f.status().armed);
   g.run(5.0);
@@ -253,7 +261,7 @@ TEST(ArduCopterFacade, ZeroVelocitySetpointsDuringTakeoffKeepItOnTheGroundAndItD
   ASSERT_TRUE(g.run_until([&] { return !f.status().armed; }, 6.0));
   EXPECT_EQ(f.counters().auto_disarms, 1u);
   EXPECT_TRUE(g.said("Disarming motors"));
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
 }
 
 TEST(ArduCopterFacade, TheSameTakeoffWithSetpointsWithheldReachesTheTarget) {
@@ -263,13 +271,13 @@ TEST(ArduCopterFacade, TheSameTakeoffWithSetpointsWithheldReachesTheTarget) {
   ASSERT_EQ(g.send(mode_cmd(CopterMode::guided)), MavResult::accepted);
   ASSERT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
   ASSERT_EQ(g.send(takeoff_cmd(2.5f)), MavResult::accepted);
-  ASSERT_TRUE(g.run_until([&] { return f.status().landed_state == 2; }, 10.0));
+  ASSERT_TRUE(g.run_until([&] { return f.status().landed_state == kLandedInAir; }, 10.0));
   EXPECT_NEAR(alt(f), 2.5, 0.15);
   g.streaming = true;  // now the zero-velocity stream holds it there
   g.run(15.0);
   EXPECT_NEAR(alt(f), 2.5, 0.15);
   EXPECT_TRUE(f.status().armed);
-  EXPECT_EQ(f.status().landed_state, 2);
+  EXPECT_EQ(f.status().landed_state, kLandedInAir);
   EXPECT_EQ(f.counters().auto_disarms, 0u);
 }
 
@@ -283,7 +291,7 @@ TEST(ArduCopterFacade, AVelocityTargetAboveTheGroundStopsTheClimb) {
   ASSERT_TRUE(g.run_until([&] { return alt(f) > 1.5; }, 5.0));
   g.streaming = true;
   g.run(5.0);
-  EXPECT_EQ(f.status().landed_state, 2);
+  EXPECT_EQ(f.status().landed_state, kLandedInAir);
   EXPECT_GT(alt(f), 1.4);
   EXPECT_LT(alt(f), 4.0);  // far below the 6 m target
 }
@@ -292,7 +300,7 @@ TEST(ArduCopterFacade, GuidedTimeoutStopsTheVehicle) {
   ArduCopterFacade f;
   Gcs g{f};
   to_guided_hover(g);
-  g.sp = {8, kMaskVel, 2.0f, 0, 0, 0};
+  g.sp = target(kFrameBodyNed, kMaskVel, 2.0f, 0, 0, 0);
   g.streaming = true;
   g.run(4.0);
   EXPECT_NEAR(f.telemetry().vel_ned_m_s.x, 2.0, 0.05);
@@ -304,7 +312,7 @@ TEST(ArduCopterFacade, GuidedTimeoutStopsTheVehicle) {
   EXPECT_EQ(f.counters().guided_timeouts, 1u);
   EXPECT_LT(speed(f), 0.05);
   EXPECT_EQ(f.mode(), CopterMode::guided);
-  EXPECT_EQ(f.status().landed_state, 2);
+  EXPECT_EQ(f.status().landed_state, kLandedInAir);
 }
 
 TEST(ArduCopterFacade, SetpointFramesMasksAndModes) {
@@ -312,40 +320,47 @@ TEST(ArduCopterFacade, SetpointFramesMasksAndModes) {
   Gcs g{f};
   to_guided_hover(g);
   g.streaming = true;
-  g.sp = {1, kMaskVel, 1.0f, 0, 0, 0};  // LOCAL_NED north
+  g.sp = target(kFrameLocalNed, kMaskVel, 1.0f, 0, 0, 0);  // LOCAL_NED north
   g.run(3.0);
   EXPECT_NEAR(f.telemetry().vel_ned_m_s.x, 1.0, 0.05);
-  g.sp = {8, kMaskVel, 0, 0, 0, static_cast<float>(90 * kDegToRad)};
+  g.sp = target(kFrameBodyNed, kMaskVel, 0, 0, 0, static_cast<float>(90 * kDegToRad));
   g.run(1.0);
-  g.sp = {8, kMaskVel, 0, 0, 0, 0};
+  g.sp = target(kFrameBodyNed, kMaskVel, 0, 0, 0, 0);
   g.run(2.0);
   EXPECT_NEAR(f.telemetry().yaw_rad, 90 * kDegToRad, 0.1);
-  for (const std::uint8_t frame :
-       {std::uint8_t{8}, std::uint8_t{9}}) {  // BODY_NED, BODY_OFFSET_NED: forward is now east
-    g.sp = {frame, kMaskVel, 1.5f, 0, 0, 0};
+  for (const std::uint8_t frame : {kFrameBodyNed, kFrameBodyOffsetNed}) {  // forward is now east
+    g.sp = target(frame, kMaskVel, 1.5f, 0, 0, 0);
     g.run(3.0);
     EXPECT_NEAR(f.telemetry().vel_ned_m_s.y, 1.5, 0.05) << int(frame);
   }
-  g.sp = {7, kMaskVel, 1.0f, 0, 0, 0};  // LOCAL_OFFSET_NED: north whatever the heading
+  g.sp =
+      target(kFrameLocalOffsetNed, kMaskVel, 1.0f, 0, 0, 0);  // LOCAL_OFFSET_NED: north whatever the heading
   g.run(3.0);
   EXPECT_NEAR(f.telemetry().vel_ned_m_s.x, 1.0, 0.05);
   g.streaming = false;
   // vz is used even when masked (vx, vy, vz go together); yaw rate is not when masked.
   const double a0 = alt(f);
-  EXPECT_EQ(f.on_setpoint({8, kMaskVel | 32 | 2048, 0, 0, -1.0f, 1.0f}, g.t_us), SetpointResult::accepted);
+  EXPECT_EQ(
+      f.on_setpoint(target(kFrameBodyNed, kMaskVel | type_mask::kVz | type_mask::kYawRate, 0, 0, -1.0f, 1.0f),
+                    g.t_us),
+      SetpointResult::accepted);
   g.run(1.0);
   EXPECT_GT(alt(f), a0 + 0.5);
   EXPECT_LT(std::abs(f.vehicle().state().yaw_rate_deg_s), 1.0);
-  EXPECT_EQ(f.on_setpoint({8, kMaskVel & ~1, 1.0f, 0, 0, 0}, g.t_us), SetpointResult::rejected_mask);
-  EXPECT_EQ(f.on_setpoint({8, kMaskVel, NAN, 0, 0, 0}, g.t_us), SetpointResult::rejected_value);
+  EXPECT_EQ(f.on_setpoint(target(kFrameBodyNed, kMaskVel & ~type_mask::kX, 1.0f, 0, 0, 0), g.t_us),
+            SetpointResult::rejected_mask);
+  EXPECT_EQ(f.on_setpoint(target(kFrameBodyNed, kMaskVel, NAN, 0, 0, 0), g.t_us),
+            SetpointResult::rejected_value);
   // An unsupported frame stops the vehicle.
-  EXPECT_EQ(f.on_setpoint({6, kMaskVel, 1.0f, 0, 0, 0}, g.t_us), SetpointResult::rejected_frame);
+  EXPECT_EQ(f.on_setpoint(target(kFrameGlobalRelativeAltInt, kMaskVel, 1.0f, 0, 0, 0), g.t_us),
+            SetpointResult::rejected_frame);
   g.run(2.0);
   EXPECT_LT(std::hypot(speed(f), f.telemetry().vel_ned_m_s.z), 0.05);
   EXPECT_EQ(f.counters().setpoints_rejected, 3u);
   // Outside GUIDED: ignored and counted.
   ASSERT_EQ(g.send(mode_cmd(CopterMode::loiter)), MavResult::accepted);
-  EXPECT_EQ(f.on_setpoint({8, kMaskVel, 2.0f, 0, 0, 0}, g.t_us), SetpointResult::ignored_mode);
+  EXPECT_EQ(f.on_setpoint(target(kFrameBodyNed, kMaskVel, 2.0f, 0, 0, 0), g.t_us),
+            SetpointResult::ignored_mode);
   g.run(2.0);
   EXPECT_LT(speed(f), 0.05);
   EXPECT_EQ(f.counters().setpoints_ignored, 1u);
@@ -359,8 +374,8 @@ TEST(ArduCopterFacade, LandDescendsAndDisarmsAtTouchdown) {
     ASSERT_EQ(g.send(land), MavResult::accepted);
     g.run(0.1);
     EXPECT_EQ(f.status().custom_mode, 9u);
-    EXPECT_EQ(f.status().landed_state, 4);
-    ASSERT_TRUE(g.run_until([&] { return f.status().landed_state == 1; }, 12.0));
+    EXPECT_EQ(f.status().landed_state, kLandedLanding);
+    ASSERT_TRUE(g.run_until([&] { return f.status().landed_state == kLandedOnGround; }, 12.0));
     EXPECT_FALSE(f.status().armed);  // at touchdown, not DISARM_DELAY later
     EXPECT_TRUE(g.said("Disarming motors"));
     EXPECT_EQ(f.mode(), CopterMode::land);
@@ -373,14 +388,14 @@ TEST(ArduCopterFacade, RtlClimbsReturnsHomeAndLands) {
   Gcs g{f};
   to_guided_hover(g);
   g.streaming = true;
-  g.sp = {1, kMaskVel, 2.0f, 0, 0, 0};
+  g.sp = target(kFrameLocalNed, kMaskVel, 2.0f, 0, 0, 0);
   g.run(6.0);
   g.streaming = false;
   ASSERT_GT(f.telemetry().pos_ned_m.x, 8.0);
   ASSERT_EQ(g.send(mode_cmd(CopterMode::rtl)), MavResult::accepted);
   ASSERT_TRUE(g.run_until([&] { return alt(f) > 14.0; }, 15.0));
   ASSERT_TRUE(g.run_until([&] { return !f.status().armed; }, 90.0));
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
   EXPECT_LT(std::hypot(f.telemetry().pos_ned_m.x, f.telemetry().pos_ned_m.y), 0.5);
   EXPECT_EQ(f.mode(), CopterMode::rtl);
 }
@@ -410,10 +425,11 @@ TEST(ArduCopterFacade, MessageIntervalRequestMessageAndUnknownCommands) {
   EXPECT_EQ(g.send(cmd(kCmdSetMessageInterval, {9999.0f, 20000.0f})), MavResult::accepted);
   EXPECT_EQ(f.message_interval_us(9999), 20000);
   EXPECT_EQ(f.message_interval_us(33), 0);
-  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {242.0f})), MavResult::failed);  // no home yet
-  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {24.0f})), MavResult::accepted);
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {static_cast<float>(HomePosition::kId)})),
+            MavResult::failed);  // no home yet
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {static_cast<float>(GpsRawInt::kId)})), MavResult::accepted);
   g.run(7.5);
-  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {242.0f})), MavResult::accepted);
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {static_cast<float>(HomePosition::kId)})), MavResult::accepted);
   EXPECT_EQ(g.send(cmd(999)), MavResult::unsupported);
 }
 
@@ -429,7 +445,7 @@ TEST(ArduCopterFacade, LosingTheGcsChangesNothingButTheLinkFlag) {
   EXPECT_FALSE(f.status().gcs_link_ok);
   g.run(20.0);  // FS_GCS_ENABLE 0: still hovering in GUIDED
   EXPECT_EQ(f.mode(), CopterMode::guided);
-  EXPECT_EQ(f.status().landed_state, 2);
+  EXPECT_EQ(f.status().landed_state, kLandedInAir);
   EXPECT_NEAR(alt(f), 3.0, 0.1);
   g.heartbeats = true;
   g.run(0.1);

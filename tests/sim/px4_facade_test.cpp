@@ -6,21 +6,28 @@
 
 #include <cmath>
 
+#include "sim/sim_helpers.hpp"
+
 namespace g2u::sim {
 namespace {
 
+using namespace g2u::mavlink;
+
 constexpr TimeUs kS = 1'000'000;
+constexpr std::uint16_t kVyr = type_mask::kVelocityYawRate;  // vx, vy, vz and yaw rate used
 constexpr std::uint32_t kOffboard = 0x00060000u;
 constexpr std::uint32_t kLoiter = 0x03040000u;
 constexpr std::uint32_t kLand = 0x06040000u;
 constexpr std::uint32_t kTakeoff = 0x02040000u;
 
-CommandLong cmd(std::uint16_t id, std::array<float, 7> p = {}) { return {id, p}; }
+using testing::cmd;
+using testing::target;
+
 CommandLong arm_cmd(bool arm, bool force = false) {
-  return cmd(kCmdComponentArmDisarm, {arm ? 1.0f : 0.0f, force ? kArmForceMagic : 0.0f});
+  return cmd(kCmdComponentArmDisarm, {arm ? 1.0f : 0.0f, force ? kArmDisarmForce : 0.0f});
 }
 CommandLong mode_cmd(int main, int sub = 0) {
-  return cmd(kCmdDoSetMode, {1.0f, static_cast<float>(main), static_cast<float>(sub)});
+  return cmd(kCmdDoSetMode, {kModeFlagCustomModeEnabled, static_cast<float>(main), static_cast<float>(sub)});
 }
 CommandLong takeoff_cmd(float alt) { return cmd(kCmdNavTakeoff, {0, 0, 0, 0, 0, 0, alt}); }
 
@@ -31,7 +38,7 @@ struct Gcs {
   TimeUs t_us = 0;
   bool heartbeats = true;
   double setpoint_hz = 0.0;  // 0: no stream
-  VelocityTarget sp{};
+  PositionTargetFields sp = target(kFrameBodyNed, type_mask::kVelocityYawRate, 0, 0, 0, 0);
   TimeUs next_hb_us = 0, next_sp_us = 0;
 
   void run(double seconds) {
@@ -49,7 +56,7 @@ struct Gcs {
       f.update(t_us);
     }
   }
-  MavResult send(const CommandLong& c) { return f.on_command(c, t_us).result; }
+  MavResult send(const CommandLong& c) { return f.on_command(c, t_us); }
 };
 
 /// Armed, 3 m up, in OFFBOARD with a 20 Hz zero-velocity stream.
@@ -59,13 +66,13 @@ void to_offboard_hover(Gcs& g) {
   ASSERT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
   ASSERT_EQ(g.send(takeoff_cmd(3.0f)), MavResult::accepted);
   g.run(8.0);
-  ASSERT_EQ(g.f.status().landed_state, 2);
+  ASSERT_EQ(g.f.status().landed_state, kLandedInAir);
   ASSERT_EQ(g.send(mode_cmd(kPx4MainOffboard)), MavResult::accepted);
   ASSERT_EQ(g.f.status().custom_mode, kOffboard);
 }
 
 TEST(Px4Facade, CustomModeEncoding) {
-  EXPECT_EQ(px4_custom_mode(6), kOffboard);
+  EXPECT_EQ(px4_custom_mode(kPx4MainOffboard), kOffboard);
   EXPECT_EQ(custom_mode_of(FlightMode::auto_loiter), kLoiter);
   EXPECT_EQ(custom_mode_of(FlightMode::auto_land), kLand);
   EXPECT_EQ(custom_mode_of(FlightMode::auto_takeoff), kTakeoff);
@@ -80,9 +87,9 @@ TEST(Px4Facade, ArmingNeedsAGcsHeartbeatUnlessForced) {
   EXPECT_FALSE(f.status().armed);
   EXPECT_EQ(g.send(arm_cmd(true, true)), MavResult::accepted);
   EXPECT_TRUE(f.status().armed);
-  EXPECT_EQ(f.status().base_mode, 129);
+  EXPECT_EQ(f.status().base_mode, kModeFlagCustomModeEnabled | kModeFlagSafetyArmed);
   EXPECT_EQ(g.send(arm_cmd(false)), MavResult::accepted);
-  EXPECT_EQ(f.status().base_mode, 1);
+  EXPECT_EQ(f.status().base_mode, kModeFlagCustomModeEnabled);
   g.heartbeats = true;
   g.run(0.1);
   EXPECT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
@@ -131,14 +138,15 @@ TEST(Px4Facade, OffboardOnlyWithALiveSetpointStream) {
 
 TEST(Px4Facade, RejectedSetpointsDoNotFeedTheStream) {
   struct Bad {
-    VelocityTarget sp;
+    PositionTargetFields sp;
     SetpointResult expected;
   };
   const Bad bad[] = {
-      {{9, 1479, 1, 0, 0, 0}, SetpointResult::rejected_frame},
-      {{8, 1479 | 8, 1, 0, 0, 0}, SetpointResult::rejected_mask},
-      {{8, 1479 & ~1, 1, 0, 0, 0}, SetpointResult::rejected_mask},  // position requested
-      {{8, 1479, NAN, 0, 0, 0}, SetpointResult::rejected_value},
+      {target(kFrameBodyOffsetNed, kVyr, 1, 0, 0, 0), SetpointResult::rejected_frame},
+      {target(kFrameBodyNed, kVyr | type_mask::kVx, 1, 0, 0, 0), SetpointResult::rejected_mask},
+      {target(kFrameBodyNed, kVyr & ~type_mask::kX, 1, 0, 0, 0),
+       SetpointResult::rejected_mask},  // position requested
+      {target(kFrameBodyNed, kVyr, NAN, 0, 0, 0), SetpointResult::rejected_value},
   };
   for (const Bad& b : bad) {
     Px4Facade f;
@@ -157,21 +165,21 @@ TEST(Px4Facade, OffboardFlightFollowsBodyAndLocalSetpoints) {
   Px4Facade f;
   Gcs g{f};
   to_offboard_hover(g);
-  g.sp = {8, 1479, 2.0f, 0, 0, 0};  // forward at heading 0: north
+  g.sp = target(kFrameBodyNed, kVyr, 2.0f, 0, 0, 0);  // forward at heading 0: north
   g.run(5.0);
   Telemetry t = f.telemetry();
   EXPECT_EQ(t.mode, "OFFBOARD");
   EXPECT_NEAR(t.vel_ned_m_s.x, 2.0, 0.01);
   EXPECT_NEAR(t.vel_ned_m_s.y, 0.0, 0.01);
-  g.sp = {8, 1479, 0, 0, 0, static_cast<float>(90 * kDegToRad)};  // yaw right at 90 deg/s
+  g.sp = target(kFrameBodyNed, kVyr, 0, 0, 0, static_cast<float>(90 * kDegToRad));  // yaw right at 90 deg/s
   g.run(1.0);
-  g.sp = {8, 1479, 0, 0, 0, 0};
+  g.sp = target(kFrameBodyNed, kVyr, 0, 0, 0, 0);
   g.run(2.0);
   EXPECT_NEAR(f.telemetry().yaw_rad, 90 * kDegToRad, 0.1);
-  g.sp = {8, 1479, 1.5f, 0, 0, 0};  // body forward now points east
+  g.sp = target(kFrameBodyNed, kVyr, 1.5f, 0, 0, 0);  // body forward now points east
   g.run(4.0);
   EXPECT_NEAR(f.telemetry().vel_ned_m_s.y, 1.5, 0.05);
-  g.sp = {1, 1479, 1.0f, 0, 0, 0};  // LOCAL_NED: north, whatever the heading
+  g.sp = target(kFrameLocalNed, kVyr, 1.0f, 0, 0, 0);  // LOCAL_NED: north, whatever the heading
   g.run(4.0);
   EXPECT_NEAR(f.telemetry().vel_ned_m_s.x, 1.0, 0.1);
   EXPECT_NEAR(f.telemetry().vel_ned_m_s.y, 0.0, 0.1);
@@ -185,7 +193,7 @@ TEST(Px4Facade, OffboardLossFailsafeAfterOneSecond) {
     Px4Facade f(p);
     Gcs g{f};
     to_offboard_hover(g);
-    g.sp = {8, 1479, 3.0f, 0, 0, 0};
+    g.sp = target(kFrameBodyNed, kVyr, 3.0f, 0, 0, 0);
     g.run(3.0);
     g.setpoint_hz = 0;  // the stream stops
     g.run(0.9);
@@ -196,9 +204,9 @@ TEST(Px4Facade, OffboardLossFailsafeAfterOneSecond) {
     g.run(15.0);
     if (action == FailsafeAction::hold) {
       EXPECT_LT(f.telemetry().ground_speed_m_s(), 0.05);
-      EXPECT_EQ(f.status().landed_state, 2);
+      EXPECT_EQ(f.status().landed_state, kLandedInAir);
     } else {
-      EXPECT_EQ(f.status().landed_state, 1);
+      EXPECT_EQ(f.status().landed_state, kLandedOnGround);
     }
     const auto notes = f.take_notices();
     ASSERT_FALSE(notes.empty());
@@ -221,7 +229,7 @@ TEST(Px4Facade, GcsLinkLossAfterTenSeconds) {
   EXPECT_EQ(f.status().custom_mode, kLand);
   EXPECT_EQ(f.counters().gcs_losses, 1u);
   g.run(10.0);
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
   g.heartbeats = true;
   g.run(1.0);
   EXPECT_TRUE(f.status().gcs_link_ok);
@@ -243,7 +251,7 @@ TEST(Px4Facade, AcksCarryRealResultCodes) {
       {"takeoff default alt", takeoff_cmd(NAN), true, MavResult::accepted},
       {"land on ground", cmd(kCmdNavLand), true, MavResult::temporarily_rejected},
       {"mode manual without RC", mode_cmd(kPx4MainPosctl), false, MavResult::temporarily_rejected},
-      {"mode mission", mode_cmd(kPx4MainAuto, 4), false, MavResult::unsupported},
+      {"mode mission", mode_cmd(kPx4MainAuto, kPx4AutoMission), false, MavResult::unsupported},
       {"mode 42", mode_cmd(42), false, MavResult::denied},
       {"mode without custom flag", cmd(kCmdDoSetMode, {0.0f, 4.0f, 3.0f}), false, MavResult::denied},
       {"mode loiter", mode_cmd(kPx4MainAuto, kPx4AutoLoiter), false, MavResult::accepted},
@@ -251,7 +259,8 @@ TEST(Px4Facade, AcksCarryRealResultCodes) {
       {"gripper id 2 of 1", cmd(kCmdDoGripper, {2.0f, 1.0f}), false, MavResult::denied},
       {"gripper action 3", cmd(kCmdDoGripper, {1.0f, 3.0f}), false, MavResult::denied},
       {"gripper grab", cmd(kCmdDoGripper, {1.0f, 1.0f}), false, MavResult::accepted},
-      {"message interval", cmd(kCmdSetMessageInterval, {32.0f, 20000.0f}), false, MavResult::accepted},
+      {"message interval", cmd(kCmdSetMessageInterval, {static_cast<float>(LocalPositionNed::kId), 20000.0f}),
+       false, MavResult::accepted},
   };
   for (const AckCase& c : cases) {
     Px4Facade f;
@@ -260,9 +269,8 @@ TEST(Px4Facade, AcksCarryRealResultCodes) {
     if (c.armed_first) {
       ASSERT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
     }
-    const CommandAck ack = f.on_command(c.c, g.t_us);
-    EXPECT_EQ(ack.command, c.c.command) << c.what;
-    EXPECT_EQ(ack.result, c.expected) << c.what << ": " << to_string(ack.result);
+    const MavResult r = f.on_command(c.c, g.t_us);
+    EXPECT_EQ(r, c.expected) << c.what << ": " << to_string(r);
   }
 }
 
@@ -274,18 +282,18 @@ TEST(Px4Facade, TakeoffThenLoiterThenLandAndAutoDisarm) {
   ASSERT_EQ(g.send(takeoff_cmd(NAN)), MavResult::accepted);
   g.run(0.1);
   EXPECT_EQ(f.status().custom_mode, kTakeoff);
-  EXPECT_EQ(f.status().landed_state, 3);
+  EXPECT_EQ(f.status().landed_state, kLandedTakeoff);
   g.run(8.0);
   EXPECT_EQ(f.status().custom_mode, kLoiter);  // PX4 loiters after takeoff
   EXPECT_NEAR(f.telemetry().altitude_m(), 2.5, 0.05);
   EXPECT_EQ(g.send(arm_cmd(false)), MavResult::temporarily_rejected);  // not landed
   ASSERT_EQ(g.send(cmd(kCmdNavLand)), MavResult::accepted);
   g.run(0.1);
-  EXPECT_EQ(f.status().landed_state, 4);
+  EXPECT_EQ(f.status().landed_state, kLandedLanding);
   g.run(8.0);
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
   EXPECT_FALSE(f.status().armed);
-  EXPECT_EQ(f.status().system_status, 3);
+  EXPECT_EQ(f.status().system_status, kStateStandby);
 }
 
 TEST(Px4Facade, ArmInOffboardNeedsTheStreamAndAClimbLiftsOff) {
@@ -295,9 +303,9 @@ TEST(Px4Facade, ArmInOffboardNeedsTheStreamAndAClimbLiftsOff) {
   g.run(1.5);
   ASSERT_EQ(g.send(mode_cmd(kPx4MainOffboard)), MavResult::accepted);
   ASSERT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
-  g.sp = {8, 1479, 0, 0, -1.0f, 0};
+  g.sp = target(kFrameBodyNed, kVyr, 0, 0, -1.0f, 0);
   g.run(2.0);
-  EXPECT_EQ(f.status().landed_state, 2);
+  EXPECT_EQ(f.status().landed_state, kLandedInAir);
   EXPECT_GT(f.telemetry().altitude_m(), 1.0);
 }
 
@@ -308,7 +316,7 @@ TEST(Px4Facade, ForceDisarmInTheAirCutsTheMotors) {
   EXPECT_EQ(g.send(arm_cmd(false)), MavResult::temporarily_rejected);
   EXPECT_EQ(g.send(arm_cmd(false, true)), MavResult::accepted);
   g.run(2.0);
-  EXPECT_EQ(f.status().landed_state, 1);
+  EXPECT_EQ(f.status().landed_state, kLandedOnGround);
   EXPECT_EQ(f.telemetry().altitude_m(), 0.0);
 }
 
@@ -328,14 +336,15 @@ TEST(Px4Facade, PreflightChecksFailUntilReadyAfter) {
   EXPECT_EQ(notes[0].text, "Preflight Fail: vertical velocity unstable");
   EXPECT_EQ(notes[1].text, "Arming denied: Resolve system health failures first");  // 51: not cut
   EXPECT_EQ(notes[1].severity, mavlink::kSeverityCritical);
-  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {242.0f})), MavResult::failed);  // no home yet
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {static_cast<float>(HomePosition::kId)})),
+            MavResult::failed);  // no home yet
   g.run(3.1);
   st = f.status();
   EXPECT_TRUE(st.prearm_ok);
   EXPECT_TRUE(st.home_set);
   EXPECT_EQ(st.gps_fix_type, mavlink::kGpsFix3d);
   EXPECT_EQ(st.mode_name, "AUTO.LOITER");
-  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {242.0f})), MavResult::accepted);
+  EXPECT_EQ(g.send(cmd(kCmdRequestMessage, {static_cast<float>(HomePosition::kId)})), MavResult::accepted);
   EXPECT_EQ(g.send(arm_cmd(true)), MavResult::accepted);
 }
 

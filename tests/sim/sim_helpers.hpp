@@ -1,10 +1,12 @@
-// Shared helpers for the simulator tests: building worlds and flying to a state with explicit time.
+// Shared helpers for the simulator tests: building worlds, flying to a state with explicit time,
+// and the decoded MAVLink inputs the autopilot facades take.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <vector>
 
+#include "uav/mavlink/messages.hpp"
 #include "uav/sim/multicopter.hpp"
 
 namespace g2u::sim::testing {
@@ -36,6 +38,26 @@ inline World open_world() {
   World w;
   w.name = "test";
   return w;
+}
+
+/// A COMMAND_LONG with command id and params (what the facade receives).
+inline mavlink::CommandLong cmd(std::uint16_t id, std::array<float, 7> p = {}) {
+  mavlink::CommandLong c;
+  c.command = id;
+  c.param = p;
+  return c;
+}
+/// A SET_POSITION_TARGET_LOCAL_NED's fields: frame, type_mask, velocity (m/s) and yaw rate (rad/s).
+inline mavlink::PositionTargetFields target(std::uint8_t frame, std::uint16_t mask, float vx, float vy,
+                                            float vz, float yaw_rate_rad_s) {
+  mavlink::PositionTargetFields t;
+  t.coordinate_frame = frame;
+  t.type_mask = mask;
+  t.vx_m_s = vx;
+  t.vy_m_s = vy;
+  t.vz_m_s = vz;
+  t.yaw_rate_rad_s = yaw_rate_rad_s;
+  return t;
 }
 
 }  // namespace g2u::sim::testing

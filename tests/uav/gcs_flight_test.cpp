@@ -14,8 +14,8 @@ using gcs_test::kMs;
 using gcs_test::kS;
 using gcs_test::velocity;
 
-constexpr std::uint32_t kPx4Loiter = 4u << 16 | 3u << 24;
-constexpr std::uint32_t kPx4Takeoff = 4u << 16 | 2u << 24;
+constexpr std::uint32_t kPx4Loiter = px4_custom_mode(kPx4MainAuto, kPx4AutoLoiter);
+constexpr std::uint32_t kPx4Takeoff = px4_custom_mode(kPx4MainAuto, kPx4AutoTakeoff);
 
 struct Vehicle {
   std::uint8_t autopilot = kAutopilotArdupilot;

@@ -36,7 +36,7 @@ TEST(GcsProtocol, HeartbeatAtOneHertzAndNoSetpointWithoutVehicle) {
 
 TEST(GcsProtocol, SetpointsStreamAt20HzAndAtOnceOnChange) {
   Harness h;
-  h.heartbeat(kAutopilotPx4, 0x00030000);
+  h.heartbeat(kAutopilotPx4, px4_custom_mode(kPx4MainPosctl));
   h.poll();
   const FlightCommand a = velocity(1.5, -0.5, 0.2, 10.0);
   h.gcs.set_velocity(a, h.t);
@@ -67,11 +67,11 @@ TEST(GcsProtocol, SetpointsStreamAt20HzAndAtOnceOnChange) {
 
 TEST(GcsProtocol, StaleInputHoversThenStops) {
   Harness h;
-  h.heartbeat(kAutopilotArdupilot, 4);
+  h.heartbeat(kAutopilotArdupilot, kCopterGuided);
   h.gcs.set_velocity(velocity(3, 1, 0, 20), h.t);
   h.poll();
   h.run_until(4 * kS, 10 * kMs, [&] {
-    if (h.t % kS == 0) h.heartbeat(kAutopilotArdupilot, 4);
+    if (h.t % kS == 0) h.heartbeat(kAutopilotArdupilot, kCopterGuided);
   });
   const auto sps = h.sent_of<SetPositionTargetLocalNed>();
   ASSERT_FALSE(sps.empty());
@@ -216,7 +216,7 @@ TEST(GcsProtocol, CommandParameters) {
 
 TEST(GcsProtocol, InvalidTakeoffAltitudeRefused) {
   Harness h;
-  h.heartbeat(kAutopilotArdupilot, 4);
+  h.heartbeat(kAutopilotArdupilot, kCopterGuided);
   h.gcs.takeoff(NAN, 0);
   h.gcs.takeoff(-1, 0);
   h.poll();
@@ -245,7 +245,7 @@ TEST(GcsProtocol, GripperStateFollowsAcceptedAck) {
 
 TEST(GcsProtocol, Px4OffboardAfterOneSecondOfStreaming) {
   Harness h;
-  h.heartbeat(kAutopilotPx4, 0x00030000);  // POSCTL
+  h.heartbeat(kAutopilotPx4, px4_custom_mode(kPx4MainPosctl));
   h.gcs.engage_control(h.t);
   h.poll();
   EXPECT_EQ(h.gcs.mode_request(), ModeRequest::waiting_for_stream);
@@ -257,7 +257,7 @@ TEST(GcsProtocol, Px4OffboardAfterOneSecondOfStreaming) {
       h.ack(kCmdDoSetMode, kResultAccepted);
       acked = true;
     }
-    if (h.t % kS == 0) h.heartbeat(kAutopilotPx4, acked ? 0x00060000 : 0x00030000);
+    if (h.t % kS == 0) h.heartbeat(kAutopilotPx4, px4_custom_mode(acked ? kPx4MainOffboard : kPx4MainPosctl));
   });
   const auto modes = h.commands(kCmdDoSetMode);
   ASSERT_EQ(modes.size(), 1u);
@@ -349,7 +349,7 @@ TEST(GcsProtocol, LinkLossAndReconnection) {
   h.run_until(6 * kS, 10 * kMs);
   EXPECT_EQ(h.sent_of<Heartbeat>().size(), hbs_before + 2);
   // Heartbeats return: link up again, telemetry fresh, message intervals requested again.
-  h.heartbeat(kAutopilotPx4, 0x00060000, false);
+  h.heartbeat(kAutopilotPx4, px4_custom_mode(kPx4MainOffboard), false);
   h.poll();
   EXPECT_TRUE(h.gcs.link_ok());
   EXPECT_EQ(h.event_count(GcsEvent::link_up), 2);

@@ -10,14 +10,14 @@ namespace g2u::mavlink {
 namespace {
 
 std::string px4_name(std::uint32_t custom_mode) {
-  const auto main_mode = (custom_mode >> 16) & 0xFFu;
-  const auto sub_mode = (custom_mode >> 24) & 0xFFu;
+  const std::size_t main_mode = px4_main_mode(custom_mode);
+  const std::size_t sub_mode = px4_sub_mode(custom_mode);
   static constexpr std::array<const char*, 9> kMain = {"",     "MANUAL",   "ALTCTL",     "POSCTL",   "AUTO",
                                                        "ACRO", "OFFBOARD", "STABILIZED", "RATTITUDE"};
   static constexpr std::array<const char*, 11> kAuto = {
       "",     "READY", "TAKEOFF",       "LOITER",   "MISSION",     "RTL",
       "LAND", "RTGS",  "FOLLOW_TARGET", "PRECLAND", "VTOL_TAKEOFF"};
-  if (main_mode == 4 && sub_mode > 0 && sub_mode < kAuto.size()) {
+  if (main_mode == kPx4MainAuto && sub_mode > 0 && sub_mode < kAuto.size()) {
     return std::string("AUTO.") + kAuto[sub_mode];
   }
   if (main_mode > 0 && main_mode < kMain.size()) return kMain[main_mode];
@@ -44,13 +44,13 @@ std::string flight_mode_name(std::uint8_t autopilot, std::uint8_t base_mode, std
 }
 
 std::uint32_t control_mode_for(std::uint8_t autopilot) {
-  if (autopilot == kAutopilotPx4) return kPx4MainModeOffboard;
+  if (autopilot == kAutopilotPx4) return kPx4MainOffboard;
   if (autopilot == kAutopilotArdupilot) return kCopterGuided;
   return 0;
 }
 
 bool in_control_mode(std::uint8_t autopilot, std::uint32_t custom_mode) {
-  if (autopilot == kAutopilotPx4) return ((custom_mode >> 16) & 0xFFu) == kPx4MainModeOffboard;
+  if (autopilot == kAutopilotPx4) return px4_main_mode(custom_mode) == kPx4MainOffboard;
   if (autopilot == kAutopilotArdupilot) return custom_mode == kCopterGuided;
   return false;
 }

@@ -204,7 +204,8 @@ void GcsProtocol::on_telemetry(const Message& m) {
     readiness_.home_amsl_m = hp->altitude_mm / 1000.0;
   } else if (const auto* gps = std::get_if<GpsRawInt>(&m)) {
     readiness_.gps_fix_type = gps->fix_type;
-    readiness_.gps_satellites = gps->satellites_visible == 255 ? -1 : gps->satellites_visible;
+    readiness_.gps_satellites =
+        gps->satellites_visible == GpsRawInt::kSatellitesUnknown ? -1 : gps->satellites_visible;
   } else if (const auto* ekf = std::get_if<EkfStatusReport>(&m)) {
     readiness_.ekf_flags = ekf->flags;
   }
@@ -273,7 +274,7 @@ std::uint32_t GcsProtocol::arm(TimeUs now_us) {
 }
 
 std::uint32_t GcsProtocol::disarm(TimeUs now_us, bool force) {
-  return submit(kCmdComponentArmDisarm, {0, force ? 21196.0f : 0.0f, 0, 0, 0, 0, 0}, now_us);
+  return submit(kCmdComponentArmDisarm, {0, force ? kArmDisarmForce : 0.0f, 0, 0, 0, 0, 0}, now_us);
 }
 
 std::uint32_t GcsProtocol::set_gripper(bool grab, TimeUs now_us) {

@@ -48,20 +48,20 @@ struct MessageInterval {
 };
 
 struct GcsParams {
-  std::uint8_t sysid = 255;                ///< our system id (usual GCS id)
-  std::uint8_t compid = 190;               ///< MAV_COMP_ID_MISSIONPLANNER
-  std::uint8_t target_sysid = 0;           ///< vehicle system id; 0 = the first vehicle heard
-  TimeUs heartbeat_period_us = 1'000'000;  ///< 1 Hz
-  TimeUs setpoint_period_us = 50'000;      ///< 20 Hz (PX4 needs > 2 Hz, ArduCopter > 1/3 Hz)
-  TimeUs setpoint_stale_us = 500'000;      ///< input this old: stream zero velocity; 0.5 s
-  TimeUs setpoint_abandon_us = 3'000'000;  ///< input this old: stop streaming; 3 s
-  TimeUs link_timeout_us = 3'000'000;      ///< no vehicle HEARTBEAT this long = link lost; 3 s
-  TimeUs offboard_lead_us = 1'000'000;     ///< PX4: stream this long before OFFBOARD; 1 s
-  TimeUs mode_retry_us = 1'500'000;        ///< after a DO_SET_MODE ACK, wait this long for the
-                                           ///< HEARTBEAT to show the mode (> 1 HEARTBEAT period)
-  int mode_max_attempts = 5;               ///< DO_SET_MODE sends before giving up
-  double max_speed_m_s = 15.0;             ///< last-resort clamp per axis (the arbiter limits first)
-  double max_yaw_rate_deg_s = 180.0;       ///< last-resort clamp
+  std::uint8_t sysid = 255;                     ///< our system id (usual GCS id)
+  std::uint8_t compid = kCompIdMissionPlanner;  ///< MAV_COMP_ID_MISSIONPLANNER
+  std::uint8_t target_sysid = 0;                ///< vehicle system id; 0 = the first vehicle heard
+  TimeUs heartbeat_period_us = 1'000'000;       ///< 1 Hz
+  TimeUs setpoint_period_us = 50'000;           ///< 20 Hz (PX4 needs > 2 Hz, ArduCopter > 1/3 Hz)
+  TimeUs setpoint_stale_us = 500'000;           ///< input this old: stream zero velocity; 0.5 s
+  TimeUs setpoint_abandon_us = 3'000'000;       ///< input this old: stop streaming; 3 s
+  TimeUs link_timeout_us = 3'000'000;           ///< no vehicle HEARTBEAT this long = link lost; 3 s
+  TimeUs offboard_lead_us = 1'000'000;          ///< PX4: stream this long before OFFBOARD; 1 s
+  TimeUs mode_retry_us = 1'500'000;             ///< after a DO_SET_MODE ACK, wait this long for the
+                                                ///< HEARTBEAT to show the mode (> 1 HEARTBEAT period)
+  int mode_max_attempts = 5;                    ///< DO_SET_MODE sends before giving up
+  double max_speed_m_s = 15.0;                  ///< last-resort clamp per axis (the arbiter limits first)
+  double max_yaw_rate_deg_s = 180.0;            ///< last-resort clamp
   /// A refused command waits this long after its ACK for the autopilot's STATUSTEXTs that say why
   /// (they may come after the COMMAND_ACK); 0.3 s.
   TimeUs refusal_reason_wait_us = 300'000;
@@ -144,7 +144,7 @@ class GcsProtocol {
   void stop_setpoints();
 
   std::uint32_t arm(TimeUs now_us);
-  std::uint32_t disarm(TimeUs now_us, bool force = false);  ///< force: p2 = 21196
+  std::uint32_t disarm(TimeUs now_us, bool force = false);  ///< force: p2 = kArmDisarmForce
   /// Takeoff to alt_m above home. ArduPilot: GUIDED first when not in it, p7 = alt_m (relative).
   /// PX4 wants AMSL: p7 = home AMSL + alt_m (HOME_POSITION, else GLOBAL_POSITION_INT) when known,
   /// else NaN (PX4's default altitude); a pending OFFBOARD request is dropped (it would end the

@@ -3,10 +3,10 @@
 // Each struct carries its wire facts (kId, kCrcExtra, kMinLen = v1/base length, kMaxLen = length
 // with the v2 extension fields) and two functions: encode() writes the full kMaxLen payload (the
 // codec truncates trailing zeros), decode() reads a zero-filled kMaxLen payload. Field offsets
-// follow
-// the MAVLink XML definitions (sorted by type size, extensions last; docs/mavlink.md). Float fields stay
-// `float` as on the wire so a round trip is exact. Sentinels ("unknown") are the ones the MAVLink spec
-// defines.
+// follow the MAVLink XML definitions (sorted by type size, extensions last; docs/mavlink.md). Float
+// fields stay `float` as on the wire so a round trip is exact. Sentinels ("unknown") are the ones the
+// MAVLink spec defines. The enumerations (MAV_CMD, MAV_RESULT, MAV_FRAME, ...) are in enums.hpp,
+// included here: one header set owns every MAVLink number.
 #pragma once
 
 #include <array>
@@ -16,59 +16,9 @@
 #include <string>
 #include <string_view>
 
+#include "uav/mavlink/enums.hpp"
+
 namespace g2u::mavlink {
-
-// ---- Enumerations used by the console (values from the MAVLink common/minimal dialects) ----
-
-/// MAV_TYPE values we use.
-inline constexpr std::uint8_t kMavTypeGeneric = 0, kMavTypeQuadrotor = 2, kMavTypeGcs = 6;
-/// MAV_AUTOPILOT values.
-inline constexpr std::uint8_t kAutopilotGeneric = 0, kAutopilotArdupilot = 3, kAutopilotInvalid = 8,
-                              kAutopilotPx4 = 12;
-/// MAV_STATE values.
-inline constexpr std::uint8_t kStateUninit = 0, kStateBoot = 1, kStateStandby = 3, kStateActive = 4;
-/// MAV_MODE_FLAG bits of HEARTBEAT.base_mode.
-inline constexpr std::uint8_t kModeFlagCustomModeEnabled = 1, kModeFlagGuidedEnabled = 8,
-                              kModeFlagStabilizeEnabled = 16, kModeFlagManualInputEnabled = 64,
-                              kModeFlagSafetyArmed = 128;
-/// MAV_FRAME values for SET_POSITION_TARGET_LOCAL_NED.
-inline constexpr std::uint8_t kFrameLocalNed = 1, kFrameLocalOffsetNed = 7, kFrameBodyNed = 8,
-                              kFrameBodyOffsetNed = 9;
-/// MAV_CMD values (COMMAND_LONG.command).
-inline constexpr std::uint16_t kCmdNavLand = 21, kCmdNavTakeoff = 22, kCmdDoSetMode = 176,
-                               kCmdDoGripper = 211, kCmdComponentArmDisarm = 400,
-                               kCmdSetMessageInterval = 511, kCmdRequestMessage = 512;
-/// MAV_RESULT values (COMMAND_ACK.result).
-inline constexpr std::uint8_t kResultAccepted = 0, kResultTemporarilyRejected = 1, kResultDenied = 2,
-                              kResultUnsupported = 3, kResultFailed = 4, kResultInProgress = 5;
-/// MAV_LANDED_STATE values (EXTENDED_SYS_STATE.landed_state).
-inline constexpr std::uint8_t kLandedUndefined = 0, kLandedOnGround = 1, kLandedInAir = 2, kLandedTakeoff = 3,
-                              kLandedLanding = 4;
-
-/// MAV_SEVERITY values (STATUSTEXT.severity): 0 emergency .. 7 debug.
-inline constexpr std::uint8_t kSeverityEmergency = 0, kSeverityAlert = 1, kSeverityCritical = 2,
-                              kSeverityError = 3, kSeverityWarning = 4, kSeverityNotice = 5,
-                              kSeverityInfo = 6, kSeverityDebug = 7;
-/// MAV_SYS_STATUS_SENSOR bit: the autopilot's pre-arm checks (health bit set = they pass).
-inline constexpr std::uint32_t kSensorPrearmCheck = 0x10000000u;
-/// GPS_FIX_TYPE values (GPS_RAW_INT.fix_type).
-inline constexpr std::uint8_t kGpsNoGps = 0, kGpsNoFix = 1, kGpsFix2d = 2, kGpsFix3d = 3;
-/// ESTIMATOR_STATUS_FLAGS bits (ArduPilot EKF_STATUS_REPORT.flags).
-namespace ekf_flags {
-inline constexpr std::uint16_t kAttitude = 1, kVelocityHoriz = 2, kVelocityVert = 4, kPosHorizRel = 8,
-                               kPosHorizAbs = 16, kPosVertAbs = 32, kPosVertAgl = 64, kConstPosMode = 128,
-                               kPredPosHorizRel = 256, kPredPosHorizAbs = 512, kUninitialized = 1024,
-                               kGpsGlitching = 32768;
-}  // namespace ekf_flags
-
-/// POSITION_TARGET_TYPEMASK bits: a set bit means "ignore this field".
-namespace type_mask {
-inline constexpr std::uint16_t kX = 1, kY = 2, kZ = 4, kVx = 8, kVy = 16, kVz = 32, kAx = 64, kAy = 128,
-                               kAz = 256, kForce = 512, kYaw = 1024, kYawRate = 2048;
-/// Velocity and yaw rate used, everything else ignored: 1479 (0x05C7), as MAVSDK set_velocity_body.
-inline constexpr std::uint16_t kVelocityYawRate = kX | kY | kZ | kAx | kAy | kAz | kYaw;
-static_assert(kVelocityYawRate == 1479);
-}  // namespace type_mask
 
 // ---- Messages ----
 
@@ -356,8 +306,8 @@ struct Statustext {
   static constexpr std::size_t kMinLen = 51, kMaxLen = 54;
   static constexpr const char* kName = "STATUSTEXT";
 
-  std::uint8_t severity = 6;    ///< MAV_SEVERITY, 0 emergency .. 7 debug (6 info)
-  std::array<char, 50> text{};  ///< not NUL-terminated when all 50 characters are used
+  std::uint8_t severity = kSeverityInfo;  ///< MAV_SEVERITY, 0 emergency .. 7 debug
+  std::array<char, 50> text{};            ///< not NUL-terminated when all 50 characters are used
   // v2 extensions:
   std::uint16_t id = 0;        ///< non-zero: chunks of one long message share it
   std::uint8_t chunk_seq = 0;  ///< chunk index within id
@@ -378,6 +328,7 @@ struct GpsRawInt {
   static constexpr std::uint8_t kCrcExtra = 24;
   static constexpr std::size_t kMinLen = 30, kMaxLen = 52;
   static constexpr const char* kName = "GPS_RAW_INT";
+  static constexpr std::uint8_t kSatellitesUnknown = 255;  ///< satellites_visible: UINT8_MAX = unknown
 
   std::uint64_t time_usec = 0;
   std::int32_t lat_degE7 = 0, lon_degE7 = 0;
@@ -386,7 +337,7 @@ struct GpsRawInt {
   std::uint16_t vel_cm_s = 0xFFFF;           ///< ground speed, UINT16_MAX = unknown
   std::uint16_t cog_cdeg = 0xFFFF;           ///< course over ground, UINT16_MAX = unknown
   std::uint8_t fix_type = 0;                 ///< GPS_FIX_TYPE: 0 no GPS, 1 no fix, 2 2D, 3 3D, 4+ better
-  std::uint8_t satellites_visible = 255;     ///< 255 = unknown
+  std::uint8_t satellites_visible = kSatellitesUnknown;
   // v2 extensions:
   std::int32_t alt_ellipsoid_mm = 0;
   std::uint32_t h_acc_mm = 0, v_acc_mm = 0, vel_acc_mm_s = 0, hdg_acc_degE5 = 0;

@@ -18,8 +18,8 @@ namespace g2u::mavlink {
 
 /// One text from the autopilot, joined from its chunks.
 struct AutopilotText {
-  TimeUs now_us = 0;          ///< when its last chunk arrived
-  std::uint8_t severity = 6;  ///< MAV_SEVERITY (0 emergency .. 7 debug)
+  TimeUs now_us = 0;                      ///< when its last chunk arrived
+  std::uint8_t severity = kSeverityInfo;  ///< MAV_SEVERITY (0 emergency .. 7 debug)
   std::string text;
   bool incomplete = false;  ///< a chunk is missing (a gap in chunk_seq): "..." marks the place
 };

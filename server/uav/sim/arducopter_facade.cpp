@@ -14,8 +14,6 @@ using namespace g2u::mavlink;
 
 constexpr std::size_t kMaxNoticeChars = 50;  // one STATUSTEXT; ArduPilot never chunks
 constexpr double kNever = 1e9;               // s: the model's own disarm timers (the facade owns them)
-constexpr std::uint16_t kMaskPos = type_mask::kX | type_mask::kY | type_mask::kZ;
-constexpr std::uint16_t kMaskVel = type_mask::kVx | type_mask::kVy | type_mask::kVz;
 
 /// The vehicle with the facade's rates, and without its own disarm timers (DISARM_DELAY is ours).
 Multicopter copter_vehicle(Multicopter v, const ArduCopterParams& p) {
@@ -196,7 +194,7 @@ void ArduCopterFacade::on_heartbeat(TimeUs now_us) {
   last_heartbeat_us_ = now_us_;
 }
 
-SetpointResult ArduCopterFacade::on_setpoint(const VelocityTarget& sp, TimeUs now_us) {
+SetpointResult ArduCopterFacade::on_setpoint(const PositionTargetFields& sp, TimeUs now_us) {
   advance(now_us);
   ++counters_.setpoints;
   if (mode_ != CopterMode::guided) {  // handle_set_position_target_local_ned: GUIDED only
@@ -206,16 +204,16 @@ SetpointResult ArduCopterFacade::on_setpoint(const VelocityTarget& sp, TimeUs no
   SetpointResult r = SetpointResult::accepted;
   const std::uint8_t f = sp.coordinate_frame;
   const bool body = f == kFrameBodyNed || f == kFrameBodyOffsetNed;
-  const bool pos_ignore = (sp.type_mask & kMaskPos) == kMaskPos;
-  const bool vel_ignore = (sp.type_mask & kMaskVel) == kMaskVel;
+  const bool pos_ignore = (sp.type_mask & type_mask::kPosition) == type_mask::kPosition;
+  const bool vel_ignore = (sp.type_mask & type_mask::kVelocity) == type_mask::kVelocity;
   if (!body && f != kFrameLocalNed && f != kFrameLocalOffsetNed) {
     r = SetpointResult::rejected_frame;  // ArduCopter: "input is not valid so stop"
   } else if (!pos_ignore) {
     r = SetpointResult::rejected_mask;  // position targets: not simulated
   } else if (vel_ignore) {
     r = SetpointResult::rejected_mask;  // nothing to follow: stop
-  } else if (!std::isfinite(sp.vx) || !std::isfinite(sp.vy) || !std::isfinite(sp.vz) ||
-             !std::isfinite(sp.yaw_rate)) {
+  } else if (!std::isfinite(sp.vx_m_s) || !std::isfinite(sp.vy_m_s) || !std::isfinite(sp.vz_m_s) ||
+             !std::isfinite(sp.yaw_rate_rad_s)) {
     r = SetpointResult::rejected_value;
   }
   if (r != SetpointResult::accepted) {
@@ -224,14 +222,14 @@ SetpointResult ArduCopterFacade::on_setpoint(const VelocityTarget& sp, TimeUs no
     return r;
   }
   // vx, vy and vz are used together (a masked vz is still read); BODY frames rotate by heading.
-  VelocitySetpoint v{sp.vx, sp.vy, sp.vz, 0.0};
+  VelocitySetpoint v{sp.vx_m_s, sp.vy_m_s, sp.vz_m_s, 0.0};
   if (!body) {
     const double yaw = vehicle_.state().yaw_rad, c = std::cos(yaw), s = std::sin(yaw);
-    v.forward_m_s = c * sp.vx + s * sp.vy;
-    v.right_m_s = -s * sp.vx + c * sp.vy;
+    v.forward_m_s = c * sp.vx_m_s + s * sp.vy_m_s;
+    v.right_m_s = -s * sp.vx_m_s + c * sp.vy_m_s;
   }
   if ((sp.type_mask & type_mask::kYawRate) == 0)
-    v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate) * kRadToDeg;
+    v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate_rad_s) * kRadToDeg;
   apply_velocity(v);
   return r;
 }
@@ -270,7 +268,7 @@ void ArduCopterFacade::settle_on_ground() {
   vehicle_.set_state(s);
 }
 
-CommandAck ArduCopterFacade::on_command(const CommandLong& c, TimeUs now_us) {
+MavResult ArduCopterFacade::on_command(const CommandLong& c, TimeUs now_us) {
   advance(now_us);
   ++counters_.commands;
   MavResult r = MavResult::unsupported;
@@ -306,12 +304,12 @@ CommandAck ArduCopterFacade::on_command(const CommandLong& c, TimeUs now_us) {
     default:
       break;
   }
-  return {c.command, r};
+  return r;
 }
 
 MavResult ArduCopterFacade::handle_arm(const CommandLong& c) {
   const float action = c.param[0];
-  const bool force = c.param[1] == kArmForceMagic;
+  const bool force = c.param[1] == kArmDisarmForce;
   const MulticopterState& s = vehicle_.state();
   if (action == 0.0f) {
     if (!s.armed) return MavResult::accepted;

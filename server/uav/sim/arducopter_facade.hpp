@@ -20,16 +20,16 @@
 
 namespace g2u::sim {
 
-/// ArduCopter flight modes; the value is HEARTBEAT.custom_mode (Mode::Number).
+/// ArduCopter flight modes; the value is HEARTBEAT.custom_mode (Mode::Number, mavlink::kCopter*).
 enum class CopterMode : std::uint8_t {
-  stabilize = 0,
-  alt_hold = 2,
-  auto_mission = 3,
-  guided = 4,
-  loiter = 5,
-  rtl = 6,
-  land = 9,
-  brake = 17,
+  stabilize = mavlink::kCopterStabilize,
+  alt_hold = mavlink::kCopterAltHold,
+  auto_mission = mavlink::kCopterAuto,
+  guided = mavlink::kCopterGuided,
+  loiter = mavlink::kCopterLoiter,
+  rtl = mavlink::kCopterRtl,
+  land = mavlink::kCopterLand,
+  brake = mavlink::kCopterBrake,
 };
 /// "STABILIZE", "ALT_HOLD", "AUTO", "GUIDED", "LOITER", "RTL", "LAND", "BRAKE".
 const char* to_string(CopterMode m);
@@ -46,11 +46,11 @@ struct ArduCopterParams {
   bool gripper = false;             ///< GRIP_ENABLE: a gripper is configured. Default false (SITL has none).
   double ground_tolerance_m = 0.2;  ///< a takeoff replaced by a velocity target this close to the ground
                                     ///< stays on the ground, m. Default 0.2.
-  double takeoff_climb_m_s = 2.5;  ///< WPNAV_SPEED_UP in GUIDED takeoff, m/s. Default 2.5.
-  double land_speed_m_s = 0.5;     ///< LAND_SPEED, m/s. Default 0.5.
-  double rtl_alt_m = 15.0;         ///< RTL_ALT: RTL first climbs to this above home, m. Default 15.
-  double rtl_speed_m_s = 5.0;      ///< horizontal return speed (WPNAV_SPEED), m/s. Default 5.
-  int gps_satellites = 10;         ///< satellites once the fix is 3D. Default 10.
+  double takeoff_climb_m_s = 2.5;   ///< WPNAV_SPEED_UP in GUIDED takeoff, m/s. Default 2.5.
+  double land_speed_m_s = 0.5;      ///< LAND_SPEED, m/s. Default 0.5.
+  double rtl_alt_m = 15.0;          ///< RTL_ALT: RTL first climbs to this above home, m. Default 15.
+  double rtl_speed_m_s = 5.0;       ///< horizontal return speed (WPNAV_SPEED), m/s. Default 5.
+  int gps_satellites = 10;          ///< satellites once the fix is 3D. Default 10.
 };
 
 /// Counters for tests and health.
@@ -65,8 +65,8 @@ class ArduCopterFacade final : public AutopilotFacade {
   explicit ArduCopterFacade(const ArduCopterParams& p = {}, Multicopter vehicle = Multicopter{});
 
   void on_heartbeat(TimeUs now_us) override;
-  CommandAck on_command(const CommandLong& cmd, TimeUs now_us) override;
-  SetpointResult on_setpoint(const VelocityTarget& sp, TimeUs now_us) override;
+  mavlink::MavResult on_command(const mavlink::CommandLong& cmd, TimeUs now_us) override;
+  SetpointResult on_setpoint(const mavlink::PositionTargetFields& sp, TimeUs now_us) override;
   void update(TimeUs now_us) override;
   void pilot_takeover(TimeUs now_us) override;
 
@@ -86,12 +86,12 @@ class ArduCopterFacade final : public AutopilotFacade {
   void advance(TimeUs now_us);
   bool gcs_ok() const;
   bool flying() const;
-  MavResult handle_arm(const CommandLong& c);
-  MavResult handle_takeoff(const CommandLong& c);
-  MavResult handle_gripper(const CommandLong& c);
-  MavResult handle_request_message(const CommandLong& c);
+  mavlink::MavResult handle_arm(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_takeoff(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_gripper(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_request_message(const mavlink::CommandLong& c);
   /// Copter::set_mode: checks, then the mode's entry action.
-  MavResult set_mode(std::uint32_t number);
+  mavlink::MavResult set_mode(std::uint32_t number);
   void enter_mode(CopterMode m);
   /// A GUIDED velocity target (NED) replaces what the vehicle does, a takeoff included.
   void apply_velocity(const VelocitySetpoint& body);

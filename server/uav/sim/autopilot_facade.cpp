@@ -1,4 +1,4 @@
-// Pieces shared by the simulated autopilots: result names, message intervals, time advance.
+// Pieces shared by the simulated autopilots: setpoint result names, message intervals, time advance.
 #include "uav/sim/autopilot_facade.hpp"
 
 #include <cmath>
@@ -9,24 +9,6 @@ namespace {
 constexpr TimeUs kMaxChunkUs = 500'000;  // below the vehicle's max_dt_s: no clamping
 
 }  // namespace
-
-const char* to_string(MavResult r) {
-  switch (r) {
-    case MavResult::accepted:
-      return "accepted";
-    case MavResult::temporarily_rejected:
-      return "temporarily_rejected";
-    case MavResult::denied:
-      return "denied";
-    case MavResult::unsupported:
-      return "unsupported";
-    case MavResult::failed:
-      return "failed";
-    case MavResult::in_progress:
-      return "in_progress";
-  }
-  return "unknown";
-}
 
 const char* to_string(SetpointResult r) {
   switch (r) {

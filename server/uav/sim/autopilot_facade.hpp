@@ -1,68 +1,24 @@
 // What `g2u drone-sim` needs from a simulated autopilot, whatever its personality (PX4 or
 // ArduCopter): decoded ground-station inputs in, COMMAND_ACK results, HEARTBEAT/status fields,
 // readiness facts (pre-arm, EKF, home, GPS), telemetry and STATUSTEXT notices out. Pure state
-// machines: no sockets and no MAVLink encoding (the constants come from uav/mavlink/messages.hpp,
-// header only).
+// machines: no sockets and no MAVLink encoding. Every MAVLink number, the typed mavlink::MavResult
+// and the decoded message structs (mavlink::CommandLong, mavlink::PositionTargetFields) come from
+// uav/mavlink/messages.hpp, header only; the autopilots' own mode numbers from flight_modes.hpp.
 //
 // Time: every input carries now_us (monotonic microseconds, non-decreasing); a facade first
 // advances its vehicle to now_us, then handles the input. The first call sets the epoch.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "uav/mavlink/flight_modes.hpp"
 #include "uav/mavlink/messages.hpp"
 #include "uav/sim/multicopter.hpp"
 
 namespace g2u::sim {
-
-/// MAV_RESULT (COMMAND_ACK.result).
-enum class MavResult : std::uint8_t {
-  accepted = mavlink::kResultAccepted,
-  temporarily_rejected = mavlink::kResultTemporarilyRejected,
-  denied = mavlink::kResultDenied,
-  unsupported = mavlink::kResultUnsupported,
-  failed = mavlink::kResultFailed,
-  in_progress = mavlink::kResultInProgress,
-};
-const char* to_string(MavResult r);
-
-/// MAV_CMD ids the facades understand.
-inline constexpr std::uint16_t kCmdNavLand = mavlink::kCmdNavLand;
-inline constexpr std::uint16_t kCmdNavTakeoff = mavlink::kCmdNavTakeoff;
-inline constexpr std::uint16_t kCmdDoSetMode = mavlink::kCmdDoSetMode;
-inline constexpr std::uint16_t kCmdDoGripper = mavlink::kCmdDoGripper;
-inline constexpr std::uint16_t kCmdComponentArmDisarm = mavlink::kCmdComponentArmDisarm;
-inline constexpr std::uint16_t kCmdSetMessageInterval = mavlink::kCmdSetMessageInterval;
-inline constexpr std::uint16_t kCmdRequestMessage = mavlink::kCmdRequestMessage;
-inline constexpr float kArmForceMagic = 21196.0f;  ///< ARM_DISARM param2: force (arm and disarm)
-
-/// MAV_MODE_FLAG bits used in HEARTBEAT.base_mode.
-inline constexpr std::uint8_t kModeFlagCustomModeEnabled = mavlink::kModeFlagCustomModeEnabled;
-inline constexpr std::uint8_t kModeFlagSafetyArmed = mavlink::kModeFlagSafetyArmed;
-
-/// COMMAND_LONG as decoded by the codec (params as sent, float).
-struct CommandLong {
-  std::uint16_t command = 0;
-  std::array<float, 7> param{};  ///< param1..param7
-};
-
-/// COMMAND_ACK to send back.
-struct CommandAck {
-  std::uint16_t command = 0;
-  MavResult result = MavResult::accepted;
-};
-
-/// SET_POSITION_TARGET_LOCAL_NED as decoded (only velocity and yaw rate are used).
-struct VelocityTarget {
-  std::uint8_t coordinate_frame = 8;  ///< MAV_FRAME: 1 LOCAL_NED, 8 BODY_NED (ArduCopter also 7, 9)
-  std::uint16_t type_mask = 1479;     ///< bits set = ignore (mavlink::type_mask)
-  float vx = 0, vy = 0, vz = 0;       ///< m/s in the frame (BODY_NED: forward, right, down)
-  float yaw_rate = 0;                 ///< rad/s, + clockwise from above (ignored if bit 2048 set)
-};
 
 /// Why a setpoint was not used (a rejected one never counts toward a stream).
 enum class SetpointResult : std::uint8_t {
@@ -77,11 +33,11 @@ const char* to_string(SetpointResult r);
 /// HEARTBEAT, EXTENDED_SYS_STATE and readiness fields, as the autopilot would publish them.
 struct AutopilotStatus {
   std::uint8_t type = mavlink::kMavTypeQuadrotor;
-  std::uint8_t autopilot = mavlink::kAutopilotPx4;      ///< MAV_AUTOPILOT: 12 PX4, 3 ArduPilot
-  std::uint8_t base_mode = kModeFlagCustomModeEnabled;  ///< | kModeFlagSafetyArmed when armed
+  std::uint8_t autopilot = mavlink::kAutopilotPx4;               ///< MAV_AUTOPILOT: PX4 or ArduPilot
+  std::uint8_t base_mode = mavlink::kModeFlagCustomModeEnabled;  ///< | kModeFlagSafetyArmed when armed
   std::uint32_t custom_mode = 0;
-  std::uint8_t system_status = mavlink::kStateStandby;   ///< 3 standby (disarmed), 4 active
-  std::uint8_t landed_state = mavlink::kLandedOnGround;  ///< 1 ground, 2 air, 3 takeoff, 4 landing
+  std::uint8_t system_status = mavlink::kStateStandby;   ///< MAV_STATE: standby (disarmed), active
+  std::uint8_t landed_state = mavlink::kLandedOnGround;  ///< MAV_LANDED_STATE
   std::string mode_name;  ///< "AUTO.LOITER", "OFFBOARD" (PX4); "STABILIZE", "GUIDED" (ArduCopter)
   bool armed = false;
   bool gcs_link_ok = false;  ///< a GCS heartbeat within the autopilot's loss timeout
@@ -119,10 +75,11 @@ class AutopilotFacade {
 
   /// A GCS HEARTBEAT arrived.
   virtual void on_heartbeat(TimeUs now_us) = 0;
-  /// A COMMAND_LONG arrived (NAV_TAKEOFF param7 already in metres above home); returns the ack.
-  virtual CommandAck on_command(const CommandLong& cmd, TimeUs now_us) = 0;
-  /// A SET_POSITION_TARGET_LOCAL_NED arrived.
-  virtual SetpointResult on_setpoint(const VelocityTarget& sp, TimeUs now_us) = 0;
+  /// A COMMAND_LONG arrived (NAV_TAKEOFF param7 already in metres above home); returns the
+  /// COMMAND_ACK result (the caller sends the ack, for cmd.command).
+  virtual mavlink::MavResult on_command(const mavlink::CommandLong& cmd, TimeUs now_us) = 0;
+  /// A SET_POSITION_TARGET_LOCAL_NED arrived (its frame, type_mask, velocity and yaw rate are used).
+  virtual SetpointResult on_setpoint(const mavlink::PositionTargetFields& sp, TimeUs now_us) = 0;
   /// Advances the vehicle to now_us and runs the autopilot's timers. Call at >= 50 Hz.
   virtual void update(TimeUs now_us) = 0;
   /// A pilot's RC mode switch: the vehicle leaves the ground station's mode for the pilot's

@@ -5,6 +5,11 @@
 #include <cmath>
 
 namespace g2u::sim {
+
+using mavlink::CommandLong;
+using mavlink::MavResult;
+using mavlink::PositionTargetFields;
+
 namespace {
 
 constexpr std::size_t kMaxNoticeChars = 127;  // PX4's mavlink_log text; drone-sim chunks it
@@ -44,15 +49,15 @@ const char* to_string(FlightMode m) {
 std::uint32_t custom_mode_of(FlightMode m) {
   switch (m) {
     case FlightMode::auto_loiter:
-      return px4_custom_mode(kPx4MainAuto, kPx4AutoLoiter);
+      return mavlink::px4_custom_mode(mavlink::kPx4MainAuto, mavlink::kPx4AutoLoiter);
     case FlightMode::auto_takeoff:
-      return px4_custom_mode(kPx4MainAuto, kPx4AutoTakeoff);
+      return mavlink::px4_custom_mode(mavlink::kPx4MainAuto, mavlink::kPx4AutoTakeoff);
     case FlightMode::auto_land:
-      return px4_custom_mode(kPx4MainAuto, kPx4AutoLand);
+      return mavlink::px4_custom_mode(mavlink::kPx4MainAuto, mavlink::kPx4AutoLand);
     case FlightMode::offboard:
-      return px4_custom_mode(kPx4MainOffboard);
+      return mavlink::px4_custom_mode(mavlink::kPx4MainOffboard);
     case FlightMode::posctl:
-      return px4_custom_mode(kPx4MainPosctl);
+      return mavlink::px4_custom_mode(mavlink::kPx4MainPosctl);
   }
   return 0;
 }
@@ -151,30 +156,32 @@ void Px4Facade::on_heartbeat(TimeUs now_us) {
   last_heartbeat_us_ = now_us_;
 }
 
-SetpointResult Px4Facade::on_setpoint(const VelocityTarget& sp, TimeUs now_us) {
+SetpointResult Px4Facade::on_setpoint(const PositionTargetFields& sp, TimeUs now_us) {
   advance(now_us);
   ++counters_.setpoints;
   SetpointResult r = SetpointResult::accepted;
-  constexpr std::uint16_t kPos = 1 | 2 | 4, kVel = 8 | 16 | 32, kAcc = 64 | 128 | 256;
-  if (sp.coordinate_frame != 1 && sp.coordinate_frame != 8) {
+  namespace tm = mavlink::type_mask;
+  if (sp.coordinate_frame != mavlink::kFrameLocalNed && sp.coordinate_frame != mavlink::kFrameBodyNed) {
     r = SetpointResult::rejected_frame;
-  } else if ((sp.type_mask & kVel) != 0 || (sp.type_mask & kPos) != kPos || (sp.type_mask & kAcc) != kAcc) {
+  } else if ((sp.type_mask & tm::kVelocity) != 0 || (sp.type_mask & tm::kPosition) != tm::kPosition ||
+             (sp.type_mask & tm::kAcceleration) != tm::kAcceleration) {
     r = SetpointResult::rejected_mask;
-  } else if (!std::isfinite(sp.vx) || !std::isfinite(sp.vy) || !std::isfinite(sp.vz) ||
-             !std::isfinite(sp.yaw_rate)) {
+  } else if (!std::isfinite(sp.vx_m_s) || !std::isfinite(sp.vy_m_s) || !std::isfinite(sp.vz_m_s) ||
+             !std::isfinite(sp.yaw_rate_rad_s)) {
     r = SetpointResult::rejected_value;
   }
   if (r != SetpointResult::accepted) {
     ++counters_.setpoints_rejected;
     return r;
   }
-  VelocitySetpoint v{sp.vx, sp.vy, sp.vz, 0.0};
-  if (sp.coordinate_frame == 1) {  // LOCAL_NED -> body (heading only)
+  VelocitySetpoint v{sp.vx_m_s, sp.vy_m_s, sp.vz_m_s, 0.0};
+  if (sp.coordinate_frame == mavlink::kFrameLocalNed) {  // LOCAL_NED -> body (heading only)
     const double yaw = vehicle_.state().yaw_rad, c = std::cos(yaw), s = std::sin(yaw);
-    v.forward_m_s = c * sp.vx + s * sp.vy;
-    v.right_m_s = -s * sp.vx + c * sp.vy;
+    v.forward_m_s = c * sp.vx_m_s + s * sp.vy_m_s;
+    v.right_m_s = -s * sp.vx_m_s + c * sp.vy_m_s;
   }
-  if ((sp.type_mask & 2048) == 0) v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate) * kRadToDeg;
+  if ((sp.type_mask & tm::kYawRate) == 0)
+    v.yaw_rate_deg_s = static_cast<double>(sp.yaw_rate_rad_s) * kRadToDeg;
   if (!have_setpoint_ || now_us_ - last_setpoint_us_ > seconds_to_us(p_.offboard_max_gap_s)) {
     stream_start_us_ = now_us_;  // a new stream begins
   }
@@ -185,30 +192,30 @@ SetpointResult Px4Facade::on_setpoint(const VelocityTarget& sp, TimeUs now_us) {
   return r;
 }
 
-CommandAck Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
+MavResult Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
   advance(now_us);
   ++counters_.commands;
   MavResult r = MavResult::unsupported;
   switch (c.command) {
-    case kCmdComponentArmDisarm:
+    case mavlink::kCmdComponentArmDisarm:
       r = handle_arm(c);
       break;
-    case kCmdNavTakeoff:
+    case mavlink::kCmdNavTakeoff:
       r = handle_takeoff(c);
       break;
-    case kCmdNavLand:
+    case mavlink::kCmdNavLand:
       r = handle_land();
       break;
-    case kCmdDoSetMode:
+    case mavlink::kCmdDoSetMode:
       r = handle_set_mode(c);
       break;
-    case kCmdDoGripper:
+    case mavlink::kCmdDoGripper:
       r = handle_gripper(c);
       break;
-    case kCmdSetMessageInterval:
+    case mavlink::kCmdSetMessageInterval:
       r = intervals_.set(c.param[0], c.param[1]) ? MavResult::accepted : MavResult::denied;
       break;
-    case kCmdRequestMessage:  // drone-sim sends the message when accepted
+    case mavlink::kCmdRequestMessage:  // drone-sim sends the message when accepted
       if (!std::isfinite(c.param[0]) || c.param[0] < 0) {
         r = MavResult::denied;
       } else {
@@ -218,12 +225,12 @@ CommandAck Px4Facade::on_command(const CommandLong& c, TimeUs now_us) {
     default:
       break;
   }
-  return {c.command, r};
+  return r;
 }
 
 MavResult Px4Facade::handle_arm(const CommandLong& c) {
   const float action = c.param[0];
-  const bool force = c.param[1] == kArmForceMagic;
+  const bool force = c.param[1] == mavlink::kArmDisarmForce;
   if (action == 0.0f) {
     const Result r = vehicle_.disarm(force);
     if (r != Result::accepted) notice(mavlink::kSeverityWarning, "Disarming denied: not landed");
@@ -282,28 +289,28 @@ MavResult Px4Facade::handle_set_mode(const CommandLong& c) {
   if (!std::isfinite(c.param[0]) || !std::isfinite(c.param[1]) || !std::isfinite(c.param[2])) {
     return MavResult::denied;
   }
-  if ((static_cast<int>(c.param[0]) & kModeFlagCustomModeEnabled) == 0) return MavResult::denied;
+  if ((static_cast<int>(c.param[0]) & mavlink::kModeFlagCustomModeEnabled) == 0) return MavResult::denied;
   const int main = static_cast<int>(c.param[1]), sub = static_cast<int>(c.param[2]);
   const MulticopterState& s = vehicle_.state();
   const bool flying = s.armed && airborne(s.phase);
-  if (main == kPx4MainOffboard) return enter_offboard();
-  if (main == kPx4MainAuto && sub == kPx4AutoLoiter) {
+  if (main == mavlink::kPx4MainOffboard) return enter_offboard();
+  if (main == mavlink::kPx4MainAuto && sub == mavlink::kPx4AutoLoiter) {
     if (flying) vehicle_.hold();
     mode_ = FlightMode::auto_loiter;
     return MavResult::accepted;
   }
-  if (main == kPx4MainAuto && sub == kPx4AutoLand) {
+  if (main == mavlink::kPx4MainAuto && sub == mavlink::kPx4AutoLand) {
     if (flying) vehicle_.land();
     mode_ = FlightMode::auto_land;
     return MavResult::accepted;
   }
-  if (main == kPx4MainAuto && sub == kPx4AutoTakeoff) {
+  if (main == mavlink::kPx4MainAuto && sub == mavlink::kPx4AutoTakeoff) {
     const Result r = vehicle_.takeoff(p_.default_takeoff_alt_m);
     if (r == Result::accepted) mode_ = FlightMode::auto_takeoff;
     return to_mav(r);
   }
-  if (main == kPx4MainAuto) return MavResult::unsupported;  // missions, RTL...: not simulated
-  if (main >= kPx4MainManual && main <= kPx4MainRattitude) {
+  if (main == mavlink::kPx4MainAuto) return MavResult::unsupported;  // missions, RTL...: not simulated
+  if (main >= mavlink::kPx4MainManual && main <= mavlink::kPx4MainRattitude) {
     notice(mavlink::kSeverityWarning, "Mode denied: no manual control");  // RC modes without RC
     return MavResult::temporarily_rejected;
   }
@@ -325,22 +332,23 @@ Px4Status Px4Facade::px4_status() const {
   Px4Status st;
   const MulticopterState& s = vehicle_.state();
   st.armed = s.armed;
-  st.base_mode = static_cast<std::uint8_t>(kModeFlagCustomModeEnabled | (s.armed ? kModeFlagSafetyArmed : 0));
+  st.base_mode = static_cast<std::uint8_t>(mavlink::kModeFlagCustomModeEnabled |
+                                           (s.armed ? mavlink::kModeFlagSafetyArmed : 0));
   st.mode = mode_;
   st.custom_mode = custom_mode_of(mode_);
-  st.system_status = s.armed ? 4 : 3;
+  st.system_status = s.armed ? mavlink::kStateActive : mavlink::kStateStandby;
   switch (s.phase) {
     case Phase::on_ground:
-      st.landed_state = 1;
+      st.landed_state = mavlink::kLandedOnGround;
       break;
     case Phase::in_air:
-      st.landed_state = 2;
+      st.landed_state = mavlink::kLandedInAir;
       break;
     case Phase::taking_off:
-      st.landed_state = 3;
+      st.landed_state = mavlink::kLandedTakeoff;
       break;
     case Phase::landing:
-      st.landed_state = 4;
+      st.landed_state = mavlink::kLandedLanding;
       break;
   }
   st.mode_name = to_string(mode_);

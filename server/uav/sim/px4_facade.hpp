@@ -17,19 +17,10 @@
 
 namespace g2u::sim {
 
-/// PX4 custom modes: custom_mode = main << 16 | sub << 24.
-inline constexpr std::uint8_t kPx4MainManual = 1, kPx4MainAltctl = 2, kPx4MainPosctl = 3, kPx4MainAuto = 4,
-                              kPx4MainAcro = 5, kPx4MainOffboard = 6, kPx4MainStabilized = 7,
-                              kPx4MainRattitude = 8;
-inline constexpr std::uint8_t kPx4AutoTakeoff = 2, kPx4AutoLoiter = 3, kPx4AutoLand = 6;
-constexpr std::uint32_t px4_custom_mode(std::uint8_t main, std::uint8_t sub = 0) {
-  return static_cast<std::uint32_t>(main) << 16 | static_cast<std::uint32_t>(sub) << 24;
-}
-
 /// What the facade does when a failsafe triggers in the air.
 enum class FailsafeAction : std::uint8_t { none, hold, land };
 
-/// The facade's mode (what HEARTBEAT.custom_mode reports).
+/// The facade's mode (what HEARTBEAT.custom_mode reports: mavlink::px4_custom_mode numbers).
 enum class FlightMode : std::uint8_t { auto_loiter, auto_takeoff, auto_land, offboard, posctl };
 const char* to_string(FlightMode m);
 std::uint32_t custom_mode_of(FlightMode m);
@@ -70,8 +61,8 @@ class Px4Facade final : public AutopilotFacade {
   explicit Px4Facade(const Px4FacadeParams& p = {}, Multicopter vehicle = Multicopter{});
 
   void on_heartbeat(TimeUs now_us) override;
-  CommandAck on_command(const CommandLong& cmd, TimeUs now_us) override;
-  SetpointResult on_setpoint(const VelocityTarget& sp, TimeUs now_us) override;
+  mavlink::MavResult on_command(const mavlink::CommandLong& cmd, TimeUs now_us) override;
+  SetpointResult on_setpoint(const mavlink::PositionTargetFields& sp, TimeUs now_us) override;
   /// Advances the vehicle to now_us and runs the failsafes. Call at the telemetry rate (>= 50 Hz).
   void update(TimeUs now_us) override;
   void pilot_takeover(TimeUs now_us) override;
@@ -91,12 +82,12 @@ class Px4Facade final : public AutopilotFacade {
   bool gcs_ok() const;
   bool stream_ok() const;
   bool ready() const;  ///< past ready_after_s: estimator settled, GPS fix, home set
-  MavResult handle_arm(const CommandLong& c);
-  MavResult handle_takeoff(const CommandLong& c);
-  MavResult handle_land();
-  MavResult handle_set_mode(const CommandLong& c);
-  MavResult handle_gripper(const CommandLong& c);
-  MavResult enter_offboard();
+  mavlink::MavResult handle_arm(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_takeoff(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_land();
+  mavlink::MavResult handle_set_mode(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_gripper(const mavlink::CommandLong& c);
+  mavlink::MavResult enter_offboard();
   void apply_failsafe(FailsafeAction a);
   void follow_vehicle_phase();
   void notice(std::uint8_t severity, std::string text);
