@@ -8,3 +8,6 @@ foreach(test_file ${G2U_SYSTEM_TESTS})
   set_tests_properties(system_${name} PROPERTIES TIMEOUT 600
     ENVIRONMENT "G2U_BINARY=$<TARGET_FILE:g2u>;G2U_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
 endforeach()
+
+# docs/api.md's route and event tables are what scripts/gen-api-docs writes from docs/openapi.json.
+add_test(NAME system_api_docs COMMAND ${NODE_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/gen-api-docs --check)
