@@ -149,7 +149,7 @@ HttpServer::HttpServer(Options options) : impl_(std::make_unique<Impl>()) {
       write(res, json_error(res.status, "bad_request", "cannot serve " + req.method + " " + req.path));
     }
   });
-  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+  s.set_exception_handler([](const httplib::Request&, httplib::Response& res, const std::exception_ptr& ep) {
     std::string what = "internal error";
     try {
       if (ep) std::rethrow_exception(ep);

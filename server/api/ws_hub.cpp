@@ -33,7 +33,7 @@ struct WsHub::Impl {
   Impl(asio::io_context& io_context, Options o, Authorizer a)
       : options(std::move(o)), authorize(std::move(a)), io(io_context) {}
 
-  bool validate(Hdl hdl) {
+  bool validate(const Hdl& hdl) {
     Server::connection_ptr con = server.get_con_from_hdl(hdl);
     const int status = authorize ? authorize(con->get_resource(), con->get_request_header("Origin")) : 0;
     if (status == 0) return true;
@@ -42,7 +42,7 @@ struct WsHub::Impl {
     return false;
   }
 
-  void send_to(Hdl hdl, const std::string& msg, bool droppable) {
+  void send_to(const Hdl& hdl, const std::string& msg, bool droppable) {
     std::error_code ec;
     Server::connection_ptr con = server.get_con_from_hdl(hdl, ec);
     if (ec || !con) return;
@@ -79,9 +79,9 @@ WsHub::WsHub(asio::io_context& io, Options options, Authorizer authorize)
   s.clear_error_channels(websocketpp::log::elevel::all);
   s.init_asio(&impl_->io);
   s.set_reuse_addr(true);
-  s.set_validate_handler([this](Hdl h) { return impl_->validate(h); });
+  s.set_validate_handler([this](const Hdl& h) { return impl_->validate(h); });
 
-  s.set_open_handler([this](Hdl h) {
+  s.set_open_handler([this](const Hdl& h) {
     // Small kernel send buffers: a client that stops reading shows up in our own bounded queue
     // within seconds instead of hiding megabytes of stale states in the kernel. (Set here: the
     // socket-init handler runs before the socket is accepted.)
@@ -93,9 +93,9 @@ WsHub::WsHub(asio::io_context& io, Options options, Authorizer authorize)
     }
     impl_->clients.emplace(h, 0);
   });
-  s.set_close_handler([this](Hdl h) { impl_->clients.erase(h); });
-  s.set_fail_handler([this](Hdl h) { impl_->clients.erase(h); });
-  s.set_http_handler([this](Hdl h) {
+  s.set_close_handler([this](const Hdl& h) { impl_->clients.erase(h); });
+  s.set_fail_handler([this](const Hdl& h) { impl_->clients.erase(h); });
+  s.set_http_handler([this](const Hdl& h) {
     Server::connection_ptr con = impl_->server.get_con_from_hdl(h);
     con->set_status(websocketpp::http::status_code::upgrade_required);
     con->set_body(

@@ -312,7 +312,7 @@ int run_drone_sim(const Args& args) {
   if (!url)
     throw UsageError("--mavlink udp://[HOST]:PORT, udpout://HOST:PORT or serial://DEVICE[:BAUD] is required");
   uav::MavlinkEndpoint ep;
-  const std::string text = *url;
+  const std::string& text = *url;
   // Port 0 (any free port) is allowed for listening; parse_connection refuses it, so map it here.
   const bool any_port =
       text.size() > 2 && text.compare(text.size() - 2, 2, ":0") == 0 && text.rfind("udp://", 0) == 0;

@@ -36,7 +36,7 @@ GloveAddress address(const asio::ip::udp::endpoint& e) {
 }
 }  // namespace
 
-Engine::Engine(ServeOptions options, Config config)
+Engine::Engine(ServeOptions options, const Config& config)
     : options_(std::move(options)),
       signals_(io_, SIGINT, SIGTERM),
       control_timer_(io_),

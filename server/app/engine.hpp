@@ -75,7 +75,7 @@ struct LoopTimeout : std::runtime_error {
 
 class Engine {
  public:
-  Engine(ServeOptions options, Config config);
+  Engine(ServeOptions options, const Config& config);
   ~Engine();
   Engine(const Engine&) = delete;
   Engine& operator=(const Engine&) = delete;

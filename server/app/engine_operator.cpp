@@ -93,7 +93,7 @@ std::optional<uav::ActionResult> Engine::uav_action(uav::Action action, double p
     // Hold latches zero velocity until the hand returns to neutral: part of the replayed input.
     operator_input({{"op", "hold"}}, now);
   }
-  uav_->request(action, param, [this, action, answer](const uav::ActionResult& r) {
+  uav_->request(action, param, [this, action, answer = std::move(answer)](const uav::ActionResult& r) {
     broadcast_event("uav", {{"action", uav::to_string(action)}, {"result", r.code}, {"message", r.message}},
                     monotonic_now_us());
     if (answer) answer(r);

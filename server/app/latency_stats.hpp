@@ -2,6 +2,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -25,7 +26,7 @@ class LatencyStats {
     if (count_ == 0) return p;
     std::vector<double> v(ring_.begin(), ring_.begin() + static_cast<std::ptrdiff_t>(count_));
     auto at = [&v](double q) {
-      const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+      const auto k = static_cast<std::size_t>(std::lround(q * static_cast<double>(v.size() - 1)));
       std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
       return v[k];
     };

@@ -37,7 +37,7 @@ std::string ProfileIo::save(const std::string& operator_name, const nlohmann::js
     store_->save_profile(operator_name, profile);
     return "database " + db_path_ + ", operator '" + operator_name + "'";
   }
-  const std::string path = file_for(operator_name);
+  std::string path = file_for(operator_name);
   write_text_file(path, profile.dump(2));
   return path;
 }

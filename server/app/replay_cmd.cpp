@@ -49,7 +49,7 @@ std::int64_t session_arg(const Cli& cli) {
 }
 
 std::string db_arg(const Cli& cli) {
-  const std::string path = cli.get_or("--db", default_data_dir() + "/sessions.db");
+  std::string path = cli.get_or("--db", default_data_dir() + "/sessions.db");
   if (!std::filesystem::exists(path)) {
     throw std::runtime_error("no session database at " + path + " (give --db PATH)");
   }

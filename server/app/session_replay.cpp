@@ -1,7 +1,7 @@
 // Session replay: recorded inputs -> SessionCore -> commands and haptic cues, compared exactly.
 #include "app/session_replay.hpp"
 
-#include <cstring>
+#include <bit>
 #include <sstream>
 #include <stdexcept>
 
@@ -17,7 +17,9 @@ namespace g2u::app {
 namespace {
 
 // Bitwise equality (NaN equals NaN, -0 differs from +0): replay must be exact.
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
 
 bool same(const FlightCommand& a, const FlightCommand& b) {
   return a.now_us == b.now_us && same_bits(a.forward_m_s, b.forward_m_s) &&

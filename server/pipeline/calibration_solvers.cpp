@@ -14,7 +14,7 @@ namespace g2u {
 namespace {
 
 template <class T>
-SolveResult<T> refuse(const char* reason, std::string detail, double quality = 0.0) {
+SolveResult<T> refuse(const char* reason, const std::string& detail, double quality = 0.0) {
   SolveResult<T> r;
   r.reason = reason;
   r.detail = std::move(detail);

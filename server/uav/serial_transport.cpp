@@ -31,7 +31,8 @@ std::string describe(const std::error_code& ec) {
 /// "0.5 s", "2 s": tenths of a second, rounded up.
 std::string seconds(TimeUs us) {
   char b[32];
-  std::snprintf(b, sizeof b, "%g s", static_cast<double>((us + 99'999) / 100'000) / 10.0);
+  const TimeUs tenths = (us + 99'999) / 100'000;  // rounded up
+  std::snprintf(b, sizeof b, "%g s", static_cast<double>(tenths) / 10.0);
   return b;
 }
 

@@ -125,7 +125,7 @@ class UavLink {
   void set_event_handler(EventHandler h) { on_link_event_ = std::move(h); }
 
  protected:
-  void emit_event(LinkEvent e) const {
+  void emit_event(const LinkEvent& e) const {
     if (on_link_event_) on_link_event_(e);
   }
 

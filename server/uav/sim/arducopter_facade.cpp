@@ -16,7 +16,7 @@ constexpr std::size_t kMaxNoticeChars = 50;  // one STATUSTEXT; ArduPilot never 
 constexpr double kNever = 1e9;               // s: the model's own disarm timers (the facade owns them)
 
 /// The vehicle with the facade's rates, and without its own disarm timers (DISARM_DELAY is ours).
-Multicopter copter_vehicle(Multicopter v, const ArduCopterParams& p) {
+Multicopter copter_vehicle(const Multicopter& v, const ArduCopterParams& p) {
   MulticopterParams q = v.params();
   q.preflight_disarm_s = kNever;
   q.auto_disarm_s = kNever;
@@ -208,10 +208,9 @@ SetpointResult ArduCopterFacade::on_setpoint(const PositionTargetFields& sp, Tim
   const bool vel_ignore = (sp.type_mask & type_mask::kVelocity) == type_mask::kVelocity;
   if (!body && f != kFrameLocalNed && f != kFrameLocalOffsetNed) {
     r = SetpointResult::rejected_frame;  // ArduCopter: "input is not valid so stop"
-  } else if (!pos_ignore) {
-    r = SetpointResult::rejected_mask;  // position targets: not simulated
-  } else if (vel_ignore) {
-    r = SetpointResult::rejected_mask;  // nothing to follow: stop
+  } else if (!pos_ignore || vel_ignore) {
+    r = SetpointResult::rejected_mask;  // position targets: not simulated; no velocity: nothing to follow,
+                                        // stop
   } else if (!std::isfinite(sp.vx_m_s) || !std::isfinite(sp.vy_m_s) || !std::isfinite(sp.vz_m_s) ||
              !std::isfinite(sp.yaw_rate_rad_s)) {
     r = SetpointResult::rejected_value;
@@ -361,7 +360,7 @@ MavResult ArduCopterFacade::handle_gripper(const CommandLong& c) {
   return r == Result::accepted ? MavResult::accepted : MavResult::failed;
 }
 
-MavResult ArduCopterFacade::handle_request_message(const CommandLong& c) {
+MavResult ArduCopterFacade::handle_request_message(const CommandLong& c) const {
   if (!std::isfinite(c.param[0]) || c.param[0] < 0) return MavResult::failed;
   if (c.param[0] == HomePosition::kId && !ekf_announced_) return MavResult::failed;  // no home yet
   return MavResult::accepted;

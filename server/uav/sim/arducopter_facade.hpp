@@ -89,7 +89,7 @@ class ArduCopterFacade final : public AutopilotFacade {
   mavlink::MavResult handle_arm(const mavlink::CommandLong& c);
   mavlink::MavResult handle_takeoff(const mavlink::CommandLong& c);
   mavlink::MavResult handle_gripper(const mavlink::CommandLong& c);
-  mavlink::MavResult handle_request_message(const mavlink::CommandLong& c);
+  mavlink::MavResult handle_request_message(const mavlink::CommandLong& c) const;
   /// Copter::set_mode: checks, then the mode's entry action.
   mavlink::MavResult set_mode(std::uint32_t number);
   void enter_mode(CopterMode m);
