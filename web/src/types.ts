@@ -1,247 +1,83 @@
-// Shapes of the console's JSON API as the dashboard reads them (docs/api.md). Every field the
-// page uses is optional-tolerant at the edges: render code checks before use.
+// Shapes of the console's JSON API under the names the dashboard uses: aliases over the types
+// generated from docs/openapi.json (src/generated/api.ts, `npm run gen:types`, run by build, test
+// and lint). The document is the one definition: change a field there, not here.
+//
+// Where the dashboard reads more loosely than the console writes (a field an older console left
+// out, a value the page's own models clear to null, a test fixture with only what it tests), the
+// alias says so with Opt/OrNull/Str below. Their keys must be keys of the generated type, so a
+// field renamed or dropped in the document fails to compile here too.
+import type { components } from './generated/api';
 
-export type Vec3 = [number, number, number];
-export type QuatArr = [number, number, number, number]; // w, x, y, z (scalar first)
+type Schemas = components['schemas'];
+/** T with the keys K optional. */
+type Opt<T, K extends keyof T> = Omit<T, K> & Partial<Pick<T, K>>;
+/** T with the keys K also allowed to be null (optional keys stay optional). */
+type OrNull<T, K extends keyof T> = Omit<T, K> & { [P in keyof Pick<T, K>]: Pick<T, K>[P] | null };
+/** T with the keys K any string (optional keys stay optional), not only the values the console writes. */
+type Str<T, K extends keyof T> = Omit<T, K> & { [P in keyof Pick<T, K>]: string };
 
-export interface FingerSnapshot {
-  present: boolean;
-  flex_deg: number;
-  closure: number;
-}
+export type Vec3 = Schemas['Vec3'];
+/** w, x, y, z (scalar first). */
+export type QuatArr = Schemas['Quaternion'];
 
-export interface Alarm {
-  code: string;
-  message: string;
-  since_ms?: number;
-}
+export type StateSnapshot = Schemas['StateSnapshot'];
+export type FingerSnapshot = Schemas['FingerStatus'];
+export type Alarm = Schemas['Alarm'];
+export type FlightPhase = Schemas['UavStatus']['flight_phase'];
+export type TakeoffProgress = Schemas['TakeoffProgress'];
+export type TakeoffState = TakeoffProgress['state'];
+/** A checklist line; the page builds its own lines (detail null) from what it was given. */
+export type PreflightItem = Opt<OrNull<Str<Schemas['PreflightItem'], 'id'>, 'detail'>, 'detail'>;
+export type PreflightItemState = PreflightItem['state'];
+export type Preflight = Omit<Schemas['Preflight'], 'items'> & { items: PreflightItem[] };
+/** A STATUSTEXT (snapshot or "autopilot" event); the page names the severity when it has no name. */
+export type AutopilotMessage = Opt<Str<Schemas['AutopilotMessage'], 'severity_name'>, 'severity_name'>;
 
-/** uav.flight_phase: where the vehicle is in its flight (absent from older consoles). */
-export type FlightPhase = 'ground' | 'taking_off' | 'flying' | 'landing';
+/** The answer of POST /api/uav/... */
+export type ActionAnswer = Schemas['ActionAnswer'];
 
-export type TakeoffState = 'none' | 'requested' | 'climbing' | 'complete' | 'failed';
-
-/** uav.takeoff: the last takeoff's progress. */
-export interface TakeoffProgress {
-  state: TakeoffState;
-  target_m?: number | null;
-  detail?: string | null; // e.g. "climbing: 1.2 of 2.0 m"
-}
-
-export type PreflightItemState = 'ok' | 'fail' | 'unknown' | 'na';
-
-export interface PreflightItem {
-  id: string; // glove_fresh, glove_calibrated, reference_set, uav_link, prearm, estimator, home, gps, battery, armed
-  label: string;
-  state: PreflightItemState;
-  detail?: string | null;
-}
-
-/** The go/no-go checklist: go when every item is ok or na (unknown does not block). */
-export interface Preflight {
-  go: boolean;
-  items: PreflightItem[];
-}
-
-/** A STATUSTEXT from the autopilot (snapshot autopilot_messages, event kind "autopilot"). */
-export interface AutopilotMessage {
-  t_ms: number; // console time
-  severity: number; // MAV_SEVERITY: 0 emergency .. 7 debug
-  severity_name?: string;
-  text: string;
-}
-
-/** The answer of POST /api/uav/... (200 accepted from consoles that wait, 202 requested from older ones). */
-export interface ActionAnswer {
-  action?: string;
-  status?: string; // "accepted" | "requested"
-  message?: string;
-}
-
-export interface StateSnapshot {
-  type: 'state';
-  t_ms: number;
-  session_id?: number | null;
-  glove: {
-    id: string;
-    connected: boolean;
-    stale: boolean;
-    last_frame_age_ms: number;
-    rate_hz: number;
-    loss_pct: number;
-    battery_v: number | null;
-    frames: number;
-    rejected: Record<string, number>;
-    other_gloves?: string[];
-  };
-  hand: {
-    reference_set: boolean;
-    q: QuatArr;
-    q_rel: QuatArr;
-    roll_deg: number;
-    pitch_deg: number;
-    yaw_deg: number;
-    tilt_forward_deg: number;
-    tilt_right_deg: number;
-    yaw_left_deg: number;
-    rate_deg_s: Vec3;
-    quasi_static: boolean;
-    finger_lock: boolean;
-    /** The wrist estimate is being re-acquired after a glove gap (hovering); older consoles omit it. */
-    reacquiring?: boolean;
-    fingers: Record<string, FingerSnapshot>;
-  };
-  gesture: {
-    gripper: string;
-    last?: { kind: string; t_ms: number } | null;
-    recognising?: string | null;
-  };
-  command: {
-    forward_m_s: number;
-    right_m_s: number;
-    down_m_s: number;
-    yaw_rate_deg_s: number;
-    altitude_target_m: number;
-    motion_enabled: boolean;
-  };
-  uav: {
-    link: string;
-    link_ok: boolean;
-    armed: boolean;
-    mode: string;
-    landed: string;
-    altitude_m: number;
-    ground_speed_m_s: number;
-    pos_ned_m: Vec3;
-    vel_ned_m_s: Vec3;
-    roll_deg: number;
-    pitch_deg: number;
-    yaw_deg: number;
-    battery_v: number | null;
-    battery_pct: number | null;
-    gripper_closed: boolean;
-    flight_phase?: FlightPhase;
-    takeoff?: TakeoffProgress | null;
-  };
-  haptic: {
-    level: number;
-    intensity: number;
-    pattern: string;
-    speed_thresholds_m_s: number[];
-  };
-  alarms: Alarm[];
-  health?: Record<string, unknown>;
-  preflight?: Preflight | null; // absent from older consoles
-  autopilot_messages?: AutopilotMessage[]; // the last 20, oldest first
-}
-
-export interface EventMessage {
-  type: 'event';
-  kind: string;
-  t_ms: number;
-  [key: string]: unknown;
-}
-
+/**
+ * A WebSocket event as the page reads it: the envelope, and the kind's fields (WsEvent's
+ * *EventFields in the document) looked at one by one, each checked before use.
+ */
+export type EventMessage = Schemas['EventEnvelope'] & { [field: string]: unknown };
 export type ServerMessage = StateSnapshot | EventMessage;
 
-export type StepStatus = 'pending' | 'running' | 'done' | 'refused';
-
-export interface CalibrationStep {
-  id: string;
-  title: string;
-  instruction: string;
-  pose?: string; // drawing key; absent: the step id picks it
-  duration_s: number;
-  required?: boolean; // false: the step may be skipped (magnetometer)
-  status: StepStatus;
-  progress?: number;
-  quality?: number | null; // once done
-  quality_unit?: string; // unit of quality (deg/s, deg, uT)
-  reason?: string | null; // refusal reason code (e.g. "moving")
-  detail?: string | null; // the sentence for the operator (refusal or result)
-}
-
-export interface CalibrationInfo {
+/** A wizard step; `pose` is a drawing key this console does not send (the page then uses the id). */
+export type CalibrationStep = OrNull<
+  Opt<Str<Schemas['CalibrationStep'], 'id'>, 'required' | 'progress'>,
+  'reason' | 'detail'
+> & { pose?: string };
+export type StepStatus = CalibrationStep['status'];
+export type CalibrationInfo = Opt<Omit<Schemas['CalibrationState'], 'steps'>, 'complete' | 'missing'> & {
   steps: CalibrationStep[];
-  complete?: boolean; // every required step done
-  missing?: string; // required steps not done, comma separated
-}
+};
+export type CalibrationSaved = Schemas['CalibrationSaved'];
 
-export interface CalibrationSaved {
-  status: string; // "saved"
-  operator?: string;
-  saved_to?: string;
-}
-
-export interface SessionSummary {
-  id: number;
-  started_ms: number;
-  ended_ms: number | null;
-  duration_s: number;
-  glove_id: string;
-  uav_link: string;
-  distance_m: number;
-  max_speed_m_s: number;
-  haptic_warnings: number;
-  gestures: number;
-  frames_lost: number;
-  interrupted: boolean;
-  live?: boolean;
-  notes: string;
-}
-
-export interface Obstacle {
-  kind: 'box' | 'cylinder';
-  center_ned_m: Vec3;
-  size_m?: Vec3;
-  radius_m?: number;
-  height_m?: number;
-  name?: string;
-}
-
-export interface Gate {
-  name?: string;
-  center_ned_m: Vec3;
-  heading_deg: number; // passage direction, deg clockwise from north
-  width_m: number;
-  height_m: number;
-}
-
-export interface WorldObject {
-  name?: string;
-  pos_ned_m: Vec3; // grasp point
-  grasp_radius_m?: number;
-  height_m?: number;
-}
-
-export interface World {
-  name?: string;
-  error?: string; // the world file could not be read (then obstacles is empty)
-  bounds_ned_m?: { min: Vec3; max: Vec3 };
-  obstacles: Obstacle[];
-  gates?: Gate[];
-  objects?: WorldObject[];
-  start?: { pos_ned_m: Vec3; heading_deg: number };
-}
-
-export interface SessionEvent {
-  t_s: number;
+export type SessionSummary = Schemas['SessionSummary'];
+export type SessionDetail = Schemas['SessionDetail'];
+/**
+ * A recorded event (RecordedEvent: the WebSocket event without `type`, plus `t_s`), read field by
+ * field: a session recorded by another version may carry kinds and fields this one does not know.
+ */
+export type SessionEvent = Pick<Schemas['RecordedEventEnvelope'], 't_s'> & {
   kind: string;
-  [key: string]: unknown;
-}
+  [field: string]: unknown;
+};
 
-export interface SessionDetail extends SessionSummary {
-  series_names?: string[];
-  events?: SessionEvent[];
-  world?: World | null;
-}
+export type Obstacle = Opt<Schemas['BoxObstacle'], 'name'> | Opt<Schemas['CylinderObstacle'], 'name'>;
+export type Gate = Opt<Schemas['Gate'], 'name'>;
+export type WorldObject = Opt<Schemas['WorldObject'], 'name' | 'grasp_radius_m' | 'height_m'>;
+/** The world a session flew in, or what is left of it when its file cannot be read (error, no obstacles). */
+export type World = Opt<
+  Omit<Schemas['World'], 'obstacles' | 'gates' | 'objects'>,
+  'name' | 'bounds_ned_m' | 'start'
+> &
+  Partial<Pick<Schemas['WorldLoadError'], 'error'>> & {
+    obstacles: Obstacle[];
+    gates?: Gate[];
+    objects?: WorldObject[];
+  };
+export type SeriesResponse = Opt<Schemas['Series'], 'downsampled'>;
 
-export interface SeriesResponse {
-  t_s: number[];
-  series: Record<string, (number | null)[]>;
-  downsampled?: boolean;
-}
-
-export interface ApiErrorBody {
-  error: { code: string; message: string; field?: string };
-}
+export type ApiErrorBody = Schemas['ErrorBody'];
