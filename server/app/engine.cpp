@@ -339,6 +339,7 @@ api::Snapshot Engine::snapshot() const {
     in.ws_clients = ws.clients;
     in.ws_messages_skipped = ws.messages_skipped;
   }
+  if (http_) in.http_requests = http_->requests();
   return build_snapshot(in);
 }
 

@@ -38,8 +38,9 @@
 #include "uav/uav_link.hpp"
 
 namespace g2u::api {
+class HttpServer;
 class WsHub;
-}
+}  // namespace g2u::api
 namespace g2u::glove {
 class GloveSocket;
 class VirtualGlove;
@@ -104,10 +105,9 @@ class Engine {
   nlohmann::json info() const;
   api::Snapshot snapshot() const;
   void reset_pose();
-  void set_http_port(std::uint16_t port) {
-    http_port_ = port;
-    access_.set_http_port(port);
-  }
+  /// The HTTP server, once it has bound its port: the WebSocket's allowed Origin names that port, and
+  /// the snapshot counts its requests. It must outlive the engine's loop.
+  void attach_http(const api::HttpServer& http);
   /// Starts an action. Returns a refusal right away when the console itself refuses (takeoff
   /// without a reference pose, or not ready: the first failing preflight item); otherwise
   /// `answer` is called on the loop with the vehicle's answer (also broadcast as a "uav" event).
@@ -181,6 +181,7 @@ class Engine {
   SessionLifecycle sessions_;
   api::AccessPolicy access_;
   std::uint16_t http_port_ = 0;
+  const api::HttpServer* http_ = nullptr;
   TimeUs start_us_ = 0;
 
   // The obeyed glove (and the others heard), and what its stream gave.

@@ -4,6 +4,7 @@
 // before it is applied, so a replay takes the same path.
 #include <stdexcept>
 
+#include "api/http_server.hpp"
 #include "api/ws_hub.hpp"
 #include "app/engine.hpp"
 #include "app/files.hpp"
@@ -35,6 +36,12 @@ nlohmann::json Engine::info() const {
             {"connection", options_.uav},
             {"detail", uav_ ? uav_->health().detail : ""}}},
           {"recording", {{"enabled", recorder_ != nullptr}, {"db_path", options_.db_path}}}};
+}
+
+void Engine::attach_http(const api::HttpServer& http) {
+  http_ = &http;
+  http_port_ = http.port();
+  access_.set_http_port(http_port_);
 }
 
 std::uint16_t Engine::http_port() const { return http_port_; }

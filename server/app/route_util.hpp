@@ -1,4 +1,4 @@
-// Small helpers shared by the REST route files: JSON responses and request bodies.
+// Small helpers shared by the REST route files: JSON responses, request bodies, work on the loop.
 #pragma once
 
 #include <optional>
@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api/http_server.hpp"
+#include "app/engine.hpp"
 
 namespace g2u::app {
 
@@ -31,6 +32,16 @@ inline std::optional<nlohmann::json> json_object_body(const api::HttpRequest& re
     return std::nullopt;
   }
   return j;
+}
+
+/// Runs f on the loop; a loop that does not answer is a 503 "busy", not a hung request.
+template <class F>
+api::HttpResponse on_loop(Engine& engine, F&& f) {
+  try {
+    return engine.call(std::forward<F>(f));
+  } catch (const LoopTimeout& e) {
+    return api::json_error(503, "busy", e.what());
+  }
 }
 
 }  // namespace g2u::app

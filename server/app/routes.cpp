@@ -21,16 +21,6 @@ using api::HttpResponse;
 using api::json_error;
 using nlohmann::json;
 
-/// Runs f on the loop; a loop that does not answer is a 503, not a hung request.
-template <class F>
-HttpResponse on_loop(Engine& engine, F&& f) {
-  try {
-    return engine.call(std::forward<F>(f));
-  } catch (const LoopTimeout& e) {
-    return json_error(503, "busy", e.what());
-  }
-}
-
 /// How long an action route waits for the vehicle's answer: a command's retries (2 s) and an
 /// IN_PROGRESS wait (10 s) fit.
 constexpr auto kActionAnswerWait = std::chrono::seconds(15);
@@ -78,7 +68,12 @@ void register_uav_routes(api::HttpServer& http, Engine& engine) {
     HttpResponse err;
     auto body = json_object_body(req, err);
     if (!body) return err;
-    double alt_m = engine.call([&engine] { return engine.config().takeoff_alt_m; });
+    double alt_m = 0.0;
+    try {
+      alt_m = engine.call([&engine] { return engine.config().takeoff_alt_m; });
+    } catch (const LoopTimeout& e) {
+      return json_error(503, "busy", e.what());
+    }
     if (body->contains("alt_m")) {
       const json& v = (*body)["alt_m"];
       if (!v.is_number()) return json_error(400, "wrong_type", "alt_m must be a number (metres)", "alt_m");

@@ -118,7 +118,7 @@ int run_serve(const Args& args) {
   http.set_files(make_web_files(options.web_root));
   try {
     http.start();
-    engine.set_http_port(http.port());
+    engine.attach_http(http);
     engine.start();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "g2u serve: %s\n", e.what());

@@ -132,6 +132,8 @@ api::HttpServer::Handler with_session(const ContextPtr& ctx, F f) {
       return f(req, *id);
     } catch (const std::invalid_argument& e) {
       return json_error(400, "invalid_argument", e.what());
+    } catch (const LoopTimeout& e) {
+      return json_error(503, "busy", e.what());
     }
   };
 }
@@ -229,7 +231,7 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
       "GET", "/api/sessions/(\\d+)/export\\.csv",
       with_session(ctx, [ctx](const HttpRequest& req, std::int64_t id) { return export_csv(ctx, req, id); }));
   http.route("POST", "/api/sessions/start", [ctx](const HttpRequest&) {
-    return ctx->engine.call([ctx] {
+    return on_loop(ctx->engine, [ctx] {
       const auto r = ctx->engine.start_session();
       if (!r.ok) return json_error(409, r.code, r.message);
       return json_ok({{"session_id", *ctx->engine.session_id()}}, 201);
@@ -238,7 +240,7 @@ void register_session_routes(api::HttpServer& http, Engine& engine) {
   http.route("POST", "/api/sessions/(\\d+)/stop", [ctx](const HttpRequest& req) {
     const auto id = parse_id(req.params.at(0));
     if (!id) return json_error(400, "bad_id", "session id must be a positive integer", "id");
-    return ctx->engine.call([ctx, id] {
+    return on_loop(ctx->engine, [ctx, id] {
       const auto running = ctx->engine.session_id();
       if (!running || *running != *id)
         return json_error(409, "not_running", "session " + std::to_string(*id) + " is not being recorded");

@@ -77,6 +77,7 @@ api::Snapshot build_snapshot(const SnapshotSources& in) {
   s.glove_to_setpoint_us = in.glove_to_setpoint->percentiles();
   s.ws_clients = in.ws_clients;
   s.ws_messages_skipped = in.ws_messages_skipped;
+  s.http_requests = in.http_requests;
   return s;
 }
 

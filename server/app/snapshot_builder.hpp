@@ -46,6 +46,7 @@ struct SnapshotSources {
   const LatencyStats* glove_to_setpoint = nullptr;
   std::size_t ws_clients = 0;
   std::uint64_t ws_messages_skipped = 0;
+  std::uint64_t http_requests = 0;  ///< HTTP requests the server has answered
 };
 
 /// A glove counts as connected while its latest frame is younger than this (the dashboard's dot).

@@ -100,6 +100,7 @@ TEST(SnapshotBuilder, CarriesAlarmsMessagesStreamAndClients) {
   in.session_id = 3;
   in.ws_clients = 2;
   in.ws_messages_skipped = 5;
+  in.http_requests = 12;
   const api::Snapshot s = build_snapshot(in);
   ASSERT_EQ(s.alarms.size(), 1u);
   EXPECT_EQ(s.alarms[0].code, "glove_stale");
@@ -116,6 +117,7 @@ TEST(SnapshotBuilder, CarriesAlarmsMessagesStreamAndClients) {
   EXPECT_EQ(s.session_id, 3);
   EXPECT_EQ(s.ws_clients, 2u);
   EXPECT_EQ(s.ws_messages_skipped, 5u);
+  EXPECT_EQ(s.http_requests, 12u);
   EXPECT_EQ(s.speed_thresholds_m_s, p.config.speed_thresholds());
 }
 

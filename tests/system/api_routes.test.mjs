@@ -54,6 +54,10 @@ test('GET /api/state: every documented key present with its type', async () => {
   assert.equal(r.json.uav.pos_ned_m.length, 3);
   assert.deepEqual(r.json.haptic.speed_thresholds_m_s, [1.5, 2.5, 3.5]);
   assert.equal(r.json.uav.link, 'sim');
+  // Every request counts, this one included (the tests before it made several).
+  const again = await serve.get('/api/state');
+  assert.ok(r.json.health.http_requests >= 2, `http_requests ${r.json.health.http_requests}`);
+  assert.ok(again.json.health.http_requests > r.json.health.http_requests);
 });
 
 test('POST /api/uav/takeoff: bad bodies and no reference pose are refused', async () => {
