@@ -17,7 +17,7 @@ template <class T>
 SolveResult<T> refuse(const char* reason, const std::string& detail, double quality = 0.0) {
   SolveResult<T> r;
   r.reason = reason;
-  r.detail = std::move(detail);
+  r.detail = detail;
   r.quality = quality;
   return r;
 }

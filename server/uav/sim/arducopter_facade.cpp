@@ -78,8 +78,8 @@ const char* to_string(CopterMode m) {
   return "unknown";
 }
 
-ArduCopterFacade::ArduCopterFacade(const ArduCopterParams& p, Multicopter vehicle)
-    : p_(p), vehicle_(copter_vehicle(std::move(vehicle), p)), home_ned_m_(vehicle_.state().pos_ned_m) {}
+ArduCopterFacade::ArduCopterFacade(const ArduCopterParams& p, const Multicopter& vehicle)
+    : p_(p), vehicle_(copter_vehicle(vehicle, p)), home_ned_m_(vehicle_.state().pos_ned_m) {}
 
 void ArduCopterFacade::notice(std::uint8_t severity, std::string text) {
   if (text.size() > kMaxNoticeChars) text.resize(kMaxNoticeChars);

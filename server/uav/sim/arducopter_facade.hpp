@@ -62,7 +62,7 @@ struct ArduCopterCounters {
 
 class ArduCopterFacade final : public AutopilotFacade {
  public:
-  explicit ArduCopterFacade(const ArduCopterParams& p = {}, Multicopter vehicle = Multicopter{});
+  explicit ArduCopterFacade(const ArduCopterParams& p = {}, const Multicopter& vehicle = Multicopter{});
 
   void on_heartbeat(TimeUs now_us) override;
   mavlink::MavResult on_command(const mavlink::CommandLong& cmd, TimeUs now_us) override;
