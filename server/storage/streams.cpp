@@ -130,7 +130,7 @@ std::vector<SeriesSpec> build_series() {
       {"uav.battery_v", Stream::telemetry, 11},
       {"haptic.level", Stream::haptic, 1},
       {"haptic.intensity", Stream::haptic, 2},
-      // The dashboard's names (docs/api.md, "Dashboard additions"): aliases and body-frame speeds.
+      // The dashboard's names (docs/api.md, "Sessions": the series names): aliases and body-frame speeds.
       {"command.forward_m_s", Stream::command, 2},
       {"command.right_m_s", Stream::command, 3},
       {"uav.pos_n_m", Stream::telemetry, 1},

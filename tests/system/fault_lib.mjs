@@ -3,6 +3,7 @@
 import { spawn } from 'node:child_process';
 import { G2U, startGloveSim, tempDir, waitFor, writeScript } from './lib.mjs';
 import { timeline } from './mavlink_lib.mjs';
+import { checkHttpAnswer } from './api_contract.mjs';
 
 export const hasAlarm = (st, code) => st.alarms.some((a) => a.code === code);
 
@@ -77,6 +78,7 @@ export function startServeWrapped(wrapper, prefix, dataDir, extraArgs = []) {
           const res = await fetch(base + route, { method, body: method === 'GET' ? undefined : JSON.stringify(body ?? {}),
             headers: method === 'GET' ? {} : { 'Content-Type': 'application/json' } });
           const text = await res.text();
+          checkHttpAnswer({ method, url: route, status: res.status, contentType: res.headers.get('content-type'), text });
           let json = null;
           try { json = JSON.parse(text); } catch { /* not JSON */ }
           return { status: res.status, json, text };

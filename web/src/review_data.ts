@@ -3,7 +3,7 @@
 import { alignSeries, bodyVelocityColumns, fillGaps } from './series';
 import type { SeriesResponse } from './types';
 
-/** Series of the synchronised plots (storage names, docs/api.md "Series"). */
+/** Series of the synchronised plots (storage names, docs/api.md "Sessions"). */
 export const PLOT_SERIES = [
   'hand.rate_x_deg_s',
   'hand.rate_y_deg_s',

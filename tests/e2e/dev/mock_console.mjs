@@ -1,5 +1,5 @@
 // DEV MOCK ONLY: a stand-in for `g2u serve` to develop the dashboard pages before the real server
-// exists. Speaks the shapes the real console serves (docs/api.md "What the dashboard reads": bare
+// exists. Speaks the shapes the real console serves (docs/api.md "The state snapshot" and docs/openapi.json: bare
 // sessions array, store series names, calibration steps with required/quality_unit/reason/detail,
 // config 422) with a made-up tilting hand, and a mock autopilot: its STATUSTEXT log
 // (autopilot_messages, `autopilot` events), the preflight checklist, actions answered after the
