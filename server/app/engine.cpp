@@ -156,7 +156,12 @@ void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::e
   rejects_.add(reason);
   if (reason != RejectReason::none) return;
   const TimeUs idle_us = config().session_end_silence_ms * 1000;
-  const GloveRoster::Verdict v = roster_.on_frame(frame.glove_id, address(from), now_us,
+  // The sender's text is made only when the sender changes: no allocation per frame.
+  if (last_from_text_.empty() || from != last_from_) {
+    last_from_ = from;
+    last_from_text_ = address(from);
+  }
+  const GloveRoster::Verdict v = roster_.on_frame(frame.glove_id, last_from_text_, now_us,
                                                   config().pipeline.arbiter, idle_us, vehicle_flying());
   if (v == GloveRoster::Verdict::intruder) raise_alarm("glove_intruder", roster_.intruder_message(), now_us);
   if (v != GloveRoster::Verdict::obey) return;
@@ -313,34 +318,6 @@ void Engine::broadcast_event(const std::string& kind, nlohmann::json fields, Tim
 void Engine::state_tick() {
   // (The haptic policy schedules its own refreshes, on telemetry and on the control tick.)
   if (ws_ && ws_->stats().clients > 0) ws_->broadcast(api::to_json(snapshot()).dump(), true);
-}
-
-api::Snapshot Engine::snapshot() const {
-  const TimeUs now = monotonic_now_us();
-  const Preflight pf = preflight(now);
-  SnapshotSources in;
-  in.now_us = now;
-  in.t_ms = t_ms(now);
-  in.session_id = sessions_.id();
-  in.glove = &roster_;
-  in.stream = &stream_;
-  in.rejects = &rejects_;
-  in.core = &core_;
-  in.command = &last_command_;
-  in.uav = uav_.get();
-  in.preflight = &pf;
-  in.autopilot_messages = &autopilot_messages_;
-  in.haptic = &haptic_;
-  in.alarms = &alarms_;
-  in.pipeline_latency = &pipeline_latency_;
-  in.glove_to_setpoint = &glove_to_setpoint_;
-  if (ws_) {
-    const auto ws = ws_->stats();
-    in.ws_clients = ws.clients;
-    in.ws_messages_skipped = ws.messages_skipped;
-  }
-  if (http_) in.http_requests = http_->requests();
-  return build_snapshot(in);
 }
 
 }  // namespace g2u::app

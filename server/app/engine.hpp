@@ -187,6 +187,8 @@ class Engine {
   // The obeyed glove (and the others heard), and what its stream gave.
   GloveRoster roster_;
   std::optional<asio::ip::udp::endpoint> glove_endpoint_;  ///< where haptic datagrams go
+  asio::ip::udp::endpoint last_from_;                      ///< the latest datagram's sender
+  GloveAddress last_from_text_;                            ///< ... as the roster's text
   GloveStreamStats stream_;
   TimeUs last_estimate_us_ = 0;
 

@@ -1,7 +1,7 @@
-// What the routes ask of the loop (Engine members kept out of engine.cpp): the console's info,
-// and the operator's requests: Reset pose, UAV actions, calibration and its profile, config
-// changes, sessions. Each is recorded as a session input
-// before it is applied, so a replay takes the same path.
+// What the routes ask of the loop (Engine members kept out of engine.cpp): the snapshot, the
+// console's info, and the operator's requests: Reset pose, UAV actions, calibration and its
+// profile, config changes, sessions. Each request is recorded as a session input before it is
+// applied, so a replay takes the same path.
 #include <stdexcept>
 
 #include "api/http_server.hpp"
@@ -36,6 +36,34 @@ nlohmann::json Engine::info() const {
             {"connection", options_.uav},
             {"detail", uav_ ? uav_->health().detail : ""}}},
           {"recording", {{"enabled", recorder_ != nullptr}, {"db_path", options_.db_path}}}};
+}
+
+api::Snapshot Engine::snapshot() const {
+  const TimeUs now = monotonic_now_us();
+  const Preflight pf = preflight(now);
+  SnapshotSources in;
+  in.now_us = now;
+  in.t_ms = t_ms(now);
+  in.session_id = sessions_.id();
+  in.glove = &roster_;
+  in.stream = &stream_;
+  in.rejects = &rejects_;
+  in.core = &core_;
+  in.command = &last_command_;
+  in.uav = uav_.get();
+  in.preflight = &pf;
+  in.autopilot_messages = &autopilot_messages_;
+  in.haptic = &haptic_;
+  in.alarms = &alarms_;
+  in.pipeline_latency = &pipeline_latency_;
+  in.glove_to_setpoint = &glove_to_setpoint_;
+  if (ws_) {
+    const auto ws = ws_->stats();
+    in.ws_clients = ws.clients;
+    in.ws_messages_skipped = ws.messages_skipped;
+  }
+  if (http_) in.http_requests = http_->requests();
+  return build_snapshot(in);
 }
 
 void Engine::attach_http(const api::HttpServer& http) {
