@@ -54,6 +54,11 @@ target_link_libraries(g2u_wifi_gap_bench PRIVATE g2u_app g2u_glove g2u_pipeline 
 add_test(NAME wifi_gap_bench_check COMMAND g2u_wifi_gap_bench --minutes 1 --check)
 set_tests_properties(wifi_gap_bench_check PROPERTIES TIMEOUT 300)
 
+# The latency floor scripts/bench-latency measures the console against (docs/performance.md).
+add_executable(g2u_udp_relay ${CMAKE_CURRENT_SOURCE_DIR}/bench/udp_relay.cpp)
+target_include_directories(g2u_udp_relay PRIVATE ${CMAKE_SOURCE_DIR}/server)
+target_link_libraries(g2u_udp_relay PRIVATE g2u_mavlink g2u_warnings)
+
 # Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
 foreach(sub crosscheck system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

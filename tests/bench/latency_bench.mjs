@@ -11,7 +11,13 @@
 //    LOCAL_POSITION_NED vx 0.5 -> 2.0 -> 3.0 -> 4.0 m/s (past 1.5, 2.5, 3.5) and back; each step is
 //    matched to the first haptic datagram of the new level.
 //
-// usage: node tests/bench/latency_bench.mjs --g2u build/server/g2u [--seconds 20] [--no-record]
+// 3. The floor: with --relay PATH (build/tests/g2u_udp_relay) the same glove, autopilot and
+//    matching run first against a bare UDP relay that answers each glove datagram with a setpoint
+//    and each speed change with a haptic datagram (no pipeline, no recording, no WebSocket hub:
+//    the 3 clients connect to the console only), then against the console, and the last line is
+//    the ratio console/relay of both paths' p50 and p99.
+//
+// usage: node tests/bench/latency_bench.mjs --g2u build/server/g2u [--relay PATH] [--seconds 20] [--no-record]
 import { spawn, execSync } from 'node:child_process';
 import dgram from 'node:dgram';
 import fs from 'node:fs';
@@ -26,6 +32,11 @@ const arg = (name, def) => {
 const G2U = arg('--g2u', process.env.G2U_BINARY);
 const SECONDS = Number(arg('--seconds', '20'));
 const RECORD = !process.argv.includes('--no-record');
+const RELAY = arg('--relay', '');
+if (RELAY && !fs.existsSync(RELAY)) {
+  console.error(`latency_bench: no relay binary at ${RELAY}`);
+  process.exit(2);
+}
 if (!G2U || !fs.existsSync(G2U)) {
   console.error('latency_bench: --g2u PATH (the g2u binary) is required');
   process.exit(2);
@@ -127,6 +138,18 @@ function startServe(mavPort, dataDir) {
     proc.on('exit', (c) => reject(new Error(`g2u serve exited ${c}`)));
   });
 }
+function startRelay(mavPort) {
+  const proc = spawn(RELAY, ['--mavlink', String(mavPort)], { stdio: ['ignore', 'pipe', 'inherit'] });
+  return new Promise((resolve, reject) => {
+    let buf = '';
+    proc.stdout.on('data', (d) => {
+      buf += d.toString();
+      const m = buf.match(/relay: listening glove=udp:\/\/[^:]+:(\d+)/);
+      if (m) resolve({ proc, glove: Number(m[1]) });
+    });
+    proc.on('exit', (c) => reject(new Error(`relay exited ${c}`)));
+  });
+}
 const CLK_TCK = Number(execSync('getconf CLK_TCK').toString().trim()) || 100;
 function cpuTicks(pid) {
   const f = fs.readFileSync(`/proc/${pid}/stat`, 'utf8');
@@ -139,11 +162,14 @@ function percentile(sorted, q) {
 }
 const fmt = (ns) => (Number(ns) / 1000).toFixed(0);
 
-async function main() {
+/** One run against the console (relay false) or the relay: both paths' latencies, printed. */
+async function measure(relay) {
+  const name = relay ? 'relay' : 'console';
   const dataDir = fs.mkdtempSync(path.join(os.tmpdir(), 'g2u-bench-'));
   const mavPort = await freePort();
-  const serve = await startServe(mavPort, dataDir);
+  const serve = relay ? await startRelay(mavPort) : await startServe(mavPort, dataDir);
   const api = (method, route) => fetch(`http://127.0.0.1:${serve.http}${route}`, { method, body: method === 'POST' ? '' : undefined }).then((r) => r.json());
+  const result = {};
   try {
     // Fake autopilot.
     const ap = dgram.createSocket('udp4');
@@ -185,10 +211,10 @@ async function main() {
       }
     })();
 
-    // 3 WebSocket clients.
+    // 3 WebSocket clients (the console's; the relay has none).
     const clients = [];
     const wsBytes = [0, 0, 0];
-    for (let i = 0; i < 3; i++) {
+    for (let i = 0; i < (relay ? 0 : 3); i++) {
       const ws = new WebSocket(`ws://127.0.0.1:${serve.ws}/ws`);
       ws.on('message', (d) => { wsBytes[i] += d.length; });
       await new Promise((r, j) => { ws.once('open', r); ws.once('error', j); });
@@ -196,10 +222,10 @@ async function main() {
     }
     // Reference pose once the flat hand has settled (frames 0..199 are flat).
     await sleep(700);
-    await api('POST', '/api/pose/reset');
+    if (!relay) await api('POST', '/api/pose/reset');
     await sleep(1500);
-    let st = await api('GET', '/api/state');
-    if (!st.command.motion_enabled) throw new Error(`motion not enabled: ${JSON.stringify({ uav: st.uav, alarms: st.alarms, hand: st.hand.reference_set })}`);
+    let st = relay ? null : await api('GET', '/api/state');
+    if (st && !st.command.motion_enabled) throw new Error(`motion not enabled: ${JSON.stringify({ uav: st.uav, alarms: st.alarms, hand: st.hand.reference_set })}`);
 
     // ---- 1. glove -> setpoint ----
     const from = now();
@@ -227,13 +253,15 @@ async function main() {
     }
     lat.sort((a, b) => (a < b ? -1 : a > b ? 1 : 0));
     const cpuPct = ((cpu1 - cpu0) / CLK_TCK) / (Number(wall1 - wall0) / 1e9) * 100;
-    st = await api('GET', '/api/state');
+    st = relay ? null : await api('GET', '/api/state');
     const elapsed = Number(now() - from) / 1e9;
-    console.log(`glove -> setpoint over loopback: ${frames.length} glove frames in ${elapsed.toFixed(1)} s (${(frames.length / elapsed).toFixed(1)} Hz), ` +
-      `${sps.length} setpoints, ${lat.length} matched to their frame, ${st.health.ws_clients} WebSocket clients (${wsBytes.map((b) => (b / 1024).toFixed(0)).join('/')} KiB received)`);
+    console.log(`[${name}] glove -> setpoint over loopback: ${frames.length} glove frames in ${elapsed.toFixed(1)} s (${(frames.length / elapsed).toFixed(1)} Hz), ` +
+      `${sps.length} setpoints, ${lat.length} matched to their frame` +
+      (st ? `, ${st.health.ws_clients} WebSocket clients (${wsBytes.map((b) => (b / 1024).toFixed(0)).join('/')} KiB received)` : ''));
     console.log(`  latency us: p50 ${fmt(percentile(lat, 0.5))}  p99 ${fmt(percentile(lat, 0.99))}  max ${fmt(lat[lat.length - 1])}  (target p99 < 1000)`);
-    console.log(`  console CPU: ${cpuPct.toFixed(1)} % of one core (utime+stime ${(cpu1 - cpu0)} ticks at ${CLK_TCK} Hz; target < 10 %)`);
-    console.log(`  console's own glove_to_setpoint_us: p50 ${st.health.glove_to_setpoint_us.p50} p99 ${st.health.glove_to_setpoint_us.p99}; pipeline_latency_us p50 ${st.health.pipeline_latency_us.p50} p99 ${st.health.pipeline_latency_us.p99}; recording ${RECORD ? 'on' : 'off'}`);
+    console.log(`  ${name} CPU: ${cpuPct.toFixed(1)} % of one core (utime+stime ${(cpu1 - cpu0)} ticks at ${CLK_TCK} Hz; target < 10 %)`);
+    if (st) console.log(`  console's own glove_to_setpoint_us: p50 ${st.health.glove_to_setpoint_us.p50} p99 ${st.health.glove_to_setpoint_us.p99}; pipeline_latency_us p50 ${st.health.pipeline_latency_us.p50} p99 ${st.health.pipeline_latency_us.p99}; recording ${RECORD ? 'on' : 'off'}`);
+    result.setpoint = { p50: percentile(lat, 0.5), p99: percentile(lat, 0.99) };
 
     // ---- 2. telemetry -> haptic ----
     clearInterval(lpnTimer);
@@ -260,8 +288,9 @@ async function main() {
       hl.push(h.at - s.at);
     }
     hl.sort((a, b) => (a < b ? -1 : a > b ? 1 : 0));
-    console.log(`telemetry past a threshold -> haptic datagram: ${steps.length} steps (1.5 / 2.5 / 3.5 m/s), ${hl.length} matched, ${misses} without a haptic of the new level`);
+    console.log(`[${name}] telemetry past a threshold -> haptic datagram: ${steps.length} steps (1.5 / 2.5 / 3.5 m/s), ${hl.length} matched, ${misses} without a haptic of the new level`);
     console.log(`  latency us: p50 ${fmt(percentile(hl, 0.5))}  p99 ${fmt(percentile(hl, 0.99))}  max ${fmt(hl[hl.length - 1])}  (target p99 < 1000)`);
+    result.haptic = { p50: percentile(hl, 0.5), p99: percentile(hl, 0.99) };
 
     running = false;
     await gloveLoop;
@@ -274,6 +303,16 @@ async function main() {
     await new Promise((r) => serve.proc.once('exit', r));
     fs.rmSync(dataDir, { recursive: true, force: true });
   }
+  return result;
+}
+
+async function main() {
+  const floor = RELAY ? await measure(true) : null;
+  const console_ = await measure(false);
+  if (!floor) return;
+  const r = (a, b) => (Number(a) / Number(b)).toFixed(2);
+  console.log(`ratio console/relay: glove->setpoint p50 ${r(console_.setpoint.p50, floor.setpoint.p50)} p99 ${r(console_.setpoint.p99, floor.setpoint.p99)}; ` +
+    `telemetry->haptic p50 ${r(console_.haptic.p50, floor.haptic.p50)} p99 ${r(console_.haptic.p99, floor.haptic.p99)}`);
 }
 
 main().then(() => process.exit(0), (e) => { console.error(`latency_bench: ${e.stack || e}`); process.exit(1); });
