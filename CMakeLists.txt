@@ -27,6 +27,8 @@ find_package(SQLite3 REQUIRED)
 find_package(websocketpp CONFIG REQUIRED)  # no version: its version file demands an exact match
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# libsodium: HMAC-SHA256 of glove frames, SHA-256 of MAVLink signatures, key generation (docs/security.md).
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 # Standalone Asio has no CMake config: an interface target with its define.
 add_library(g2u_asio INTERFACE)
 target_compile_definitions(g2u_asio INTERFACE ASIO_STANDALONE)
