@@ -37,14 +37,42 @@ std::optional<Message> decode_variant(const Frame& f, std::variant<M...>*) {
   return out;
 }
 
-std::uint16_t frame_crc(const std::uint8_t* frame, std::size_t len, std::uint8_t crc_extra) {
-  // Bytes 1 .. 9 + len: the header after the magic, then the payload.
-  const std::uint16_t c =
-      crc_accumulate(std::span<const std::uint8_t>(frame + 1, kHeaderLen - 1 + len), kCrcInit);
-  return crc_accumulate(crc_extra, c);
+std::uint16_t crc_at(const std::uint8_t* frame, std::size_t len, std::uint8_t crc_extra) {
+  return frame_crc(std::span<const std::uint8_t>(frame, kHeaderLen + len), crc_extra);
 }
 
 }  // namespace
+
+std::uint16_t frame_crc(std::span<const std::uint8_t> frame_to_payload_end, std::uint8_t crc_extra) {
+  // Bytes 1 .. 9 + len: the header after the magic, then the payload.
+  const std::uint16_t c = crc_accumulate(frame_to_payload_end.subspan(1), kCrcInit);
+  return crc_accumulate(crc_extra, c);
+}
+
+std::size_t wire_bytes_into(const Frame& f, std::span<std::uint8_t, kMaxFrameLen> out) {
+  std::uint8_t* b = out.data();
+  b[0] = kMagicV2;
+  b[1] = f.len;
+  b[2] = f.incompat_flags;
+  b[3] = f.compat_flags;
+  b[4] = f.seq;
+  b[5] = f.sysid;
+  b[6] = f.compid;
+  b[7] = static_cast<std::uint8_t>(f.msgid & 0xFF);
+  b[8] = static_cast<std::uint8_t>((f.msgid >> 8) & 0xFF);
+  b[9] = static_cast<std::uint8_t>((f.msgid >> 16) & 0xFF);
+  std::memcpy(b + kHeaderLen, f.payload.data(), f.len);
+  b[kHeaderLen + f.len] = static_cast<std::uint8_t>(f.checksum & 0xFF);
+  b[kHeaderLen + f.len + 1] = static_cast<std::uint8_t>(f.checksum >> 8);
+  if (f.is_signed()) std::memcpy(b + kHeaderLen + f.len + kChecksumLen, f.signature.data(), kSignatureLen);
+  return f.wire_size();
+}
+
+std::vector<std::uint8_t> wire_bytes(const Frame& f) {
+  std::array<std::uint8_t, kMaxFrameLen> buf{};
+  const std::size_t n = wire_bytes_into(f, buf);
+  return {buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n)};
+}
 
 std::span<const MessageInfo> known_messages() { return kTable; }
 
@@ -71,7 +99,7 @@ std::size_t Encoder::encode_payload_into(std::uint32_t msgid, std::uint8_t crc_e
   f[8] = static_cast<std::uint8_t>((msgid >> 8) & 0xFF);
   f[9] = static_cast<std::uint8_t>((msgid >> 16) & 0xFF);
   if (len > 0) std::memcpy(f + kHeaderLen, payload.data(), len);
-  const std::uint16_t crc = frame_crc(f, len, crc_extra);
+  const std::uint16_t crc = crc_at(f, len, crc_extra);
   f[kHeaderLen + len] = static_cast<std::uint8_t>(crc & 0xFF);
   f[kHeaderLen + len + 1] = static_cast<std::uint8_t>(crc >> 8);
   return kHeaderLen + len + kChecksumLen;
@@ -144,7 +172,7 @@ Parser::Step Parser::try_v2(Frame& out, std::size_t avail) {
   if (avail < total) return Step::need_more;
   const std::uint16_t wire_crc =
       static_cast<std::uint16_t>(h[kHeaderLen + len] | (h[kHeaderLen + len + 1] << 8));
-  if (frame_crc(h, len, info->crc_extra) != wire_crc) {
+  if (crc_at(h, len, info->crc_extra) != wire_crc) {
     ++counters_.bad_crc;
     return reject();
   }

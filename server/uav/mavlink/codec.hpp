@@ -52,7 +52,8 @@ struct Frame {
   std::array<std::uint8_t, kMaxPayloadLen> payload{};  ///< bytes [len, 255) are zero
   std::uint16_t checksum = 0;                          ///< as received (it matched)
   /// Present when is_signed(): link_id, timestamp (48-bit LE, 10 us since 2015-01-01), first 6
-  /// bytes of the SHA-256 signature. Passed through as received: NOT verified.
+  /// bytes of the SHA-256 signature. Passed through as received: the parser does not verify it
+  /// (that needs the key: uav/mavlink/signing.hpp, `Signing::check`).
   std::array<std::uint8_t, kSignatureLen> signature{};
 
   bool is_signed() const { return (incompat_flags & kIncompatSigned) != 0; }
@@ -62,7 +63,18 @@ struct Frame {
   }
 };
 
-/// Builds complete unsigned v2 frames from one (sysid, compid) with an auto-incrementing seq.
+/// The v2 checksum of frame (magic .. last payload byte, kHeaderLen + len bytes): X.25 over bytes
+/// 1 .. 9 + len, then crc_extra.
+std::uint16_t frame_crc(std::span<const std::uint8_t> frame_to_payload_end, std::uint8_t crc_extra);
+
+/// Writes f as it was on the wire (header, payload, checksum, and the 13 signature bytes when it is
+/// signed) into out; returns the size (f.wire_size()).
+std::size_t wire_bytes_into(const Frame& f, std::span<std::uint8_t, kMaxFrameLen> out);
+/// f as it was on the wire.
+std::vector<std::uint8_t> wire_bytes(const Frame& f);
+
+/// Builds complete unsigned v2 frames from one (sysid, compid) with an auto-incrementing seq
+/// (Signing::sign turns one into a signed frame).
 class Encoder {
  public:
   Encoder(std::uint8_t sysid, std::uint8_t compid) : sysid_(sysid), compid_(compid) {}
@@ -128,8 +140,8 @@ struct LinkSeqStats {
 /// Behaviour: scans for 0xFD; a candidate with unknown incompat bits, an unknown msgid or a bad
 /// CRC is dropped and counted, and scanning resumes at the byte after its 0xFD (not after its
 /// claimed length, so a real frame inside or just after garbage is found). Signed frames (incompat
-/// 0x01) are accepted and their 13 signature bytes exposed, unverified. v1 frames (0xFE) of known
-/// messages with a valid CRC are skipped whole and counted; other 0xFE bytes are garbage.
+/// 0x01) are accepted and their 13 signature bytes exposed, unverified (Signing::check verifies). v1 frames
+/// (0xFE) of known messages with a valid CRC are skipped whole and counted; other 0xFE bytes are garbage.
 /// Payloads longer than a message's max length (newer extensions) are accepted; len 0 is accepted.
 class Parser {
  public:
