@@ -25,6 +25,13 @@ struct Alarm {
   std::int64_t since_ms = 0;
 };
 
+/// MAVLink message signing on the UAV link (uav::LinkSigning): frames by fate.
+struct UavSigningView {
+  bool accept_unsigned = false;  ///< unsigned frames passed on (false: ignored)
+  std::uint64_t signed_ok = 0, unsigned_accepted = 0, unsigned_rejected = 0, bad_signature = 0,
+                old_timestamp = 0, signed_out = 0;
+};
+
 /// One line of the go/no-go checklist.
 struct PreflightView {
   std::string id, label;
@@ -94,6 +101,7 @@ struct Snapshot {
   std::uint64_t uav_errors_in = 0;
   std::uint64_t uav_reconnects = 0;
   std::string uav_detail;
+  std::optional<UavSigningView> uav_signing;  ///< present when the link signs (--mavlink-key)
   std::uint64_t ws_messages_skipped = 0;
   std::uint64_t http_requests = 0;
 };

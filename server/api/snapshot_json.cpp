@@ -132,6 +132,25 @@ json autopilot_messages_json(const Snapshot& s) {
   return out;
 }
 
+json uav_link_json(const Snapshot& s) {
+  json j = {{"messages_in", s.uav_messages_in},
+            {"messages_out", s.uav_messages_out},
+            {"errors_in", s.uav_errors_in},
+            {"reconnects", s.uav_reconnects},
+            {"detail", s.uav_detail}};
+  if (s.uav_signing) {
+    const UavSigningView& g = *s.uav_signing;
+    j["signing"] = {{"unsigned_policy", g.accept_unsigned ? "accept" : "reject"},
+                    {"signed_ok", g.signed_ok},
+                    {"unsigned_accepted", g.unsigned_accepted},
+                    {"unsigned_rejected", g.unsigned_rejected},
+                    {"bad_signature", g.bad_signature},
+                    {"old_timestamp", g.old_timestamp},
+                    {"signed_out", g.signed_out}};
+  }
+  return j;
+}
+
 }  // namespace
 
 json to_json(const Snapshot& s) {
@@ -175,12 +194,7 @@ json to_json(const Snapshot& s) {
         {"ws_clients", s.ws_clients},
         {"ws_messages_skipped", s.ws_messages_skipped},
         {"http_requests", s.http_requests},
-        {"uav_link",
-         {{"messages_in", s.uav_messages_in},
-          {"messages_out", s.uav_messages_out},
-          {"errors_in", s.uav_errors_in},
-          {"reconnects", s.uav_reconnects},
-          {"detail", s.uav_detail}}}}},
+        {"uav_link", uav_link_json(s)}}},
   };
 }
 

@@ -47,7 +47,13 @@ const char* kUsage =
     "                   ardupilot, as SITL)\n"
     "  --loss P         drop each datagram (serial: each frame), in and out, with probability P in\n"
     "                   [0, 1) (default 0)\n"
-    "  --seed N         seed of the loss draws (default 1)\n";
+    "  --seed N         seed of the loss draws (default 1)\n"
+    "  --mavlink-key FILE\n"
+    "                   sign every frame sent and verify every frame received with the key in FILE\n"
+    "                   (64 hex digits, mode 600; docs/mavlink.md \"Signing\"); unsigned or badly\n"
+    "                   signed frames are ignored and counted (summary line)\n"
+    "  --mavlink-accept-unsigned\n"
+    "                   with --mavlink-key: obey unsigned frames too (counted)\n";
 
 /// SplitMix64: a seeded, platform-independent loss draw.
 class LossDraw {
@@ -69,14 +75,22 @@ class LossDraw {
 
 class DroneSimShell {
  public:
-  DroneSimShell(asio::io_context& io, uav::DroneSim sim, uav::MavlinkEndpoint ep, LossDraw loss)
+  DroneSimShell(asio::io_context& io, uav::DroneSim sim, uav::MavlinkEndpoint ep, LossDraw loss,
+                const uav::MavlinkSigningOptions& signing)
       : io_(io),
         sim_(std::move(sim)),
         ep_(std::move(ep)),
         loss_(loss),
         socket_(io),
         timer_(io),
-        signals_(io, SIGINT, SIGTERM) {}
+        signals_(io, SIGINT, SIGTERM) {
+    if (signing.key) {
+      mavlink::SigningParams sp;
+      sp.unsigned_policy =
+          signing.accept_unsigned ? mavlink::UnsignedPolicy::accept : mavlink::UnsignedPolicy::reject;
+      signing_.emplace(*signing.key, sp);
+    }
+  }
 
   void start() {
     signals_.async_wait([this](std::error_code e, int) {
@@ -104,7 +118,9 @@ class DroneSimShell {
 
   void print_summary() const {
     const auto& c = sim_.counters();
-    const auto& pc = serial_ ? stream_parser_.counters() : sim_.parser().counters();
+    const auto& pc = serial_    ? stream_parser_.counters()
+                     : signing_ ? udp_parser_.counters()
+                                : sim_.parser().counters();
     std::printf(
         "drone-sim: done datagrams_in=%llu frames_in=%llu gcs_heartbeats=%llu commands=%llu setpoints=%llu "
         "setpoints_rejected=%llu frames_out=%llu bad_crc=%llu dropped_in=%llu dropped_out=%llu",
@@ -113,6 +129,15 @@ class DroneSimShell {
         static_cast<unsigned long long>(c.setpoints), static_cast<unsigned long long>(c.setpoints_rejected),
         static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(pc.bad_crc),
         static_cast<unsigned long long>(dropped_in_), static_cast<unsigned long long>(dropped_out_));
+    if (signing_) {
+      const mavlink::SigningCounters& g = signing_->counters();
+      std::printf(
+          " signed_ok=%llu unsigned_accepted=%llu unsigned_rejected=%llu bad_signature=%llu "
+          "old_timestamp=%llu",
+          static_cast<unsigned long long>(g.signed_ok), static_cast<unsigned long long>(g.unsigned_accepted),
+          static_cast<unsigned long long>(g.unsigned_rejected),
+          static_cast<unsigned long long>(g.bad_signature), static_cast<unsigned long long>(g.old_timestamp));
+    }
     if (serial_) {
       const uav::SerialCounters& sc = serial_->counters();
       std::printf(
@@ -127,6 +152,29 @@ class DroneSimShell {
 
  private:
   const char* autopilot_name() const { return sim_.px4() ? "PX4" : "ArduPilot"; }
+  /// The ready line's end: " signing=required" / " signing=accept-unsigned", nothing without a key.
+  const char* signing_word() const {
+    if (!signing_) return "";
+    return signing_->params().unsigned_policy == mavlink::UnsignedPolicy::accept ? " signing=accept-unsigned"
+                                                                                 : " signing=required";
+  }
+
+  /// A received frame through the signature check; true when it may go to DroneSim. The first frame
+  /// ignored for each reason is printed (then only counted, in the summary).
+  bool verified(const mavlink::Frame& f) {
+    if (!signing_) return true;
+    const mavlink::SignatureVerdict v = signing_->check(f, uav::signing_now());
+    if (mavlink::accepted(v)) return true;
+    const auto reason = static_cast<std::size_t>(v);
+    if (!reported_[reason]) {
+      reported_[reason] = true;
+      std::printf("drone-sim: ignoring %s frame from sysid %u compid %u msgid %u (further ones counted)\n",
+                  mavlink::to_string(v), static_cast<unsigned>(f.sysid), static_cast<unsigned>(f.compid),
+                  static_cast<unsigned>(f.msgid));
+      std::fflush(stdout);
+    }
+    return false;
+  }
 
   void start_serial() {
     serial_ = std::make_unique<uav::SerialTransport>(io_, ep_.device, ep_.baud);
@@ -135,8 +183,8 @@ class DroneSimShell {
                      std::printf("drone-sim: %s %s\n", open ? "reopened" : "lost", serial_->status().c_str());
                      std::fflush(stdout);
                    });
-    std::printf("drone-sim: serial %s at %u baud sysid=%u autopilot=%s\n", ep_.device.c_str(), ep_.baud,
-                static_cast<unsigned>(sim_.params().sysid), autopilot_name());
+    std::printf("drone-sim: serial %s at %u baud sysid=%u autopilot=%s%s\n", ep_.device.c_str(), ep_.baud,
+                static_cast<unsigned>(sim_.params().sysid), autopilot_name(), signing_word());
     std::fflush(stdout);
   }
 
@@ -149,29 +197,10 @@ class DroneSimShell {
         ++dropped_in_;
         continue;
       }
-      const std::vector<std::uint8_t> wire = wire_bytes(f);
-      sim_.on_datagram(wire, monotonic_now_us(), out);
+      if (!verified(f)) continue;
+      sim_.on_datagram(mavlink::wire_bytes(f), monotonic_now_us(), out);  // as it was on the wire
     }
     flush(out);
-  }
-
-  /// The frame as it was on the wire (the parser verified its checksum).
-  static std::vector<std::uint8_t> wire_bytes(const mavlink::Frame& f) {
-    std::vector<std::uint8_t> b = {mavlink::kMagicV2,
-                                   f.len,
-                                   f.incompat_flags,
-                                   f.compat_flags,
-                                   f.seq,
-                                   f.sysid,
-                                   f.compid,
-                                   static_cast<std::uint8_t>(f.msgid),
-                                   static_cast<std::uint8_t>(f.msgid >> 8),
-                                   static_cast<std::uint8_t>(f.msgid >> 16)};
-    b.insert(b.end(), f.payload.begin(), f.payload.begin() + f.len);
-    b.push_back(static_cast<std::uint8_t>(f.checksum));
-    b.push_back(static_cast<std::uint8_t>(f.checksum >> 8));
-    if (f.is_signed()) b.insert(b.end(), f.signature.begin(), f.signature.end());
-    return b;
   }
 
   void start_udp() {
@@ -184,9 +213,9 @@ class DroneSimShell {
       if (ec)
         throw std::runtime_error("cannot listen on udp://" + ep_.host + ":" + std::to_string(ep_.port) +
                                  ": " + ec.message());
-      std::printf("drone-sim: listening udp://%s:%u sysid=%u autopilot=%s\n", ep_.host.c_str(),
+      std::printf("drone-sim: listening udp://%s:%u sysid=%u autopilot=%s%s\n", ep_.host.c_str(),
                   static_cast<unsigned>(socket_.local_endpoint().port()),
-                  static_cast<unsigned>(sim_.params().sysid), autopilot_name());
+                  static_cast<unsigned>(sim_.params().sysid), autopilot_name(), signing_word());
     } else {
       asio::ip::udp::resolver resolver(io_);
       const auto results = resolver.resolve(asio::ip::udp::v4(), ep_.host, std::to_string(ep_.port), ec);
@@ -195,9 +224,10 @@ class DroneSimShell {
       peer_ = *results.begin();
       socket_.bind({asio::ip::address_v4::any(), 0}, ec);
       if (ec) throw std::runtime_error("cannot open a UDP socket: " + ec.message());
-      std::printf("drone-sim: sending udpout://%s:%u from port %u sysid=%u autopilot=%s\n", ep_.host.c_str(),
-                  static_cast<unsigned>(ep_.port), static_cast<unsigned>(socket_.local_endpoint().port()),
-                  static_cast<unsigned>(sim_.params().sysid), autopilot_name());
+      std::printf("drone-sim: sending udpout://%s:%u from port %u sysid=%u autopilot=%s%s\n",
+                  ep_.host.c_str(), static_cast<unsigned>(ep_.port),
+                  static_cast<unsigned>(socket_.local_endpoint().port()),
+                  static_cast<unsigned>(sim_.params().sysid), autopilot_name(), signing_word());
     }
     std::fflush(stdout);
   }
@@ -208,6 +238,18 @@ class DroneSimShell {
       if (!ec) {
         if (loss_.drop()) {
           ++dropped_in_;
+        } else if (signing_) {
+          // Each frame verified on its own; replies go only to a sender whose frames verified.
+          uav::DroneSimOutput out;
+          bool any = false;
+          for (const mavlink::Frame& f :
+               udp_parser_.feed_datagram(std::span<const std::uint8_t>(rx_.data(), n))) {
+            if (!verified(f)) continue;
+            any = true;
+            sim_.on_datagram(mavlink::wire_bytes(f), monotonic_now_us(), out);
+          }
+          if (any && ep_.kind == uav::MavlinkEndpoint::Kind::udp_listen) peer_ = from_;
+          flush(out);
         } else {
           if (ep_.kind == uav::MavlinkEndpoint::Kind::udp_listen) peer_ = from_;
           uav::DroneSimOutput out;
@@ -242,9 +284,11 @@ class DroneSimShell {
     });
   }
 
-  void flush(const uav::DroneSimOutput& out) {
-    for (const auto& f : out.frames) {
+  void flush(uav::DroneSimOutput& out) {
+    const std::uint64_t sign_ts = signing_ && !out.frames.empty() ? uav::signing_now() : 0;
+    for (auto& f : out.frames) {
       if (!serial_ && !peer_) continue;  // listening and nobody has spoken yet
+      if (signing_) signing_->sign(f, sign_ts);
       if (loss_.drop()) {
         ++dropped_out_;
         continue;
@@ -267,6 +311,9 @@ class DroneSimShell {
   asio::ip::udp::socket socket_;
   std::unique_ptr<uav::SerialTransport> serial_;  ///< serial:// only
   mavlink::Parser stream_parser_;                 ///< serial bytes -> frames
+  mavlink::Parser udp_parser_;                    ///< datagrams -> frames, with signing only
+  std::optional<mavlink::Signing> signing_;       ///< --mavlink-key only
+  std::array<bool, 5> reported_{};                ///< a SignatureVerdict's first rejection printed
   asio::steady_timer timer_;
   asio::signal_set signals_;
   asio::signal_set pilot_signal_{io_, SIGUSR1};
@@ -301,8 +348,8 @@ bool yes_no(const Cli& cli, const std::string& name, bool fallback) {
 int run_drone_sim(const Args& args) {
   const Cli cli(args,
                 {"--mavlink", "--world", "--sysid", "--rate", "--loss", "--seed", "--home-amsl",
-                 "--autopilot", "--ready-after", "--gripper"},
-                {});
+                 "--autopilot", "--ready-after", "--gripper", "--mavlink-key"},
+                {"--mavlink-accept-unsigned"});
   if (cli.help()) {
     std::printf("%s", kUsage);
     return kExitOk;
@@ -337,6 +384,13 @@ int run_drone_sim(const Args& args) {
   const bool px4 = autopilot == "px4";
   const double ready_after = cli.number("--ready-after", 0.0, 600.0).value_or(px4 ? 0.0 : 8.0);
   const bool gripper = yes_no(cli, "--gripper", px4);
+  uav::MavlinkSigningOptions signing;
+  if (cli.get("--mavlink-key")) {
+    signing.key = uav::load_signing_key_file(*cli.get("--mavlink-key"));  // std::runtime_error: exit 1
+    signing.accept_unsigned = cli.flag("--mavlink-accept-unsigned");
+  } else if (cli.flag("--mavlink-accept-unsigned")) {
+    throw UsageError("--mavlink-accept-unsigned needs --mavlink-key FILE");
+  }
 
   sim::Multicopter vehicle(sim::MulticopterParams{}, load_world(cli.get_or("--world", "empty")));
   std::unique_ptr<sim::AutopilotFacade> facade;
@@ -352,7 +406,7 @@ int run_drone_sim(const Args& args) {
     facade = std::make_unique<sim::ArduCopterFacade>(ap, std::move(vehicle));
   }
   asio::io_context io;
-  DroneSimShell shell(io, uav::DroneSim(p, std::move(facade)), ep, LossDraw(loss, seed));
+  DroneSimShell shell(io, uav::DroneSim(p, std::move(facade)), ep, LossDraw(loss, seed), signing);
   shell.start();
   io.run();
   shell.print_summary();

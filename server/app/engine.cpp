@@ -129,7 +129,7 @@ std::unique_ptr<uav::UavLink> Engine::make_uav_link() {
         [this](const sim::SimEvent& e) { broadcast_event("sim", sim_event_fields(e), monotonic_now_us()); });
     return link;
   }
-  return uav::make_mavlink_link(io_, options_.uav);
+  return uav::make_mavlink_link(io_, options_.uav, options_.mavlink_signing);
 }
 
 void Engine::start_sim_glove() {
@@ -248,6 +248,7 @@ void Engine::control_tick() {
   for (auto& e : wizard_.take_events()) broadcast_event("calibration", std::move(e), now);
   wizard_.on_tick(now);
   safety_tick(now);
+  signing_tick(now);
   if (roster_.on_tick(now)) clear_alarm("glove_intruder", now);
   sessions_.on_tick(now, roster_.last_frame_us(), config().session_end_silence_ms * 1000, vehicle_flying());
   if (recorder_) {

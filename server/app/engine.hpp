@@ -35,6 +35,7 @@
 #include "app/snapshot_builder.hpp"
 #include "g2u/frame_decoder.hpp"
 #include "g2u/pipeline.hpp"
+#include "uav/mavlink_link.hpp"
 #include "uav/uav_link.hpp"
 
 namespace g2u::api {
@@ -67,6 +68,7 @@ struct ServeOptions {
   std::string world = "empty";  ///< simulator world name or file
   std::string data_dir;         ///< profiles and the default database live here
   std::string config_path;      ///< where PUT /api/config persists (empty: not persisted)
+  uav::MavlinkSigningOptions mavlink_signing;  ///< MAVLink signing key and policy (--mavlink-key)
 };
 
 /// Thrown by Engine::call when the loop did not answer in time.
@@ -143,6 +145,8 @@ class Engine {
   void send_haptic(const HapticCue& cue, TimeUs now_us);
   void raise_alarm(const std::string& code, const std::string& message, TimeUs now_us);
   void clear_alarm(const std::string& code, TimeUs now_us);
+  /// The uav_signing alarm from the link's signing counters (app/engine_signing.cpp).
+  void signing_tick(TimeUs now_us);
   void broadcast_event(const std::string& kind, nlohmann::json fields, TimeUs now_us);
   void schedule(asio::steady_timer& timer, std::chrono::microseconds period, void (Engine::*fn)());
   std::int64_t t_ms(TimeUs now_us) const { return (now_us - start_us_) / 1000; }
@@ -202,6 +206,11 @@ class Engine {
   LatencyStats pipeline_latency_;
   LatencyStats glove_to_setpoint_;
   bool stale_action_taken_ = false;
+
+  // MAVLink signing (app/engine_signing.cpp): rejected frames seen, when last, when last checked.
+  std::uint64_t signing_rejected_seen_ = 0;
+  TimeUs signing_rejected_us_ = 0;
+  TimeUs signing_checked_us_ = 0;
 
   // Faults (app/engine_safety.cpp).
   std::string control_mode_;  ///< OFFBOARD / GUIDED once seen in this flight

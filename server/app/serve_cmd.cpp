@@ -28,6 +28,12 @@ options:
                         where glove frames arrive (default udp://0.0.0.0:9750)
   --uav LINK            sim (default, the built-in simulator), mavlink:udp://[HOST]:PORT (listen),
                         mavlink:udpout://HOST:PORT, mavlink:serial:///dev/ttyUSB0:57600
+  --mavlink-key FILE    sign every MAVLink frame sent and verify every frame received with the
+                        key in FILE (64 hex digits, mode 600; docs/mavlink.md "Signing"); unsigned
+                        or badly signed frames are then ignored and counted
+  --mavlink-accept-unsigned
+                        with --mavlink-key: pass unsigned frames on (counted) instead of ignoring
+                        them, while a vehicle is being moved to signing
   --world NAME|FILE     simulator world (data/worlds/NAME.json; default empty)
   --sim-glove SCENARIO  also run the virtual glove with this scenario (g2u glove-sim --list)
   --sim-glove-seed N    its random seed (default 1)
@@ -68,6 +74,13 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
   if (o.uav != "sim" && o.uav.rfind("mavlink:", 0) != 0) {
     throw UsageError("--uav: expected sim or mavlink:..., got '" + o.uav + "'");
   }
+  if (cli.get("--mavlink-key")) {
+    if (o.uav.rfind("mavlink:", 0) != 0) throw UsageError("--mavlink-key needs --uav mavlink:...");
+    o.mavlink_signing.key = uav::load_signing_key_file(*cli.get("--mavlink-key"));  // std::runtime_error: exit 1
+    o.mavlink_signing.accept_unsigned = cli.flag("--mavlink-accept-unsigned");
+  } else if (cli.flag("--mavlink-accept-unsigned")) {
+    throw UsageError("--mavlink-accept-unsigned needs --mavlink-key FILE");
+  }
   o.world = cli.get_or("--world", "empty");
   o.sim_glove = cli.get_or("--sim-glove", "");
   if (cli.get("--sim-glove-seed"))
@@ -97,8 +110,8 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
 int run_serve(const Args& args) {
   const Cli cli(args,
                 {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
-                 "--config", "--db", "--data-dir", "--operator", "--token", "--web-root"},
-                {"--no-record"});
+                 "--config", "--db", "--data-dir", "--operator", "--token", "--web-root", "--mavlink-key"},
+                {"--no-record", "--mavlink-accept-unsigned"});
   if (cli.help()) {
     std::fputs(kUsage, stdout);
     return kExitOk;

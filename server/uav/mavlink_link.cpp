@@ -2,9 +2,16 @@
 // on the console loop.
 #include "uav/mavlink_link.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <array>
+#include <cerrno>
 #include <charconv>
+#include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <stdexcept>
 
@@ -121,9 +128,16 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs, bool link_ok) {
 
 class MavlinkLink final : public UavLink {
  public:
-  MavlinkLink(asio::io_context& io, MavlinkEndpoint ep) : io_(io), ep_(std::move(ep)), udp_(io), timer_(io) {
+  MavlinkLink(asio::io_context& io, MavlinkEndpoint ep, const MavlinkSigningOptions& signing)
+      : io_(io), ep_(std::move(ep)), udp_(io), timer_(io) {
     if (ep_.kind == MavlinkEndpoint::Kind::serial)
       serial_ = std::make_unique<SerialTransport>(io, ep_.device, ep_.baud);
+    if (signing.key) {
+      mavlink::SigningParams sp;
+      sp.unsigned_policy =
+          signing.accept_unsigned ? mavlink::UnsignedPolicy::accept : mavlink::UnsignedPolicy::reject;
+      signing_.emplace(*signing.key, sp);
+    }
   }
 
   std::string kind() const override { return "mavlink"; }
@@ -200,13 +214,17 @@ class MavlinkLink final : public UavLink {
     const auto& c = gcs_.counters();
     h.messages_in = c.frames_in;
     h.messages_out = c.heartbeats_sent + c.setpoints_sent + c.commands_sent;
-    h.errors_in = gcs_.parser().counters().bad_crc + serial_parser_.counters().bad_crc;
+    h.errors_in = udp_parser_.counters().bad_crc + serial_parser_.counters().bad_crc;
     h.reconnects = c.link_losses;
     h.setpoint_rate_hz = setpoint_rate_hz_;
     h.detail = std::string(gcs_.autopilot() == mavlink::kAutopilotPx4         ? "PX4"
                            : gcs_.autopilot() == mavlink::kAutopilotArdupilot ? "ArduPilot"
                                                                               : "no autopilot yet") +
                (gcs_.vehicle_known() ? " sys " + std::to_string(gcs_.vehicle_sysid()) : "");
+    if (signing_) {
+      h.signing = signing_health();
+      h.detail += signing_detail(*h.signing);
+    }
     if (serial_) h.detail = serial_detail(h.detail);
     return h;
   }
@@ -260,9 +278,15 @@ class MavlinkLink final : public UavLink {
     udp_.async_receive_from(asio::buffer(rx_), from_, [this](std::error_code ec, std::size_t n) {
       if (ec == asio::error::operation_aborted || !running_) return;
       if (!ec) {
-        if (ep_.kind == MavlinkEndpoint::Kind::udp_listen) peer_ = from_;
         const TimeUs now = monotonic_now_us();
-        gcs_.on_datagram(std::span<const std::uint8_t>(rx_.data(), n), now);
+        const std::uint64_t sign_ts = signing_ ? signing_now() : 0;
+        bool any = false;
+        for (const mavlink::Frame& f :
+             udp_parser_.feed_datagram(std::span<const std::uint8_t>(rx_.data(), n)))
+          any = deliver(f, now, sign_ts) || any;
+        // Replies go to the last sender; with signing, only to one whose frames verified (an
+        // unsigned datagram must not redirect the console's frames to its sender).
+        if (ep_.kind == MavlinkEndpoint::Kind::udp_listen && (any || !signing_)) peer_ = from_;
         pump(now);
       }
       read_udp();
@@ -273,8 +297,44 @@ class MavlinkLink final : public UavLink {
   void on_serial_bytes(std::span<const std::uint8_t> bytes) {
     if (!running_) return;
     const TimeUs now = monotonic_now_us();
-    for (const mavlink::Frame& f : serial_parser_.feed(bytes)) gcs_.on_frame(f, now);
+    const std::uint64_t sign_ts = signing_ ? signing_now() : 0;
+    for (const mavlink::Frame& f : serial_parser_.feed(bytes)) deliver(f, now, sign_ts);
     pump(now);
+  }
+
+  /// One received frame to the protocol, if its signature verifies (or the link does not sign).
+  bool deliver(const mavlink::Frame& f, TimeUs now, std::uint64_t sign_ts) {
+    if (signing_ && !mavlink::accepted(signing_->check(f, sign_ts))) return false;
+    gcs_.on_frame(f, now);
+    return true;
+  }
+
+  LinkSigning signing_health() const {
+    const mavlink::SigningCounters& c = signing_->counters();
+    LinkSigning s;
+    s.unsigned_accepted_policy = signing_->params().unsigned_policy == mavlink::UnsignedPolicy::accept;
+    s.signed_ok = c.signed_ok;
+    s.unsigned_accepted = c.unsigned_accepted;
+    s.unsigned_rejected = c.unsigned_rejected;
+    s.bad_signature = c.bad_signature;
+    s.old_timestamp = c.old_timestamp;
+    s.signed_out = c.signed_out;
+    return s;
+  }
+
+  /// ", signed" then what was ignored: ", signed; ignored 12 unsigned, 3 badly signed frames".
+  static std::string signing_detail(const LinkSigning& s) {
+    std::string d = s.unsigned_accepted_policy ? ", signed (unsigned accepted)" : ", signed";
+    std::string ignored;
+    auto add = [&ignored](std::uint64_t n, const char* what) {
+      if (n == 0) return;
+      ignored += (ignored.empty() ? "" : ", ") + std::to_string(n) + " " + what;
+    };
+    add(s.unsigned_rejected, "unsigned");
+    add(s.bad_signature, "badly signed");
+    add(s.old_timestamp, "old-timestamp");
+    if (!ignored.empty()) d += "; ignored " + ignored + " frames";
+    return d;
   }
 
   void send(const std::vector<std::uint8_t>& frame) {
@@ -291,7 +351,11 @@ class MavlinkLink final : public UavLink {
     if (!running_) return;
     const std::uint64_t sent_before = gcs_.counters().setpoints_sent;
     mavlink::GcsOutput out = gcs_.poll(now_us);
-    for (const auto& f : out.frames) send(f);
+    const std::uint64_t sign_ts = signing_ && !out.frames.empty() ? signing_now() : 0;
+    for (auto& f : out.frames) {
+      if (signing_) signing_->sign(f, sign_ts);
+      send(f);
+    }
     note_setpoints(gcs_.counters().setpoints_sent - sent_before, now_us);
     for (const mavlink::AutopilotText& t : out.texts) {
       emit_event({LinkEvent::Kind::autopilot_text, t.severity, t.text});
@@ -348,7 +412,9 @@ class MavlinkLink final : public UavLink {
   asio::io_context& io_;
   MavlinkEndpoint ep_;
   mavlink::GcsProtocol gcs_;
+  mavlink::Parser udp_parser_;  ///< one datagram at a time (feed_datagram)
   mavlink::Parser serial_parser_;
+  std::optional<mavlink::Signing> signing_;  ///< with a key only
   asio::ip::udp::socket udp_;
   std::unique_ptr<SerialTransport> serial_;  ///< serial endpoints only
   asio::steady_timer timer_;
@@ -413,8 +479,48 @@ MavlinkEndpoint parse_connection(const std::string& text) {
   return ep;
 }
 
-std::unique_ptr<UavLink> make_mavlink_link(asio::io_context& io, const std::string& connection) {
-  return std::make_unique<MavlinkLink>(io, parse_connection(connection));
+mavlink::SigningKey load_signing_key_file(const std::string& path) {
+  const std::string what = "mavlink key file " + path;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
+  if (fd < 0) throw std::runtime_error(what + ": " + std::strerror(errno));
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw std::runtime_error(what + ": " + std::strerror(errno));
+  if (!S_ISREG(st.st_mode)) throw std::runtime_error(what + ": not a regular file");
+  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    throw std::runtime_error(what + ": group or others may access it (mode " + mode + "): chmod 600 " + path);
+  }
+  std::array<char, 256> buf{};
+  std::size_t n = 0;
+  while (n < buf.size()) {
+    const ssize_t r = ::read(fd, buf.data() + n, buf.size() - n);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw std::runtime_error(what + ": " + std::strerror(errno));
+    if (r == 0) break;
+    n += static_cast<std::size_t>(r);
+  }
+  std::string error;
+  const auto key = mavlink::parse_signing_key(std::string_view(buf.data(), n), &error);
+  mavlink::secure_zero(buf.data(), buf.size());  // the key text does not outlive this call
+  if (!key) throw std::runtime_error(what + ": " + error);
+  return *key;
+}
+
+std::uint64_t signing_now() {
+  const auto us = std::chrono::duration_cast<std::chrono::microseconds>(
+                      std::chrono::system_clock::now().time_since_epoch())
+                      .count();
+  return mavlink::signing_timestamp(us);
+}
+
+std::unique_ptr<UavLink> make_mavlink_link(asio::io_context& io, const std::string& connection,
+                                           const MavlinkSigningOptions& signing) {
+  return std::make_unique<MavlinkLink>(io, parse_connection(connection), signing);
 }
 
 }  // namespace g2u::uav

@@ -2,14 +2,19 @@
 //
 // Connection strings follow MAVSDK: mavlink:udp://[HOST]:PORT (listen; replies go to the last
 // sender), mavlink:udpout://HOST:PORT (send to), mavlink:serial:///dev/ttyUSB0:57600 (raw 8N1,
-// no flow control; a lost device is reopened with back-off: uav/serial_transport.hpp).
+// no flow control; a lost device is reopened with back-off: uav/serial_transport.hpp). With a key,
+// every frame sent is signed and every frame received is verified (mavlink/signing.hpp) before the
+// protocol sees it.
 #pragma once
 
+#include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <asio/io_context.hpp>
 
+#include "uav/mavlink/signing.hpp"
 #include "uav/uav_link.hpp"
 
 namespace g2u::uav {
@@ -25,6 +30,21 @@ struct MavlinkEndpoint {
 };
 MavlinkEndpoint parse_connection(const std::string& text);
 
-std::unique_ptr<UavLink> make_mavlink_link(asio::io_context& io, const std::string& connection);
+/// MAVLink message signing on a link (docs/mavlink.md "Signing"): off without a key.
+struct MavlinkSigningOptions {
+  std::optional<mavlink::SigningKey> key;  ///< the shared secret; never logged or served
+  bool accept_unsigned = false;            ///< pass unsigned frames on (counted) instead of ignoring them
+};
+
+/// Reads a signing key file: 64 hex digits (the 32-byte secret), whitespace around them allowed.
+/// Throws std::runtime_error naming the file, never quoting its contents, when it cannot be read, is
+/// not a regular file, gives group or others any access (chmod 600), or is malformed.
+mavlink::SigningKey load_signing_key_file(const std::string& path);
+
+/// The signing timestamp of the system clock now (10 us since 2015-01-01 00:00:00 UTC).
+std::uint64_t signing_now();
+
+std::unique_ptr<UavLink> make_mavlink_link(asio::io_context& io, const std::string& connection,
+                                           const MavlinkSigningOptions& signing = {});
 
 }  // namespace g2u::uav

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 
 #include "g2u/types.hpp"
@@ -43,6 +44,18 @@ struct ActionResult {
 };
 
 /// Link health for /api/state.
+/// MAVLink message signing on a link (docs/mavlink.md "Signing"): what happened to the frames.
+struct LinkSigning {
+  bool unsigned_accepted_policy = false;  ///< false: unsigned frames are ignored (the default)
+  std::uint64_t signed_ok = 0;            ///< frames with a valid signature and a newer timestamp
+  std::uint64_t unsigned_accepted = 0;    ///< unsigned frames passed on (accept-unsigned policy)
+  std::uint64_t unsigned_rejected = 0;    ///< unsigned frames ignored
+  std::uint64_t bad_signature = 0;        ///< frames signed with another key, or altered: ignored
+  std::uint64_t old_timestamp = 0;        ///< valid signature, replayed or too old a timestamp: ignored
+  std::uint64_t signed_out = 0;           ///< frames we signed and sent
+  std::uint64_t rejected() const { return unsigned_rejected + bad_signature + old_timestamp; }
+};
+
 struct LinkHealth {
   bool connected = false;
   std::uint64_t messages_in = 0;
@@ -51,6 +64,7 @@ struct LinkHealth {
   std::uint64_t reconnects = 0;
   double setpoint_rate_hz = 0.0;  ///< measured over the last second
   std::string detail;             ///< e.g. "PX4 sys 1 comp 1", "sim"
+  std::optional<LinkSigning> signing;  ///< present when the link has a signing key
 };
 
 /// A readiness fact: passes, fails, not reported (does not block), or does not apply.

@@ -83,6 +83,8 @@ SignatureValue compute_signature(const SigningKey& key, std::span<const std::uin
   return sig;
 }
 
+void secure_zero(void* p, std::size_t n) { sodium_memzero(p, n); }
+
 const char* to_string(SignatureVerdict v) {
   switch (v) {
     case SignatureVerdict::signed_ok:

@@ -47,6 +47,9 @@ std::optional<SigningKey> parse_signing_key(std::string_view text, std::string* 
 SignatureValue compute_signature(const SigningKey& key, std::span<const std::uint8_t> frame_to_crc,
                                  std::uint8_t link_id, std::uint64_t timestamp);
 
+/// Overwrites n bytes at p with zeros in a way the compiler keeps (sodium_memzero): key material.
+void secure_zero(void* p, std::size_t n);
+
 /// What a receiver does with frames that carry no signature.
 enum class UnsignedPolicy : std::uint8_t {
   reject,  ///< ignored and counted (the default once a key is given)
