@@ -12,6 +12,18 @@ endif()
 
 option(G2U_BUILD_TESTS "Build the tests" ON)
 option(G2U_BUILD_BENCH "Build the benchmarks" ON)
+# The sanitizer build (scripts/fuzz, and scripts/test's second build directory): clang, every target
+# with ASan + UBSan (a UB report aborts) and libFuzzer's coverage instrumentation, so the fuzz targets
+# of tests/fuzz see the edges of the libraries they call and the unit tests run under the sanitizers.
+option(G2U_SANITIZE "Build with ASan + UBSan (clang) and the libFuzzer targets (tests/fuzz)" OFF)
+if(G2U_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "G2U_SANITIZE=ON needs clang (scripts/fuzz configures with clang++-14)")
+  endif()
+  set(G2U_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${G2U_SANITIZER_FLAGS} -fsanitize=fuzzer-no-link)
+  add_link_options(${G2U_SANITIZER_FLAGS})
+endif()
 
 # Warnings for our own targets only (dependencies come in as SYSTEM includes).
 add_library(g2u_warnings INTERFACE)

@@ -59,6 +59,11 @@ add_executable(g2u_udp_relay ${CMAKE_CURRENT_SOURCE_DIR}/bench/udp_relay.cpp)
 target_include_directories(g2u_udp_relay PRIVATE ${CMAKE_SOURCE_DIR}/server)
 target_link_libraries(g2u_udp_relay PRIVATE g2u_mavlink g2u_warnings)
 
+# libFuzzer targets of every parser that reads outside bytes (the sanitizer build only: scripts/fuzz).
+if(G2U_SANITIZE)
+  add_subdirectory(fuzz)
+endif()
+
 # Per-folder CMake hooks (cross-checks, system tests) where a folder needs more than gtest.
 foreach(sub crosscheck system)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)

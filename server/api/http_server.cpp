@@ -169,6 +169,35 @@ void HttpServer::route(const std::string& method, const std::string& pattern, Ha
 
 void HttpServer::set_files(FileLookup lookup) { impl_->files = std::move(lookup); }
 
+HttpResponse HttpServer::handle(const std::string& method, const std::string& target, const std::string& body,
+                                const std::vector<std::pair<std::string, std::string>>& headers) {
+  // The request as cpp-httplib's request-line parser leaves it: the fragment dropped, the path
+  // percent-decoded, the query split into decoded parameters.
+  httplib::Request req;
+  req.method = method;
+  req.target = target.substr(0, target.find('#'));
+  const std::size_t q = req.target.find('?');
+  req.path = httplib::detail::decode_url(req.target.substr(0, q), false);
+  if (q != std::string::npos) httplib::detail::parse_query_text(req.target.substr(q + 1), req.params);
+  for (const auto& [k, v] : headers) req.headers.emplace(k, v);
+  req.body = body;
+  httplib::Response res;
+  try {
+    impl_->dispatch(req, res);
+  } catch (const std::exception& e) {
+    // What the server's exception handler answers (set in the constructor).
+    write(res, json_error(500, "internal", e.what()));
+  }
+  HttpResponse out;
+  out.status = res.status;
+  out.body = res.body;
+  out.content_type = res.get_header_value("Content-Type");
+  for (const auto& [k, v] : res.headers) {
+    if (k != "Content-Type" && k != "Content-Length") out.headers.emplace_back(k, v);
+  }
+  return out;
+}
+
 void HttpServer::start() {
   const Options& o = impl_->options;
   if (o.port == 0) {

@@ -68,6 +68,13 @@ class HttpServer {
   /// Adds a route. pattern is an ECMAScript regex over the whole path; captures become params.
   void route(const std::string& method, const std::string& pattern, Handler handler);
   void set_files(FileLookup lookup);
+  /// Serves one request in-process through the same access rules, router and error shapes as a
+  /// request on the socket, without start() (the access policy then knows no port). target is the
+  /// request line's target, percent-encoded ("/api/x?a=1"), split and decoded as cpp-httplib does;
+  /// headers as a client sends them (Host, Origin, Authorization). Any thread; blocks like a worker
+  /// thread. Used by the fuzz target of the routes (tests/fuzz/http_routes_fuzz.cpp).
+  HttpResponse handle(const std::string& method, const std::string& target, const std::string& body,
+                      const std::vector<std::pair<std::string, std::string>>& headers = {});
   /// Binds (throws std::runtime_error naming the address on failure) and serves on a thread.
   void start();
   void stop();

@@ -378,7 +378,8 @@ Config load_config_file(const std::string& path) {
   json j;
   try {
     j = json::parse(text.str());
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond a double (1e999): both a refused file.
     throw std::runtime_error("config: " + path + ": " + e.what());
   }
   Config c = default_config();

@@ -234,6 +234,9 @@ ScenarioSpec parse_scenario(const std::string& text, const std::string& source) 
     if (cut != std::string::npos) what = what.substr(cut + 2);
     throw ScenarioError(source + ":" + std::to_string(line) + ":" + std::to_string(col) +
                         ": invalid JSON: " + what);
+  } catch (const json::exception& e) {
+    // A number beyond a double (1e999) is out_of_range 406, not a parse_error: refused the same way.
+    throw ScenarioError(source + ": invalid JSON: " + e.what());
   }
   const Schema s(source);
   s.object(root, "");

@@ -184,7 +184,15 @@ ColumnDecoder::ColumnDecoder(std::span<const ColSpec> cols, std::string_view blo
   rows_ = rows;
 }
 
+// Every coding spends at least one byte per row, so a column shorter than the row count is
+// damaged: refused before the readers reserve space for rows a damaged header claims (a petabyte).
+// (The check is here, not in the constructor: a sparse block leaves the unread columns empty.)
+void ColumnDecoder::check_rows(std::size_t col) const {
+  if (rows_ > ranges_[col].size()) malformed("row count beyond the column's bytes");
+}
+
 void ColumnDecoder::read_i64(std::size_t col, std::vector<std::int64_t>& out) const {
+  check_rows(col);
   const char* p = ranges_[col].data();
   const char* end = p + ranges_[col].size();
   std::uint64_t prev = 0;
@@ -200,6 +208,7 @@ void ColumnDecoder::read_i64(std::size_t col, std::vector<std::int64_t>& out) co
 void ColumnDecoder::read_f64(std::size_t col, std::vector<double>& out) const {
   const ColSpec& spec = cols_[col];
   if (spec.type == ColType::text) malformed("text column read as number");
+  check_rows(col);
   if (spec.type == ColType::i64 || spec.type == ColType::quantized) {
     const char* p = ranges_[col].data();
     const char* end = p + ranges_[col].size();
@@ -231,6 +240,7 @@ void ColumnDecoder::read_f64(std::size_t col, std::vector<double>& out) const {
 }
 
 void ColumnDecoder::read_text(std::size_t col, std::vector<std::string>& out) const {
+  check_rows(col);
   const char* p = ranges_[col].data();
   const char* end = p + ranges_[col].size();
   std::string prev;

@@ -86,6 +86,8 @@ class ColumnDecoder {
   void read_text(std::size_t col, std::vector<std::string>& out) const;
 
  private:
+  void check_rows(std::size_t col) const;  ///< throws when the column cannot hold rows() values
+
   std::span<const ColSpec> cols_;
   std::vector<std::string_view> ranges_;
   std::size_t rows_ = 0;

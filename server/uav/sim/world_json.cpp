@@ -253,6 +253,9 @@ WorldLoad parse_world(std::string_view json_text, std::string_view source) {
     const auto [line, col] = line_col(json_text, e.byte > 0 ? e.byte - 1 : 0);
     return {std::nullopt,
             src + ":" + std::to_string(line) + ":" + std::to_string(col) + ": invalid JSON: " + e.what()};
+  } catch (const json::exception& e) {
+    // A number beyond a double (1e999) is out_of_range 406, not a parse_error: refused the same way.
+    return {std::nullopt, src + ": invalid JSON: " + e.what()};
   }
   try {
     return {read_world(j), ""};
