@@ -3,9 +3,15 @@
 //     node-mavlink, every field compared, and re-serialized by node byte for byte;
 // (2) frames the autopilot sends us are built and serialized by node-mavlink
 //     (MavLinkProtocolV2(1, 1)), decoded by our parser (g2u_mavlink_vectors decode), every field
-//     compared. Exit 1 on any mismatch, listing the differences.
+//     compared;
+// (3) signing (MAVLink 2, SHA-256): frames we sign (g2u_mavlink_vectors sign) verify in node-mavlink
+//     (MavLinkPacketSignature.matches), frames node-mavlink signs verify in ours
+//     (g2u_mavlink_vectors verify); a tampered byte, a wrong key, a replay and an unsigned frame
+//     fail in both where both can tell. Exit 1 on any mismatch, listing the differences.
 // Usage: node mavlink_crosscheck.mjs <path to g2u_mavlink_vectors>
 import { execFileSync } from 'node:child_process'
+import { createHash } from 'node:crypto'
+import { x25crc } from 'mavlink-mappings'
 import { PassThrough } from 'node:stream'
 import {
   MavLinkPacketSplitter, MavLinkPacketParser, MavLinkProtocolV2, MavLinkPacketSignature,
@@ -149,9 +155,11 @@ async function checkNodeFrames() {
   const proto = new MavLinkProtocolV2(1, 1)
   const msgs = autopilotMessages()
   const frames = msgs.map((m, i) => proto.serialize(m, i))
-  // One frame signed by node-mavlink (incompat 0x01 + 13 bytes): we accept it without verifying.
+  // One frame signed by node-mavlink (incompat 0x01 + 13 bytes): the parser decodes it alike.
   const signedMsg = msgs[0]
-  frames.push(proto.sign(proto.serialize(signedMsg, msgs.length), 7, MavLinkPacketSignature.key('g2u test key')))
+  const signing = new MavLinkProtocolV2(1, 1, MavLinkProtocolV2.IFLAG_SIGNED)
+  frames.push(signing.sign(signing.serialize(signedMsg, msgs.length), 7, MavLinkPacketSignature.key('g2u test key')))
+  if (frames.at(-1)[2] !== 1) fail('node-mavlink did not set incompat flag 0x01 on its signed frame')
   msgs.push(signedMsg)
   const zeroLen = frames[8][1]
   if (zeroLen !== 0) fail(`expected node-mavlink to send len 0 for the all-zero message, got ${zeroLen}`)
@@ -172,8 +180,83 @@ async function checkNodeFrames() {
   console.log(`node-mavlink -> ours: ${decoded.length}/${frames.length} frames (1 signed, 1 len 0), ${fields} fields compared`)
 }
 
+// ---- (3) signing both ways ----
+const KEY = createHash('sha256').update('g2u crosscheck passphrase').digest()  // Mission Planner's way
+const WRONG = createHash('sha256').update('another passphrase').digest()
+const EPOCH_MS = Date.UTC(2015, 0, 1)
+const T0_MS = Date.UTC(2026, 0, 1, 12)  // a fixed clock: the vectors do not depend on today
+const T0 = (T0_MS - EPOCH_MS) * 100     // in 10 us units
+
+// The frame with its checksum recomputed after a test altered it (so only the signature can tell).
+function fixCrc(frame) {
+  const len = frame[1]
+  const clazz = REGISTRY[frame.readUIntLE(7, 3)]
+  frame.writeUInt16LE(x25crc(frame.subarray(0, 10 + len + 2), 1, 2, clazz.MAGIC_NUMBER), 10 + len)
+  return frame
+}
+
+async function checkSigning() {
+  // Ours -> node-mavlink.
+  const ours = execFileSync(tool, ['sign', KEY.toString('hex'), String(T0)], { encoding: 'utf8' })
+    .trim().split('\n').map((l) => JSON.parse(l))
+  const { packets, crcErrors } = await nodeParse(Buffer.concat(ours.map((o) => Buffer.from(o.hex, 'hex'))))
+  if (crcErrors) fail(`node-mavlink reported ${crcErrors} CRC errors on our signed frames`)
+  if (packets.length !== ours.length) fail(`node-mavlink found ${packets.length} packets in ${ours.length} signed frames`)
+  let ok = 0, last = -1
+  for (let i = 0; i < Math.min(packets.length, ours.length); ++i) {
+    const p = packets[i], label = `signed ours#${i} ${ours[i].name}`
+    if (p.header.incompatibilityFlags !== 1) fail(`${label}: incompat ${p.header.incompatibilityFlags}`)
+    if (!p.signature) { fail(`${label}: node sees no signature`); continue }
+    if (p.signature.linkId !== 3) fail(`${label}: link id ${p.signature.linkId}`)
+    if (p.signature.timestamp !== ours[i].timestamp) fail(`${label}: timestamp ${p.signature.timestamp} != ${ours[i].timestamp}`)
+    if (p.signature.timestamp <= last) fail(`${label}: timestamp not increasing`)
+    last = p.signature.timestamp
+    if (!p.signature.matches(KEY)) fail(`${label}: node-mavlink says the signature does not match the key`)
+    else ++ok
+    if (p.signature.matches(WRONG)) fail(`${label}: matches another key`)
+    // A byte of the payload altered (checksum fixed) and a byte of the timestamp altered.
+    const payloadTampered = Buffer.from(ours[i].hex, 'hex'); payloadTampered[10] ^= 0x01; fixCrc(payloadTampered)
+    const tsTampered = Buffer.from(ours[i].hex, 'hex'); tsTampered[tsTampered.length - 10] ^= 0x01
+    for (const [what, buf] of [['payload', payloadTampered], ['timestamp', tsTampered]]) {
+      const q = (await nodeParse(buf)).packets[0]
+      if (!q) fail(`${label}: node dropped the ${what}-tampered frame before its signature`)
+      else if (q.signature.matches(KEY)) fail(`${label}: ${what}-tampered frame still matches`)
+    }
+  }
+  console.log(`ours signed -> node-mavlink: ${ok}/${ours.length} signatures match; wrong key and tampered payload/timestamp fail`)
+
+  // node-mavlink -> ours: each signed at 1 s steps after T0, link id 1, sysid 1 compid 1.
+  const proto = new MavLinkProtocolV2(1, 1, MavLinkProtocolV2.IFLAG_SIGNED)
+  const msgs = autopilotMessages()
+  const signed = msgs.map((m, i) => proto.sign(proto.serialize(m, i), 1, KEY, T0_MS + 1000 * i))
+  const lines = [], expect = []
+  const add = (buf, verdict, what) => { lines.push(buf.toString('hex')); expect.push([verdict, what]) }
+  signed.forEach((b, i) => add(b, 'signed_ok', `node#${i} ${msgs[i].constructor.MSG_NAME}`))
+  add(signed[3], 'old_timestamp', 'a replayed frame')
+  add(proto.sign(proto.serialize(msgs[0], 200), 1, KEY, T0_MS + 500), 'old_timestamp', 'an older timestamp on the stream')
+  // The newest timestamp is now the last valid frame's: a new stream may start up to 60 s behind it.
+  const newest = T0_MS + 1000 * (msgs.length - 1)
+  add(proto.sign(proto.serialize(msgs[0], 201), 2, KEY, newest - 59_000), 'signed_ok', 'a new stream (link 2) 59 s behind')
+  add(proto.sign(proto.serialize(msgs[0], 202), 4, KEY, newest - 61_000), 'old_timestamp', 'a new stream (link 4) 61 s behind')
+  add(proto.sign(proto.serialize(msgs[1], 203), 1, WRONG, T0_MS + 100_000), 'bad_signature', 'the wrong key')
+  const tampered = proto.sign(proto.serialize(msgs[3], 204), 1, KEY, T0_MS + 101_000)
+  tampered[12] ^= 0x10; fixCrc(tampered)
+  add(tampered, 'bad_signature', 'a payload byte altered')
+  add(new MavLinkProtocolV2(1, 1).serialize(msgs[0], 205), 'unsigned_rejected', 'an unsigned frame')
+  const out = execFileSync(tool, ['verify', KEY.toString('hex'), String(T0)], { input: lines.join('\n') + '\n', encoding: 'utf8' })
+  const verdicts = out.trim().split('\n').map((l) => JSON.parse(l))
+  if (verdicts.length !== lines.length) fail(`verifier answered ${verdicts.length} lines for ${lines.length}`)
+  let good = 0
+  verdicts.forEach((v, i) => {
+    if (v.verdict !== expect[i][0]) fail(`node-signed ${expect[i][1]}: ours says ${JSON.stringify(v)}, expected ${expect[i][0]}`)
+    else ++good
+  })
+  console.log(`node-mavlink signed -> ours: ${good}/${lines.length} verdicts as expected (${signed.length} valid, replay, older, new-stream window both sides, wrong key, tampered, unsigned)`)
+}
+
 await checkOurFrames()
 await checkNodeFrames()
+await checkSigning()
 if (failures.length) {
   console.error(`${failures.length} mismatches:`)
   for (const f of failures) console.error('  ' + f)

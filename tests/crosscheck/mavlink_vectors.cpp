@@ -1,6 +1,7 @@
-// Cross-check helper: prints the MAVLink frames the console sends (encode) and decodes frames from
-// stdin (decode), as JSON lines with node-mavlink's camelCase field names. Driven by
-// mavlink_crosscheck.mjs.
+// Cross-check helper: prints the MAVLink frames the console sends (encode; signed with a key and
+// timestamps: sign KEYHEX TS), decodes frames from stdin (decode) or verifies their signatures
+// (verify KEYHEX NOW_TS: one Signing for all lines, so stream timestamps carry over), as JSON lines
+// with node-mavlink's camelCase field names. Driven by mavlink_crosscheck.mjs.
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -8,6 +9,7 @@
 #include <vector>
 
 #include "uav/mavlink/codec.hpp"
+#include "uav/mavlink/signing.hpp"
 
 namespace {
 
@@ -190,11 +192,20 @@ std::string to_hex(const std::vector<std::uint8_t>& v) {
   return s;
 }
 
+Signing* g_signer = nullptr;  // sign mode: every emitted frame is signed
+std::uint64_t g_sign_ts = 0;  // the clock passed to it (advanced 1 s per frame)
+
 template <class M>
 void emit(Encoder& e, const M& m) {
-  const json j = {{"name", M::kName},   {"msgid", M::kId},      {"seq", e.next_seq()},
-                  {"sysid", e.sysid()}, {"compid", e.compid()}, {"hex", to_hex(e.encode(m))},
-                  {"fields", fields(m)}};
+  json j = {{"name", M::kName},   {"msgid", M::kId},      {"seq", e.next_seq()},
+            {"sysid", e.sysid()}, {"compid", e.compid()}, {"fields", fields(m)}};
+  std::vector<std::uint8_t> f = e.encode(m);
+  if (g_signer != nullptr) {
+    if (!g_signer->sign(f, g_sign_ts)) std::fprintf(stderr, "cannot sign %s\n", M::kName);
+    j["timestamp"] = g_signer->timestamp();
+    g_sign_ts += 100'000;
+  }
+  j["hex"] = to_hex(f);
   std::cout << j.dump() << "\n";
 }
 
@@ -289,6 +300,31 @@ void decode_stdin() {
   }
 }
 
+// One hex frame per line in, its signature verdict out: {"verdict": ..., "msgid": ...}.
+void verify_stdin(Signing& s, std::uint64_t now_ts) {
+  std::string line;
+  while (std::getline(std::cin, line)) {
+    if (line.empty()) continue;
+    Parser p;
+    const auto frames = p.feed_datagram(from_hex(line));
+    json out;
+    if (frames.size() != 1) {
+      out = {{"error", "expected one frame, got " + std::to_string(frames.size())},
+             {"bad_crc", p.counters().bad_crc}};
+    } else {
+      out = {{"verdict", to_string(s.check(frames[0], now_ts))}, {"msgid", frames[0].msgid}};
+    }
+    std::cout << out.dump() << std::endl;
+  }
+}
+
+SigningKey key_arg(const char* text) {
+  std::string err;
+  const auto k = parse_signing_key(text, &err);
+  if (!k) throw std::invalid_argument("bad key: " + err);
+  return *k;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -297,8 +333,16 @@ int main(int argc, char** argv) {
     encode_all();
   } else if (mode == "decode") {
     decode_stdin();
+  } else if (mode == "sign" && argc == 4) {
+    Signing s(key_arg(argv[2]), {UnsignedPolicy::reject, 3});  // link id 3
+    g_signer = &s;
+    g_sign_ts = std::stoull(argv[3]);
+    encode_all();
+  } else if (mode == "verify" && argc == 4) {
+    Signing s(key_arg(argv[2]));
+    verify_stdin(s, std::stoull(argv[3]));
   } else {
-    std::fprintf(stderr, "usage: %s encode|decode\n", argv[0]);
+    std::fprintf(stderr, "usage: %s encode|decode|sign KEYHEX TS|verify KEYHEX NOW_TS\n", argv[0]);
     return 2;
   }
   return 0;
