@@ -60,7 +60,7 @@ std::optional<SigningKey> parse_signing_key(std::string_view text, std::string* 
     key[i] = static_cast<std::uint8_t>((hi << 4) | lo);
   }
   if (sodium_is_zero(key.data(), key.size()) == 1) {
-    return fail("the all-zero key means \"signing off\" to ArduPilot and PX4: use a random key");
+    return fail("an all-zero key means \"signing off\" to ArduPilot: use a random key");
   }
   return key;
 }

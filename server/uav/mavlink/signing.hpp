@@ -38,8 +38,8 @@ inline constexpr std::uint64_t kNewStreamWindow = 6'000'000;
 std::uint64_t signing_timestamp(std::int64_t unix_us);
 
 /// The key from its text form: 64 hex digits (either case), whitespace before and after allowed.
-/// nullopt with *error set (never quoting the text) when malformed or all zero (ArduPilot and PX4
-/// read an all-zero key as "signing off").
+/// nullopt with *error set (never quoting the text) when malformed or all zero (ArduPilot reads
+/// an all-zero key as "signing off").
 std::optional<SigningKey> parse_signing_key(std::string_view text, std::string* error);
 
 /// signature = first 6 bytes of SHA-256(key + frame_to_crc + link_id + timestamp as 48-bit LE), where
