@@ -7,7 +7,7 @@
 file(GLOB G2U_PIPELINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/*.cpp)
 add_library(g2u_pipeline STATIC ${G2U_PIPELINE_SOURCES})
 target_include_directories(g2u_pipeline PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(g2u_pipeline PUBLIC g2u_fw_core PRIVATE Eigen3::Eigen simdjson::simdjson g2u_warnings)
+target_link_libraries(g2u_pipeline PUBLIC g2u_fw_core PRIVATE Eigen3::Eigen simdjson::simdjson PkgConfig::SODIUM g2u_warnings)
 
 add_subdirectory(api)
 
@@ -17,7 +17,7 @@ list(FILTER G2U_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(g2u_app STATIC ${G2U_APP_SOURCES})
 target_include_directories(g2u_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(g2u_app PUBLIC G2U_VERSION="${PROJECT_VERSION}")
-target_link_libraries(g2u_app PUBLIC g2u_pipeline PRIVATE nlohmann_json::nlohmann_json g2u_warnings)
+target_link_libraries(g2u_app PUBLIC g2u_pipeline PRIVATE nlohmann_json::nlohmann_json PkgConfig::SODIUM g2u_warnings)
 
 add_executable(g2u app/main.cpp)
 target_link_libraries(g2u PRIVATE g2u_app g2u_warnings)

@@ -28,6 +28,10 @@ enum class RejectReason : std::uint8_t {
   out_of_range,        ///< a value beyond DecoderLimits, a negative or too wide integer
   duplicate_field,     ///< the same key twice in one object (ambiguous, so refused)
   bad_glove_id,        ///< glove id empty, too long, or a character outside [A-Za-z0-9_.-]
+  // Authentication (GloveAuthenticator, glove_auth.hpp), only with a glove key configured:
+  unauthenticated,  ///< no `"mac"` tag at the end of the datagram, or signed but without `boot`
+  bad_mac,          ///< the tag is not the HMAC of the frame with the paired glove's key
+  replayed,         ///< (boot, seq) not newer than the anti-replay window allows: an old or repeated frame
   count                ///< number of reasons (keep last)
 };
 inline constexpr std::size_t kRejectReasonCount = static_cast<std::size_t>(RejectReason::count);

@@ -48,6 +48,8 @@ struct GloveFrame {
   std::uint8_t present_mask = 0;  ///< bit index_of(id) set when imu[id] was in the frame
   double bat_v = std::numeric_limits<double>::quiet_NaN();  ///< battery voltage, NaN if absent
   std::uint32_t btn = 0;                                    ///< button bits; bit 0 = Reset pose
+  std::uint32_t boot = 0;  ///< boot counter of an authenticated frame (docs/protocol.md); 0 if absent
+  bool has_boot = false;   ///< the frame carried "boot"
 
   bool has(ImuId id) const { return (present_mask >> index_of(id)) & 1u; }
 };

@@ -63,6 +63,11 @@ struct Snapshot {
   std::vector<std::pair<std::string, std::uint64_t>> rejected;  ///< reason -> count (non-zero)
   std::vector<std::string> other_gloves;    ///< at most 16 other gloves heard in the last 5 s
   std::uint64_t other_gloves_unlisted = 0;  ///< frames from further gloves, counted only
+  /// Frame authentication (docs/protocol.md): required once the operator paired a glove.
+  bool glove_auth_required = false;
+  std::string glove_paired_id;                ///< "" when not paired
+  std::optional<std::uint32_t> glove_boot;    ///< boot counter of the newest authenticated frame
+  std::uint64_t glove_auth_refused = 0;       ///< frames the authentication refused
 
   // Hand and gestures.
   HandPose hand;

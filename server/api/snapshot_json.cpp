@@ -61,7 +61,12 @@ json glove_json(const Snapshot& s) {
           {"frames", s.frames},
           {"rejected", rejected},
           {"other_gloves", s.other_gloves},
-          {"other_gloves_unlisted_frames", s.other_gloves_unlisted}};
+          {"other_gloves_unlisted_frames", s.other_gloves_unlisted},
+          {"auth",
+           {{"required", s.glove_auth_required},
+            {"paired_glove", s.glove_paired_id.empty() ? json(nullptr) : json(s.glove_paired_id)},
+            {"boot", s.glove_boot ? json(*s.glove_boot) : json(nullptr)},
+            {"refused", s.glove_auth_refused}}}};
 }
 
 json hand_json(const Snapshot& s) {

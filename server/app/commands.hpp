@@ -17,6 +17,7 @@ inline constexpr int kExitUsage = 2;    ///< bad command line
 int run_version(const Args& args);
 int run_estimate(const Args& args);   ///< g2u estimate: wrist estimator over an IMU CSV
 int run_glove_sim(const Args& args);  ///< g2u glove-sim: the virtual glove on UDP
+int run_glove(const Args& args);      ///< g2u glove: pair the operator's glove (frame authentication)
 int run_serve(const Args& args);      ///< g2u serve: the console
 int run_replay(const Args& args);     ///< g2u replay: re-run a recorded session and compare
 int run_export(const Args& args);     ///< g2u export: a session as CSV files

@@ -59,6 +59,7 @@ void Engine::start() {
   }
   profiles_ = std::make_unique<ProfileIo>(options_.db_path, options_.data_dir);
   load_profile();
+  load_pairing();
   glove_socket_ = std::make_unique<glove::GloveSocket>(
       io_, [this](std::string_view d, const asio::ip::udp::endpoint& from, TimeUs now) {
         on_glove_datagram(d, from, now);
@@ -94,6 +95,7 @@ void Engine::stop() {
   asio::post(io_, [this] {
     const TimeUs now = monotonic_now_us();
     if (recorder_) recorder_->end_session(now, "shutdown");
+    save_pairing_mark();
     if (sim_glove_) sim_glove_->stop();
     if (uav_) uav_->stop();
     if (glove_socket_) glove_socket_->close();
@@ -141,6 +143,12 @@ void Engine::start_sim_glove() {
   vp.port = glove_socket_->port();
   vp.out = nullptr;
   vp.model.seed = options_.sim_glove_seed;
+  if (pairing_) {  // the paired glove's id and key, a boot after the one the pairing resumes from
+    vp.model.glove_id = pairing_->glove_id;
+    vp.model.sign = true;
+    std::copy(pairing_->key.begin(), pairing_->key.end(), vp.model.key.bytes);
+    vp.model.boot = sim_glove_boot(pairing_->resume);
+  }
   const auto motion = std::make_shared<glove::Scenario>(spec, options_.sim_glove_seed);
   sim_glove_ = std::make_unique<glove::VirtualGlove>(
       io_, vp, glove::imu_params_for(spec, vp.model.layout_mask), motion);
@@ -151,16 +159,22 @@ void Engine::start_sim_glove() {
 
 void Engine::on_glove_datagram(std::string_view datagram, const asio::ip::udp::endpoint& from,
                                TimeUs now_us) {
-  GloveFrame frame;
-  const RejectReason reason = decoder_.decode(datagram, frame);
-  rejects_.add(reason);
-  if (reason != RejectReason::none) return;
-  const TimeUs idle_us = config().session_end_silence_ms * 1000;
   // The sender's text is made only when the sender changes: no allocation per frame.
   if (last_from_text_.empty() || from != last_from_) {
     last_from_ = from;
     last_from_text_ = address(from);
   }
+  // With a paired glove the tag is checked before the JSON is parsed (docs/protocol.md).
+  if (const RejectReason r = gate_.check_tag(datagram, last_from_text_, now_us); r != RejectReason::none)
+    return refuse_glove(r, now_us);
+  GloveFrame frame;
+  const RejectReason reason = decoder_.decode(datagram, frame);
+  rejects_.add(reason);
+  if (reason != RejectReason::none) return;
+  if (const RejectReason r = gate_.check_order(frame, last_from_text_, now_us); r != RejectReason::none)
+    return refuse_glove(r, now_us);
+  if (gate_.take_new_boot()) save_pairing_mark();
+  const TimeUs idle_us = config().session_end_silence_ms * 1000;
   const GloveRoster::Verdict v = roster_.on_frame(frame.glove_id, last_from_text_, now_us,
                                                   config().pipeline.arbiter, idle_us, vehicle_flying());
   if (v == GloveRoster::Verdict::intruder) raise_alarm("glove_intruder", roster_.intruder_message(), now_us);

@@ -26,6 +26,7 @@
 #include "app/alarm_registry.hpp"
 #include "app/calibration_wizard.hpp"
 #include "app/config.hpp"
+#include "app/glove_gate.hpp"
 #include "app/glove_roster.hpp"
 #include "app/latency_stats.hpp"
 #include "app/preflight.hpp"
@@ -153,6 +154,14 @@ class Engine {
   std::unique_ptr<uav::UavLink> make_uav_link();
   void start_sim_glove();
   void load_profile();
+  /// The operator's paired glove (app/glove_pairing.hpp), if any: the gate, the obeyed id.
+  void load_pairing();
+  /// Saves where the authenticated stream may resume (a new boot, shutdown).
+  void save_pairing_mark();
+  /// A datagram the gate refused: counted, the glove_auth alarm.
+  void refuse_glove(RejectReason reason, TimeUs now_us);
+  /// The boot counter the in-process virtual glove signs with: Unix seconds, past the resume mark.
+  static std::uint32_t sim_glove_boot(const std::optional<ReplayMark>& resume);
   /// The session row for a session starting now (SessionLifecycle::Describe).
   storage::SessionInfo session_info(TimeUs now_us) const;
   /// Records an operator request as a session input and applies it (the one path replay takes).
@@ -189,6 +198,9 @@ class Engine {
   TimeUs start_us_ = 0;
 
   // The obeyed glove (and the others heard), and what its stream gave.
+  GloveGate gate_;                          ///< glove frame authentication (none without a pairing)
+  std::optional<GlovePairing> pairing_;     ///< the operator's paired glove
+  std::string pairing_path_;                ///< where it is kept
   GloveRoster roster_;
   std::optional<asio::ip::udp::endpoint> glove_endpoint_;  ///< where haptic datagrams go
   asio::ip::udp::endpoint last_from_;                      ///< the latest datagram's sender

@@ -46,6 +46,7 @@ api::Snapshot Engine::snapshot() const {
   in.t_ms = t_ms(now);
   in.session_id = sessions_.id();
   in.glove = &roster_;
+  in.gate = &gate_;
   in.stream = &stream_;
   in.rejects = &rejects_;
   in.core = &core_;

@@ -23,6 +23,7 @@ bool Engine::vehicle_flying() const {
 }
 
 void Engine::safety_tick(TimeUs now_us) {
+  if (gate_.on_tick(now_us)) clear_alarm("glove_auth", now_us);
   // The vehicle left OFFBOARD / GUIDED by itself while flying (a pilot's RC mode switch, an
   // autopilot failsafe): the console does not switch back on its own; the operator's Hold does.
   const Telemetry& t = core_.telemetry();

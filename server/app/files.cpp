@@ -1,7 +1,14 @@
 // Small file helpers.
 #include "app/files.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -35,6 +42,43 @@ void write_text_file(const std::string& path, const std::string& text) {
   }
   fs::rename(tmp, p, ec);
   if (ec) throw std::runtime_error("cannot replace " + path + ": " + ec.message());
+}
+
+void write_secret_file(const std::string& path, const std::string& text) {
+  const fs::path p(path);
+  std::error_code ec;
+  if (p.has_parent_path()) fs::create_directories(p.parent_path(), ec);
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+  if (fd < 0) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+  // An older temp file keeps its mode through O_TRUNC: set it explicitly.
+  bool ok = ::fchmod(fd, 0600) == 0;
+  for (std::size_t done = 0; ok && done < text.size();) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    ok = n > 0;
+    if (ok) done += static_cast<std::size_t>(n);
+  }
+  ok = ::fsync(fd) == 0 && ok;
+  ::close(fd);
+  if (!ok) throw std::runtime_error("cannot write " + tmp + " (disk full?)");
+  fs::rename(tmp, p, ec);
+  if (ec) throw std::runtime_error("cannot replace " + path + ": " + ec.message());
+}
+
+std::optional<std::string> read_secret_file(const std::string& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) {
+    if (errno == ENOENT) return std::nullopt;
+    throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  }
+  if ((st.st_mode & 077) != 0) {
+    char mode[8];
+    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
+    throw std::runtime_error(path + " holds a key but other users may read it (mode " + mode +
+                             "): chmod 600 " + path);
+  }
+  return read_text_file(path);
 }
 
 std::string default_data_dir() {

@@ -1,6 +1,8 @@
 // g2u glove-sim: the virtual glove as its own process (firmware core + synthetic IMUs + UDP).
 #include <asio.hpp>
 #include <cerrno>
+#include <chrono>
+#include <optional>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -8,6 +10,8 @@
 #include <string>
 
 #include "app/commands.hpp"
+#include "app/files.hpp"
+#include "g2u_fw/frame_signer.hpp"
 #include "glove/scenario.hpp"
 #include "glove/virtual_glove.hpp"
 
@@ -37,6 +41,12 @@ const char* kUsage =
     "                       together, in order (docs/virtual-glove.md)\n"
     "  --fingers LIST       finger IMUs fitted, e.g. thumb,index,middle (default) or none\n"
     "  --glove-id ID        glove id (default G2U-SIM)\n"
+    "  --key HEX            sign every frame with this glove key (64 hex digits, docs/protocol.md\n"
+    "                       \"Authenticated frames\"); visible to other users in the process list:\n"
+    "                       prefer --key-file\n"
+    "  --key-file FILE      the key from a file of mode 0600 (g2u glove pair --key-out FILE)\n"
+    "  --boot N             boot counter of signed frames, uint32 (default: Unix time in seconds,\n"
+    "                       which grows from one run to the next like the glove's NVS counter)\n"
     "  --log FILE           also append haptic events to FILE (\"t_us event\" lines)\n"
     "  --scenario-dir DIR   where NAMEs are looked up (default the source tree's data/scenarios)\n"
     "  --list               list the scenarios with a one-line description\n";
@@ -54,6 +64,8 @@ struct Options {
   double duration_s = -1.0;  // -1: scenario default
   glove::Impairments net;
   std::uint8_t layout = 0x0F;
+  std::string key_hex;  // empty: unsigned frames
+  std::optional<std::uint32_t> boot;
   bool list = false;
   bool help = false;
 };
@@ -160,6 +172,20 @@ Options parse(const Args& args) {
       o.net.jitter_profile = parse_profile(value());
     else if (a == "--fingers")
       o.layout = parse_fingers(value());
+    else if (a == "--key" || a == "--key-file") {
+      if (!o.key_hex.empty()) throw UsageError{"give the key once (--key or --key-file)"};
+      if (a == "--key") {
+        o.key_hex = value();
+      } else {
+        const std::string path = value();
+        const auto text = read_secret_file(path);  // throws when others may read it
+        if (!text) throw UsageError{"--key-file: " + path + " does not exist"};
+        o.key_hex = text->substr(0, text->find_last_not_of(" \t\r\n") + 1);
+      }
+      fw::GloveKey k;
+      if (!fw::parse_glove_key(o.key_hex.c_str(), &k)) throw UsageError{a + ": the key is not 64 hex digits"};
+    } else if (a == "--boot")
+      o.boot = static_cast<std::uint32_t>(parse_number(a, value(), 0, 4294967295.0));
     else
       throw UsageError{"unknown option '" + a + "'"};
   }
@@ -203,6 +229,13 @@ int run(const Options& o) {
   p.model.rate_hz = o.rate_hz;
   p.model.seed = o.seed;
   p.model.layout_mask = o.layout;
+  if (!o.key_hex.empty()) {
+    p.model.sign = fw::parse_glove_key(o.key_hex.c_str(), &p.model.key);
+    p.model.boot = o.boot ? *o.boot
+                          : static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::seconds>(
+                                                           std::chrono::system_clock::now().time_since_epoch())
+                                                           .count());
+  }
   p.host = o.host;
   p.port = o.port;
   p.net = o.net;
@@ -226,10 +259,13 @@ int run(const Options& o) {
   glove.set_on_finished([&] { signals.cancel(); });
   char duration[32] = "forever";
   if (p.duration_s > 0.0) std::snprintf(duration, sizeof duration, "%g s", p.duration_s);
-  std::printf("glove-sim: %s -> %s:%u scenario=%s imus=%s rate=%g Hz seed=%llu duration=%s jitter=%s\n",
-              o.glove_id.c_str(), o.host.c_str(), static_cast<unsigned>(o.port), spec.name.c_str(),
-              layout_names(o.layout).c_str(), o.rate_hz, static_cast<unsigned long long>(o.seed), duration,
-              glove::to_string(o.net.jitter_profile));
+  char auth[40] = "off";
+  if (p.model.sign) std::snprintf(auth, sizeof auth, "signed boot=%u", static_cast<unsigned>(p.model.boot));
+  std::printf(
+      "glove-sim: %s -> %s:%u scenario=%s imus=%s rate=%g Hz seed=%llu duration=%s jitter=%s auth=%s\n",
+      o.glove_id.c_str(), o.host.c_str(), static_cast<unsigned>(o.port), spec.name.c_str(),
+      layout_names(o.layout).c_str(), o.rate_hz, static_cast<unsigned long long>(o.seed), duration,
+      glove::to_string(o.net.jitter_profile), auth);
   std::fflush(stdout);
   io.run();
   const glove::VirtualGloveStats& s = glove.stats();

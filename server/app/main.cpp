@@ -25,6 +25,7 @@ const Command kCommands[] = {
     {"estimate", "run the wrist orientation estimator over an IMU CSV", g2u::app::run_estimate},
     {"glove-sim", "the virtual glove: synthetic IMUs streaming protocol v1 over UDP",
      g2u::app::run_glove_sim},
+    {"glove", "pair the operator's glove: a key that authenticates its frames", g2u::app::run_glove},
     {"drone-sim", "a simulated PX4-like multicopter speaking MAVLink v2 over UDP", g2u::app::run_drone_sim},
 };
 

@@ -30,6 +30,10 @@ void add_glove(const SnapshotSources& in, api::Snapshot& s) {
   if (g.intruder_frames() > 0) s.rejected.emplace_back("wrong_source", g.intruder_frames());
   for (const auto& [id, t] : g.others()) s.other_gloves.push_back(id);
   s.other_gloves_unlisted = g.others_unlisted_frames();
+  s.glove_auth_required = in.gate->required();
+  s.glove_paired_id = in.gate->paired_id();
+  if (const auto mark = in.gate->mark(); mark && in.gate->required()) s.glove_boot = mark->boot;
+  s.glove_auth_refused = in.gate->refused();
 }
 
 void add_uav(const SnapshotSources& in, api::Snapshot& s) {

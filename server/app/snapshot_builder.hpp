@@ -10,6 +10,7 @@
 
 #include "api/snapshot.hpp"
 #include "app/alarm_registry.hpp"
+#include "app/glove_gate.hpp"
 #include "app/glove_roster.hpp"
 #include "app/latency_stats.hpp"
 #include "app/preflight.hpp"
@@ -33,6 +34,7 @@ struct SnapshotSources {
   std::int64_t t_ms = 0;  ///< console time of now_us
   std::optional<std::int64_t> session_id;
   const GloveRoster* glove = nullptr;
+  const GloveGate* gate = nullptr;
   const GloveStreamStats* stream = nullptr;
   const RejectCounters* rejects = nullptr;
   const SessionCore* core = nullptr;

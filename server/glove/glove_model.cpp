@@ -17,6 +17,9 @@ fw::GloveCoreParams core_params(const GloveModelParams& p) {
   c.layout_mask = static_cast<std::uint8_t>(p.layout_mask | 0x01);
   c.median_half_width = p.median_half_width;
   c.zero_offset_enabled = p.zero_offset;
+  c.sign = p.sign;
+  c.key = p.key;
+  c.boot = p.boot;
   return c;
 }
 

@@ -25,6 +25,10 @@ struct GloveModelParams {
   bool zero_offset = true;           ///< firmware boot gyro zero-offset
   double battery_start_v = 4.15;     ///< simulated cell voltage at t = 0, V
   double battery_drain_v_per_h = 0.3;  ///< simulated discharge, V per hour
+  /// Authenticated frames (docs/protocol.md): sign every frame with key, boot counter `boot`.
+  bool sign = false;
+  fw::GloveKey key{};
+  std::uint32_t boot = 0;
 };
 
 /// Sensor model parameters for a scenario and layout (the scenario's "sensor" settings).

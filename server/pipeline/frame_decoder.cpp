@@ -45,6 +45,12 @@ const char* to_string(RejectReason reason) {
       return "duplicate_field";
     case RejectReason::bad_glove_id:
       return "bad_glove_id";
+    case RejectReason::unauthenticated:
+      return "unauthenticated";
+    case RejectReason::bad_mac:
+      return "bad_mac";
+    case RejectReason::replayed:
+      return "replayed";
     case RejectReason::count:
       break;
   }
@@ -68,9 +74,9 @@ namespace {
 using R = RejectReason;
 
 /// Top-level keys, as bits of a "seen" mask (duplicates and missing required fields).
-enum TopKey : unsigned { kV = 1u, kGlove = 2u, kSeq = 4u, kTus = 8u, kImu = 16u, kBat = 32u, kBtn = 64u };
+enum TopKey : unsigned { kV = 1u, kGlove = 2u, kSeq = 4u, kTus = 8u, kImu = 16u, kBat = 32u, kBtn = 64u, kBoot = 128u };
 inline constexpr unsigned kRequired = kV | kGlove | kSeq | kTus | kImu;
-inline constexpr const char* kTopKeyNames[] = {"v", "glove", "seq", "t_us", "imu", "bat_v", "btn"};
+inline constexpr const char* kTopKeyNames[] = {"v", "glove", "seq", "t_us", "imu", "bat_v", "btn", "boot"};
 
 int imu_index(std::string_view name) {
   for (int i = 0; i < kImuCount; ++i) {
@@ -285,8 +291,10 @@ R FrameDecoder::Impl::read_top_field(sj::field& f, unsigned& seen, GloveFrame& o
     bit = kBat;
   else if (key == "btn")
     bit = kBtn;
+  else if (key == "boot")
+    bit = kBoot;
   else
-    return R::none;  // unknown top-level field: ignored (forward compatible)
+    return R::none;  // unknown top-level field (and "mac", the authenticator's): ignored
   if ((seen & bit) != 0)
     return fail(R::duplicate_field, Where(kTopKeyNames[std::countr_zero(bit)]), "given twice");
   seen |= bit;
@@ -334,6 +342,12 @@ R FrameDecoder::Impl::read_top_field(sj::field& f, unsigned& seen, GloveFrame& o
       out.btn = static_cast<std::uint32_t>(u);
       return r;
     }
+    case kBoot: {
+      const R r = read_uint(v, UINT32_MAX, u, "boot");
+      out.boot = static_cast<std::uint32_t>(u);
+      out.has_boot = true;
+      return r;
+    }
     default:
       return R::none;
   }
@@ -358,6 +372,8 @@ R FrameDecoder::Impl::decode(std::string_view datagram, GloveFrame& out) {
   out.present_mask = 0;
   out.bat_v = std::numeric_limits<double>::quiet_NaN();
   out.btn = 0;
+  out.boot = 0;
+  out.has_boot = false;
   unsigned seen = 0;
   for (auto field_result : root) {
     sj::field f;

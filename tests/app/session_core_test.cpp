@@ -81,11 +81,11 @@ Output run(const std::vector<test::RecordedDatagram>& datagrams, const Config& c
 // The shared comparison. Every field of every output type is walked below; a field added to one
 // of them changes its size and stops the build here: compare it below, then update the size.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
-static_assert(sizeof(SessionCore::FrameStep) == 1640 && sizeof(Pipeline::FrameOutput) == 1544);
+static_assert(sizeof(SessionCore::FrameStep) == 1656 && sizeof(Pipeline::FrameOutput) == 1560);
 static_assert(sizeof(SessionCore::TickStep) == 136 && sizeof(Pipeline::Decision) == 88);
 static_assert(sizeof(HapticDecision) == 48 && sizeof(HapticCue) == 32 && sizeof(FlightCommand) == 56);
 static_assert(sizeof(SafetyAlarms) == 24 && sizeof(SeqVerdict) == 16 && sizeof(FlightIntent) == 40);
-static_assert(sizeof(GloveFrame) == 552 && sizeof(ImuSample) == 80 && sizeof(HandPose) == 296);
+static_assert(sizeof(GloveFrame) == 560 && sizeof(ImuSample) == 80 && sizeof(HandPose) == 296);
 static_assert(sizeof(FingerState) == 32 && sizeof(GestureEvents) == 72 && sizeof(GestureEvent) == 16);
 #endif
 
@@ -152,6 +152,8 @@ void same(Diff& d, const At& at, const GloveFrame& a, const GloveFrame& b) {
   }
   d(at("present_mask"), a.present_mask, b.present_mask), d(at("bat_v"), a.bat_v, b.bat_v);
   d(at("btn"), a.btn, b.btn);
+  d(at("boot"), a.boot, b.boot);
+  d(at("has_boot"), a.has_boot, b.has_boot);
 }
 void same(Diff& d, const At& at, const HandPose& a, const HandPose& b) {
   d(at("t_us"), a.t_us, b.t_us);

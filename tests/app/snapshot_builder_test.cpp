@@ -12,6 +12,7 @@ struct Parts {
   Config config;
   SessionCore core{config};
   GloveRoster roster;
+  GloveGate gate;
   GloveStreamStats stream;
   RejectCounters rejects;
   FlightCommand command;
@@ -26,6 +27,7 @@ struct Parts {
     in.now_us = now_us;
     in.t_ms = now_us / 1000;
     in.glove = &roster;
+    in.gate = &gate;
     in.stream = &stream;
     in.rejects = &rejects;
     in.core = &core;

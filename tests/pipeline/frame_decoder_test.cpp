@@ -196,6 +196,12 @@ std::vector<RejectCase> reject_cases() {
        RejectReason::bad_glove_id, "glove"},
       {"glove escape", R"({"v":1,"glove":"G\u0000","seq":1,"t_us":1,"imu":{)" + w + "}}",
        RejectReason::bad_glove_id, "glove"},
+      {"boot string", R"({"v":1,"glove":"g","seq":1,"t_us":1,"boot":"7","imu":{)" + w + "}}",
+       RejectReason::wrong_type, "boot"},
+      {"boot too wide", R"({"v":1,"glove":"g","seq":1,"t_us":1,"boot":4294967296,"imu":{)" + w + "}}",
+       RejectReason::out_of_range, "boot"},
+      {"boot twice", R"({"v":1,"glove":"g","seq":1,"t_us":1,"boot":1,"boot":2,"imu":{)" + w + "}}",
+       RejectReason::duplicate_field, "boot"},
       {"glove too long",
        R"({"v":1,"glove":")" + std::string(33, 'g') + R"(","seq":1,"t_us":1,"imu":{)" + w + "}}",
        RejectReason::bad_glove_id, "glove"},
@@ -205,7 +211,8 @@ std::vector<RejectCase> reject_cases() {
 TEST(FrameDecoder, EveryRejectReasonHasACase) {
   std::set<RejectReason> covered;
   for (const auto& c : reject_cases()) covered.insert(c.expected);
-  for (std::size_t i = 1; i < g2u::kRejectReasonCount; ++i) {
+  // The decoder's reasons; those from unauthenticated on are the authentication's (glove_auth_test).
+  for (std::size_t i = 1; i < static_cast<std::size_t>(RejectReason::unauthenticated); ++i) {
     EXPECT_TRUE(covered.count(static_cast<RejectReason>(i)) == 1)
         << "no test case for " << g2u::to_string(static_cast<RejectReason>(i));
   }
@@ -224,6 +231,25 @@ TEST(FrameDecoder, RejectsWithTheExpectedReasonAndDetail) {
   GloveFrame f;
   EXPECT_EQ(dec.decode(kDesignExample, f), RejectReason::none);
   EXPECT_TRUE(dec.last_detail().empty());
+}
+
+TEST(FrameDecoder, ReadsTheBootCounterAndSkipsTheTag) {
+  FrameDecoder dec;
+  GloveFrame f;
+  const std::string w = R"("wrist":{"acc":[0,0,1],"gyr":[0,0,0]})";
+  ASSERT_EQ(dec.decode(R"({"v":1,"glove":"g","seq":1,"t_us":1,"imu":{)" + w + "}}", f), RejectReason::none);
+  EXPECT_FALSE(f.has_boot);
+  EXPECT_EQ(f.boot, 0u);
+  ASSERT_EQ(dec.decode(R"({"v":1,"glove":"g","seq":1,"t_us":1,"imu":{)" + w +
+                           R"(},"boot":4294967295,"mac":"00112233445566778899aabbccddeeff"})",
+                       f),
+            RejectReason::none)
+      << dec.last_detail();
+  EXPECT_TRUE(f.has_boot);
+  EXPECT_EQ(f.boot, 4294967295u);
+  // A frame without boot after one with it: the field does not linger.
+  ASSERT_EQ(dec.decode(R"({"v":1,"glove":"g","seq":2,"t_us":2,"imu":{)" + w + "}}", f), RejectReason::none);
+  EXPECT_FALSE(f.has_boot);
 }
 
 TEST(FrameDecoder, CustomLimits) {

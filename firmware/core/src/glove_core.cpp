@@ -33,6 +33,10 @@ SampleResult GloveCore::sample(std::uint64_t t_us, const std::array<ImuReading, 
   c.bat_v = battery_.update(t_us);
   c.seq = seq_;
   res.len = encode_frame(params_.glove_id, c, out, cap, &res.error);
+  if (res.len > 0 && params_.sign) {
+    res.len = sign_frame(params_.key, params_.boot, out, res.len, cap);
+    if (res.len == 0) res.error = EncodeError::buffer_too_small;
+  }
   if (res.len > 0) {
     res.seq = seq_++;
     ++counters_.frames;

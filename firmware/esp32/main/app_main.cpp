@@ -12,6 +12,7 @@
 #include "g2u_fw/sample_scheduler.hpp"
 #include "gy91.hpp"
 #include "net.hpp"
+#include "nvs.h"
 #include "sdkconfig.h"
 
 namespace {
@@ -35,10 +36,36 @@ g2u::esp32::LedPattern led_for(g2u::fw::ZeroOffsetStatus z) {
   return g2u::esp32::LedPattern::fault;
 }
 
+/// The boot counter of authenticated frames (docs/protocol.md): read from NVS, incremented and
+/// committed before the first signed frame, so no two power-ups sign with the same boot.
+bool next_boot(std::uint32_t* boot) {
+  nvs_handle_t h;
+  if (nvs_open("g2u", NVS_READWRITE, &h) != ESP_OK) return false;
+  std::uint32_t last = 0;
+  nvs_get_u32(h, "boot", &last);  // absent: 0
+  const bool ok = last != UINT32_MAX && nvs_set_u32(h, "boot", last + 1) == ESP_OK && nvs_commit(h) == ESP_OK;
+  nvs_close(h);
+  if (ok) *boot = last + 1;
+  return ok;
+}
+
 void sampling_task(void*) {
   using namespace g2u;
   fw::GloveCoreParams p;
   std::strncpy(p.glove_id, CONFIG_G2U_GLOVE_ID, fw::kMaxGloveIdChars);
+  // The key from `g2u glove pair` (menuconfig); empty: unauthenticated frames, as before.
+  if (std::strlen(CONFIG_G2U_GLOVE_KEY) > 0) {
+    if (!fw::parse_glove_key(CONFIG_G2U_GLOVE_KEY, &p.key)) {
+      ESP_LOGE(kTag, "G2U_GLOVE_KEY is not 64 hex digits: not sending");
+      vTaskDelete(nullptr);
+    }
+    if (!next_boot(&p.boot)) {
+      ESP_LOGE(kTag, "boot counter: NVS unavailable: not sending signed frames that could repeat");
+      vTaskDelete(nullptr);
+    }
+    p.sign = true;
+    ESP_LOGI(kTag, "signing frames, boot %u", static_cast<unsigned>(p.boot));
+  }
   p.layout_mask = static_cast<std::uint8_t>(0x01 | ((CONFIG_G2U_FINGER_MASK & 0x1F) << 1));
   static fw::GloveCore core(p);  // static: ~2 KB of filter state off the task stack
   core.set_battery_hook(esp32::battery_hook());

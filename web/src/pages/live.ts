@@ -13,6 +13,7 @@ import { api, ApiError } from '../api';
 import { AutopilotLog, severityClass, severityLabel } from '../autopilot_log';
 import { confirmDialog, el, setText, toast, toggleClass, typingOrModal } from '../dom';
 import { asText, fmt, fmtClockMs, fmtDeg, fmtSigned } from '../format';
+import { authCell } from '../glove_auth';
 import { nedToBodyVelocity } from '../kinematics';
 import type { Page } from '../page';
 import { ITEM_LOOK, itemText, phaseLine, preflightSummary, takeoffGate } from '../preflight_model';
@@ -281,6 +282,10 @@ export class LivePage implements Page {
       this.set('glove-rejected', total ? `${total} (${rej.map(([k, n]) => `${k} ${n}`).join(', ')})` : '0');
       const rejEl = this.v.get('glove-rejected');
       if (rejEl && rejEl.title !== rejEl.textContent) rejEl.title = rejEl.textContent ?? ''; // the cell cuts it short
+      const auth = authCell(gl.auth);
+      this.set('glove-auth', auth.text, auth.cls);
+      const authEl = this.v.get('glove-auth');
+      if (authEl && authEl.title !== auth.title) authEl.title = auth.title;
     }
   }
 

@@ -186,6 +186,7 @@ export function liveLayout(parts: LiveLayoutParts): HTMLElement {
       cell('last frame', 'glove-age'),
       cell('battery', 'glove-battery'),
       cell('rejected', 'glove-rejected'),
+      cell('authentication', 'glove-auth'),
     ),
   );
   mid.append(glove);

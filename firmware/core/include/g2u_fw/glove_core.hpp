@@ -10,6 +10,7 @@
 #include "g2u_fw/battery.hpp"
 #include "g2u_fw/button.hpp"
 #include "g2u_fw/frame_encoder.hpp"
+#include "g2u_fw/frame_signer.hpp"
 #include "g2u_fw/haptic_player.hpp"
 #include "g2u_fw/imu_reading.hpp"
 #include "g2u_fw/median_filter.hpp"
@@ -28,6 +29,11 @@ struct GloveCoreParams {
   ZeroOffset::Params zero_offset{};
   Debouncer::Params button{};
   BatteryMonitor::Params battery{};
+  /// Authenticated frames (docs/protocol.md): with sign set, every frame carries `boot` and the
+  /// HMAC tag made with key. boot must grow at every power-up (the ESP32 keeps it in NVS).
+  bool sign = false;
+  GloveKey key{};
+  std::uint32_t boot = 0;
 };
 
 /// Outcome of one sample.
