@@ -25,7 +25,9 @@ HttpResponse json_error(int status, std::string_view code, std::string_view mess
   if (!field.empty()) err["field"] = field;
   HttpResponse r;
   r.status = status;
-  r.body = nlohmann::json{{"error", err}}.dump();
+  // The message may quote the request (its path, a query value): bytes that are not UTF-8 are
+  // replaced, not thrown over (dump() throws type_error 316, which answered 500 instead of 4xx).
+  r.body = nlohmann::json{{"error", err}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   return r;
 }
 

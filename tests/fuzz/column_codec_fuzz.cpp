@@ -87,7 +87,8 @@ void check_block(std::span<const st::ColSpec> cols, std::string_view block, st::
     check(layout->offset[c] + layout->size[c] <= block.size(), "column %zu lies outside the block", c);
     std::vector<std::string> bytes(cols.size());
     bytes[c] = std::string(block.substr(layout->offset[c], layout->size[c]));
-    const st::ColumnDecoder sparse(cols, st::sparse_block(*layout, bytes));
+    const std::string sparse_bytes = st::sparse_block(*layout, bytes);  // the decoder views it
+    const st::ColumnDecoder sparse(cols, sparse_bytes);
     Column one;
     if (cols[c].type == st::ColType::text) {
       sparse.read_text(c, one.text);
