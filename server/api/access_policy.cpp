@@ -33,6 +33,22 @@ bool loopback_ipv4(std::string_view h) {
   return false;
 }
 
+int hex_digit(char c) {
+  if (c >= '0' && c <= '9') return c - '0';
+  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+  return -1;
+}
+
+/// Equal length and bytes, in time that depends on the length only (the token's bytes do not leak
+/// through how soon a wrong guess is refused).
+bool equal_constant_time(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  unsigned diff = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
+  return diff == 0;
+}
+
 AccessDecision refuse(int status, std::string code, std::string message) {
   return {status, std::move(code), std::move(message)};
 }
@@ -47,19 +63,35 @@ bool AccessPolicy::loopback_host(std::string_view host_header) {
   return h == "localhost" || h == "[::1]" || loopback_ipv4(h);
 }
 
+std::string AccessPolicy::url_decode(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '+') {
+      out += ' ';
+    } else if (s[i] == '%' && i + 2 < s.size() && hex_digit(s[i + 1]) >= 0 && hex_digit(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex_digit(s[i + 1]) * 16 + hex_digit(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
 bool AccessPolicy::query_has(std::string_view query, std::string_view key, std::string_view value) {
+  bool found = false;
   std::size_t start = 0;
   while (start <= query.size()) {
     const auto end = query.find('&', start);
     const std::string_view part = query.substr(start, end == std::string_view::npos ? end : end - start);
-    if (part.size() == key.size() + 1 + value.size() && part.substr(0, key.size()) == key &&
-        part[key.size()] == '=' && part.substr(key.size() + 1) == value) {
-      return true;
-    }
+    const auto eq = part.find('=');
+    if (eq != std::string_view::npos && url_decode(part.substr(0, eq)) == key)
+      found = equal_constant_time(url_decode(part.substr(eq + 1)), value) || found;
     if (end == std::string_view::npos) break;
     start = end + 1;
   }
-  return false;
+  return found;
 }
 
 bool AccessPolicy::own_origin(std::string_view origin, std::string_view host_header) const {
@@ -74,33 +106,42 @@ bool AccessPolicy::own_origin(std::string_view origin, std::string_view host_hea
   return port == ":" + std::to_string(http_port_) || (port.empty() && http_port_ == 80);
 }
 
-AccessDecision AccessPolicy::http(const HttpAccessRequest& r) const {
+bool AccessPolicy::token_given(const AccessRequest& r) const {
+  constexpr std::string_view kBearer = "Bearer ";
+  if (r.authorization.substr(0, kBearer.size()) == kBearer &&
+      equal_constant_time(r.authorization.substr(kBearer.size()), token_))
+    return true;
+  return query_has(r.query, "token", token_);
+}
+
+AccessDecision AccessPolicy::check(const AccessRequest& r) const {
+  using Kind = AccessRequest::Kind;
+  const bool ws = r.kind == Kind::websocket;
   if (!token_required() && !r.host.empty() && !loopback_host(r.host)) {
     return refuse(403, "bad_host",
                   "this console serves loopback names only (Host: " + std::string(r.host) + ")");
   }
-  const bool api = r.path.substr(0, 5) == "/api/";
-  if (api && token_required() && r.authorization != "Bearer " + token_ && r.query_token != token_) {
-    return refuse(401, "unauthorized", "a token is required: Authorization: Bearer TOKEN or ?token=TOKEN");
+  if (r.kind != Kind::file && token_required() && !token_given(r)) {
+    return refuse(401, "unauthorized",
+                  ws ? "a token is required: /ws?token=TOKEN"
+                     : "a token is required: Authorization: Bearer TOKEN or ?token=TOKEN");
+  }
+  // A browser page of another site must not change the console's state, nor read the live state
+  // over a WebSocket (browsers do not apply CORS to it): a request that carries an Origin must
+  // come from the dashboard's own. Plain reads are guarded by Host (and the browser's CORS).
+  if (ws) {
+    // The page and the WebSocket are on one host name, the WebSocket on its own port.
+    constexpr std::string_view kScheme = "http://";
+    const bool same_host = r.host.empty() || (r.origin.substr(0, kScheme.size()) == kScheme &&
+                                              host_part(r.origin.substr(kScheme.size())) == host_part(r.host));
+    if (!r.origin.empty() && (!own_origin(r.origin, {}) || !same_host))
+      return refuse(403, "bad_origin", "the WebSocket must be opened from the console's own origin");
+    return {};
   }
   const bool changes_state = r.method == "POST" || r.method == "PUT" || r.method == "DELETE";
-  if (changes_state && !r.origin.empty() && (r.host.empty() || !own_origin(r.origin, r.host))) {
+  if (r.kind == Kind::api && changes_state && !r.origin.empty() &&
+      (r.host.empty() || !own_origin(r.origin, r.host))) {
     return refuse(403, "bad_origin", "a state-changing request must come from the console's own origin");
-  }
-  return {};
-}
-
-AccessDecision AccessPolicy::websocket(std::string_view resource, std::string_view origin) const {
-  if (token_required()) {
-    const auto q = resource.find('?');
-    if (q == std::string_view::npos || !query_has(resource.substr(q + 1), "token", token_)) {
-      return refuse(401, "unauthorized", "a token is required: /ws?token=TOKEN");
-    }
-  }
-  // A browser page of another site must not read the live state (cross-site WebSocket): a
-  // handshake that carries an Origin must come from the dashboard's own origin.
-  if (!origin.empty() && !own_origin(origin, {})) {
-    return refuse(403, "bad_origin", "the WebSocket must be opened from the console's own origin");
   }
   return {};
 }

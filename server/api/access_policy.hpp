@@ -22,14 +22,16 @@ struct AccessDecision {
   bool allowed() const { return status == 0; }
 };
 
-/// What the policy reads of an HTTP request. Empty views stand for absent headers.
-struct HttpAccessRequest {
-  std::string_view method;         ///< "GET", "POST", ...
-  std::string_view path;           ///< without the query
+/// What the policy reads of a request, the same for the HTTP server and the WebSocket handshake.
+/// Empty views stand for absent headers.
+struct AccessRequest {
+  enum class Kind { api, file, websocket };
+  Kind kind = Kind::api;           ///< /api/..., a dashboard file, or the /ws handshake
+  std::string_view method = "GET";  ///< "GET", "POST", ... (a handshake is a GET)
   std::string_view host;           ///< Host header
   std::string_view origin;         ///< Origin header
   std::string_view authorization;  ///< Authorization header
-  std::string_view query_token;    ///< the `token` query parameter
+  std::string_view query;          ///< the raw query string after '?', percent-encoded
 };
 
 class AccessPolicy {
@@ -41,21 +43,27 @@ class AccessPolicy {
   void set_http_port(std::uint16_t port) { http_port_ = port; }
   bool token_required() const { return !token_.empty(); }
 
-  /// A REST request or a file of the dashboard.
-  AccessDecision http(const HttpAccessRequest& r) const;
-  /// A WebSocket handshake: resource is the request target ("/ws?token=T"), origin its Origin.
-  AccessDecision websocket(std::string_view resource, std::string_view origin) const;
+  /// The one decision, in this order: Host (loopback names only without a token), token (api and
+  /// websocket: `Authorization: Bearer T` or a `token` query parameter, URL-decoded), Origin (a
+  /// state-changing api request or any handshake that carries one must come from the console's own
+  /// dashboard origin).
+  AccessDecision check(const AccessRequest& r) const;
 
   /// Whether a Host header (or an origin's host:port) names this machine's loopback
   /// (127.0.0.0/8, localhost, [::1]).
   static bool loopback_host(std::string_view host_header);
-  /// Whether a query string ("a=1&token=T") carries `key=value` as one whole parameter.
+  /// Whether a raw query string ("a=1&token=T%2B") carries key=value as one whole parameter, the
+  /// value compared after URL-decoding (%XX, and '+' as a space) and in constant time.
   static bool query_has(std::string_view query, std::string_view key, std::string_view value);
+  /// URL-decodes one query component: %XX (hex, either case) and '+' as a space; a '%' not followed
+  /// by two hex digits stays as it is.
+  static std::string url_decode(std::string_view s);
 
  private:
   /// An Origin header is the console's own: http://HOST:PORT with our port, and a loopback HOST
   /// unless a token guards the console. host_header, when given, must match it too.
   bool own_origin(std::string_view origin, std::string_view host_header) const;
+  bool token_given(const AccessRequest& r) const;
 
   std::string token_;
   std::uint16_t http_port_;

@@ -68,8 +68,15 @@ struct HttpServer::Impl {
     const std::string host = req.get_header_value("Host");
     const std::string origin = req.get_header_value("Origin");
     const std::string authorization = req.get_header_value("Authorization");
-    const std::string token = req.has_param("token") ? req.get_param_value("token") : std::string();
-    const AccessDecision d = policy.http({req.method, req.path, host, origin, authorization, token});
+    const auto q = req.target.find('?');
+    AccessRequest r;
+    r.kind = req.path.rfind("/api/", 0) == 0 ? AccessRequest::Kind::api : AccessRequest::Kind::file;
+    r.method = req.method;
+    r.host = host;
+    r.origin = origin;
+    r.authorization = authorization;
+    if (q != std::string::npos) r.query = std::string_view(req.target).substr(q + 1);
+    const AccessDecision d = policy.check(r);
     if (d.allowed()) return std::nullopt;
     return json_error(d.status, d.code, d.message);
   }

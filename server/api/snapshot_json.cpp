@@ -207,7 +207,9 @@ std::string event_message(const std::string& kind, std::int64_t t_ms, nlohmann::
   fields["type"] = "event";
   fields["kind"] = kind;
   fields["t_ms"] = t_ms;
-  return fields.dump();
+  // Texts from outside (an autopilot's STATUSTEXT is any 50 bytes) need not be UTF-8: replaced,
+  // since dump() would throw on the loop and stop the console.
+  return fields.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace g2u::api

@@ -35,7 +35,17 @@ struct WsHub::Impl {
 
   bool validate(const Hdl& hdl) {
     Server::connection_ptr con = server.get_con_from_hdl(hdl);
-    const int status = authorize ? authorize(con->get_resource(), con->get_request_header("Origin")) : 0;
+    const std::string& resource = con->get_resource();
+    const std::string& host = con->get_request_header("Host");
+    const std::string& origin = con->get_request_header("Origin");
+    const std::string& authorization = con->get_request_header("Authorization");
+    AccessRequest r;
+    r.kind = AccessRequest::Kind::websocket;
+    r.host = host;
+    r.origin = origin;
+    r.authorization = authorization;
+    if (const auto q = resource.find('?'); q != std::string::npos) r.query = std::string_view(resource).substr(q + 1);
+    const int status = authorize ? authorize(r) : 0;
     if (status == 0) return true;
     ++stats.handshakes_refused;
     con->set_status(static_cast<websocketpp::http::status_code::value>(status));

@@ -12,6 +12,8 @@
 
 #include <asio/io_context.hpp>
 
+#include "api/access_policy.hpp"
+
 namespace g2u::api {
 
 class WsHub {
@@ -25,10 +27,9 @@ class WsHub {
     /// A client that stays over the limit this many consecutive broadcasts is disconnected.
     int max_skipped_in_a_row = 90;
   };
-  /// Decides whether an opening handshake is allowed: resource is the request target including the
-  /// query ("/ws?token=..."), origin is the Origin header ("" when absent). Returns an HTTP status:
-  /// 0 to accept, else e.g. 401 or 403.
-  using Authorizer = std::function<int(const std::string& resource, const std::string& origin)>;
+  /// Decides whether an opening handshake is allowed (kind websocket, with its Host, Origin,
+  /// Authorization and raw query). Returns an HTTP status: 0 to accept, else e.g. 401 or 403.
+  using Authorizer = std::function<int(const AccessRequest& handshake)>;
   /// Called with each text message a client sends (the dashboard sends none today; kept for pings).
   using MessageHandler = std::function<void(const std::string&)>;
 

@@ -73,8 +73,8 @@ void Engine::start() {
   api::WsHub::Options wo;
   wo.host = options_.http_host;
   wo.port = options_.ws_port.value_or(options_.http_port == 0 ? 0 : options_.http_port + 1);
-  ws_ = std::make_unique<api::WsHub>(io_, wo, [this](const std::string& resource, const std::string& origin) {
-    return access_.websocket(resource, origin).status;
+  ws_ = std::make_unique<api::WsHub>(io_, wo, [this](const api::AccessRequest& handshake) {
+    return access_.check(handshake).status;
   });
   ws_->start();
 
@@ -332,7 +332,10 @@ void Engine::broadcast_event(const std::string& kind, nlohmann::json fields, Tim
 
 void Engine::state_tick() {
   // (The haptic policy schedules its own refreshes, on telemetry and on the control tick.)
-  if (ws_ && ws_->stats().clients > 0) ws_->broadcast(api::to_json(snapshot()).dump(), true);
+  // The snapshot quotes the autopilot's texts, which need not be UTF-8 (api::event_message).
+  if (ws_ && ws_->stats().clients > 0)
+    ws_->broadcast(api::to_json(snapshot()).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace),
+                   true);
 }
 
 }  // namespace g2u::app

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <random>
 
+#include "api/access_policy.hpp"
 #include "api/http_server.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
@@ -42,7 +43,8 @@ options:
   --no-record           do not record sessions
   --data-dir DIR        profiles and the default database (default $G2U_DATA_DIR, else
                         $XDG_DATA_HOME/g2u, else ~/.local/share/g2u)
-  --operator NAME       whose calibration profile to use (default "default")
+  --operator NAME       whose profile to use: calibration and paired glove (default "default";
+                        with a paired glove only its signed frames are obeyed: g2u glove pair)
   --token TOKEN         API token; required off loopback (generated and printed when absent)
   --web-root DIR        serve the dashboard from DIR instead of the built-in copy (development)
 
@@ -93,8 +95,9 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
   if (!cli.flag("--no-record")) o.db_path = cli.get_or("--db", o.data_dir + "/sessions.db");
   o.web_root = cli.get_or("--web-root", "");
   o.token = cli.get_or("--token", "");
-  const bool loopback =
-      o.http_host.rfind("127.", 0) == 0 || o.http_host == "localhost" || o.http_host == "::1";
+  // The access policy's own rule (a dotted 127.x.y.z, localhost, ::1): "127.0.0.1.example" is not.
+  const bool loopback = api::AccessPolicy::loopback_host(
+      o.http_host.find(':') != std::string::npos ? "[" + o.http_host + "]" : o.http_host);
   if (!loopback && o.token.empty()) {
     o.token = random_token();
     std::printf(

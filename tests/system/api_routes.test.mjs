@@ -330,26 +330,36 @@ test('Origin and Host rules', async () => {
   assertError(await rawHttp(port, { path: '/api/state', headers: { Host: 'evil.example' } }), 403, 'bad_host');
   assertError(await rawHttp(port, { path: '/api/info', headers: { Host: `evil.example:${port}` } }), 403, 'bad_host');
   assertError(await post({ Host: `evil.example:${port}`, Origin: `http://evil.example:${port}` }), 403, 'bad_host');
+  // The WebSocket follows the same policy: a rebound Host name is refused there too.
+  assert.equal(await wsHandshake(serve.wsPort, '/ws', { Host: `evil.example:${serve.wsPort}` }), 403);
+  assert.equal(await wsHandshake(serve.wsPort, '/ws', { Origin: `http://localhost:${port}` }), 403, 'Origin host is not the Host');
 });
 
 test('off loopback a token is required on every API and WebSocket request', async () => {
-  const s = await startServe(['--no-record', '--token', 'sekrit-42'], { httpHost: '0.0.0.0' });
+  // A token with characters that URL-encoding changes: both servers decode it the same way.
+  const token = 'sek+rit/42=';
+  const enc = encodeURIComponent(token);
+  const s = await startServe(['--no-record', '--token', token], { httpHost: '0.0.0.0' });
   try {
     assertError(await s.get('/api/info'), 401, 'unauthorized');
     assertError(await s.post('/api/pose/reset'), 401, 'unauthorized');
     assertError(await s.get('/api/info', { Authorization: 'Bearer wrong' }), 401, 'unauthorized');
     assertError(await s.get('/api/info?token=wrong'), 401, 'unauthorized');
-    const bearer = await s.get('/api/info', { Authorization: 'Bearer sekrit-42' });
+    const bearer = await s.get('/api/info', { Authorization: `Bearer ${token}` });
     assert.equal(bearer.status, 200, bearer.text);
     assert.equal(bearer.json.token_required, true);
-    assert.equal((await s.get('/api/state?token=sekrit-42')).status, 200);
-    assert.equal((await s.post('/api/pose/reset', undefined, { Authorization: 'Bearer sekrit-42' })).status, 202);
+    assert.equal((await s.get(`/api/state?token=${enc}`)).status, 200);
+    assert.equal((await s.post('/api/pose/reset', undefined, { Authorization: `Bearer ${token}` })).status, 202);
     assert.equal(await wsHandshake(s.wsPort), 401);
     assert.equal(await wsHandshake(s.wsPort, '/ws?token=wrong'), 401);
-    assert.equal(await wsHandshake(s.wsPort, '/ws?token=sekrit-42'), 'open');
+    assert.equal(await wsHandshake(s.wsPort, `/ws?token=${enc}`), 'open', 'the WebSocket URL-decodes the token');
+    assert.equal(await wsHandshake(s.wsPort, `/ws?token=${token}`), 401, "undecoded, '+' is a space");
+    assert.equal((await s.get(`/api/state?token=${token}`)).status, 401, 'so is it for HTTP');
+    assert.equal(await wsHandshake(s.wsPort, '/ws', { Authorization: `Bearer ${token}` }), 'open');
+    assert.equal(await wsHandshake(s.wsPort, `/ws?token=${enc}`, { Origin: 'http://evil.example:' + s.httpPort }), 403);
     assertError(await s.get('/api/openapi.json'), 401, 'unauthorized');
     assert.equal((await s.get('/')).status, 200, 'the page itself needs no token');
-    assert.equal((await s.get('/api/openapi.json?token=sekrit-42')).text, openapiText);
+    assert.equal((await s.get(`/api/openapi.json?token=${enc}`)).text, openapiText);
   } finally {
     assert.equal((await s.stop()).code, 0, s.output());
   }

@@ -1,10 +1,12 @@
 // Hostile input on the console's UDP ports: random bytes, truncated and wrong-shape JSON,
 // oversized datagrams and floods are counted by reason and never crash the console or stop it
-// from obeying the real glove.
+// from obeying the real glove; complete, valid frames with the obeyed glove's id from another
+// address change nothing (the glove is pinned to its address: docs/operator-guide.md, "Faults").
 import assert from 'node:assert/strict';
 import crypto from 'node:crypto';
 import { test } from 'node:test';
 import { startGloveSim, startServe, udpSocket, sleep, waitFor } from './lib.mjs';
+import { flySim, hasAlarm } from './fault_lib.mjs';
 
 const VALID = JSON.stringify({
   v: 1, glove: 'ATTACKER', seq: 1, t_us: 1000,
@@ -64,6 +66,55 @@ test('hostile glove datagrams are rejected by reason while the real glove keeps 
     assert.ok(after.glove.other_gloves.length <= 16);
   } finally {
     attacker.close();
+    await glove.stop();
+    const { code } = await serve.stop();
+    assert.equal(code, 0, serve.output());
+  }
+});
+
+test('an intruder with the obeyed glove\'s id and complete valid frames from another address changes nothing', async () => {
+  const serve = await startServe(['--no-record']);
+  const glove = await startGloveSim(serve.glovePort, { scenario: 'still' });
+  const intruder = await udpSocket();
+  try {
+    const flying = await flySim(serve);
+    const gripper0 = flying.uav.gripper_closed;
+    const q0 = flying.hand.q;
+    const pos0 = flying.uav.pos_ned_m;
+    // 2 s at 200 Hz of what a real glove would send to fly forward and right, close the gripper
+    // and set a new reference pose: wrist pitched and rolled 30 deg, fingers bent 90 deg, the Reset
+    // button held; seq and t_us running ahead of the real glove's.
+    const s30 = Math.sin(Math.PI / 6), c30 = Math.cos(Math.PI / 6);
+    const finger = { acc: [1, 0, 0], gyr: [0, 0, 0] };
+    let maxSpeed = 0;
+    const sent = 400;
+    for (let k = 0; k < sent; ++k) {
+      const f = {
+        v: 1, glove: 'G2U-SIM', seq: 1_000_000 + k, t_us: 100_000_000_000 + k * 5000,
+        imu: { wrist: { acc: [s30, -s30 * c30, c30 * c30], gyr: [0, 0, 0] }, thumb: finger, index: finger, middle: finger },
+        bat_v: 3.9, btn: 1,
+      };
+      await intruder.send(Buffer.from(JSON.stringify(f)), serve.glovePort);
+      if (k % 40 === 0) {
+        const st = await serve.state();
+        maxSpeed = Math.max(maxSpeed, Math.hypot(st.command.forward_m_s, st.command.right_m_s));
+      }
+      await sleep(5);
+    }
+    await sleep(200);
+    const st = await serve.state();
+    console.log(`intruder: sent ${sent}; wrong_source ${st.glove.rejected.wrong_source}; max speed ${maxSpeed}`);
+    assert.equal(st.glove.rejected.wrong_source, sent, 'every intruder frame refused for its source');
+    assert.ok(maxSpeed < 0.05, `the intruder moved the command: ${maxSpeed} m/s`);
+    assert.ok(Math.hypot(st.command.forward_m_s, st.command.right_m_s) < 0.05, JSON.stringify(st.command));
+    assert.equal(st.uav.gripper_closed, gripper0, 'the gripper did not move');
+    assert.ok(q0.every((x, i) => Math.abs(x - st.hand.q[i]) < 0.02), `the hand estimate moved: ${q0} -> ${st.hand.q}`);
+    const drift = Math.hypot(st.uav.pos_ned_m[0] - pos0[0], st.uav.pos_ned_m[1] - pos0[1]);
+    assert.ok(drift < 0.3, `the drone moved ${drift.toFixed(2)} m`);
+    assert.equal(st.glove.stale, false, 'the real glove kept control');
+    assert.ok(hasAlarm(st, 'glove_intruder'), JSON.stringify(st.alarms));
+  } finally {
+    intruder.close();
     await glove.stop();
     const { code } = await serve.stop();
     assert.equal(code, 0, serve.output());
