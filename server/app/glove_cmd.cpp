@@ -21,7 +21,8 @@ Authenticated glove frames (docs/security.md). `pair` makes a new random key for
 in the operator's profile (DATA_DIR/pairing-OPERATOR.json, mode 0600); from then on `g2u serve` for
 that operator obeys only frames of that glove signed with the key. The key is printed once, for the
 glove's firmware (idf.py menuconfig: Glove2UAV > Glove key) or `g2u glove-sim --key-file`. Pairing
-again with --force replaces the key (rotation): the old key stops working at once. `status` shows
+again with --force replaces the key (rotation): the old key stops working at the next start
+of g2u serve. `status` shows
 the pairing without the key; `unpair` removes it (frames are then not authenticated).
 
 options:
@@ -40,8 +41,8 @@ int pair(const Cli& cli, const std::string& path) {
     throw UsageError("--glove: '" + *glove + "' is not 1..16 characters of [A-Za-z0-9_.-]");
   if (const auto old = load_pairing(path); old && !cli.flag("--force")) {
     std::fprintf(stderr,
-                 "g2u glove: already paired with %s (%s); --force makes a new key and the old one stops "
-                 "working\n",
+                 "g2u glove: already paired with %s (%s); --force makes a new key (the old one stops "
+                 "working when g2u serve next starts)\n",
                  old->glove_id.c_str(), path.c_str());
     return kExitFailure;
   }
