@@ -4,6 +4,7 @@
 #include <string>
 
 #include "g2u/frame_decoder.hpp"
+#include "g2u/glove_auth.hpp"
 
 namespace {
 
@@ -44,5 +45,37 @@ void BM_DecodeRejectLate(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_DecodeRejectLate);
+
+// What a paired glove adds per datagram: the HMAC-SHA256 tag over the signed frame (docs/protocol.md,
+// "Authenticated frames"), checked before decoding; the keyed state is copied, not rebuilt.
+void BM_VerifyTag(benchmark::State& state) {
+  g2u::GloveKey key{};
+  for (std::size_t i = 0; i < key.size(); ++i) key[i] = static_cast<std::uint8_t>(i);
+  const g2u::GloveAuthenticator auth(key);
+  const std::string signed_frame = auth.sign(kFrame, 42);
+  if (auth.verify(signed_frame) != g2u::RejectReason::none) {
+    state.SkipWithError("the signed frame does not verify");
+    return;
+  }
+  for (auto _ : state) {
+    const auto r = auth.verify(signed_frame);
+    benchmark::DoNotOptimize(r);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * signed_frame.size()));
+}
+BENCHMARK(BM_VerifyTag);
+
+// A forged datagram costs the same HMAC and nothing after it (no JSON is parsed).
+void BM_VerifyForgedTag(benchmark::State& state) {
+  g2u::GloveKey key{};
+  const g2u::GloveAuthenticator auth(key);
+  std::string forged = auth.sign(kFrame, 42);
+  forged[forged.size() - 3] = forged[forged.size() - 3] == '0' ? '1' : '0';
+  for (auto _ : state) {
+    const auto r = auth.verify(forged);
+    benchmark::DoNotOptimize(r);
+  }
+}
+BENCHMARK(BM_VerifyForgedTag);
 
 }  // namespace
