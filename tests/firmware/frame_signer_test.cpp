@@ -8,16 +8,14 @@
 #include <string>
 
 #include "g2u_fw/glove_core.hpp"
+#include "glove_auth_vector.hpp"
 
 namespace g2u::fw {
 namespace {
 
-// docs/protocol.md's vector: key 00 01 .. 1f, boot 7.
-constexpr const char* kVectorKey = "000102030405060708090a0b0c0d0e0f101112131415161718191a1b1c1d1e1f";
-constexpr const char* kVectorFrame =
-    R"({"v":1,"glove":"G2U-01","seq":1234,"t_us":123456789,"imu":{"wrist":{"acc":[0.01,-0.02,1.0],"gyr":[0.3,-0.1,0.0]}},"btn":0})";
-constexpr const char* kVectorSigned =
-    R"({"v":1,"glove":"G2U-01","seq":1234,"t_us":123456789,"imu":{"wrist":{"acc":[0.01,-0.02,1.0],"gyr":[0.3,-0.1,0.0]}},"btn":0,"boot":7,"mac":"b3f02df489514f54848a61430483a605"})";
+using test::kVectorFrame;
+using test::kVectorKey;
+using test::kVectorSigned;
 
 std::string sign(const GloveKey& k, std::uint32_t boot, const std::string& frame, std::size_t extra = 64) {
   std::string buf = frame;
