@@ -3,10 +3,16 @@
 // stop when level -> yaw -> an altitude-step gesture -> gripper -> land, and prints a pass/fail
 // table with figures. Run by scripts/sitl-flight (which puts it in a loopback-only network
 // namespace); see docs/mavlink.md "Verified against real autopilots".
-// Usage: node sitl_flight.mjs --g2u BIN [--ardupilot DIR] [--px4 DIR] [--report FILE]
+// With --signed: a fresh random key is provisioned to the vehicle with SETUP_SIGNING (on another
+// channel than the console's: ArduPilot's serial0, PX4's GCS port), an unsigned console and one
+// with the wrong key are tried against the signed vehicle, then the console flies the same steps
+// with `g2u serve --mavlink-key` (docs/mavlink.md "Signing").
+// Usage: node sitl_flight.mjs --g2u BIN [--ardupilot DIR] [--px4 DIR] [--signed] [--report FILE]
 import { spawn } from 'node:child_process';
+import crypto from 'node:crypto';
 import fs from 'node:fs';
 import path from 'node:path';
+import { MavlinkProbe, REQUEST_MESSAGE, AUTOPILOT_VERSION, resultName } from './mavlink_probe.mjs';
 
 const args = process.argv.slice(2);
 const opt = (name) => {
@@ -18,6 +24,12 @@ const { startServe, startGloveSim, writeScript, connectWs, tempDir, waitFor, sle
 
 const log = (...a) => console.log('sitl-flight:', ...a);
 const ALT_M = 2.5;
+const SIGNED = args.includes('--signed');
+/** The UDP ports: where the console listens, and (--signed) where the key is provisioned. */
+const PORTS = {
+  ardupilot: SIGNED ? { console: 14551, provision: 14550 } : { console: 14550 },
+  px4: { console: 14540, provision: 14550 },
+};
 
 /** The flight after takeoff, in glove time (s): docs/virtual-glove.md scenario format. */
 const FLIGHT = {
@@ -55,9 +67,12 @@ function startSitl(kind, dir, work) {
   if (kind === 'ardupilot') {
     const bin = path.join(dir, 'build/sitl/bin/arducopter');
     if (!fs.existsSync(bin)) throw new Error(`no ArduCopter SITL at ${bin} (build it: docs/mavlink.md)`);
+    // Signed: serial0 (MAVLink channel 0, which ArduPilot always lets unsigned frames through on:
+    // its USB port on a flight controller) is the provisioning link, the console is on serial1.
+    const serial1 = SIGNED ? `udpclient:127.0.0.1:${PORTS.ardupilot.console}` : 'tcp:5762';
     proc = spawn(bin, ['--model', 'quad', '--speedup', '1', '-w', '--defaults',
       path.join(dir, 'Tools/autotest/default_params/copter.parm'), '--sim-address', '127.0.0.1',
-      '--serial0', 'udpclient:127.0.0.1:14550', '--serial1', 'tcp:5762', '--serial2', 'none'],
+      '--serial0', 'udpclient:127.0.0.1:14550', '--serial1', serial1, '--serial2', 'none'],
     { cwd: work, stdio: ['ignore', out, out] });
   } else {
     const rootfs = path.join(dir, 'build/px4_sitl_default/rootfs');
@@ -84,17 +99,109 @@ async function post(serve, route, body) {
   return { ok: r.status === 200, status: r.status, message: r.json?.message ?? r.json?.error?.message ?? r.text };
 }
 
+function writeKey(dir, name, key) {
+  const file = path.join(dir, name);
+  fs.writeFileSync(file, `${key.toString('hex')}\n`, { mode: 0o600 });
+  return file;
+}
+const signingOf = (st) => st.health?.uav_link?.signing ?? {};
+const countsText = (g) => ['signed_ok', 'unsigned_accepted', 'unsigned_rejected', 'bad_signature', 'old_timestamp', 'signed_out']
+  .filter((k) => g[k]).map((k) => `${k} ${g[k]}`).join(', ') || 'none';
+
+/**
+ * --signed, before the flight: provisions a fresh random key with SETUP_SIGNING on the provisioning
+ * port, tries the vehicle's channels with unsigned and wrong-key frames, and an unsigned console and
+ * a wrong-key console on the console's port. Returns the arguments of the console that flies.
+ */
+async function signedChecks(kind, work, uav, row) {
+  const key = crypto.randomBytes(32), wrong = crypto.randomBytes(32);
+  const keyFile = writeKey(work, 'mavlink.key', key), wrongFile = writeKey(work, 'wrong.key', wrong);
+  const provLink = kind === 'ardupilot' ? 'serial0 (channel 0)' : `the GCS port (${PORTS.px4.provision})`;
+  const probe = await new MavlinkProbe(PORTS[kind].provision).open();
+  let signs;
+  try {
+    await probe.waitVehicle(120000);
+    const p = await probe.setupSigning(key, 20000);
+    signs = p.signed;
+    row('SETUP_SIGNING (fresh random key)', p.signed ? true : null, p.signed
+      ? `the vehicle signs with the key ${fmt(p.afterMs / 1000, 1)} s after the first SETUP_SIGNING (${p.sent} sent on ${provLink}); its link id ${p.linkId}, its timestamp ${fmt(p.aheadS, 1)} s ahead of the clock`
+      : `ignored: the vehicle still sends unsigned frames after ${p.sent} SETUP_SIGNING over ${fmt(p.afterMs / 1000, 0)} s (${p.unsignedAfter} unsigned frames in the last second)`);
+    const u = await probe.command(REQUEST_MESSAGE, [AUTOPILOT_VERSION]);
+    const w = await probe.command(REQUEST_MESSAGE, [AUTOPILOT_VERSION], { key: wrong });
+    const g = await probe.command(REQUEST_MESSAGE, [AUTOPILOT_VERSION], { key });
+    row(`commands on ${provLink}`, null, `REQUEST_MESSAGE unsigned: ${resultName(u)}; wrong key: ${resultName(w)}; right key: ${resultName(g)}`);
+  } finally {
+    probe.close();
+  }
+
+  // An unsigned console on the console's channel: it takes the vehicle's frames without checking
+  // them (it has no key); does the vehicle obey it?
+  {
+    const serve = await startServe(uav);
+    try {
+      const up = await waitFor('the vehicle link', async () => (await serve.state()).uav.link_ok, 30000, 500).catch(() => false);
+      const arm = await post(serve, '/api/uav/arm');
+      const st = await serve.state();
+      const ignored = !arm.ok && /does not answer|no answer|not answer/.test(arm.message);
+      row('unsigned console vs the signed vehicle', signs ? ignored : null,
+        `link ${up ? 'up (it reads the signed frames unchecked)' : 'down'}, ${st.health.uav_link.messages_in} frames in; arm: ${arm.ok ? 'ACCEPTED' : arm.message}`);
+      if (arm.ok) await post(serve, '/api/uav/disarm');
+    } finally {
+      await serve.stop('SIGTERM').catch(() => {});
+    }
+  }
+  // A console with the wrong key: it must not take the vehicle's frames.
+  {
+    const serve = await startServe([...uav, '--mavlink-key', wrongFile]);
+    try {
+      await sleep(10000);
+      const st = await serve.state();
+      const g = signingOf(st);
+      const alarm = (st.alarms ?? []).some((a) => a.code === 'uav_signing');
+      row('console with the wrong key', !st.uav.link_ok && g.signed_ok === 0,
+        `link ${st.uav.link_ok ? 'UP' : 'down'} after 10 s, ${countsText(g)}${alarm ? ', alarm uav_signing' : ''}`);
+    } finally {
+      await serve.stop('SIGTERM').catch(() => {});
+    }
+  }
+  // PX4 v1.15 never signs: a console that insists on signatures cannot hear it, so the flight goes
+  // with --mavlink-accept-unsigned (signed frames out, unsigned in: no protection at all).
+  if (!signs) {
+    const serve = await startServe([...uav, '--mavlink-key', keyFile]);
+    try {
+      await sleep(10000);
+      const st = await serve.state();
+      row('signed console, unsigned policy reject', !st.uav.link_ok,
+        `link ${st.uav.link_ok ? 'UP' : 'down'} after 10 s, ${countsText(signingOf(st))}; flying with --mavlink-accept-unsigned instead`);
+    } finally {
+      await serve.stop('SIGTERM').catch(() => {});
+    }
+    return [...uav, '--mavlink-key', keyFile, '--mavlink-accept-unsigned'];
+  }
+  return [...uav, '--mavlink-key', keyFile];
+}
+
 async function fly(kind, dir) {
   const rows = [];
-  const row = (step, pass, figure) => { rows.push({ step, pass, figure }); log(`${kind}: ${pass ? 'PASS' : 'FAIL'} ${step}: ${figure}`); };
+  const row = (step, pass, figure) => {
+    rows.push({ step, pass, figure });
+    log(`${kind}: ${pass === null ? 'INFO' : pass ? 'PASS' : 'FAIL'} ${step}: ${figure}`);
+  };
   const work = tempDir(`g2u-sitl-${kind}-`);
-  const port = kind === 'ardupilot' ? 14550 : 14540;
-  const serve = await startServe(['--uav', `mavlink:udp://127.0.0.1:${port}`]);
-  const sitl = startSitl(kind, dir, work);
-  log(`${kind}: SITL started (log ${sitl.logFile}); console ${serve.base}`);
-  let glove = await startGloveSim(serve.glovePort, { script: writeScript(work, 'still', STILL), scenario: 'still' });
-  const ws = await connectWs(serve.wsPort);
+  const uav = ['--uav', `mavlink:udp://127.0.0.1:${PORTS[kind].console}`];
+  let sitl = null, serve = null, glove = null, ws = null;
   try {
+    let serveArgs = uav;
+    if (SIGNED) {
+      sitl = startSitl(kind, dir, work);
+      log(`${kind}: SITL started (log ${sitl.logFile}); provisioning a signing key`);
+      serveArgs = await signedChecks(kind, work, uav, row);
+    }
+    serve = await startServe(serveArgs);
+    if (!sitl) sitl = startSitl(kind, dir, work);
+    log(`${kind}: SITL started (log ${sitl.logFile}); console ${serve.base} ${serveArgs.slice(2).join(' ')}`);
+    glove = await startGloveSim(serve.glovePort, { script: writeScript(work, 'still', STILL), scenario: 'still' });
+    ws = await connectWs(serve.wsPort);
     await waitFor('the vehicle link', async () => (await serve.state()).uav.link_ok, 120000, 500);
     await waitFor('glove frames', async () => (await serve.state()).glove.frames > 100, 10000);
     const reset = await post(serve, '/api/pose/reset');
@@ -202,15 +309,24 @@ async function fly(kind, dir) {
     const p = (landed ?? (await serve.state())).uav.pos_ned_m;
     row('final position (NED)', true, `${p.map((x) => fmt(x, 1)).join(', ')} m`);
     if (refusals.length) log(`${kind}: the autopilot said before arming: ${[...new Set(refusals)].join(' | ')}`);
+    if (SIGNED) {
+      const st = await serve.state();
+      const g = signingOf(st);
+      const strict = g.unsigned_policy === 'reject';
+      row('signing on the flight link', strict ? g.signed_ok > 0 && g.unsigned_accepted === 0 : null,
+        `${strict ? 'policy reject' : 'policy accept (the vehicle does not sign)'}: ${countsText(g)}; detail "${st.health.uav_link.detail}"`);
+    }
   } catch (e) {
     row('flight', false, e.message);
   } finally {
-    ws.close();
-    await glove.stop().catch(() => {});
-    await serve.stop('SIGTERM').catch(() => {});
-    sitl.proc.kill('SIGINT');
-    await sleep(1000);
-    sitl.proc.kill('SIGKILL');
+    ws?.close();
+    await glove?.stop().catch(() => {});
+    await serve?.stop('SIGTERM').catch(() => {});
+    if (sitl) {
+      sitl.proc.kill('SIGINT');
+      await sleep(1000);
+      sitl.proc.kill('SIGKILL');
+    }
   }
   return rows;
 }
@@ -225,8 +341,8 @@ for (const [kind, dir] of targets) {
 console.log('\n| autopilot | step | result | figure |\n|---|---|---|---|');
 for (const [kind, rows] of Object.entries(report)) {
   for (const r of rows) {
-    failed += r.pass ? 0 : 1;
-    console.log(`| ${kind} | ${r.step} | ${r.pass ? 'pass' : 'FAIL'} | ${r.figure} |`);
+    failed += r.pass === false ? 1 : 0;
+    console.log(`| ${kind} | ${r.step} | ${r.pass === null ? 'info' : r.pass ? 'pass' : 'FAIL'} | ${r.figure} |`);
   }
 }
 if (opt('--report')) fs.writeFileSync(opt('--report'), JSON.stringify(report, null, 2));
