@@ -32,7 +32,7 @@ enum class RejectReason : std::uint8_t {
   unauthenticated,  ///< no `"mac"` tag at the end of the datagram, or signed but without `boot`
   bad_mac,          ///< the tag is not the HMAC of the frame with the paired glove's key
   replayed,         ///< (boot, seq) not newer than the anti-replay window allows: an old or repeated frame
-  count                ///< number of reasons (keep last)
+  count             ///< number of reasons (keep last)
 };
 inline constexpr std::size_t kRejectReasonCount = static_cast<std::size_t>(RejectReason::count);
 

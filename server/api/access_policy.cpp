@@ -132,8 +132,9 @@ AccessDecision AccessPolicy::check(const AccessRequest& r) const {
   if (ws) {
     // The page and the WebSocket are on one host name, the WebSocket on its own port.
     constexpr std::string_view kScheme = "http://";
-    const bool same_host = r.host.empty() || (r.origin.substr(0, kScheme.size()) == kScheme &&
-                                              host_part(r.origin.substr(kScheme.size())) == host_part(r.host));
+    const bool same_host =
+        r.host.empty() || (r.origin.substr(0, kScheme.size()) == kScheme &&
+                           host_part(r.origin.substr(kScheme.size())) == host_part(r.host));
     if (!r.origin.empty() && (!own_origin(r.origin, {}) || !same_host))
       return refuse(403, "bad_origin", "the WebSocket must be opened from the console's own origin");
     return {};

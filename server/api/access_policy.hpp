@@ -26,12 +26,12 @@ struct AccessDecision {
 /// Empty views stand for absent headers.
 struct AccessRequest {
   enum class Kind { api, file, websocket };
-  Kind kind = Kind::api;           ///< /api/..., a dashboard file, or the /ws handshake
+  Kind kind = Kind::api;            ///< /api/..., a dashboard file, or the /ws handshake
   std::string_view method = "GET";  ///< "GET", "POST", ... (a handshake is a GET)
-  std::string_view host;           ///< Host header
-  std::string_view origin;         ///< Origin header
-  std::string_view authorization;  ///< Authorization header
-  std::string_view query;          ///< the raw query string after '?', percent-encoded
+  std::string_view host;            ///< Host header
+  std::string_view origin;          ///< Origin header
+  std::string_view authorization;   ///< Authorization header
+  std::string_view query;           ///< the raw query string after '?', percent-encoded
 };
 
 class AccessPolicy {

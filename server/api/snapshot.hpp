@@ -65,9 +65,9 @@ struct Snapshot {
   std::uint64_t other_gloves_unlisted = 0;  ///< frames from further gloves, counted only
   /// Frame authentication (docs/protocol.md): required once the operator paired a glove.
   bool glove_auth_required = false;
-  std::string glove_paired_id;                ///< "" when not paired
-  std::optional<std::uint32_t> glove_boot;    ///< boot counter of the newest authenticated frame
-  std::uint64_t glove_auth_refused = 0;       ///< frames the authentication refused
+  std::string glove_paired_id;              ///< "" when not paired
+  std::optional<std::uint32_t> glove_boot;  ///< boot counter of the newest authenticated frame
+  std::uint64_t glove_auth_refused = 0;     ///< frames the authentication refused
 
   // Hand and gestures.
   HandPose hand;

@@ -44,7 +44,8 @@ struct WsHub::Impl {
     r.host = host;
     r.origin = origin;
     r.authorization = authorization;
-    if (const auto q = resource.find('?'); q != std::string::npos) r.query = std::string_view(resource).substr(q + 1);
+    if (const auto q = resource.find('?'); q != std::string::npos)
+      r.query = std::string_view(resource).substr(q + 1);
     const int status = authorize ? authorize(r) : 0;
     if (status == 0) return true;
     ++stats.handshakes_refused;

@@ -73,9 +73,8 @@ void Engine::start() {
   api::WsHub::Options wo;
   wo.host = options_.http_host;
   wo.port = options_.ws_port.value_or(options_.http_port == 0 ? 0 : options_.http_port + 1);
-  ws_ = std::make_unique<api::WsHub>(io_, wo, [this](const api::AccessRequest& handshake) {
-    return access_.check(handshake).status;
-  });
+  ws_ = std::make_unique<api::WsHub>(
+      io_, wo, [this](const api::AccessRequest& handshake) { return access_.check(handshake).status; });
   ws_->start();
 
   if (!options_.sim_glove.empty()) start_sim_glove();

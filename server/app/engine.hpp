@@ -64,11 +64,11 @@ struct ServeOptions {
   std::string db_path;      ///< empty: recording off (set by serve from the data dir)
   std::string sim_glove;    ///< scenario name or file; empty: none
   std::uint64_t sim_glove_seed = 1;
-  std::string token;            ///< required off loopback
-  std::string web_root;         ///< serve the dashboard from this folder instead
-  std::string world = "empty";  ///< simulator world name or file
-  std::string data_dir;         ///< profiles and the default database live here
-  std::string config_path;      ///< where PUT /api/config persists (empty: not persisted)
+  std::string token;                           ///< required off loopback
+  std::string web_root;                        ///< serve the dashboard from this folder instead
+  std::string world = "empty";                 ///< simulator world name or file
+  std::string data_dir;                        ///< profiles and the default database live here
+  std::string config_path;                     ///< where PUT /api/config persists (empty: not persisted)
   uav::MavlinkSigningOptions mavlink_signing;  ///< MAVLink signing key and policy (--mavlink-key)
 };
 
@@ -198,9 +198,9 @@ class Engine {
   TimeUs start_us_ = 0;
 
   // The obeyed glove (and the others heard), and what its stream gave.
-  GloveGate gate_;                          ///< glove frame authentication (none without a pairing)
-  std::optional<GlovePairing> pairing_;     ///< the operator's paired glove
-  std::string pairing_path_;                ///< where it is kept
+  GloveGate gate_;                       ///< glove frame authentication (none without a pairing)
+  std::optional<GlovePairing> pairing_;  ///< the operator's paired glove
+  std::string pairing_path_;             ///< where it is kept
   GloveRoster roster_;
   std::optional<asio::ip::udp::endpoint> glove_endpoint_;  ///< where haptic datagrams go
   asio::ip::udp::endpoint last_from_;                      ///< the latest datagram's sender

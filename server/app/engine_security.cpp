@@ -41,9 +41,9 @@ void Engine::refuse_glove(RejectReason reason, TimeUs now_us) {
 }
 
 std::uint32_t Engine::sim_glove_boot(const std::optional<ReplayMark>& resume) {
-  const auto unix_s = std::chrono::duration_cast<std::chrono::seconds>(
-                          std::chrono::system_clock::now().time_since_epoch())
-                          .count();
+  const auto unix_s =
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch())
+          .count();
   const auto boot = static_cast<std::uint32_t>(unix_s);
   return resume && resume->boot >= boot ? resume->boot + 1 : boot;
 }

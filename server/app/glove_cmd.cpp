@@ -90,7 +90,8 @@ int run_glove(const Args& args) {
   }
   if (cli.positional().size() != 1) throw UsageError("expected one of pair, status, unpair");
   const std::string& action = cli.positional().front();
-  const std::string path = pairing_path(cli.get_or("--data-dir", default_data_dir()), cli.get_or("--operator", "default"));
+  const std::string path =
+      pairing_path(cli.get_or("--data-dir", default_data_dir()), cli.get_or("--operator", "default"));
   if (action == "pair") return pair(cli, path);
   if (cli.get("--glove") || cli.get("--key-out") || cli.flag("--force"))
     throw UsageError("--glove, --key-out and --force are for pair");

@@ -39,8 +39,8 @@ std::string GloveGate::alarm_message() const {
   add(1u, "without an authentication tag");
   add(2u, "with a forged or corrupted tag");
   add(4u, "replayed or old");
-  return "glove frames refused (" + kinds + "), the first from " + first_from_ + ": they do not fly; the paired glove is " +
-         paired_id_;
+  return "glove frames refused (" + kinds + "), the first from " + first_from_ +
+         ": they do not fly; the paired glove is " + paired_id_;
 }
 
 bool GloveGate::on_tick(TimeUs now_us) {

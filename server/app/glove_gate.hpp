@@ -54,7 +54,7 @@ class GloveGate {
   ReplayWindow window_;
   std::uint64_t refused_ = 0;
   std::optional<TimeUs> last_refused_us_;
-  unsigned kinds_ = 0;     ///< since the alarm began: 1 unauthenticated, 2 bad_mac, 4 replayed
+  unsigned kinds_ = 0;      ///< since the alarm began: 1 unauthenticated, 2 bad_mac, 4 replayed
   std::string first_from_;  ///< since the alarm began
 };
 

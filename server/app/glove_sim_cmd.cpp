@@ -2,11 +2,11 @@
 #include <asio.hpp>
 #include <cerrno>
 #include <chrono>
-#include <optional>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "app/commands.hpp"
@@ -231,10 +231,11 @@ int run(const Options& o) {
   p.model.layout_mask = o.layout;
   if (!o.key_hex.empty()) {
     p.model.sign = fw::parse_glove_key(o.key_hex.c_str(), &p.model.key);
-    p.model.boot = o.boot ? *o.boot
-                          : static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::seconds>(
-                                                           std::chrono::system_clock::now().time_since_epoch())
-                                                           .count());
+    p.model.boot = o.boot
+                       ? *o.boot
+                       : static_cast<std::uint32_t>(std::chrono::duration_cast<std::chrono::seconds>(
+                                                        std::chrono::system_clock::now().time_since_epoch())
+                                                        .count());
   }
   p.host = o.host;
   p.port = o.port;

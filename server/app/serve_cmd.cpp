@@ -78,7 +78,8 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
   }
   if (cli.get("--mavlink-key")) {
     if (o.uav.rfind("mavlink:", 0) != 0) throw UsageError("--mavlink-key needs --uav mavlink:...");
-    o.mavlink_signing.key = uav::load_signing_key_file(*cli.get("--mavlink-key"));  // std::runtime_error: exit 1
+    o.mavlink_signing.key =
+        uav::load_signing_key_file(*cli.get("--mavlink-key"));  // std::runtime_error: exit 1
     o.mavlink_signing.accept_unsigned = cli.flag("--mavlink-accept-unsigned");
   } else if (cli.flag("--mavlink-accept-unsigned")) {
     throw UsageError("--mavlink-accept-unsigned needs --mavlink-key FILE");

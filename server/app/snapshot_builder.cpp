@@ -54,8 +54,12 @@ void add_uav(const SnapshotSources& in, api::Snapshot& s) {
   s.uav_detail = h.detail;
   if (h.signing) {
     const uav::LinkSigning& g = *h.signing;
-    s.uav_signing = api::UavSigningView{g.unsigned_accepted_policy, g.signed_ok,     g.unsigned_accepted,
-                                        g.unsigned_rejected,        g.bad_signature, g.old_timestamp,
+    s.uav_signing = api::UavSigningView{g.unsigned_accepted_policy,
+                                        g.signed_ok,
+                                        g.unsigned_accepted,
+                                        g.unsigned_rejected,
+                                        g.bad_signature,
+                                        g.old_timestamp,
                                         g.signed_out};
   }
 }

@@ -74,7 +74,16 @@ namespace {
 using R = RejectReason;
 
 /// Top-level keys, as bits of a "seen" mask (duplicates and missing required fields).
-enum TopKey : unsigned { kV = 1u, kGlove = 2u, kSeq = 4u, kTus = 8u, kImu = 16u, kBat = 32u, kBtn = 64u, kBoot = 128u };
+enum TopKey : unsigned {
+  kV = 1u,
+  kGlove = 2u,
+  kSeq = 4u,
+  kTus = 8u,
+  kImu = 16u,
+  kBat = 32u,
+  kBtn = 64u,
+  kBoot = 128u
+};
 inline constexpr unsigned kRequired = kV | kGlove | kSeq | kTus | kImu;
 inline constexpr const char* kTopKeyNames[] = {"v", "glove", "seq", "t_us", "imu", "bat_v", "btn", "boot"};
 

@@ -62,8 +62,8 @@ struct LinkHealth {
   std::uint64_t messages_out = 0;
   std::uint64_t errors_in = 0;  ///< bad CRC, undecodable input
   std::uint64_t reconnects = 0;
-  double setpoint_rate_hz = 0.0;  ///< measured over the last second
-  std::string detail;             ///< e.g. "PX4 sys 1 comp 1", "sim"
+  double setpoint_rate_hz = 0.0;       ///< measured over the last second
+  std::string detail;                  ///< e.g. "PX4 sys 1 comp 1", "sim"
   std::optional<LinkSigning> signing;  ///< present when the link has a signing key
 };
 

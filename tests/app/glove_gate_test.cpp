@@ -16,7 +16,8 @@ namespace g2u::app {
 namespace {
 
 constexpr TimeUs kS = 1'000'000;
-const std::string kFrame = R"({"v":1,"glove":"G2U-01","seq":SEQ,"t_us":1,"imu":{"wrist":{"acc":[0,0,1],"gyr":[0,0,0]}}})";
+const std::string kFrame =
+    R"({"v":1,"glove":"G2U-01","seq":SEQ,"t_us":1,"imu":{"wrist":{"acc":[0,0,1],"gyr":[0,0,0]}}})";
 
 GlovePairing pairing() {
   GlovePairing p;
@@ -68,8 +69,15 @@ TEST(GloveGate, WithAPairingOnlySignedFreshFramesPass) {
   std::string no_boot = signer.sign(frame(10), 3);
   no_boot.replace(no_boot.find(R"(,"boot":3)"), 9, "");
   EXPECT_EQ(pass(gate, no_boot, 0), RejectReason::bad_mac) << "removing boot breaks the tag";
-  EXPECT_EQ(pass(gate, signer.sign(R"({"v":1,"glove":"G2U-01","seq":11,"t_us":1,"imu":{"wrist":{"acc":[0,0,1],"gyr":[0,0,0]}},"boot":3})", 3), 0),
-            RejectReason::duplicate_field) << "the decoder still has its say";
+  EXPECT_EQ(
+      pass(
+          gate,
+          signer.sign(
+              R"({"v":1,"glove":"G2U-01","seq":11,"t_us":1,"imu":{"wrist":{"acc":[0,0,1],"gyr":[0,0,0]}},"boot":3})",
+              3),
+          0),
+      RejectReason::duplicate_field)
+      << "the decoder still has its say";
   EXPECT_EQ(gate.refused(), 5u);
   EXPECT_EQ(gate.mark()->boot, 3u);
   EXPECT_EQ(gate.mark()->seq, 1u);
@@ -156,7 +164,8 @@ TEST_F(PairingFile, NamesWhatIsWrongInABadFile) {
       {R"({"key":"00"})", "\"glove\""},
       {R"({"glove":"G"})", "\"key\" missing"},
       {R"({"glove":"G","key":"00"})", "64 hex digits"},
-      {R"({"glove":"G","key":")" + std::string(64, '0') + R"(","resume":{"boot":-1,"seq":0}})", "resume.boot"},
+      {R"({"glove":"G","key":")" + std::string(64, '0') + R"(","resume":{"boot":-1,"seq":0}})",
+       "resume.boot"},
       {R"({"glove":"G","key":")" + std::string(64, '0') + R"(","resume":{"boot":1,"seq":4294967296}})",
        "resume.seq"},
   };
@@ -172,9 +181,7 @@ TEST_F(PairingFile, NamesWhatIsWrongInABadFile) {
   }
 }
 
-TEST(GloveKeyGeneration, KeysDiffer) {
-  EXPECT_NE(generate_glove_key(), generate_glove_key());
-}
+TEST(GloveKeyGeneration, KeysDiffer) { EXPECT_NE(generate_glove_key(), generate_glove_key()); }
 
 }  // namespace
 }  // namespace g2u::app

@@ -91,7 +91,8 @@ TEST(GloveCoreSigning, EveryFrameCarriesBootAndTagWhenSigning) {
   for (auto& r : raw) r.acc_g = {0.0, 0.0, 1.0};
   char out[kMaxDatagramBytes];
   for (int i = 0; i < 3; ++i) {
-    const SampleResult r = core.sample(1000 + 5000u * static_cast<unsigned>(i), raw, 0x0F, false, out, sizeof out);
+    const SampleResult r =
+        core.sample(1000 + 5000u * static_cast<unsigned>(i), raw, 0x0F, false, out, sizeof out);
     ASSERT_GT(r.len, 0u) << to_string(r.error);
     const std::string s(out, r.len);
     EXPECT_NE(s.find(R"(,"boot":12,"mac":")"), std::string::npos) << s;

@@ -105,7 +105,8 @@ TEST(ReplayWindow, WithinABootSeqMustGrowButLateFramesPassOnce) {
   EXPECT_EQ(w.admit(5, 103 - 63), RejectReason::none) << "at the window's edge";
   EXPECT_EQ(w.admit(5, 103 - 64), RejectReason::replayed) << "beyond it";
   EXPECT_EQ(w.admit(5, 1000), RejectReason::none) << "a gap";
-  EXPECT_EQ(w.admit(5, 999), RejectReason::none) << "a bitmap reset by a long step still admits the newly late";
+  EXPECT_EQ(w.admit(5, 999), RejectReason::none)
+      << "a bitmap reset by a long step still admits the newly late";
   EXPECT_EQ(w.admit(5, 103), RejectReason::replayed);
   EXPECT_FALSE(w.take_new_boot());
   EXPECT_EQ(w.newest()->seq, 1000u);

@@ -55,9 +55,8 @@ std::size_t sign_frame(const GloveKey& key, std::uint32_t boot, char* buf, std::
 
   unsigned char tag[32];
   const mbedtls_md_info_t* sha256 = mbedtls_md_info_from_type(MBEDTLS_MD_SHA256);
-  if (sha256 == nullptr ||
-      mbedtls_md_hmac(sha256, key.bytes, kGloveKeyBytes, reinterpret_cast<const unsigned char*>(buf), len,
-                      tag) != 0) {
+  if (sha256 == nullptr || mbedtls_md_hmac(sha256, key.bytes, kGloveKeyBytes,
+                                           reinterpret_cast<const unsigned char*>(buf), len, tag) != 0) {
     return 0;
   }
   // ,"mac":"<hex>"

@@ -10,10 +10,10 @@
 
 namespace g2u::fw {
 
-inline constexpr std::size_t kGloveKeyBytes = 32;      ///< the per-glove secret
-inline constexpr std::size_t kGloveKeyHexChars = 64;   ///< as written in Kconfig and `g2u glove pair`
-inline constexpr std::size_t kGloveMacBytes = 16;      ///< HMAC-SHA256 truncated to its first 16 bytes
-inline constexpr std::size_t kGloveMacHexChars = 32;   ///< the tag as lowercase hex
+inline constexpr std::size_t kGloveKeyBytes = 32;     ///< the per-glove secret
+inline constexpr std::size_t kGloveKeyHexChars = 64;  ///< as written in Kconfig and `g2u glove pair`
+inline constexpr std::size_t kGloveMacBytes = 16;     ///< HMAC-SHA256 truncated to its first 16 bytes
+inline constexpr std::size_t kGloveMacHexChars = 32;  ///< the tag as lowercase hex
 /// `,"boot":4294967295` at its widest.
 inline constexpr std::size_t kBootFieldMaxChars = 18;
 /// `,"mac":"` + 32 hex + `"` (the closing brace is the frame's own).
