@@ -280,13 +280,17 @@ class MavlinkLink final : public UavLink {
       if (!ec) {
         const TimeUs now = monotonic_now_us();
         const std::uint64_t sign_ts = signing_ ? signing_now() : 0;
-        bool any = false;
+        mavlink::SenderEvidence evidence;
         for (const mavlink::Frame& f :
              udp_parser_.feed_datagram(std::span<const std::uint8_t>(rx_.data(), n)))
-          any = deliver(f, now, sign_ts) || any;
+          evidence.add(deliver(f, now, sign_ts));
         // Replies go to the last sender; with signing, only to one whose frames verified (an
-        // unsigned datagram must not redirect the console's frames to its sender).
-        if (ep_.kind == MavlinkEndpoint::Kind::udp_listen && (any || !signing_)) peer_ = from_;
+        // unsigned datagram must not redirect the console's frames to its sender), or, while the
+        // link is down, that proved the key with a timestamp behind ours: our frames let its
+        // signing clock catch up (mavlink::may_follow_sender).
+        if (ep_.kind == MavlinkEndpoint::Kind::udp_listen &&
+            (!signing_ || mavlink::may_follow_sender(evidence, link_ok())))
+          peer_ = from_;
         pump(now);
       }
       read_udp();
@@ -302,11 +306,12 @@ class MavlinkLink final : public UavLink {
     pump(now);
   }
 
-  /// One received frame to the protocol, if its signature verifies (or the link does not sign).
-  bool deliver(const mavlink::Frame& f, TimeUs now, std::uint64_t sign_ts) {
-    if (signing_ && !mavlink::accepted(signing_->check(f, sign_ts))) return false;
-    gcs_.on_frame(f, now);
-    return true;
+  /// One received frame to the protocol, if its signature verifies (or the link does not sign);
+  /// returns its verdict (signed_ok without signing).
+  mavlink::SignatureVerdict deliver(const mavlink::Frame& f, TimeUs now, std::uint64_t sign_ts) {
+    const mavlink::SignatureVerdict v = signing_ ? signing_->check(f, sign_ts) : mavlink::SignatureVerdict::signed_ok;
+    if (mavlink::accepted(v)) gcs_.on_frame(f, now);
+    return v;
   }
 
   LinkSigning signing_health() const {

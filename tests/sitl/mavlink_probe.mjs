@@ -106,17 +106,17 @@ export class MavlinkProbe {
   }
 
   /**
-   * Sends SETUP_SIGNING once a second until a frame of the vehicle arrives signed and verifies with
+   * Sends SETUP_SIGNING (initial_timestamp: now unless given) once a second until a frame of the vehicle arrives signed and verifies with
    * key, or ms pass. Returns {signed, sent, afterMs, linkId, aheadS (the vehicle's timestamp minus
    * the clock, s), unsignedAfter (unsigned vehicle frames in the last second when it did not sign)}.
    */
-  async setupSigning(key, ms) {
+  async setupSigning(key, ms, initialTimestamp = undefined) {
     await this.waitVehicle(ms);
     const t0 = Date.now();
     let sent = 0;
     const isOurs = (f) => f.sysid === this.vehicle.sysid && f.signed && f.packet.signature.matches(key);
     while (Date.now() - t0 < ms) {
-      this.send(this.setupSigningMessage(key));
+      this.send(this.setupSigningMessage(key, initialTimestamp ?? signingTime()));
       ++sent;
       const f = await this.next(isOurs, 1000);
       if (f) {

@@ -143,8 +143,8 @@ async function signedChecks(kind, work, uav, row) {
       const arm = await post(serve, '/api/uav/arm');
       const st = await serve.state();
       const ignored = !arm.ok && /does not answer|no answer|not answer/.test(arm.message);
-      row('unsigned console vs the signed vehicle', signs ? ignored : null,
-        `link ${up ? 'up (it reads the signed frames unchecked)' : 'down'}, ${st.health.uav_link.messages_in} frames in; arm: ${arm.ok ? 'ACCEPTED' : arm.message}`);
+      row(signs ? 'unsigned console vs the signed vehicle' : 'unsigned console (the vehicle does not sign)', signs ? ignored : null,
+        `link ${up ? (signs ? 'up (it reads the signed frames unchecked)' : 'up') : 'down'}, ${st.health.uav_link.messages_in} frames in; arm: ${arm.ok ? 'ACCEPTED' : arm.message}`);
       if (arm.ok) await post(serve, '/api/uav/disarm');
     } finally {
       await serve.stop('SIGTERM').catch(() => {});

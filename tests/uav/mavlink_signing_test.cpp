@@ -327,6 +327,51 @@ TEST(SigningCheck, VerdictNames) {
   EXPECT_STREQ(to_string(SignatureVerdict::old_timestamp), "old_timestamp");
 }
 
+TEST(SenderEvidence, FollowsOnlyKeyHoldersAndTheBehindOneOnlyWhileTheLinkIsDown) {
+  auto of = [](std::initializer_list<SignatureVerdict> vs) {
+    SenderEvidence e;
+    for (SignatureVerdict v : vs) e.add(v);
+    return e;
+  };
+  for (bool up : {false, true}) {
+    EXPECT_TRUE(may_follow_sender(of({SignatureVerdict::signed_ok}), up));
+    EXPECT_TRUE(may_follow_sender(of({SignatureVerdict::unsigned_accepted}), up));
+    EXPECT_TRUE(may_follow_sender(of({SignatureVerdict::bad_signature, SignatureVerdict::signed_ok}), up));
+    EXPECT_FALSE(may_follow_sender(of({}), up));
+    EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::unsigned_rejected}), up));
+    EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::bad_signature}), up));
+    EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::bad_signature, SignatureVerdict::unsigned_rejected}), up));
+  }
+  EXPECT_TRUE(may_follow_sender(of({SignatureVerdict::old_timestamp}), false));
+  EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::old_timestamp}), true));
+}
+
+// Seen on ArduCopter SITL (master 90700977c553): a vehicle provisioned with a timestamp a day old and
+// no GPS/RTC time signs a day behind the clock (its timestamp only grows by 1 per frame). The
+// console refuses it as a new stream over a minute behind; once the vehicle gets one frame of ours
+// (the mavlink C library's rule, which Signing follows: a newer valid timestamp moves its own
+// forward) its next frames are current and are taken.
+TEST(SigningCheck, AVehicleADayBehindCatchesUpOnceItHearsUs) {
+  constexpr std::uint64_t kDay = 8'640'000'000;  // 10 us units
+  Signing console(counting_key());
+  Signing vehicle(counting_key());
+  Bytes old_frame = signed_frame(vehicle, kTs2026 - kDay);
+  SenderEvidence before;
+  before.add(console.check(parse_one(old_frame), kTs2026));
+  EXPECT_EQ(console.counters().old_timestamp, 1u);
+  EXPECT_TRUE(may_follow_sender(before, /*link_up=*/false));  // so our frames reach it
+
+  Encoder ours(255, 190);
+  Bytes hb = ours.encode(gcs_heartbeat());
+  ASSERT_TRUE(console.sign(hb, kTs2026 + 100));
+  EXPECT_EQ(vehicle.check(parse_one(hb), kTs2026 - kDay + 10), SignatureVerdict::signed_ok);
+  EXPECT_GE(vehicle.timestamp(), kTs2026 + 100);
+
+  Bytes current = signed_frame(vehicle, kTs2026 - kDay + 20);  // its clock still a day behind
+  EXPECT_EQ(console.check(parse_one(current), kTs2026 + 200), SignatureVerdict::signed_ok);
+  EXPECT_EQ(console.counters().signed_ok, 1u);
+}
+
 TEST(WireBytes, RoundTripsSignedAndUnsignedFrames) {
   Encoder e(3, 4);
   Signing tx(counting_key());

@@ -71,6 +71,26 @@ inline bool accepted(SignatureVerdict v) {
   return v == SignatureVerdict::signed_ok || v == SignatureVerdict::unsigned_accepted;
 }
 
+/// What one datagram's frames showed about its sender, for a UDP listener with a key.
+struct SenderEvidence {
+  bool passed_on = false;  ///< a frame was passed on (signed_ok, or unsigned_accepted)
+  bool holds_key = false;  ///< a frame had a valid signature but an old timestamp (old_timestamp)
+  void add(SignatureVerdict v) {
+    passed_on = passed_on || accepted(v);
+    holds_key = holds_key || v == SignatureVerdict::old_timestamp;
+  }
+};
+
+/// Whether a UDP listener with a key may send its frames to a datagram's sender: when one of its
+/// frames was passed on; and, while the link is down, when one had a valid signature with an old
+/// timestamp. That sender holds the key but its signing clock is behind ours by over a minute (an
+/// ArduPilot that booted without GPS time starts at its stored timestamp + 1 minute, found on
+/// ArduCopter SITL, docs/mavlink.md "Signing"): only a newer signed frame from us moves it forward,
+/// so without our frames it would never be heard. Unsigned and badly signed senders never qualify.
+inline bool may_follow_sender(const SenderEvidence& e, bool link_up) {
+  return e.passed_on || (e.holds_key && !link_up);
+}
+
 /// Every frame judged or signed, by fate.
 struct SigningCounters {
   std::uint64_t signed_ok = 0;
