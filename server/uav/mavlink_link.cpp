@@ -309,7 +309,8 @@ class MavlinkLink final : public UavLink {
   /// One received frame to the protocol, if its signature verifies (or the link does not sign);
   /// returns its verdict (signed_ok without signing).
   mavlink::SignatureVerdict deliver(const mavlink::Frame& f, TimeUs now, std::uint64_t sign_ts) {
-    const mavlink::SignatureVerdict v = signing_ ? signing_->check(f, sign_ts) : mavlink::SignatureVerdict::signed_ok;
+    const mavlink::SignatureVerdict v =
+        signing_ ? signing_->check(f, sign_ts) : mavlink::SignatureVerdict::signed_ok;
     if (mavlink::accepted(v)) gcs_.on_frame(f, now);
     return v;
   }

@@ -340,7 +340,8 @@ TEST(SenderEvidence, FollowsOnlyKeyHoldersAndTheBehindOneOnlyWhileTheLinkIsDown)
     EXPECT_FALSE(may_follow_sender(of({}), up));
     EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::unsigned_rejected}), up));
     EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::bad_signature}), up));
-    EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::bad_signature, SignatureVerdict::unsigned_rejected}), up));
+    EXPECT_FALSE(
+        may_follow_sender(of({SignatureVerdict::bad_signature, SignatureVerdict::unsigned_rejected}), up));
   }
   EXPECT_TRUE(may_follow_sender(of({SignatureVerdict::old_timestamp}), false));
   EXPECT_FALSE(may_follow_sender(of({SignatureVerdict::old_timestamp}), true));
