@@ -41,6 +41,10 @@ add_library(g2u_links STATIC ${G2U_LINK_SOURCES})
 target_include_directories(g2u_links PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(g2u_links PUBLIC g2u_uavsim g2u_mavlink g2u_pipeline g2u_asio PRIVATE g2u_warnings)
 
+# The ROS 1 link (optional: built without ROS when roscpp is absent; docs/ros.md).
+add_subdirectory(uav/ros)
+target_link_libraries(g2u_app PRIVATE g2u_ros)
+
 # The console's services, all linked into the application.
 target_compile_definitions(g2u_app PRIVATE G2U_DATA_DIR="${CMAKE_SOURCE_DIR}/data")
 target_link_libraries(g2u_app PUBLIC g2u_links g2u_storage g2u_http g2u_ws g2u_api_json g2u_asio

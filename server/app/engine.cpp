@@ -20,6 +20,7 @@
 #include "storage/recorder.hpp"
 #include "storage/telemetry_pack.hpp"
 #include "uav/mavlink_link.hpp"
+#include "uav/ros/ros_link.hpp"
 #include "uav/sim_link.hpp"
 
 namespace g2u::app {
@@ -130,6 +131,8 @@ std::unique_ptr<uav::UavLink> Engine::make_uav_link() {
         [this](const sim::SimEvent& e) { broadcast_event("sim", sim_event_fields(e), monotonic_now_us()); });
     return link;
   }
+  if (options_.uav.rfind("ros:", 0) == 0)
+    return uav::roslink::make_ros_link(io_, options_.uav.substr(4), options_.ros);
   return uav::make_mavlink_link(io_, options_.uav, options_.mavlink_signing);
 }
 

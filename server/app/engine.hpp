@@ -37,6 +37,7 @@
 #include "g2u/frame_decoder.hpp"
 #include "g2u/pipeline.hpp"
 #include "uav/mavlink_link.hpp"
+#include "uav/ros/ros_link.hpp"
 #include "uav/uav_link.hpp"
 
 namespace g2u::api {
@@ -60,7 +61,7 @@ struct ServeOptions {
   std::optional<std::uint16_t> ws_port;  ///< default: http_port + 1 (0 when http_port is 0)
   std::string glove_host = "0.0.0.0";
   std::uint16_t glove_port = 9750;
-  std::string uav = "sim";  ///< "sim" or a mavlink: connection string
+  std::string uav = "sim";  ///< "sim", a mavlink: connection string or ros:PROFILE
   std::string db_path;      ///< empty: recording off (set by serve from the data dir)
   std::string sim_glove;    ///< scenario name or file; empty: none
   std::uint64_t sim_glove_seed = 1;
@@ -70,6 +71,7 @@ struct ServeOptions {
   std::string data_dir;                        ///< profiles and the default database live here
   std::string config_path;                     ///< where PUT /api/config persists (empty: not persisted)
   uav::MavlinkSigningOptions mavlink_signing;  ///< MAVLink signing key and policy (--mavlink-key)
+  uav::roslink::RosOptions ros;                ///< --ros-master, --ros-ns, --ros-remap (docs/ros.md)
 };
 
 /// Thrown by Engine::call when the loop did not answer in time.

@@ -28,7 +28,13 @@ options:
   --glove udp://HOST:PORT
                         where glove frames arrive (default udp://0.0.0.0:9750)
   --uav LINK            sim (default, the built-in simulator), mavlink:udp://[HOST]:PORT (listen),
-                        mavlink:udpout://HOST:PORT, mavlink:serial:///dev/ttyUSB0:57600
+                        mavlink:udpout://HOST:PORT, mavlink:serial:///dev/ttyUSB0:57600,
+                        ros:driver (a ROS drone driver: cmd_vel, takeoff, land, odom; docs/ros.md)
+  --ros-master URI      with ros:...: the ROS master (default $ROS_MASTER_URI, else
+                        http://localhost:11311); a missing master is a lost link, retried
+  --ros-ns NS           with ros:...: the node's namespace, e.g. /uav1 (topics resolve in it)
+  --ros-remap FROM:=TO,...
+                        with ros:...: ROS name remappings, e.g. cmd_vel:=/tello/cmd_vel
   --mavlink-key FILE    sign every MAVLink frame sent and verify every frame received with the
                         key in FILE (64 hex digits, mode 600; docs/mavlink.md "Signing"); unsigned
                         or badly signed frames are then ignored and counted
@@ -60,6 +66,20 @@ std::string random_token() {
   return t;
 }
 
+void parse_ros_options(const Cli& cli, ServeOptions& o) {
+  const bool ros = o.uav.rfind("ros:", 0) == 0;
+  for (const char* name : {"--ros-master", "--ros-ns", "--ros-remap"}) {
+    if (cli.get(name) && !ros) throw UsageError(std::string(name) + " needs --uav ros:PROFILE");
+  }
+  o.ros.master_uri = cli.get_or("--ros-master", "");
+  o.ros.ns = cli.get_or("--ros-ns", "");
+  try {
+    if (cli.get("--ros-remap")) o.ros.remap = uav::roslink::parse_remap(*cli.get("--ros-remap"));
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
 ServeOptions parse_options(const Cli& cli, Config& config) {
   ServeOptions o;
   const HostPort http = parse_host_port(cli.get_or("--http", "127.0.0.1:8080"), "--http");
@@ -73,9 +93,10 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
   o.glove_host = g.host;
   o.glove_port = g.port;
   o.uav = cli.get_or("--uav", "sim");
-  if (o.uav != "sim" && o.uav.rfind("mavlink:", 0) != 0) {
-    throw UsageError("--uav: expected sim or mavlink:..., got '" + o.uav + "'");
+  if (o.uav != "sim" && o.uav.rfind("mavlink:", 0) != 0 && o.uav.rfind("ros:", 0) != 0) {
+    throw UsageError("--uav: expected sim, mavlink:... or ros:PROFILE, got '" + o.uav + "'");
   }
+  parse_ros_options(cli, o);
   if (cli.get("--mavlink-key")) {
     if (o.uav.rfind("mavlink:", 0) != 0) throw UsageError("--mavlink-key needs --uav mavlink:...");
     o.mavlink_signing.key =
@@ -114,7 +135,8 @@ ServeOptions parse_options(const Cli& cli, Config& config) {
 int run_serve(const Args& args) {
   const Cli cli(args,
                 {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
-                 "--config", "--db", "--data-dir", "--operator", "--token", "--web-root", "--mavlink-key"},
+                 "--config", "--db", "--data-dir", "--operator", "--token", "--web-root", "--mavlink-key",
+                 "--ros-master", "--ros-ns", "--ros-remap"},
                 {"--no-record", "--mavlink-accept-unsigned"});
   if (cli.help()) {
     std::fputs(kUsage, stdout);

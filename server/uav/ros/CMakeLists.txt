@@ -1,0 +1,19 @@
+# The ROS 1 link (--uav ros:PROFILE, docs/ros.md): roscpp and the standard messages through
+# pkg-config. Without them the library still builds and make_ros_link says so at start.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(G2U_ROS QUIET IMPORTED_TARGET roscpp geometry_msgs nav_msgs sensor_msgs std_msgs)
+if(G2U_ROS_FOUND)
+  message(STATUS "ROS: roscpp ${G2U_ROS_roscpp_VERSION}: --uav ros:... enabled")
+  add_library(g2u_ros STATIC ros_options.cpp ros_link.cpp ros_node.cpp driver_link.cpp)
+  # ROS 1's generated message headers use std::allocator<void>::rebind, removed in C++20: these
+  # translation units are C++17 (as websocketpp's, server/api); the headers they share with the
+  # console are C++17-clean. roscpp's headers are not -Wshadow/-Wconversion clean: system headers.
+  target_include_directories(g2u_ros SYSTEM PRIVATE ${G2U_ROS_INCLUDE_DIRS})
+  target_link_libraries(g2u_ros PRIVATE PkgConfig::G2U_ROS)
+  set_target_properties(g2u_ros PROPERTIES CXX_STANDARD 17)
+else()
+  message(STATUS "ROS: roscpp not found: g2u is built without the ROS link")
+  add_library(g2u_ros STATIC ros_options.cpp without_ros.cpp)
+endif()
+target_include_directories(g2u_ros PUBLIC ${CMAKE_SOURCE_DIR}/server)
+target_link_libraries(g2u_ros PUBLIC g2u_pipeline g2u_asio PRIVATE g2u_warnings)
