@@ -177,7 +177,7 @@ Options parse(const Args& args) {
       if (a == "--key") {
         o.key_hex = value();
       } else {
-        const std::string path = value();
+        const std::string& path = value();
         const auto text = read_secret_file(path);  // throws when others may read it
         if (!text) throw UsageError{"--key-file: " + path + " does not exist"};
         o.key_hex = text->substr(0, text->find_last_not_of(" \t\r\n") + 1);
