@@ -43,7 +43,7 @@ g2u_add_gtest_dir(g2u_uav_tests uav g2u_mavlink)
 g2u_add_gtest_dir(g2u_storage_tests storage g2u_storage)
 g2u_add_gtest_dir(g2u_glove_tests glove g2u_glove g2u_pipeline)
 g2u_add_gtest_dir(g2u_app_tests app g2u_app g2u_glove)
-g2u_add_gtest_dir(g2u_api_tests api g2u_http)
+g2u_add_gtest_dir(g2u_api_tests api g2u_http g2u_api_json)
 
 # The stale-glove ramp against a simulated Wi-Fi link (simulated time, prints figures; not a timing
 # benchmark, so not in g2u_bench): docs/performance.md "Stale glove over Wi-Fi". The ctest runs one

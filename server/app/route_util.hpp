@@ -14,7 +14,8 @@ namespace g2u::app {
 inline api::HttpResponse json_ok(const nlohmann::json& body, int status = 200) {
   api::HttpResponse r;
   r.status = status;
-  r.body = body.dump();
+  r.body = body.dump(-1, ' ', false,
+                     nlohmann::json::error_handler_t::replace);  // outside texts: see event_message
   return r;
 }
 
