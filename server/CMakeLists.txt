@@ -44,6 +44,9 @@ target_link_libraries(g2u_links PUBLIC g2u_uavsim g2u_mavlink g2u_pipeline g2u_a
 # The ROS 1 link (optional: built without ROS when roscpp is absent; docs/ros.md).
 add_subdirectory(uav/ros)
 target_link_libraries(g2u_app PRIVATE g2u_ros)
+# --ros-publish: the glove as ROS topics (docs/ros.md).
+add_subdirectory(ros_publish)
+target_link_libraries(g2u_app PRIVATE g2u_ros_publish)
 
 # The console's services, all linked into the application.
 target_compile_definitions(g2u_app PRIVATE G2U_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

@@ -17,6 +17,7 @@
 #include "glove/glove_socket.hpp"
 #include "glove/scenario.hpp"
 #include "glove/virtual_glove.hpp"
+#include "ros_publish/glove_publisher.hpp"
 #include "storage/recorder.hpp"
 #include "storage/telemetry_pack.hpp"
 #include "uav/mavlink_link.hpp"
@@ -67,6 +68,7 @@ void Engine::start() {
       });
   glove_socket_->open(options_.glove_host, options_.glove_port);
 
+  if (options_.ros_publish) ros_publish_ = rospub::make_glove_publisher(options_.ros);
   uav_ = make_uav_link();
   uav_->set_event_handler([this](const uav::LinkEvent& e) { on_link_event(e); });
   uav_->start([this](const Telemetry& t) { on_telemetry(t); });
@@ -200,6 +202,8 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
   // Control first, bookkeeping after: the setpoint leaves before events and records are made.
   apply_command(*step.decision, receive_us);
   glove_to_setpoint_.add(static_cast<double>(monotonic_now_us() - receive_us));
+  if (ros_publish_)
+    ros_publish_->frame(out.pose, out.calibrated.imu[index_of(ImuId::wrist)], out.gestures, receive_us);
 
   ++stream_.frames;
   if (std::isfinite(frame.bat_v)) {
@@ -252,6 +256,7 @@ void Engine::apply_command(const Pipeline::Decision& d, TimeUs now_us) {
     clear_alarm("glove_lost", now_us);
   }
   last_command_ = outgoing(d.command);
+  if (ros_publish_) ros_publish_->command(last_command_, now_us);  // after the setpoint went out
   if (recorder_) recorder_->command(now_us, d.command);
 }
 
@@ -312,6 +317,7 @@ void Engine::send_haptic(const HapticCue& cue, TimeUs now_us) {
   }
   haptic_ = cue;
   haptic_sent_us_ = now_us;
+  if (ros_publish_) ros_publish_->haptic(cue, now_us);
   if (sessions_.open()) recorder_->haptic(now_us, cue);
   if (glove_endpoint_) glove_socket_->send_to(haptic_datagram(cue, ++haptic_seq_), *glove_endpoint_);
 }

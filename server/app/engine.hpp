@@ -51,6 +51,9 @@ class VirtualGlove;
 namespace g2u::storage {
 class Recorder;
 }  // namespace g2u::storage
+namespace g2u::rospub {
+class GlovePublisher;
+}  // namespace g2u::rospub
 
 namespace g2u::app {
 
@@ -72,6 +75,7 @@ struct ServeOptions {
   std::string config_path;                     ///< where PUT /api/config persists (empty: not persisted)
   uav::MavlinkSigningOptions mavlink_signing;  ///< MAVLink signing key and policy (--mavlink-key)
   uav::roslink::RosOptions ros;                ///< --ros-master, --ros-ns, --ros-remap (docs/ros.md)
+  bool ros_publish = false;                    ///< --ros-publish: the glove as ROS topics (docs/ros.md)
 };
 
 /// Thrown by Engine::call when the loop did not answer in time.
@@ -230,6 +234,8 @@ class Engine {
   std::string control_mode_;  ///< OFFBOARD / GUIDED once seen in this flight
   bool shutting_down_ = false;
   asio::steady_timer shutdown_timer_{io_};
+
+  std::unique_ptr<rospub::GlovePublisher> ros_publish_;  ///< --ros-publish, else null
 };
 
 }  // namespace g2u::app

@@ -30,11 +30,13 @@ options:
   --uav LINK            sim (default, the built-in simulator), mavlink:udp://[HOST]:PORT (listen),
                         mavlink:udpout://HOST:PORT, mavlink:serial:///dev/ttyUSB0:57600,
                         ros:driver (a ROS drone driver: cmd_vel, takeoff, land, odom; docs/ros.md)
-  --ros-master URI      with ros:...: the ROS master (default $ROS_MASTER_URI, else
+  --ros-publish         publish the glove, hand attitude, gestures, haptic level and the command
+                        sent to the UAV as ROS topics (any --uav; docs/ros.md "--ros-publish")
+  --ros-master URI      with ros:... or --ros-publish: the ROS master (default $ROS_MASTER_URI, else
                         http://localhost:11311); a missing master is a lost link, retried
-  --ros-ns NS           with ros:...: the node's namespace, e.g. /uav1 (topics resolve in it)
+  --ros-ns NS           with ros:... or --ros-publish: the node's namespace, e.g. /uav1 (topics resolve in it)
   --ros-remap FROM:=TO,...
-                        with ros:...: ROS name remappings, e.g. cmd_vel:=/tello/cmd_vel
+                        with ros:... or --ros-publish: ROS name remappings, e.g. cmd_vel:=/tello/cmd_vel
   --mavlink-key FILE    sign every MAVLink frame sent and verify every frame received with the
                         key in FILE (64 hex digits, mode 600; docs/mavlink.md "Signing"); unsigned
                         or badly signed frames are then ignored and counted
@@ -67,9 +69,11 @@ std::string random_token() {
 }
 
 void parse_ros_options(const Cli& cli, ServeOptions& o) {
-  const bool ros = o.uav.rfind("ros:", 0) == 0;
+  o.ros_publish = cli.flag("--ros-publish");
+  const bool ros = o.uav.rfind("ros:", 0) == 0 || o.ros_publish;
   for (const char* name : {"--ros-master", "--ros-ns", "--ros-remap"}) {
-    if (cli.get(name) && !ros) throw UsageError(std::string(name) + " needs --uav ros:PROFILE");
+    if (cli.get(name) && !ros)
+      throw UsageError(std::string(name) + " needs --uav ros:PROFILE or --ros-publish");
   }
   o.ros.master_uri = cli.get_or("--ros-master", "");
   o.ros.ns = cli.get_or("--ros-ns", "");
@@ -137,7 +141,7 @@ int run_serve(const Args& args) {
                 {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
                  "--config", "--db", "--data-dir", "--operator", "--token", "--web-root", "--mavlink-key",
                  "--ros-master", "--ros-ns", "--ros-remap"},
-                {"--no-record", "--mavlink-accept-unsigned"});
+                {"--no-record", "--mavlink-accept-unsigned", "--ros-publish"});
   if (cli.help()) {
     std::fputs(kUsage, stdout);
     return kExitOk;

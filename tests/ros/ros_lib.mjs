@@ -26,7 +26,7 @@ process.on('exit', () => {
   }
 });
 
-/** Spawns a ROS process in its own group; resolves once a line matches `ready`: {lines(), output(), stop()}. */
+/** Spawns a ROS process in its own group; resolves once a line matches `ready` (at once without): {lines(), output(), stop()}. */
 export function startRos(cmd, args, { env = {}, ready, timeoutMs = 20000 } = {}) {
   const proc = spawn(cmd, args, { env: { ...process.env, ...env }, stdio: ['ignore', 'pipe', 'pipe'], detached: true });
   groups.add(proc.pid);
@@ -61,6 +61,7 @@ export function startRos(cmd, args, { env = {}, ready, timeoutMs = 20000 } = {})
     proc.stdout.on('data', onData);
     proc.stderr.on('data', onData);
     proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`${cmd} exited (${code}) before ready:\n${handle.output()}`)); });
+    if (!ready) { clearTimeout(timer); resolve(handle); } // nothing to wait for: the caller checks
   });
 }
 
