@@ -262,7 +262,10 @@ void InputDecoder::decode_chunk(std::string_view chunk, std::size_t raw_size, st
       for (std::size_t i = 0; i < t.slots.size(); ++i) {
         InputCodecState::Slot& s = t.slots[i];
         const std::uint64_t u = r.varint();
-        s.value += unzigzag(u >> 1);
+        // Wrapping addition: a damaged chunk's deltas may overflow (signed overflow is UB; the
+        // encoder's values, at most 18 digits, never come near).
+        s.value = static_cast<std::int64_t>(static_cast<std::uint64_t>(s.value) +
+                                            static_cast<std::uint64_t>(unzigzag(u >> 1)));
         if (u & 1u) s.shape = static_cast<std::uint32_t>(r.varint());
         if ((s.shape & 31u) + ((s.shape >> 5) & 31u) > 36u) malformed("number shape");
         append_number(row.payload, s);
