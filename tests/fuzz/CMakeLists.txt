@@ -10,6 +10,7 @@ function(g2u_add_fuzz name)
 endfunction()
 
 g2u_add_fuzz(glove_frame g2u_pipeline)
+g2u_add_fuzz(glove_auth g2u_app)
 g2u_add_fuzz(haptic_command g2u_fw_core g2u_app)
 g2u_add_fuzz(mavlink g2u_mavlink)
 g2u_add_fuzz(http_routes g2u_app nlohmann_json::nlohmann_json)

@@ -83,6 +83,26 @@ void glove_frame_seeds() {
   write_seed("glove_frame", "reordered", join({flight[0], flight[2], flight[1], flight[2], flight[3]}, '\0'));
 }
 
+// Signed datagrams (docs/protocol.md, "Authenticated frames") with the key the glove_auth target
+// uses (bytes 0..31), as the firmware core signs them; a stream, a replay and an unsigned frame.
+void glove_auth_seeds() {
+  const g2u::glove::ScenarioSpec spec = g2u::glove::load_scenario_file(
+      g2u::glove::resolve_scenario("flight", g2u::glove::default_scenario_dir()));
+  g2u::glove::GloveModelParams p;
+  p.sign = true;
+  for (std::size_t i = 0; i < g2u::fw::kGloveKeyBytes; ++i) p.key.bytes[i] = static_cast<std::uint8_t>(i);
+  p.boot = 5;
+  g2u::glove::GloveModel model(p, g2u::glove::imu_params_for(spec, p.layout_mask),
+                               std::make_shared<g2u::glove::Scenario>(spec, 1));
+  std::vector<std::string> signed_frames;
+  for (std::uint64_t k = 0; k < 4; ++k) signed_frames.emplace_back(model.frame(k).bytes);
+  write_seed("glove_auth", "signed", signed_frames[0]);
+  write_seed("glove_auth", "stream", join(signed_frames, '\0'));
+  write_seed("glove_auth", "replay", join({signed_frames[0], signed_frames[1], signed_frames[0]}, '\0'));
+  const std::vector<std::string> plain = glove_datagrams("flight", 1, 0x0F);
+  write_seed("glove_auth", "unsigned", plain[0]);
+}
+
 void haptic_seeds() {
   struct Cue {
     int level;
@@ -274,6 +294,7 @@ int main(int argc, char** argv) {
   g_out = argv[1];
   const fs::path data = fs::path(G2U_SOURCE_DIR) / "data";
   glove_frame_seeds();
+  glove_auth_seeds();
   haptic_seeds();
   mavlink_seeds();
   http_seeds();
