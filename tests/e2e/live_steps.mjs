@@ -63,6 +63,17 @@ export async function live_checks(page, base) {
   } else {
     console.log('# the console sends no preflight checklist (older console): the NO-GO/GO checks are skipped');
   }
+  // the glove panel says whether glove frames are authenticated (docs/security.md)
+  await page.waitForFunction(() => document.querySelector('[data-testid=glove-auth]')?.textContent !== '–', null, { timeout: 5000 }).catch(() => {});
+  const auth = await page.evaluate(() => {
+    const e = document.querySelector('[data-testid=glove-auth]');
+    return { text: e?.textContent ?? '', cls: e?.className ?? '', title: e?.getAttribute('title') ?? '' };
+  });
+  if (s0.glove?.auth?.required)
+    check(auth.text.startsWith(`signed (${s0.glove.auth.paired_glove}`), `live: the glove panel names the paired glove (${auth.text})`);
+  else
+    check(auth.text === 'NOT AUTHENTICATED' && /\bbad\b/.test(auth.cls) && auth.title.includes('g2u glove pair'),
+      `live: the glove panel warns that frames are not authenticated (${auth.text}, ${auth.cls})`);
   // the autopilot's messages: warning and worse highlighted (the mock boots with a pre-arm warning)
   const warned = (s0.autopilot_messages ?? []).filter((m) => m.severity <= 4);
   if (warned.length || dev_strict) {
