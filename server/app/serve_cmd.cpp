@@ -29,7 +29,11 @@ options:
                         where glove frames arrive (default udp://0.0.0.0:9750)
   --uav LINK            sim (default, the built-in simulator), mavlink:udp://[HOST]:PORT (listen),
                         mavlink:udpout://HOST:PORT, mavlink:serial:///dev/ttyUSB0:57600,
-                        ros:driver (a ROS drone driver: cmd_vel, takeoff, land, odom; docs/ros.md)
+                        ros:driver (a ROS drone driver: cmd_vel, takeoff, land, odom; docs/ros.md),
+                        ros:mavros (MAVROS: setpoint_velocity, state, cmd/arming, set_mode, ...)
+  --ros-mavros-mode MODE
+                        with ros:mavros: the mode set before arming (default OFFBOARD; GUIDED for
+                        ArduPilot)
   --ros-publish         publish the glove, hand attitude, gestures, haptic level and the command
                         sent to the UAV as ROS topics (any --uav; docs/ros.md "--ros-publish")
   --ros-master URI      with ros:... or --ros-publish: the ROS master (default $ROS_MASTER_URI, else
@@ -77,6 +81,9 @@ void parse_ros_options(const Cli& cli, ServeOptions& o) {
   }
   o.ros.master_uri = cli.get_or("--ros-master", "");
   o.ros.ns = cli.get_or("--ros-ns", "");
+  if (cli.get("--ros-mavros-mode") && o.uav != "ros:mavros")
+    throw UsageError("--ros-mavros-mode needs --uav ros:mavros");
+  o.ros.mavros_mode = cli.get_or("--ros-mavros-mode", "OFFBOARD");
   try {
     if (cli.get("--ros-remap")) o.ros.remap = uav::roslink::parse_remap(*cli.get("--ros-remap"));
   } catch (const std::invalid_argument& e) {
@@ -140,7 +147,7 @@ int run_serve(const Args& args) {
   const Cli cli(args,
                 {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
                  "--config", "--db", "--data-dir", "--operator", "--token", "--web-root", "--mavlink-key",
-                 "--ros-master", "--ros-ns", "--ros-remap"},
+                 "--ros-master", "--ros-ns", "--ros-remap", "--ros-mavros-mode"},
                 {"--no-record", "--mavlink-accept-unsigned", "--ros-publish"});
   if (cli.help()) {
     std::fputs(kUsage, stdout);

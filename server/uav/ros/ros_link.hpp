@@ -25,6 +25,9 @@ struct RosOptions {
   /// --ros-remap FROM:=TO,...: ROS name remappings, e.g. cmd_vel:=/tello/cmd_vel (topic names).
   std::map<std::string, std::string> remap;
   double link_timeout_s = 1.0;  ///< no odometry for this long: the link is lost (default 1 s)
+  /// --ros-mavros-mode: ros:mavros's control mode, set before arming (OFFBOARD for PX4, GUIDED for
+  /// ArduPilot; default OFFBOARD).
+  std::string mavros_mode = "OFFBOARD";
 };
 
 /// True when this g2u was built with roscpp (the ROS packages were installed at configure time).
@@ -33,7 +36,7 @@ bool built_with_ros();
 /// Parses "a:=b,c:=d" (--ros-remap). Throws std::invalid_argument naming the bad item.
 std::map<std::string, std::string> parse_remap(const std::string& text);
 
-/// A UAV link for `profile` ("driver"). Throws std::runtime_error with a clear message for an
+/// A UAV link for `profile` ("driver" or "mavros"). Throws std::runtime_error with a clear message for an
 /// unknown profile, or when built without ROS. Joining the master happens in the background: a
 /// missing master is a lost link (retried every 0.5 s), not a start error.
 std::unique_ptr<UavLink> make_ros_link(asio::io_context& io, const std::string& profile,
