@@ -87,6 +87,8 @@ class DriverLink final : public UavLink, public RosClient {
     if (last_odom_us_ == 0 && master_up_) h.detail += "; no odometry yet";
     if (!type_problem_.empty()) h.detail += "; " + type_problem_;
     if (errors_in_ > 0) h.detail += "; " + std::to_string(errors_in_) + " odometry messages refused";
+    if (setpoints_skipped_ > 0)
+      h.detail += "; " + std::to_string(setpoints_skipped_) + " setpoints skipped while joining the master";
     return h;
   }
 
@@ -211,7 +213,13 @@ class DriverLink final : public UavLink, public RosClient {
       // Console yaw rate: + clockwise seen from above; REP 103: + counter-clockwise about z up.
       t.angular.z = -std::clamp(c.yaw_rate_deg_s, -kMaxYawRate_deg_s, kMaxYawRate_deg_s) * kDegToRad;
     }
-    std::lock_guard lock(ros_mutex_);
+    // The loop never waits for the worker: while it (re)joins the master (advertising can take a
+    // second) this setpoint is skipped, counted; the link is not up then anyway.
+    std::unique_lock lock(ros_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) {
+      ++setpoints_skipped_;
+      return;
+    }
     if (!cmd_vel_) return;
     cmd_vel_.publish(t);
     ++messages_out_;
@@ -220,7 +228,11 @@ class DriverLink final : public UavLink, public RosClient {
   }
 
   bool publish_empty(ros::Publisher& p, std::string& why) {
-    std::lock_guard lock(ros_mutex_);
+    std::unique_lock lock(ros_mutex_, std::try_to_lock);  // never wait on the loop (see above)
+    if (!lock.owns_lock()) {
+      why = "joining the ROS master: try again";
+      return false;
+    }
     if (!p) {
       why = "not joined to the ROS master";
       return false;
@@ -354,6 +366,7 @@ class DriverLink final : public UavLink, public RosClient {
 
   // ROS objects: made and dropped on the worker, published to from the loop.
   std::mutex ros_mutex_;
+  std::uint64_t setpoints_skipped_ = 0;  ///< loop: setpoints not sent while the worker held the mutex
   ros::Publisher cmd_vel_, takeoff_, land_;
   ros::Subscriber odom_;
   std::string odom_topic_, cmd_topic_;  // set on the worker before the loop reads them via names_

@@ -145,6 +145,8 @@ class MavrosLink final : public UavLink, public RosClient {
     if (state_us_ == 0 && master_up_) h.detail += "; no mavros/state yet";
     if (state_us_ > 0 && !fcu_connected_) h.detail += "; MAVROS does not hear the autopilot";
     if (!type_problem_.empty()) h.detail += "; " + type_problem_;
+    if (setpoints_skipped_ > 0)
+      h.detail += "; " + std::to_string(setpoints_skipped_) + " setpoints skipped while joining the master";
     if (errors_in_ > 0) h.detail += "; " + std::to_string(errors_in_) + " messages refused";
     return h;
   }
@@ -286,7 +288,12 @@ class MavrosLink final : public UavLink, public RosClient {
       t.linear.z = flu.z;
       t.angular.z = -std::clamp(c.yaw_rate_deg_s, -kMaxYawRate_deg_s, kMaxYawRate_deg_s) * kDegToRad;
     }
-    std::lock_guard lock(ros_mutex_);
+    // The loop never waits for the worker (re)joining the master: the setpoint is skipped, counted.
+    std::unique_lock lock(ros_mutex_, std::try_to_lock);
+    if (!lock.owns_lock()) {
+      ++setpoints_skipped_;
+      return;
+    }
     if (!cmd_vel_) return;
     cmd_vel_.publish(t);
     ++messages_out_;
@@ -541,6 +548,7 @@ class MavrosLink final : public UavLink, public RosClient {
 
   // ROS objects: made and dropped on the worker, used from the loop (publish) and the service thread.
   std::mutex ros_mutex_;
+  std::uint64_t setpoints_skipped_ = 0;  ///< loop: setpoints not sent while the worker held the mutex
   ros::Publisher cmd_vel_;
   std::vector<ros::Subscriber> subs_;
   ros::ServiceClient arming_, set_mode_, takeoff_, land_, command_;
