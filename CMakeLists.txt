@@ -12,6 +12,7 @@ endif()
 
 option(G2U_BUILD_TESTS "Build the tests" ON)
 option(G2U_BUILD_BENCH "Build the benchmarks" ON)
+option(G2U_WITH_ROS "The ROS 1 link and --ros-publish, when roscpp is installed (docs/ros.md)" ON)
 # The sanitizer build (scripts/fuzz, and scripts/test's second build directory): clang, every target
 # with ASan + UBSan (a UB report aborts) and libFuzzer's coverage instrumentation, so the fuzz targets
 # of tests/fuzz see the edges of the libraries they call and the unit tests run under the sanitizers.

@@ -1,7 +1,7 @@
 # --ros-publish (docs/ros.md): the glove as ROS topics, on the ROS link's node (server/uav/ros).
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(G2U_ROSPUB QUIET IMPORTED_TARGET roscpp geometry_msgs sensor_msgs std_msgs)
-if(G2U_ROSPUB_FOUND)
+if(G2U_ROS_ENABLED)  # as the ROS link decided (server/uav/ros/CMakeLists.txt)
+  pkg_check_modules(G2U_ROSPUB REQUIRED IMPORTED_TARGET roscpp geometry_msgs sensor_msgs std_msgs)
   add_library(g2u_ros_publish STATIC glove_publisher.cpp)
   # ROS 1 message headers are C++17 only (see server/uav/ros/CMakeLists.txt).
   target_include_directories(g2u_ros_publish SYSTEM PRIVATE ${G2U_ROSPUB_INCLUDE_DIRS})

@@ -1,7 +1,9 @@
 # The ROS 1 link (--uav ros:PROFILE, docs/ros.md): roscpp and the standard messages through
 # pkg-config. Without them the library still builds and make_ros_link says so at start.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(G2U_ROS QUIET IMPORTED_TARGET roscpp geometry_msgs nav_msgs sensor_msgs std_msgs)
+if(G2U_WITH_ROS)
+  pkg_check_modules(G2U_ROS QUIET IMPORTED_TARGET roscpp geometry_msgs nav_msgs sensor_msgs std_msgs)
+endif()
 # ros:mavros generates mavros_msgs with Debian's gencpp (python3-gencpp) at build time.
 if(G2U_ROS_FOUND AND NOT EXISTS /usr/lib/gencpp/gen_cpp.py)
   message(STATUS "ROS: gencpp not found (python3-gencpp): g2u is built without the ROS link")
@@ -32,8 +34,10 @@ if(G2U_ROS_FOUND)
   target_link_libraries(g2u_ros PRIVATE PkgConfig::G2U_ROS)
   set_target_properties(g2u_ros PROPERTIES CXX_STANDARD 17)
 else()
-  message(STATUS "ROS: roscpp not found: g2u is built without the ROS link")
+  message(STATUS "ROS: roscpp not found or G2U_WITH_ROS=OFF: g2u is built without the ROS link")
   add_library(g2u_ros STATIC ros_options.cpp without_ros.cpp)
 endif()
 target_include_directories(g2u_ros PUBLIC ${CMAKE_SOURCE_DIR}/server)
 target_link_libraries(g2u_ros PUBLIC g2u_pipeline g2u_asio PRIVATE g2u_warnings)
+# server/ros_publish follows the same decision.
+set(G2U_ROS_ENABLED ${G2U_ROS_FOUND} CACHE INTERNAL "the ROS link is built")
