@@ -270,7 +270,8 @@ void decode_commands(const ColumnDecoder& d, std::vector<CommandRow>& out) {
     CommandRow r;
     r.now_us = t[i];
     FlightCommand& c = r.command;
-    c.now_us = t[i] + off[i];
+    // Wrapping: a damaged block's offset may overflow the sum (signed overflow is UB).
+    c.now_us = static_cast<TimeUs>(static_cast<std::uint64_t>(t[i]) + static_cast<std::uint64_t>(off[i]));
     c.forward_m_s = v[0][i];
     c.right_m_s = v[1][i];
     c.down_m_s = v[2][i];
