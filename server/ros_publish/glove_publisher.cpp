@@ -151,7 +151,7 @@ class RosGlovePublisher final : public GlovePublisher, public RosClient {
         queue_.pop_front();
         ++dropped_;
       }
-      queue_.push_back(std::move(item));
+      queue_.push_back(item);  // trivially copyable
     }
     wake_.notify_one();
   }
@@ -161,7 +161,7 @@ class RosGlovePublisher final : public GlovePublisher, public RosClient {
     while (true) {
       wake_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
       if (stopping_) return;
-      Item item = std::move(queue_.front());
+      const Item item = queue_.front();  // trivially copyable
       queue_.pop_front();
       lock.unlock();
       publish(item);

@@ -328,7 +328,7 @@ class MavrosLink final : public UavLink, public RosClient {
     });
   }
 
-  void set_mode_then_arm(ActionDone done) {
+  void set_mode_then_arm(const ActionDone& done) {
     mavros_msgs::SetMode m;
     m.request.custom_mode = options_.mavros_mode;
     call<mavros_msgs::SetMode>(
@@ -362,7 +362,7 @@ class MavrosLink final : public UavLink, public RosClient {
     if (!last_.link_ok) return reply(answer(false, "not_connected", name + " refused: no link to MAVROS"));
     switch (a) {
       case Action::arm:
-        return set_mode_then_arm(std::move(done));
+        return set_mode_then_arm(done);
       case Action::disarm: {
         mavros_msgs::CommandBool b;
         b.request.value = false;
