@@ -57,7 +57,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
           "tag check refused as %s", g2u::to_string(tag));
     if (tag == RejectReason::none) {
       check(d.size() >= g2u::kGloveMacSuffixChars &&
-                d.substr(d.size() - g2u::kGloveMacSuffixChars, 8) == ",\"mac\":\"" && d.substr(d.size() - 2) == "\"}",
+                d.substr(d.size() - g2u::kGloveMacSuffixChars, 8) == ",\"mac\":\"" &&
+                d.substr(d.size() - 2) == "\"}",
             "an accepted datagram without the tag member at its end");
     } else {
       ++refusals;
@@ -75,7 +76,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
     if (tag != RejectReason::none || decoder.decode(d, frame) != RejectReason::none) continue;
     const RejectReason order = gate.check_order(frame, "fuzz:1", 0);
-    check(order == RejectReason::none || order == RejectReason::unauthenticated || order == RejectReason::replayed,
+    check(order == RejectReason::none || order == RejectReason::unauthenticated ||
+              order == RejectReason::replayed,
           "order check refused as %s", g2u::to_string(order));
     if (order != RejectReason::none) {
       ++refusals;
