@@ -1,15 +1,18 @@
 # The ROS 1 link (--uav ros:PROFILE, docs/ros.md): roscpp and the standard messages through
 # pkg-config. Without them the library still builds and make_ros_link says so at start.
 find_package(PkgConfig REQUIRED)
+# A local decision: pkg-config's G2U_ROS_FOUND is cached and would outlive G2U_WITH_ROS=OFF.
+set(g2u_ros_found FALSE)
 if(G2U_WITH_ROS)
   pkg_check_modules(G2U_ROS QUIET IMPORTED_TARGET roscpp geometry_msgs nav_msgs sensor_msgs std_msgs)
+  set(g2u_ros_found ${G2U_ROS_FOUND})
 endif()
 # ros:mavros generates mavros_msgs with Debian's gencpp (python3-gencpp) at build time.
-if(G2U_ROS_FOUND AND NOT EXISTS /usr/lib/gencpp/gen_cpp.py)
+if(g2u_ros_found AND NOT EXISTS /usr/lib/gencpp/gen_cpp.py)
   message(STATUS "ROS: gencpp not found (python3-gencpp): g2u is built without the ROS link")
-  set(G2U_ROS_FOUND FALSE)
+  set(g2u_ros_found FALSE)
 endif()
-if(G2U_ROS_FOUND)
+if(g2u_ros_found)
   message(STATUS "ROS: roscpp ${G2U_ROS_roscpp_VERSION}: --uav ros:... enabled")
   add_library(g2u_ros STATIC ros_options.cpp ros_link.cpp ros_node.cpp driver_link.cpp mavros_link.cpp)
   # mavros_msgs (not in Debian): C++ from server/uav/ros/mavros_msgs with Debian's gencpp.
@@ -40,4 +43,4 @@ endif()
 target_include_directories(g2u_ros PUBLIC ${CMAKE_SOURCE_DIR}/server)
 target_link_libraries(g2u_ros PUBLIC g2u_pipeline g2u_asio PRIVATE g2u_warnings)
 # server/ros_publish follows the same decision.
-set(G2U_ROS_ENABLED ${G2U_ROS_FOUND} CACHE INTERNAL "the ROS link is built")
+set(G2U_ROS_ENABLED ${g2u_ros_found} CACHE INTERNAL "the ROS link is built")
