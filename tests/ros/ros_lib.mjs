@@ -42,6 +42,11 @@ export function startRos(cmd, args, { env = {}, ready, timeoutMs = 20000 } = {})
       const timer = setTimeout(() => { try { process.kill(-proc.pid, 'SIGKILL'); } catch { /* gone */ } }, 5000);
       await exited;
       clearTimeout(timer);
+      // The group may outlive its leader: `rosbag record` (python) exits on SIGINT while its
+      // recorder child still closes the bag (renames flight.bag.active). Let the group finish, up to
+      // 10 s, before killing what is left.
+      const groupAlive = () => { try { process.kill(-proc.pid, 0); return true; } catch { return false; } };
+      for (let i = 0; i < 100 && groupAlive(); ++i) await new Promise((r) => setTimeout(r, 100));
       try { process.kill(-proc.pid, 'SIGKILL'); } catch { /* the group is gone */ }
       groups.delete(proc.pid);
     },
