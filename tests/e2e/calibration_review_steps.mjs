@@ -130,6 +130,18 @@ export async function review_checks(page, base, session_id) {
   const plots = (await page.$$('[data-testid=review-plot] .uplot')).length;
   check(plots >= 2, `review: ${plots} synchronised plots`);
   const id = session_id ?? num(await page.textContent('[data-testid=review-title]'));
+  // every series is drawn as one line at its own samples: no null between its first and last one
+  // (the plots' data-line-breaks, per series label), the UAV velocity included
+  const breaks = await page.evaluate(() =>
+    [...document.querySelectorAll('[data-testid=review-plot]')].map((p) => ({
+      title: p.querySelector('.u-title')?.textContent ?? '',
+      breaks: JSON.parse(p.getAttribute('data-line-breaks') ?? 'null'),
+    })));
+  const broken = breaks.flatMap((p) => (p.breaks ? Object.entries(p.breaks).filter(([, n]) => n > 0).map(([l, n]) => `${p.title}: ${l} ${n}`) : [`${p.title}: no data-line-breaks`]));
+  const velocity_drawn = breaks.filter((p) => p.breaks && 'UAV fwd m/s' in p.breaks).length;
+  const down = (await get(base, `/api/sessions/${id}/series?names=hand.tilt_forward_deg,uav.vn_m_s&max_points=1600`)).downsampled;
+  check(broken.length === 0 && velocity_drawn >= 2,
+    `review: every plotted series is one continuous line, UAV velocity in ${velocity_drawn} plots (downsampled ${down})${broken.length ? `: breaks in ${broken.join('; ')}` : ''}`);
   const ser = await get(base, `/api/sessions/${id}/series?names=hand.tilt_forward_deg,uav.north_m&max_points=200`);
   check(Array.isArray(ser.t_s) && ser.t_s.length > 10, `review: the session has series data (${ser.t_s?.length ?? 0} rows)`);
   const track_px = await page.evaluate(() => {

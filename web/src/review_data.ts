@@ -64,19 +64,44 @@ export function seriesUrl(id: number, names: string[], maxPoints: number): strin
 }
 
 /**
- * Nulls shorter than this are bridged: a few times the spacing of a downsampled series, at
- * least 0.5 s (series of different streams interleave on the shared axis).
+ * Width (s) of one downsampling bucket of a series response, 0 when it was not downsampled. The
+ * console cuts the span into max_points / (2 x names asked) buckets per stream and keeps each
+ * bucket's extreme rows (storage::SessionStore::series), so two successive samples of one series
+ * can be up to two buckets apart however fast it was recorded.
  */
-export function maxGapS(t: number[], maxPoints: number): number {
-  if (t.length < 2) return 0.5;
-  return Math.max(0.5, (3 * (t[t.length - 1] - t[0])) / Math.max(1, maxPoints));
+export function bucketWidthS(resp: SeriesResponse, t: number[], maxPoints: number): number {
+  if (!resp.downsampled || t.length < 2 || maxPoints <= 0) return 0;
+  const names = Math.max(1, Object.keys(resp.series ?? {}).length);
+  const buckets = Math.max(1, Math.floor(maxPoints / (2 * names)));
+  return (t[t.length - 1] - t[0]) / buckets;
+}
+
+/**
+ * The longest gap between two of a column's own samples that is bridged: at least 0.5 s, 2.5
+ * downsampling buckets, and 5 times the median spacing of its own samples (series of different
+ * streams interleave on the shared axis, each at its own rate). A longer gap is a real outage and
+ * stays a gap.
+ */
+export function seriesGapS(t: number[], col: Column, bucketS: number): number {
+  const own: number[] = [];
+  let prev: number | null = null;
+  for (let i = 0; i < col.length; i++) {
+    if (col[i] === null || col[i] === undefined) continue;
+    if (prev !== null) own.push(t[i] - prev);
+    prev = t[i];
+  }
+  own.sort((a, b) => a - b);
+  const median = own.length ? own[own.length >> 1] : 0;
+  return Math.max(0.5, 2.5 * bucketS, 5 * median);
 }
 
 export function reviewColumns(resp: SeriesResponse, maxPoints = PLOT_MAX_POINTS): ReviewColumns {
   const cols = alignSeries(resp, [...PLOT_SERIES]);
   const t = cols[0] as number[];
-  const gap = maxGapS(t, maxPoints);
-  const c = (name: (typeof PLOT_SERIES)[number]) => fillGaps(t, cols[1 + PLOT_SERIES.indexOf(name)], gap);
+  const bucket = bucketWidthS(resp, t, maxPoints);
+  // each series is bridged over its own samples' spacing (not the shared axis's)
+  const bridge = (col: Column) => fillGaps(t, col, seriesGapS(t, col, bucket));
+  const c = (name: (typeof PLOT_SERIES)[number]) => bridge(cols[1 + PLOT_SERIES.indexOf(name)]);
   // the haptic stream records cues only: level 0 before the first one, held between cues
   const level = fillGaps(
     t,
@@ -98,8 +123,8 @@ export function reviewColumns(resp: SeriesResponse, maxPoints = PLOT_MAX_POINTS)
     tilt_forward: c('hand.tilt_forward_deg'),
     tilt_right: c('hand.tilt_right_deg'),
     yaw_left: c('hand.yaw_left_deg'),
-    uav_forward: fillGaps(t, vel.forward, gap),
-    uav_right: fillGaps(t, vel.right, gap),
+    uav_forward: bridge(vel.forward),
+    uav_right: bridge(vel.right),
     ground_speed: c('uav.ground_speed_m_s'),
     cmd_forward: c('cmd.forward_m_s'),
     cmd_right: c('cmd.right_m_s'),

@@ -134,3 +134,17 @@ export function bodyVelocityColumns(
   }
   return { forward, right };
 }
+
+/** Nulls of a column between its first and last sample (breaks in the drawn line). */
+export function interiorNulls(col: (number | null)[]): number {
+  let first = -1,
+    last = -1;
+  col.forEach((v, i) => {
+    if (v === null || v === undefined) return;
+    if (first < 0) first = i;
+    last = i;
+  });
+  let n = 0;
+  for (let i = first + 1; first >= 0 && i < last; i++) if (col[i] === null || col[i] === undefined) n++;
+  return n;
+}

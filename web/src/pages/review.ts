@@ -207,7 +207,14 @@ export class ReviewPage implements Page {
           scale: scales[k],
           dash: scales[k] === 'right' ? [8, 4] : undefined,
         })),
-        { title, leftUnit: left, rightUnit: 'm/s', height: 200, syncKey: `session-${s.id}` },
+        {
+          title,
+          leftUnit: left,
+          rightUnit: 'm/s',
+          height: 200,
+          syncKey: `session-${s.id}`,
+          reportLineBreaks: true,
+        },
       );
       p.marks = marks;
       p.setData([d.t, ...cols]);

@@ -1,7 +1,7 @@
 // A uPlot time plot with two y scales (deg or deg/s on the left, m/s on the right), optional
 // vertical event marks and a cursor line, sized to its container.
 import uPlot from 'uplot';
-import type { EventMark } from '../series';
+import { interiorNulls, type EventMark } from '../series';
 
 export interface SeriesDef {
   label: string;
@@ -23,6 +23,11 @@ export interface PlotOptions {
   xLabel?: string;
   /** the legend shows the values under the cursor (default true); false: names only */
   legendValues?: boolean;
+  /**
+   * after each setData, the container's data-line-breaks says, per series label, how many nulls
+   * lie between its first and last sample (each breaks the drawn line): what the e2e test reads
+   */
+  reportLineBreaks?: boolean;
 }
 
 export class TimePlot {
@@ -33,8 +38,8 @@ export class TimePlot {
 
   constructor(
     private container: HTMLElement,
-    defs: SeriesDef[],
-    o: PlotOptions,
+    private defs: SeriesDef[],
+    private o: PlotOptions,
   ) {
     const opts: uPlot.Options = {
       title: o.title,
@@ -82,6 +87,8 @@ export class TimePlot {
   setData(data: (number | null)[][], xRange?: [number, number]): void {
     this.plot.setData(data as unknown as uPlot.AlignedData, !xRange);
     if (xRange) this.plot.setScale('x', { min: xRange[0], max: xRange[1] });
+    if (this.o.reportLineBreaks)
+      this.container.dataset.lineBreaks = JSON.stringify(lineBreaks(this.defs, data));
   }
 
   redraw(): void {
@@ -128,6 +135,13 @@ export class TimePlot {
     this.ro.disconnect();
     this.plot.destroy();
   }
+}
+
+/** Per series label, the nulls between its first and last sample in uPlot columns [t, ...series]. */
+export function lineBreaks(defs: SeriesDef[], data: (number | null)[][]): Record<string, number> {
+  const out: Record<string, number> = {};
+  defs.forEach((d, k) => (out[d.label] = interiorNulls(data[k + 1] ?? [])));
+  return out;
 }
 
 /**
