@@ -220,5 +220,27 @@ export async function settings_checks(page, base) {
     report.expected_http_errors = 0;
     await page.fill(field, before);
   }
+  // the schema's choices are selects, numbers carry their range; an edit is marked until saved and
+  // a field goes back to its default with its reset button
+  const shape = await page.evaluate(() => {
+    const opts = (p) => [...(document.querySelector(`select[data-field="${p}"]`)?.options ?? [])].map((o) => o.value).join('|');
+    const n = document.querySelector('input[data-field="safety.stale_after_ms"]');
+    return { filter: opts('wrist.filter'), action: opts('safety.stale_action'), type: n?.type, min: n?.min, max: n?.max };
+  });
+  check(shape.filter === 'robust|madgwick' && shape.action === 'hold|land',
+    `settings: the choices are selects of the schema's values (wrist.filter ${shape.filter}, safety.stale_action ${shape.action})`);
+  check(shape.type === 'number' && shape.min === '50' && shape.max === '2000',
+    `settings: a number field carries the schema's range (safety.stale_after_ms ${shape.type} ${shape.min}..${shape.max})`);
+  const row = '[data-field-row="safety.stale_after_ms"]';
+  const stale_before = await page.inputValue('[data-field="safety.stale_after_ms"]');
+  await page.fill('[data-field="safety.stale_after_ms"]', String(Number(stale_before) + 50));
+  const marked = await page.evaluate((r) => ({ row: document.querySelector(r)?.classList.contains('changed'), count: document.querySelector('[data-testid=settings-changed]')?.textContent ?? '',
+    others: document.querySelectorAll('.field.changed').length }), row);
+  check(marked.row && marked.others === 1 && /^1 changed/.test(marked.count), `settings: the edited field is highlighted before Save (${marked.count}, ${marked.others} marked)`);
+  await page.screenshot({ path: join(ART, 'settings_changed.png') });
+  await page.click('[data-reset-for="safety.stale_after_ms"]');
+  const after_reset = await page.inputValue('[data-field="safety.stale_after_ms"]');
+  const still = await page.evaluate((r) => document.querySelector(r)?.classList.contains('changed'), row);
+  check(after_reset === '250' && still === (stale_before !== '250'), `settings: reset puts the default back (${after_reset}; was ${stale_before})`);
   await page.screenshot({ path: join(ART, 'settings.png'), fullPage: true });
 }
