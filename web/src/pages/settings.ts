@@ -31,6 +31,7 @@ export class SettingsPage implements Page {
   private schema = new Map<string, FieldSchema>();
   private fields: ConfigField[] = [];
   private inputs = new Map<string, Input>();
+  private alive = true;
 
   mount(root: HTMLElement): void {
     this.root = root;
@@ -41,7 +42,9 @@ export class SettingsPage implements Page {
     void this.load();
   }
 
-  unmount(): void {}
+  unmount(): void {
+    this.alive = false;
+  }
 
   private async load(): Promise<void> {
     try {
@@ -50,10 +53,12 @@ export class SettingsPage implements Page {
         api('GET', '/api/config'),
         api('GET', '/api/openapi.json').catch(() => null),
       ]);
+      if (!this.alive) return; // the operator went to another page meanwhile
       this.config = config;
       this.schema = configSchema(doc);
       this.render();
     } catch (e) {
+      if (!this.alive) return;
       this.host().replaceChildren(
         el('p', { class: 'form-error' }, `Cannot load the configuration: ${(e as Error).message}`),
       );
