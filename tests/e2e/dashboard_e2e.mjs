@@ -8,10 +8,11 @@
 // them (and always against the dev mock): the go/no-go checklist says NO-GO (Takeoff disabled,
 // its tooltip naming the first failing item) before Reset pose and arming, then GO; the
 // autopilot message log highlights warnings; a refused Arm shows the autopilot's reason; the
-// takeoff's progress shows beside the buttons.
+// takeoff's progress shows beside the buttons. Alarms: sound enabled by a click, the glove's silence
+// spoken once per alarm with a tone, the title and favicon showing the alarm state.
 // Screenshots of every page go to $G2U_ARTIFACTS (default <repo>/build/test-artifacts).
 // Exit 0 pass, 1 fail, 77 skip (chromium absent). The steps are in live_steps.mjs and
-// calibration_review_steps.mjs, the shared helpers in e2e_lib.mjs.
+// calibration_review_steps.mjs and alarm_sound_steps.mjs, the shared helpers in e2e_lib.mjs.
 // Usage: node dashboard_e2e.mjs --g2u PATH/TO/g2u
 // Dev only: G2U_E2E_BASE_URL=http://127.0.0.1:18080 runs the page checks against an already running
 // console (e.g. tests/e2e/dev/mock_console.mjs) instead of starting g2u; G2U_E2E_WEB_ROOT=DIR serves
@@ -21,6 +22,7 @@
 import { existsSync, mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
+import { alarm_sound_checks } from './alarm_sound_steps.mjs';
 import { calibration_checks, review_checks } from './calibration_review_steps.mjs';
 import { ART, DEV_URL, G2U, check, get, report, start_console, stop_console, watch_console } from './e2e_lib.mjs';
 import { live_checks, settings_checks } from './live_steps.mjs';
@@ -62,6 +64,7 @@ try {
     c = await start_console(null, db, tmp);
     const info = await get(c.base, '/api/info');
     await calibration_checks(page, c.base, info.glove_port);
+    await alarm_sound_checks(page, c.base, info.glove_port);
     await review_checks(page, c.base, session_id);
   }
 } catch (e) {

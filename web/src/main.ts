@@ -1,4 +1,5 @@
-// App shell: hash router, the shared WebSocket and state store, the render loop, the alarm banner.
+// App shell: hash router, the shared WebSocket and state store, the render loop, the alarm banner,
+// alarms announced aloud and shown in the tab's title and favicon, the sound toggle.
 import './styles/base.css';
 import './styles/live.css';
 import './styles/pages.css';
@@ -15,6 +16,9 @@ import { SessionsPage } from './pages/sessions';
 import { ReviewPage } from './pages/review';
 import { SettingsPage } from './pages/settings';
 import { alarmLines } from './alarms';
+import { activeAnnouncements, AlarmAnnouncer, alarmCount } from './alarm_announcer';
+import { AlarmSound, AlarmTabState } from './alarm_sound';
+import { browserStore, loadSound, saveSound } from './prefs';
 
 const store = new StateStore();
 // The WebSocket is on its own port: GET /api/info names it (ws_url); same-origin /ws is the fallback.
@@ -27,7 +31,46 @@ const socket = new ReconnectingSocket(() => wsTarget, store, {
   rand: Math.random,
 });
 let link: LinkStatus = 'connecting';
-socket.onStatus = (s) => (link = s);
+let wasOpen = false;
+socket.onStatus = (s) => {
+  link = s;
+  if (s === 'open') wasOpen = true;
+};
+
+const prefs = browserStore();
+const sound = new AlarmSound(loadSound(prefs));
+const announcer = new AlarmAnnouncer();
+const tabState = new AlarmTabState();
+const soundButton = document.getElementById('sound-toggle') as HTMLButtonElement | null;
+let unlockedAtMs = -Infinity;
+
+function showSound(): void {
+  if (!soundButton) return;
+  const state = !sound.enabled ? 'off' : sound.isUnlocked() ? 'on' : 'locked';
+  soundButton.dataset.state = state;
+  soundButton.setAttribute('aria-pressed', String(sound.enabled));
+  soundButton.textContent =
+    state === 'off' ? '♪ Sound off' : state === 'on' ? '♪ Sound on' : '♪ Click to enable sound';
+  soundButton.title =
+    state === 'off'
+      ? 'Alarms are silent: click to speak them aloud'
+      : 'Alarms are spoken aloud: click to silence them';
+}
+sound.onUnlock = () => {
+  unlockedAtMs = performance.now();
+  showSound();
+};
+soundButton?.addEventListener('click', () => {
+  // the click that unlocked sound (browsers need one) keeps it on rather than turning it off
+  if (sound.enabled && performance.now() - unlockedAtMs < 1000) {
+    unlockedAtMs = -Infinity;
+    return;
+  }
+  sound.enabled = !sound.enabled;
+  saveSound(prefs, sound.enabled);
+  showSound();
+});
+showSound();
 
 const routes: Record<string, () => Page> = {
   live: () => new LivePage(store),
@@ -93,6 +136,18 @@ function updateShell(state: StateSnapshot | null, now: number, stale: boolean): 
   toggleClass(document.body, 'page-stale', stale);
 }
 
+/** Speaks what is newly raised (once), and puts the alarm count in the title and favicon. */
+function announce(now: number, stale: boolean, events: ReturnType<StateStore['drainEvents']>): void {
+  const state = store.state();
+  const canPlay = sound.canPlay();
+  const due = [
+    ...announcer.update(activeAnnouncements(state, link, wasOpen), now, canPlay),
+    ...announcer.autopilotEvents(events, now, canPlay),
+  ];
+  sound.play(due);
+  tabState.update(alarmCount(state, link, stale));
+}
+
 function frame(): void {
   const now = performance.now();
   const stale = store.isStale(now);
@@ -100,6 +155,7 @@ function frame(): void {
   const events = store.drainEvents();
   try {
     updateShell(store.state(), now, stale);
+    announce(now, stale, events);
     if (events.length) current?.onEvents?.(events);
     current?.onFrame?.(fresh, now, stale);
   } catch (e) {
