@@ -9,10 +9,11 @@
 // its tooltip naming the first failing item) before Reset pose and arming, then GO; the
 // autopilot message log highlights warnings; a refused Arm shows the autopilot's reason; the
 // takeoff's progress shows beside the buttons. Alarms: sound enabled by a click, the glove's silence
-// spoken once per alarm with a tone, the title and favicon showing the alarm state.
+// spoken once per alarm with a tone, the title and favicon showing the alarm state. Tablet: every
+// page at 1024x768 and 768x1024, normal and high contrast, without sideways scrolling.
 // Screenshots of every page go to $G2U_ARTIFACTS (default <repo>/build/test-artifacts).
 // Exit 0 pass, 1 fail, 77 skip (chromium absent). The steps are in live_steps.mjs and
-// calibration_review_steps.mjs and alarm_sound_steps.mjs, the shared helpers in e2e_lib.mjs.
+// calibration_review_steps.mjs, alarm_sound_steps.mjs and tablet_steps.mjs, the shared helpers in e2e_lib.mjs.
 // Usage: node dashboard_e2e.mjs --g2u PATH/TO/g2u
 // Dev only: G2U_E2E_BASE_URL=http://127.0.0.1:18080 runs the page checks against an already running
 // console (e.g. tests/e2e/dev/mock_console.mjs) instead of starting g2u; G2U_E2E_WEB_ROOT=DIR serves
@@ -26,6 +27,7 @@ import { alarm_sound_checks } from './alarm_sound_steps.mjs';
 import { calibration_checks, review_checks } from './calibration_review_steps.mjs';
 import { ART, DEV_URL, G2U, check, get, report, start_console, stop_console, watch_console } from './e2e_lib.mjs';
 import { live_checks, settings_checks } from './live_steps.mjs';
+import { tablet_checks } from './tablet_steps.mjs';
 
 const CHROMIUM = process.env.G2U_CHROMIUM || '/usr/bin/chromium';
 if (!existsSync(CHROMIUM)) {
@@ -52,6 +54,7 @@ try {
     session_id = null;
     await live_checks(page, DEV_URL);
     await settings_checks(page, DEV_URL);
+    await tablet_checks(page, DEV_URL, null);
     console.log('# DEV: the calibration part needs a real console and glove-sim: skipped');
     await review_checks(page, DEV_URL, null);
   } else {
@@ -59,6 +62,7 @@ try {
     c = await start_console('tilts', db, tmp);
     session_id = await live_checks(page, c.base);
     await settings_checks(page, c.base);
+    await tablet_checks(page, c.base, session_id);
     await page.goto('about:blank');
     await stop_console(c);
     c = await start_console(null, db, tmp);

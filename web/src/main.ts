@@ -1,8 +1,10 @@
 // App shell: hash router, the shared WebSocket and state store, the render loop, the alarm banner,
-// alarms announced aloud and shown in the tab's title and favicon, the sound toggle.
+// alarms announced aloud and shown in the tab's title and favicon, the sound and theme toggles.
 import './styles/base.css';
 import './styles/live.css';
 import './styles/pages.css';
+import './styles/tablet.css';
+import './styles/contrast.css';
 import 'uplot/dist/uPlot.min.css';
 import { api, withToken, wsUrl } from './api';
 import { setText, toggleClass } from './dom';
@@ -18,7 +20,7 @@ import { SettingsPage } from './pages/settings';
 import { alarmLines } from './alarms';
 import { activeAnnouncements, AlarmAnnouncer, alarmCount } from './alarm_announcer';
 import { AlarmSound, AlarmTabState } from './alarm_sound';
-import { browserStore, loadSound, saveSound } from './prefs';
+import { browserStore, loadSound, loadTheme, saveSound, saveTheme, type Theme } from './prefs';
 
 const store = new StateStore();
 // The WebSocket is on its own port: GET /api/info names it (ws_url); same-origin /ws is the fallback.
@@ -71,6 +73,18 @@ soundButton?.addEventListener('click', () => {
   showSound();
 });
 showSound();
+
+const themeButton = document.getElementById('theme-toggle') as HTMLButtonElement | null;
+function applyTheme(theme: Theme): void {
+  document.documentElement.dataset.theme = theme;
+  themeButton?.setAttribute('aria-pressed', String(theme === 'contrast'));
+}
+themeButton?.addEventListener('click', () => {
+  const next: Theme = document.documentElement.dataset.theme === 'contrast' ? 'normal' : 'contrast';
+  saveTheme(prefs, next);
+  applyTheme(next);
+});
+applyTheme(loadTheme(prefs));
 
 const routes: Record<string, () => Page> = {
   live: () => new LivePage(store),
