@@ -100,6 +100,26 @@ export async function live_checks(page, base) {
   check(Math.max(span(0), span(1)) > 5, `live: orientation changes as the hand tilts (span fwd ${span(0).toFixed(1)}°, right ${span(1).toFixed(1)}°)`);
   const gl = await page.evaluate(() => !!document.querySelector('[data-testid=hand3d] canvas'));
   check(gl, 'live: the 3D hand is drawn (WebGL canvas)');
+  // the hand in skin colour (palm, fingers), its ghost at the reference pose in translucent blue,
+  // and how far apart they are in words
+  const hand = await page.evaluate(() => {
+    const c = document.querySelector('[data-testid=hand3d] canvas');
+    const k = document.createElement('canvas');
+    k.width = c.width;
+    k.height = c.height;
+    const g = k.getContext('2d');
+    g.drawImage(c, 0, 0);
+    const d = g.getImageData(0, 0, k.width, k.height).data;
+    let skin = 0, ghost = 0;
+    for (let i = 0; i < d.length; i += 4) {
+      const [r, gr, b] = [d[i], d[i + 1], d[i + 2]];
+      if (r > 150 && gr > 90 && gr < r - 30 && b < gr - 20) skin++;
+      else if (b > r + 40 && b > gr + 10 && r < 200) ghost++;
+    }
+    return { share: skin / (k.width * k.height), ghost, label: document.querySelector('[data-testid=hand-from-reference]')?.textContent ?? '' };
+  });
+  check(hand.share > 0.03 && /^\d+° from the reference \(ghost\)$/.test(hand.label),
+    `live: the hand is drawn in skin colour (${(hand.share * 100).toFixed(1)} % of the view) with its distance to the reference ghost (${hand.label}; ${hand.ghost} bluish px)`);
   await page.screenshot({ path: join(ART, 'live.png') });
 
   // Reset pose (button): the angles right after are small, relative to the new reference
