@@ -9,6 +9,11 @@ add_library(g2u_pipeline STATIC ${G2U_PIPELINE_SOURCES})
 target_include_directories(g2u_pipeline PUBLIC ${CMAKE_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(g2u_pipeline PUBLIC g2u_fw_core PRIVATE Eigen3::Eigen simdjson::simdjson PkgConfig::SODIUM g2u_warnings)
 
+# Helpers the adapters share (standard library and POSIX only).
+add_library(g2u_common STATIC common/secret_file.cpp)
+target_include_directories(g2u_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(g2u_common PRIVATE g2u_warnings)
+
 add_subdirectory(api)
 
 # The application: subcommands and main.
@@ -17,7 +22,7 @@ list(FILTER G2U_APP_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 add_library(g2u_app STATIC ${G2U_APP_SOURCES})
 target_include_directories(g2u_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(g2u_app PUBLIC G2U_VERSION="${PROJECT_VERSION}")
-target_link_libraries(g2u_app PUBLIC g2u_pipeline PRIVATE nlohmann_json::nlohmann_json PkgConfig::SODIUM g2u_warnings)
+target_link_libraries(g2u_app PUBLIC g2u_pipeline PRIVATE g2u_common nlohmann_json::nlohmann_json PkgConfig::SODIUM g2u_warnings)
 
 add_executable(g2u app/main.cpp)
 target_link_libraries(g2u PRIVATE g2u_app g2u_warnings)
@@ -39,7 +44,7 @@ add_subdirectory(storage)
 file(GLOB G2U_LINK_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/uav/*.cpp)
 add_library(g2u_links STATIC ${G2U_LINK_SOURCES})
 target_include_directories(g2u_links PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(g2u_links PUBLIC g2u_uavsim g2u_mavlink g2u_pipeline g2u_asio PRIVATE g2u_warnings)
+target_link_libraries(g2u_links PUBLIC g2u_uavsim g2u_mavlink g2u_pipeline g2u_asio PRIVATE g2u_common g2u_warnings)
 
 # The ROS 1 link (optional: built without ROS when roscpp is absent; docs/ros.md).
 add_subdirectory(uav/ros)

@@ -15,6 +15,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/secret_file.hpp"
+
 namespace g2u::app {
 
 namespace fs = std::filesystem;
@@ -67,18 +69,7 @@ void write_secret_file(const std::string& path, const std::string& text) {
 }
 
 std::optional<std::string> read_secret_file(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) {
-    if (errno == ENOENT) return std::nullopt;
-    throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
-  }
-  if ((st.st_mode & 077) != 0) {
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
-    throw std::runtime_error(path + " holds a key but other users may read it (mode " + mode +
-                             "): chmod 600 " + path);
-  }
-  return read_text_file(path);
+  return g2u::read_secret_file(path, path, 64 * 1024);
 }
 
 std::string default_data_dir() {

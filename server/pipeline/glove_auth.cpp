@@ -13,35 +13,34 @@ namespace {
 constexpr std::string_view kMacOpen = ",\"mac\":\"";
 constexpr std::string_view kMacClose = "\"}";
 
-int hex_value(char c) {
-  if (c >= '0' && c <= '9') return c - '0';
-  if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-  if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-  return -1;
+// Exactly 2 * n hex digits (either case) -> n bytes; libsodium's decoder runs in constant time.
+bool decode_hex(std::string_view hex, unsigned char* out, std::size_t n) {
+  if (hex.size() != 2 * n) return false;
+  std::size_t len = 0;
+  const char* end = nullptr;
+  return sodium_hex2bin(out, n, hex.data(), hex.size(), nullptr, &len, &end) == 0 && len == n &&
+         end == hex.data() + hex.size();
+}
+
+// Appends n bytes as 2 * n lowercase hex digits.
+void append_hex(std::string& s, const unsigned char* bytes, std::size_t n) {
+  const std::size_t at = s.size();
+  s.resize(at + 2 * n + 1);  // sodium_bin2hex writes a terminating NUL
+  sodium_bin2hex(s.data() + at, 2 * n + 1, bytes, n);
+  s.pop_back();
 }
 
 }  // namespace
 
 std::optional<GloveKey> parse_glove_key(std::string_view hex) {
-  if (hex.size() != 2 * kGloveKeyBytes) return std::nullopt;
   GloveKey k{};
-  for (std::size_t i = 0; i < kGloveKeyBytes; ++i) {
-    const int hi = hex_value(hex[2 * i]);
-    const int lo = hex_value(hex[2 * i + 1]);
-    if (hi < 0 || lo < 0) return std::nullopt;
-    k[i] = static_cast<std::uint8_t>(hi << 4 | lo);
-  }
+  if (!decode_hex(hex, k.data(), k.size())) return std::nullopt;
   return k;
 }
 
 std::string glove_key_hex(const GloveKey& key) {
-  static constexpr char kHex[] = "0123456789abcdef";
   std::string s;
-  s.reserve(2 * key.size());
-  for (const std::uint8_t b : key) {
-    s += kHex[b >> 4];
-    s += kHex[b & 0x0F];
-  }
+  append_hex(s, key.data(), key.size());
   return s;
 }
 
@@ -72,16 +71,11 @@ RejectReason GloveAuthenticator::verify(std::string_view datagram) const {
   const std::string_view suffix = datagram.substr(at);
   if (suffix.substr(0, kMacOpen.size()) != kMacOpen || suffix.substr(suffix.size() - 2) != kMacClose)
     return RejectReason::unauthenticated;
-  unsigned char given[kGloveMacBytes];
   const std::string_view hex = suffix.substr(kMacOpen.size(), kGloveMacHexChars);
-  for (std::size_t i = 0; i < kGloveMacBytes; ++i) {
-    const char a = hex[2 * i], b = hex[2 * i + 1];
-    // lowercase only: one spelling per tag
-    if ((a >= 'A' && a <= 'F') || (b >= 'A' && b <= 'F')) return RejectReason::unauthenticated;
-    const int hi = hex_value(a), lo = hex_value(b);
-    if (hi < 0 || lo < 0) return RejectReason::unauthenticated;
-    given[i] = static_cast<unsigned char>(hi << 4 | lo);
-  }
+  // lowercase only: one spelling per tag
+  if (hex.find_first_of("ABCDEF") != std::string_view::npos) return RejectReason::unauthenticated;
+  unsigned char given[kGloveMacBytes];
+  if (!decode_hex(hex, given, kGloveMacBytes)) return RejectReason::unauthenticated;
   unsigned char expected[kGloveMacBytes];
   tag(datagram.substr(0, at), expected);
   return sodium_memcmp(given, expected, kGloveMacBytes) == 0 ? RejectReason::none : RejectReason::bad_mac;
@@ -93,12 +87,8 @@ std::string GloveAuthenticator::sign(std::string_view frame, std::uint32_t boot)
   s += ",\"boot\":" + std::to_string(boot);
   unsigned char t[kGloveMacBytes];
   tag(s, t);
-  static constexpr char kHex[] = "0123456789abcdef";
   s += kMacOpen;
-  for (const unsigned char b : t) {
-    s += kHex[b >> 4];
-    s += kHex[b & 0x0F];
-  }
+  append_hex(s, t, kGloveMacBytes);
   s += kMacClose;
   return s;
 }

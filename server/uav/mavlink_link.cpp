@@ -2,10 +2,6 @@
 // on the console loop.
 #include "uav/mavlink_link.hpp"
 
-#include <fcntl.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -19,6 +15,7 @@
 #include <asio/steady_timer.hpp>
 
 #include "common/clock.hpp"
+#include "common/secret_file.hpp"
 #include "uav/mavlink/gcs_protocol.hpp"
 #include "uav/serial_transport.hpp"
 
@@ -487,32 +484,11 @@ MavlinkEndpoint parse_connection(const std::string& text) {
 
 mavlink::SigningKey load_signing_key_file(const std::string& path) {
   const std::string what = "mavlink key file " + path;
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) throw std::runtime_error(what + ": " + std::strerror(errno));
-  struct Closer {
-    int fd;
-    ~Closer() { ::close(fd); }
-  } closer{fd};
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) throw std::runtime_error(what + ": " + std::strerror(errno));
-  if (!S_ISREG(st.st_mode)) throw std::runtime_error(what + ": not a regular file");
-  if ((st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
-    char mode[8];
-    std::snprintf(mode, sizeof mode, "%04o", static_cast<unsigned>(st.st_mode & 07777));
-    throw std::runtime_error(what + ": group or others may access it (mode " + mode + "): chmod 600 " + path);
-  }
-  std::array<char, 256> buf{};
-  std::size_t n = 0;
-  while (n < buf.size()) {
-    const ssize_t r = ::read(fd, buf.data() + n, buf.size() - n);
-    if (r < 0 && errno == EINTR) continue;
-    if (r < 0) throw std::runtime_error(what + ": " + std::strerror(errno));
-    if (r == 0) break;
-    n += static_cast<std::size_t>(r);
-  }
+  auto text = read_secret_file(path, what, 256);
+  if (!text) throw std::runtime_error(what + ": " + std::strerror(ENOENT));
   std::string error;
-  const auto key = mavlink::parse_signing_key(std::string_view(buf.data(), n), &error);
-  mavlink::secure_zero(buf.data(), buf.size());  // the key text does not outlive this call
+  const auto key = mavlink::parse_signing_key(*text, &error);
+  mavlink::secure_zero(text->data(), text->size());  // the key text does not outlive this call
   if (!key) throw std::runtime_error(what + ": " + error);
   return *key;
 }

@@ -14,7 +14,7 @@ if(g2u_ros_found AND NOT EXISTS /usr/lib/gencpp/gen_cpp.py)
 endif()
 if(g2u_ros_found)
   message(STATUS "ROS: roscpp ${G2U_ROS_roscpp_VERSION}: --uav ros:... enabled")
-  add_library(g2u_ros STATIC ros_options.cpp ros_link.cpp ros_node.cpp driver_link.cpp mavros_link.cpp)
+  add_library(g2u_ros STATIC ros_options.cpp ros_link.cpp ros_node.cpp link_base.cpp driver_link.cpp mavros_link.cpp)
   # mavros_msgs (not in Debian): C++ from server/uav/ros/mavros_msgs with Debian's gencpp.
   set(G2U_MAVROS_GEN ${CMAKE_CURRENT_BINARY_DIR}/gen)
   file(GLOB G2U_MAVROS_DEFS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/mavros_msgs/*/*)

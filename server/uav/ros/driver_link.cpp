@@ -1,68 +1,37 @@
 // --uav ros:driver: cmd_vel / takeoff / land out, odom in, on the console's loop.
 #include "uav/ros/driver_link.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <deque>
 #include <mutex>
 
 #include <geometry_msgs/Twist.h>
 #include <nav_msgs/Odometry.h>
 #include <std_msgs/Empty.h>
 #include <asio/post.hpp>
-#include <asio/steady_timer.hpp>
 
 #include "common/clock.hpp"
 #include "uav/ros/frames.hpp"
-#include "uav/ros/ros_node.hpp"
+#include "uav/ros/link_base.hpp"
 
 namespace g2u::uav::roslink {
 
 namespace {
 
-constexpr auto kTickPeriod = std::chrono::milliseconds(50);  // cmd_vel stream: 20 Hz, as MAVLink
-constexpr TimeUs kSetpointStaleUs = 500'000;                 // no new setpoint for 0.5 s: zero velocity
-constexpr TimeUs kSetpointStoppedUs = 3'000'000;  // for 3 s: stop streaming (the driver's own timeout)
-constexpr double kMaxSpeed_m_s = 15.0;            // last-resort clamps, as the MAVLink link
-constexpr double kMaxYawRate_deg_s = 180.0;
-constexpr double kAirborne_m = 0.3;            // height above the take-off point that counts as airborne
-constexpr double kLanded_m = 0.15;             // ... and as landed
-constexpr double kSettled_m_s = 0.15;          // vertical speed of a finished climb or touchdown
+constexpr TimeUs kSetpointStoppedUs =
+    3'000'000;                      // no setpoint for 3 s: stop streaming (the driver's own timeout)
+constexpr double kLanded_m = 0.15;  // height above the take-off point that counts as landed
 constexpr TimeUs kTakeoffClimbUs = 5'000'000;  // no climb of kAirborne_m within 5 s: takeoff failed
 
-ActionResult answer(bool ok, const std::string& code, const std::string& message) {
-  return {ok, code, message};
-}
-
-class DriverLink final : public UavLink, public RosClient {
+class DriverLink final : public RosLinkBase {
  public:
-  DriverLink(asio::io_context& io, RosOptions options) : io_(io), timer_(io), options_(std::move(options)) {}
+  DriverLink(asio::io_context& io, RosOptions options)
+      : RosLinkBase(io, std::move(options), "driver", kTakeoffClimbUs, "the takeoff message") {}
   ~DriverLink() override { stop(); }
 
-  std::string kind() const override { return "ros"; }
-
   void start(TelemetryHandler on_telemetry) override {
-    on_telemetry_ = std::move(on_telemetry);
-    running_ = true;
     last_.mode = "ROS driver";
-    node_ = RosNode::instance(options_);  // std::runtime_error: a start error, as every link's
-    node_->add(this);
-    schedule();
-  }
-
-  void stop() override {
-    running_ = false;
-    timer_.cancel();
-    if (node_) {
-      node_->remove(this);
-      node_.reset();
-    }
-  }
-
-  void set_setpoint(const FlightCommand& cmd, TimeUs now_us) override {
-    setpoint_ = cmd;
-    setpoint_us_ = now_us;
+    RosLinkBase::start(std::move(on_telemetry));
   }
 
   void request(Action action, double param, ActionDone done) override {
@@ -70,26 +39,8 @@ class DriverLink final : public UavLink, public RosClient {
     if (done) done(r);
   }
 
-  Telemetry telemetry() const override { return last_; }
-
   LinkHealth health() const override {
-    LinkHealth h;
-    h.connected = last_.link_ok;
-    h.messages_in = odom_in_;
-    h.messages_out = messages_out_;
-    h.errors_in = errors_in_;
-    h.reconnects = reconnects_;
-    const TimeUs now = monotonic_now_us();
-    h.setpoint_rate_hz = static_cast<double>(
-        std::count_if(sent_us_.begin(), sent_us_.end(), [now](TimeUs t) { return now - t < 1'000'000; }));
-    h.detail = "ROS driver: " + master_detail_;
-    if (!names_.empty()) h.detail += "; " + names_;
-    if (last_odom_us_ == 0 && master_up_) h.detail += "; no odometry yet";
-    if (!type_problem_.empty()) h.detail += "; " + type_problem_;
-    if (errors_in_ > 0) h.detail += "; " + std::to_string(errors_in_) + " odometry messages refused";
-    if (setpoints_skipped_ > 0)
-      h.detail += "; " + std::to_string(setpoints_skipped_) + " setpoints skipped while joining the master";
-    return h;
+    return health_with(last_odom_us_ == 0 && master_up_ ? "; no odometry yet" : "");
   }
 
   VehicleStatus vehicle_status() const override {
@@ -118,15 +69,10 @@ class DriverLink final : public UavLink, public RosClient {
           const TimeUs at = monotonic_now_us();
           asio::post(io_, [this, m, at] { on_odom(*m, at); });
         }));
-    std::string names = "cmd_vel " + cmd_vel_.getTopic() + ", takeoff " + takeoff_.getTopic() + ", land " +
-                        land_.getTopic() + ", odom " + odom_.getTopic();
-    odom_topic_ = odom_.getTopic();
-    cmd_topic_ = cmd_vel_.getTopic();
-    asio::post(io_, [this, names, odom = odom_topic_] {
-      names_ = names;
-      odom_name_ = odom;
-      ++reconnects_;
-    });
+    expected_ = {{odom_.getTopic(), "nav_msgs/Odometry"}, {cmd_vel_.getTopic(), "geometry_msgs/Twist"}};
+    asio::post(io_, [this, odom = odom_.getTopic()] { odom_name_ = odom; });
+    joined("cmd_vel " + cmd_vel_.getTopic() + ", takeoff " + takeoff_.getTopic() + ", land " +
+           land_.getTopic() + ", odom " + odom_.getTopic());
   }
 
   void disconnect() override {
@@ -137,98 +83,21 @@ class DriverLink final : public UavLink, public RosClient {
     odom_.shutdown();
   }
 
-  void topics(const std::vector<ros::master::TopicInfo>& published) override {
-    std::string problem;
-    for (const ros::master::TopicInfo& t : published) {
-      const char* want = t.name == odom_topic_  ? "nav_msgs/Odometry"
-                         : t.name == cmd_topic_ ? "geometry_msgs/Twist"
-                                                : nullptr;
-      if (want && t.datatype != want)
-        problem = t.name + " is published as " + t.datatype + ", expected " + want + " (ignored)";
-    }
-    asio::post(io_, [this, problem] {
-      if (problem == type_problem_) return;
-      type_problem_ = problem;
-      if (!problem.empty())
-        emit_event({LinkEvent::Kind::autopilot_text, mavlink::kSeverityError, "ros: " + problem});
-    });
-  }
-
-  void master_state(bool up, const std::string& detail) override {
-    asio::post(io_, [this, up, detail] {
-      if (up == master_up_ && detail == master_detail_) return;
-      if (up != master_up_)
-        emit_event({LinkEvent::Kind::autopilot_text, up ? mavlink::kSeverityInfo : mavlink::kSeverityError,
-                    "ros: " + detail});
-      master_up_ = up;
-      master_detail_ = detail;
-    });
-  }
-
  private:
-  void schedule() {
-    timer_.expires_after(kTickPeriod);
-    timer_.async_wait([this](std::error_code ec) {
-      if (ec || !running_) return;
-      tick(monotonic_now_us());
-      schedule();
-    });
-  }
-
-  void tick(TimeUs now) {
+  void tick(TimeUs now) override {
     const bool ok = master_up_ && last_odom_us_ > 0 &&
                     now - last_odom_us_ < static_cast<TimeUs>(options_.link_timeout_s * 1e6);
-    if (ok != last_.link_ok) {
-      last_.link_ok = ok;
-      char b[160];
-      std::snprintf(b, sizeof b,
-                    ok ? "ros: link up (odometry on %s)" : "ros: link lost: no odometry on %s for %.1f s",
-                    odom_name_.c_str(), options_.link_timeout_s);
-      emit_event({LinkEvent::Kind::autopilot_text, ok ? mavlink::kSeverityInfo : mavlink::kSeverityError, b});
-    }
-    if (!ok) {
-      // No odometry to carry it: the tick reports the lost link (the engine's alarm and haptic cue).
-      last_.now_us = now;
-      if (on_telemetry_) on_telemetry_(last_);
-      return;
-    }
-    follow_phase(now);
-    if (armed_ && phase_ == "flying" && now - setpoint_us_ < kSetpointStoppedUs) publish_velocity(now);
-  }
-
-  /// The setpoint as a body-FLU Twist: zero unless motion is enabled and the setpoint is fresh.
-  void publish_velocity(TimeUs now) {
-    geometry_msgs::Twist t;
-    const FlightCommand& c = setpoint_;
-    const bool finite = std::isfinite(c.forward_m_s) && std::isfinite(c.right_m_s) &&
-                        std::isfinite(c.down_m_s) && std::isfinite(c.yaw_rate_deg_s);
-    if (!finite) ++nonfinite_setpoints_;
-    if (c.motion_enabled && finite && now - setpoint_us_ < kSetpointStaleUs) {
-      const Vec3 flu = frd_to_flu({std::clamp(c.forward_m_s, -kMaxSpeed_m_s, kMaxSpeed_m_s),
-                                   std::clamp(c.right_m_s, -kMaxSpeed_m_s, kMaxSpeed_m_s),
-                                   std::clamp(c.down_m_s, -kMaxSpeed_m_s, kMaxSpeed_m_s)});
-      t.linear.x = flu.x;
-      t.linear.y = flu.y;
-      t.linear.z = flu.z;
-      // Console yaw rate: + clockwise seen from above; REP 103: + counter-clockwise about z up.
-      t.angular.z = -std::clamp(c.yaw_rate_deg_s, -kMaxYawRate_deg_s, kMaxYawRate_deg_s) * kDegToRad;
-    }
-    // The loop never waits for the worker: while it (re)joins the master (advertising can take a
-    // second) this setpoint is skipped, counted; the link is not up then anyway.
-    std::unique_lock lock(ros_mutex_, std::try_to_lock);
-    if (!lock.owns_lock()) {
-      ++setpoints_skipped_;
-      return;
-    }
-    if (!cmd_vel_) return;
-    cmd_vel_.publish(t);
-    ++messages_out_;
-    sent_us_.push_back(now);
-    while (!sent_us_.empty() && now - sent_us_.front() > 1'000'000) sent_us_.pop_front();
+    char lost[160];
+    std::snprintf(lost, sizeof lost, "ros: link lost: no odometry on %s for %.1f s", odom_name_.c_str(),
+                  options_.link_timeout_s);
+    if (!follow_link(ok, now, "ros: link up (odometry on " + odom_name_ + ")", lost)) return;
+    follow_takeoff(height(), now);
+    follow_landing();
+    if (armed_ && phase_ == "flying" && now - setpoint_us_ < kSetpointStoppedUs) publish_velocity(now, true);
   }
 
   bool publish_empty(ros::Publisher& p, std::string& why) {
-    std::unique_lock lock(ros_mutex_, std::try_to_lock);  // never wait on the loop (see above)
+    std::unique_lock lock(ros_mutex_, std::try_to_lock);  // never wait on the worker
     if (!lock.owns_lock()) {
       why = "joining the ROS master: try again";
       return false;
@@ -304,7 +173,7 @@ class DriverLink final : public UavLink, public RosClient {
       ++errors_in_;  // a NaN position or a non-unit quaternion: refused, counted
       return;
     }
-    ++odom_in_;
+    ++messages_in_;
     last_odom_us_ = at;
     odom_z_ = p.z;
     if (!ground_known_) {
@@ -328,68 +197,24 @@ class DriverLink final : public UavLink, public RosClient {
 
   double height() const { return odom_z_ - ground_z_; }
 
-  void follow_phase(TimeUs now) {
-    const double h = height();
-    const double vz = -last_.vel_ned_m_s.z;
-    char b[96];
-    if (phase_ == "taking_off") {
-      if (takeoff_state_ == "requested" && h >= kAirborne_m) {
-        takeoff_state_ = "climbing";
-        emit_event({LinkEvent::Kind::takeoff_climbing, mavlink::kSeverityInfo, "takeoff: climbing"});
-      }
-      if (h >= kAirborne_m && (std::abs(vz) < kSettled_m_s || h >= 0.9 * takeoff_target_m_)) {
-        phase_ = "flying";
-        takeoff_state_ = "complete";
-        std::snprintf(b, sizeof b, "takeoff complete at %.1f m", h);
-        emit_event({LinkEvent::Kind::takeoff_complete, mavlink::kSeverityInfo, b});
-      } else if (h < kAirborne_m && now - takeoff_us_ > kTakeoffClimbUs) {
-        phase_ = "ground";
-        takeoff_state_ = "failed";
-        emit_event({LinkEvent::Kind::takeoff_failed, mavlink::kSeverityWarning,
-                    "takeoff failed: no climb of 0.3 m within 5 s of the takeoff message"});
-      }
-    } else if (phase_ == "landing" && h < kLanded_m && std::abs(vz) < kSettled_m_s) {
-      phase_ = "ground";
-      armed_ = false;  // as an autopilot's auto-disarm: arm again to fly again
-      last_.armed = false;
-      last_.landed = LandedState::on_ground;
-      emit_event({LinkEvent::Kind::landed, mavlink::kSeverityInfo, "landed"});
-    }
+  /// The driver convention reports no landed state: a landing ends near the take-off height, settled.
+  void follow_landing() {
+    if (phase_ != "landing" || height() >= kLanded_m || std::abs(last_.vel_ned_m_s.z) >= kSettled_m_s) return;
+    phase_ = "ground";
+    armed_ = false;  // as an autopilot's auto-disarm: arm again to fly again
+    last_.armed = false;
+    last_.landed = LandedState::on_ground;
+    emit_event({LinkEvent::Kind::landed, mavlink::kSeverityInfo, "landed"});
   }
 
-  asio::io_context& io_;
-  asio::steady_timer timer_;
-  RosOptions options_;
-  std::shared_ptr<RosNode> node_;
-  TelemetryHandler on_telemetry_;
-  bool running_ = false;
-
-  // ROS objects: made and dropped on the worker, published to from the loop.
-  std::mutex ros_mutex_;
-  std::uint64_t setpoints_skipped_ = 0;  ///< loop: setpoints not sent while the worker held the mutex
-  ros::Publisher cmd_vel_, takeoff_, land_;
+  ros::Publisher takeoff_, land_;  // the worker's, as cmd_vel_
   ros::Subscriber odom_;
-  std::string odom_topic_, cmd_topic_;  // set on the worker before the loop reads them via names_
 
-  // Loop state.
-  bool master_up_ = false;
-  std::string master_detail_ = "joining the ROS master";
-  std::string names_;
   std::string odom_name_ = "odom";
-  std::string type_problem_;
-  Telemetry last_;
   TimeUs last_odom_us_ = 0;
-  double odom_z_ = 0.0, ground_z_ = 0.0;
+  double odom_z_ = 0.0;
   bool ground_known_ = false;
   bool armed_ = false;
-  std::string phase_ = "ground";
-  std::string takeoff_state_ = "none";
-  double takeoff_target_m_ = 0.0;
-  TimeUs takeoff_us_ = 0;
-  FlightCommand setpoint_;
-  TimeUs setpoint_us_ = 0;
-  std::uint64_t odom_in_ = 0, messages_out_ = 0, errors_in_ = 0, reconnects_ = 0, nonfinite_setpoints_ = 0;
-  std::deque<TimeUs> sent_us_;
 };
 
 }  // namespace

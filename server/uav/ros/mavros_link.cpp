@@ -1,14 +1,11 @@
 // --uav ros:mavros: MAVROS's topics and services on the console's loop (services on a thread).
 #include "uav/ros/mavros_link.hpp"
 
-#include <algorithm>
 #include <cmath>
 #include <condition_variable>
-#include <cstdio>
 #include <deque>
 #include <functional>
 #include <limits>
-#include <map>
 #include <mutex>
 #include <thread>
 
@@ -23,28 +20,19 @@
 #include <mavros_msgs/State.h>
 #include <sensor_msgs/BatteryState.h>
 #include <asio/post.hpp>
-#include <asio/steady_timer.hpp>
 
 #include "common/clock.hpp"
 #include "uav/ros/frames.hpp"
-#include "uav/ros/ros_node.hpp"
+#include "uav/ros/link_base.hpp"
 
 namespace g2u::uav::roslink {
 
 namespace {
 
-constexpr auto kTickPeriod = std::chrono::milliseconds(50);  // setpoint stream: 20 Hz
-constexpr TimeUs kSetpointStaleUs = 500'000;                 // no new setpoint for 0.5 s: zero velocity
-constexpr TimeUs kStateTimeoutUs = 3'000'000;                // mavros/state comes at ~1 Hz
-constexpr double kMaxSpeed_m_s = 15.0, kMaxYawRate_deg_s = 180.0;
-constexpr double kAirborne_m = 0.3, kSettled_m_s = 0.15;
+constexpr TimeUs kStateTimeoutUs = 3'000'000;   // mavros/state comes at ~1 Hz
 constexpr TimeUs kTakeoffClimbUs = 10'000'000;  // no climb of kAirborne_m within 10 s: failed
 constexpr std::uint16_t kMavCmdDoGripper = 211;
 constexpr float kNaNf = std::numeric_limits<float>::quiet_NaN();
-
-ActionResult answer(bool ok, const std::string& code, const std::string& message) {
-  return {ok, code, message};
-}
 
 /// MAV_RESULT as words, for refusals.
 std::string mav_result(unsigned r) {
@@ -94,61 +82,30 @@ class ServiceThread {
   std::thread thread_;
 };
 
-class MavrosLink final : public UavLink, public RosClient {
+class MavrosLink final : public RosLinkBase {
  public:
-  MavrosLink(asio::io_context& io, RosOptions options) : io_(io), timer_(io), options_(std::move(options)) {}
+  MavrosLink(asio::io_context& io, RosOptions options)
+      : RosLinkBase(io, std::move(options), "mavros", kTakeoffClimbUs, "the accepted takeoff") {}
   ~MavrosLink() override { stop(); }
 
-  std::string kind() const override { return "ros"; }
-
   void start(TelemetryHandler on_telemetry) override {
-    on_telemetry_ = std::move(on_telemetry);
-    running_ = true;
     last_.mode = "(MAVROS)";
     services_ = std::make_unique<ServiceThread>();
-    node_ = RosNode::instance(options_);
-    node_->add(this);
-    schedule();
+    RosLinkBase::start(std::move(on_telemetry));
   }
 
   void stop() override {
-    running_ = false;
-    timer_.cancel();
-    if (node_) {
-      node_->remove(this);
-      node_.reset();
-    }
+    RosLinkBase::stop();
     services_.reset();  // waits for a call under way
-  }
-
-  void set_setpoint(const FlightCommand& cmd, TimeUs now_us) override {
-    setpoint_ = cmd;
-    setpoint_us_ = now_us;
   }
 
   void request(Action action, double param, ActionDone done) override { act(action, param, std::move(done)); }
 
-  Telemetry telemetry() const override { return last_; }
-
   LinkHealth health() const override {
-    LinkHealth h;
-    h.connected = last_.link_ok;
-    h.messages_in = messages_in_;
-    h.messages_out = messages_out_;
-    h.errors_in = errors_in_;
-    h.reconnects = reconnects_;
-    const TimeUs now = monotonic_now_us();
-    h.setpoint_rate_hz = static_cast<double>(
-        std::count_if(sent_us_.begin(), sent_us_.end(), [now](TimeUs t) { return now - t < 1'000'000; }));
-    h.detail = "ROS mavros: " + master_detail_;
-    if (!names_.empty()) h.detail += "; " + names_;
-    if (state_us_ == 0 && master_up_) h.detail += "; no mavros/state yet";
-    if (state_us_ > 0 && !fcu_connected_) h.detail += "; MAVROS does not hear the autopilot";
-    if (!type_problem_.empty()) h.detail += "; " + type_problem_;
-    if (setpoints_skipped_ > 0)
-      h.detail += "; " + std::to_string(setpoints_skipped_) + " setpoints skipped while joining the master";
-    if (errors_in_ > 0) h.detail += "; " + std::to_string(errors_in_) + " messages refused";
-    return h;
+    std::string specifics;
+    if (state_us_ == 0 && master_up_) specifics += "; no mavros/state yet";
+    if (state_us_ > 0 && !fcu_connected_) specifics += "; MAVROS does not hear the autopilot";
+    return health_with(specifics);
   }
 
   VehicleStatus vehicle_status() const override {
@@ -184,18 +141,15 @@ class MavrosLink final : public UavLink, public RosClient {
     land_ = nh.serviceClient<mavros_msgs::CommandTOL>("mavros/cmd/land");
     command_ = nh.serviceClient<mavros_msgs::CommandLong>("mavros/cmd/command");
     expected_.clear();
+    expected_[cmd_vel_.getTopic()] = "geometry_msgs/Twist";
     expected_[subs_[0].getTopic()] = "mavros_msgs/State";
     expected_[subs_[1].getTopic()] = "mavros_msgs/ExtendedState";
     expected_[subs_[2].getTopic()] = "geometry_msgs/PoseStamped";
     expected_[subs_[3].getTopic()] = "geometry_msgs/TwistStamped";
     expected_[subs_[4].getTopic()] = "sensor_msgs/BatteryState";
-    std::string names = "setpoints " + cmd_vel_.getTopic() + ", state " + subs_[0].getTopic() + ", pose " +
-                        subs_[2].getTopic() + ", services " + arming_.getService() + ", " +
-                        set_mode_.getService() + ", ...";
-    asio::post(io_, [this, names] {
-      names_ = names;
-      ++reconnects_;
-    });
+    joined("setpoints " + cmd_vel_.getTopic() + ", state " + subs_[0].getTopic() + ", pose " +
+           subs_[2].getTopic() + ", services " + arming_.getService() + ", " + set_mode_.getService() +
+           ", ...");
   }
 
   void disconnect() override {
@@ -204,32 +158,6 @@ class MavrosLink final : public UavLink, public RosClient {
     for (ros::Subscriber& s : subs_) s.shutdown();
     subs_.clear();
     for (ros::ServiceClient* c : {&arming_, &set_mode_, &takeoff_, &land_, &command_}) c->shutdown();
-  }
-
-  void topics(const std::vector<ros::master::TopicInfo>& published) override {
-    std::string problem;
-    for (const ros::master::TopicInfo& t : published) {
-      const auto want = expected_.find(t.name);  // the worker's: written in connect()
-      if (want != expected_.end() && t.datatype != want->second)
-        problem = t.name + " is published as " + t.datatype + ", expected " + want->second + " (ignored)";
-    }
-    asio::post(io_, [this, problem] {
-      if (problem == type_problem_) return;
-      type_problem_ = problem;
-      if (!problem.empty())
-        emit_event({LinkEvent::Kind::autopilot_text, mavlink::kSeverityError, "ros: " + problem});
-    });
-  }
-
-  void master_state(bool up, const std::string& detail) override {
-    asio::post(io_, [this, up, detail] {
-      if (up == master_up_ && detail == master_detail_) return;
-      if (up != master_up_)
-        emit_event({LinkEvent::Kind::autopilot_text, up ? mavlink::kSeverityInfo : mavlink::kSeverityError,
-                    "ros: " + detail});
-      master_up_ = up;
-      master_detail_ = detail;
-    });
   }
 
  private:
@@ -246,59 +174,19 @@ class MavrosLink final : public UavLink, public RosClient {
                            }));
   }
 
-  void schedule() {
-    timer_.expires_after(kTickPeriod);
-    timer_.async_wait([this](std::error_code ec) {
-      if (ec || !running_) return;
-      tick(monotonic_now_us());
-      schedule();
-    });
-  }
-
-  void tick(TimeUs now) {
+  void tick(TimeUs now) override {
     const bool ok = master_up_ && fcu_connected_ && state_us_ > 0 && now - state_us_ < kStateTimeoutUs &&
                     pose_us_ > 0 && now - pose_us_ < static_cast<TimeUs>(options_.link_timeout_s * 1e6);
-    if (ok != last_.link_ok) {
-      last_.link_ok = ok;
-      emit_event({LinkEvent::Kind::autopilot_text, ok ? mavlink::kSeverityInfo : mavlink::kSeverityError,
-                  ok ? "ros: link up (MAVROS state and local position)"
-                     : "ros: link lost: no MAVROS state, no autopilot behind MAVROS, or no local position"});
-    }
-    if (!ok) {
-      last_.now_us = now;
-      if (on_telemetry_) on_telemetry_(last_);
+    if (!follow_link(ok, now, "ros: link up (MAVROS state and local position)",
+                     "ros: link lost: no MAVROS state, no autopilot behind MAVROS, or no local position"))
       return;
+    follow_takeoff(z_enu_ - ground_z_, now);
+    if (phase_ == "landing" && last_.landed == LandedState::on_ground) {
+      phase_ = "ground";
+      emit_event({LinkEvent::Kind::landed, mavlink::kSeverityInfo, "landed"});
     }
-    follow_phase(now);
     // PX4 takes OFFBOARD only while setpoints stream: zero velocity streams whenever armed.
-    if (last_.armed && phase_ != "landing") publish_velocity(now);
-  }
-
-  void publish_velocity(TimeUs now) {
-    geometry_msgs::Twist t;
-    const FlightCommand& c = setpoint_;
-    const bool finite = std::isfinite(c.forward_m_s) && std::isfinite(c.right_m_s) &&
-                        std::isfinite(c.down_m_s) && std::isfinite(c.yaw_rate_deg_s);
-    if (phase_ == "flying" && c.motion_enabled && finite && now - setpoint_us_ < kSetpointStaleUs) {
-      const Vec3 flu = frd_to_flu({std::clamp(c.forward_m_s, -kMaxSpeed_m_s, kMaxSpeed_m_s),
-                                   std::clamp(c.right_m_s, -kMaxSpeed_m_s, kMaxSpeed_m_s),
-                                   std::clamp(c.down_m_s, -kMaxSpeed_m_s, kMaxSpeed_m_s)});
-      t.linear.x = flu.x;
-      t.linear.y = flu.y;
-      t.linear.z = flu.z;
-      t.angular.z = -std::clamp(c.yaw_rate_deg_s, -kMaxYawRate_deg_s, kMaxYawRate_deg_s) * kDegToRad;
-    }
-    // The loop never waits for the worker (re)joining the master: the setpoint is skipped, counted.
-    std::unique_lock lock(ros_mutex_, std::try_to_lock);
-    if (!lock.owns_lock()) {
-      ++setpoints_skipped_;
-      return;
-    }
-    if (!cmd_vel_) return;
-    cmd_vel_.publish(t);
-    ++messages_out_;
-    sent_us_.push_back(now);
-    while (!sent_us_.empty() && now - sent_us_.front() > 1'000'000) sent_us_.pop_front();
+    if (last_.armed && phase_ != "landing") publish_velocity(now, phase_ == "flying");
   }
 
   /// Calls `client` with `srv` on the service thread; `judge` (loop) turns the reply into the answer.
@@ -512,63 +400,16 @@ class MavrosLink final : public UavLink, public RosClient {
     last_.battery_pct = std::isfinite(m.percentage) ? m.percentage * 100.0 : m.percentage;
   }
 
-  void follow_phase(TimeUs now) {
-    const double h = z_enu_ - ground_z_;
-    const double vz = -last_.vel_ned_m_s.z;
-    char b[96];
-    if (phase_ == "taking_off") {
-      if (takeoff_state_ == "requested" && h >= kAirborne_m) {
-        takeoff_state_ = "climbing";
-        emit_event({LinkEvent::Kind::takeoff_climbing, mavlink::kSeverityInfo, "takeoff: climbing"});
-      }
-      if (h >= kAirborne_m && (h >= 0.9 * takeoff_target_m_ || std::abs(vz) < kSettled_m_s)) {
-        phase_ = "flying";
-        takeoff_state_ = "complete";
-        std::snprintf(b, sizeof b, "takeoff complete at %.1f m", h);
-        emit_event({LinkEvent::Kind::takeoff_complete, mavlink::kSeverityInfo, b});
-      } else if (h < kAirborne_m && now - takeoff_us_ > kTakeoffClimbUs) {
-        phase_ = "ground";
-        takeoff_state_ = "failed";
-        emit_event({LinkEvent::Kind::takeoff_failed, mavlink::kSeverityWarning,
-                    "takeoff failed: no climb of 0.3 m within 10 s of the accepted takeoff"});
-      }
-    } else if (phase_ == "landing" && last_.landed == LandedState::on_ground) {
-      phase_ = "ground";
-      emit_event({LinkEvent::Kind::landed, mavlink::kSeverityInfo, "landed"});
-    }
-  }
-
-  asio::io_context& io_;
-  asio::steady_timer timer_;
-  RosOptions options_;
-  std::shared_ptr<RosNode> node_;
   std::unique_ptr<ServiceThread> services_;
-  TelemetryHandler on_telemetry_;
-  bool running_ = false;
 
-  // ROS objects: made and dropped on the worker, used from the loop (publish) and the service thread.
-  std::mutex ros_mutex_;
-  std::uint64_t setpoints_skipped_ = 0;  ///< loop: setpoints not sent while the worker held the mutex
-  ros::Publisher cmd_vel_;
+  // ROS objects, as cmd_vel_: made and dropped on the worker, used from the service thread.
   std::vector<ros::Subscriber> subs_;
   ros::ServiceClient arming_, set_mode_, takeoff_, land_, command_;
-  std::map<std::string, std::string> expected_;  // the worker's: topic -> type
 
   // Loop state.
-  bool master_up_ = false;
-  std::string master_detail_ = "joining the ROS master";
-  std::string names_, type_problem_;
-  Telemetry last_;
   TimeUs state_us_ = 0, pose_us_ = 0;
   bool fcu_connected_ = false;
-  double z_enu_ = 0.0, ground_z_ = 0.0;
-  std::string phase_ = "ground", takeoff_state_ = "none";
-  double takeoff_target_m_ = 0.0;
-  TimeUs takeoff_us_ = 0;
-  FlightCommand setpoint_;
-  TimeUs setpoint_us_ = 0;
-  std::uint64_t messages_in_ = 0, messages_out_ = 0, errors_in_ = 0, reconnects_ = 0;
-  std::deque<TimeUs> sent_us_;
+  double z_enu_ = 0.0;
 };
 
 }  // namespace
