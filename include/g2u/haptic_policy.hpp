@@ -8,9 +8,12 @@
 // Default cues: 1 = pulse 0.4 every 500 ms, 2 = pulse 0.7 every 250 ms, 3 = continuous 1.0.
 // UAV link lost (link_ok false or telemetry older than link_timeout_ms) overrides the speed levels
 // with level 4 (kHapticLinkLostLevel), a fast pulse 1.0 every 100 ms, distinct from level 3's
-// continuous buzz. Every cue carries ttl_ms (600): the app must send when `send` is true, which is
-// when the cue changes and, for a cue other than off, whenever ttl_ms / 2 has passed since the last
-// send, so the glove never times out a live cue and stops within ttl_ms of a dead console.
+// continuous buzz. The geofence (GeofenceParams: the simulator's world bounds) comes next: within
+// margin_m of a side or the ceiling, or outside, level 5 (kHapticBoundsLevel), a pulse 1.0 every
+// 200 ms, overrides the speed levels (the link-lost cue overrides it). Every cue carries ttl_ms (600): the
+// app must send when `send` is true, which is when the cue changes and, for a cue other than off, whenever
+// ttl_ms / 2 has passed since the last send, so the glove never times out a live cue and stops within ttl_ms
+// of a dead console.
 #pragma once
 
 #include <array>
@@ -22,6 +25,46 @@ namespace g2u {
 
 inline constexpr int kHapticSpeedLevels = 3;
 inline constexpr int kHapticLinkLostLevel = 4;
+inline constexpr int kHapticBoundsLevel = 5;
+
+/// A box the UAV must stay in, in the local NED frame the telemetry uses (the simulator's world
+/// bounds, docs/worlds.md). Its sides and its ceiling (-min_ned_m.z) are fences; the ground
+/// (max_ned_m.z) is not: a landed UAV is not near a fence.
+struct GeofenceParams {
+  bool enabled = false;
+  Vec3 min_ned_m;         ///< min corner (z: minus the ceiling height)
+  Vec3 max_ned_m;         ///< max corner
+  double margin_m = 3.0;  ///< nearer than this to a side or the ceiling is "near", m. Default 3 m.
+};
+
+/// Where the UAV is against the geofence.
+enum class BoundsState : std::uint8_t {
+  off,      ///< no geofence, or no finite position
+  inside,   ///< more than margin_m from every side and the ceiling
+  near,     ///< inside, within margin_m of a side or the ceiling
+  outside,  ///< on or beyond a side or the ceiling (the simulator stops a UAV on its fence)
+};
+inline const char* to_string(BoundsState s) {
+  switch (s) {
+    case BoundsState::off:
+      return "off";
+    case BoundsState::inside:
+      return "inside";
+    case BoundsState::near:
+      return "near";
+    case BoundsState::outside:
+      return "outside";
+  }
+  return "off";
+}
+
+/// The UAV's place against a geofence, and the fence nearest to it. Pure.
+struct BoundsCheck {
+  BoundsState state = BoundsState::off;
+  double distance_m = 0.0;  ///< to the nearest side or the ceiling: + inside, - outside
+  const char* side = "";    ///< "north", "south", "east", "west" or "ceiling"
+};
+BoundsCheck check_bounds(const GeofenceParams& fence, const Vec3& pos_ned_m);
 
 /// How one level feels.
 struct HapticLevelCue {
@@ -47,6 +90,10 @@ struct HapticPolicyParams {
                                                          {1.0, HapticPattern::continuous, 0}}};
   /// Cue of level 4, UAV link lost. Default pulse 1.0 every 100 ms.
   HapticLevelCue link_lost{1.0, HapticPattern::pulse, 100};
+  /// The geofence (off unless set: g2u serve sets the simulator's world bounds).
+  GeofenceParams geofence;
+  /// Cue of level 5, near or beyond the geofence. Default pulse 1.0 every 200 ms.
+  HapticLevelCue bounds{1.0, HapticPattern::pulse, 200};
 };
 
 struct HapticDecision {
@@ -54,6 +101,7 @@ struct HapticDecision {
   bool send = false;       ///< send cue to the glove now (changed, or refresh due)
   int speed_level = 0;     ///< 0..3 from the speed alone (kept while the link is lost: 0)
   bool link_lost = false;  ///< the cue is the link-lost cue
+  BoundsCheck bounds;      ///< the UAV against the geofence (off while the link is lost)
 };
 
 struct HapticPolicyState {
@@ -78,7 +126,7 @@ class HapticPolicy {
   void set_state(const HapticPolicyState& state) { state_ = state; }
   void reset() { state_ = {}; }
 
-  /// The cue of a level (0 off, 1..3 speed, 4 link lost).
+  /// The cue of a level (0 off, 1..3 speed, 4 link lost, 5 geofence).
   HapticCue cue_of(int level) const;
 
  private:

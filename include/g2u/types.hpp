@@ -81,6 +81,21 @@ struct HandPose {
 /// A discrete gesture recognised from the fingers.
 enum class GestureKind : std::uint8_t { gripper_close, gripper_open, altitude_up, altitude_down };
 
+/// The gesture's name in the API, the recording and the ROS gesture topic (docs/gestures.md).
+inline const char* to_string(GestureKind kind) {
+  switch (kind) {
+    case GestureKind::gripper_close:
+      return "gripper_close";
+    case GestureKind::gripper_open:
+      return "gripper_open";
+    case GestureKind::altitude_up:
+      return "altitude_up";
+    case GestureKind::altitude_down:
+      return "altitude_down";
+  }
+  return "unknown";
+}
+
 struct GestureEvent {
   GestureKind kind = GestureKind::gripper_close;
   std::uint64_t t_us = 0;  ///< glove time at which it was recognised

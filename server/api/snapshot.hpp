@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "g2u/haptic_policy.hpp"
 #include "g2u/types.hpp"
 
 namespace g2u::api {
@@ -93,6 +94,8 @@ struct Snapshot {
   // Haptics.
   HapticCue haptic;
   std::vector<double> speed_thresholds_m_s;
+  BoundsCheck bounds;       ///< the UAV against the geofence (state off: none)
+  GeofenceParams geofence;  ///< the geofence itself (enabled false: none)
 
   std::vector<Alarm> alarms;
 
@@ -111,7 +114,6 @@ struct Snapshot {
   std::uint64_t http_requests = 0;
 };
 
-const char* to_string(GestureKind kind);
 const char* to_string(LandedState s);
 
 }  // namespace g2u::api

@@ -5,20 +5,6 @@
 
 namespace g2u::api {
 
-const char* to_string(GestureKind kind) {
-  switch (kind) {
-    case GestureKind::gripper_close:
-      return "gripper_close";
-    case GestureKind::gripper_open:
-      return "gripper_open";
-    case GestureKind::altitude_up:
-      return "altitude_up";
-    case GestureKind::altitude_down:
-      return "altitude_down";
-  }
-  return "unknown";
-}
-
 const char* to_string(LandedState s) {
   switch (s) {
     case LandedState::unknown:
@@ -118,6 +104,18 @@ json uav_json(const Snapshot& s) {
        {{"state", s.takeoff_state}, {"target_m", num(s.takeoff_target_m)}, {"detail", s.takeoff_detail}}}};
 }
 
+// The geofence and where the UAV is against it; null without a geofence.
+json bounds_json(const Snapshot& s) {
+  if (!s.geofence.enabled) return nullptr;
+  const bool known = s.bounds.state != BoundsState::off;
+  return {{"state", to_string(s.bounds.state)},
+          {"distance_m", known ? num(s.bounds.distance_m) : json(nullptr)},
+          {"side", known ? json(s.bounds.side) : json(nullptr)},
+          {"margin_m", num(s.geofence.margin_m)},
+          {"min_ned_m", vec(s.geofence.min_ned_m)},
+          {"max_ned_m", vec(s.geofence.max_ned_m)}};
+}
+
 json preflight_json(const Snapshot& s) {
   json items = json::array();
   for (const PreflightView& i : s.preflight) {
@@ -189,6 +187,7 @@ json to_json(const Snapshot& s) {
         {"intensity", num(s.haptic.intensity)},
         {"pattern", to_string(s.haptic.pattern)},
         {"speed_thresholds_m_s", s.speed_thresholds_m_s}}},
+      {"bounds", bounds_json(s)},
       {"alarms", alarms},
       {"preflight", preflight_json(s)},
       {"autopilot_messages", autopilot_messages_json(s)},

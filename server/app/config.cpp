@@ -190,6 +190,10 @@ std::vector<ConfigField> build_fields() {
              [](Config& c) -> double& { return c.pipeline.haptics.hysteresis_m_s; }));
   add(number("haptics.min_on_ms", "ms", "a level is held at least this long", 0, 5000,
              [](Config& c) -> double& { return c.pipeline.haptics.min_on_ms; }));
+  add(number(
+      "haptics.geofence_margin_m", "m",
+      "nearer than this to a side or the ceiling of the world's bounds warns (alarm bounds, haptic level 5)",
+      0, 100, [](Config& c) -> double& { return c.pipeline.haptics.geofence.margin_m; }));
 
   add(number("uav.takeoff_alt_m", "m", "default takeoff altitude", 0.5, 50,
              [](Config& c) -> double& { return c.takeoff_alt_m; }));
@@ -408,6 +412,42 @@ std::string config_markdown() {
       << f.description << " |\n";
   }
   return o.str();
+}
+
+nlohmann::json geofence_to_json(const GeofenceParams& g) {
+  const auto v = [](const Vec3& p) { return nlohmann::json::array({p.x, p.y, p.z}); };
+  return {{"enabled", g.enabled},
+          {"min_ned_m", v(g.min_ned_m)},
+          {"max_ned_m", v(g.max_ned_m)},
+          {"margin_m", g.margin_m}};
+}
+
+GeofenceParams geofence_from_json(const nlohmann::json& j) {
+  const auto fail = [](const std::string& what) { throw std::runtime_error("geofence: " + what); };
+  if (!j.is_object()) fail("not an object");
+  const auto vec = [&](const char* key) {
+    const auto it = j.find(key);
+    if (it == j.end() || !it->is_array() || it->size() != 3)
+      fail(std::string(key) + ": expected [north, east, down]");
+    Vec3 p;
+    double* out[] = {&p.x, &p.y, &p.z};
+    for (std::size_t i = 0; i < 3; ++i) {
+      if (!(*it)[i].is_number()) fail(std::string(key) + ": expected numbers");
+      *out[i] = (*it)[i].get<double>();
+    }
+    return p;
+  };
+  GeofenceParams g;
+  const auto enabled = j.find("enabled");
+  const auto margin = j.find("margin_m");
+  if (enabled == j.end() || !enabled->is_boolean()) fail("enabled: expected true or false");
+  if (margin == j.end() || !margin->is_number() || margin->get<double>() < 0)
+    fail("margin_m: expected a number >= 0");
+  g.enabled = enabled->get<bool>();
+  g.min_ned_m = vec("min_ned_m");
+  g.max_ned_m = vec("max_ned_m");
+  g.margin_m = margin->get<double>();
+  return g;
 }
 
 }  // namespace g2u::app

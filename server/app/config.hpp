@@ -54,6 +54,12 @@ nlohmann::json to_json(const Config& c);
 /// Unknown fields, wrong types and out-of-range values are errors; cross-field rules are checked
 /// on the result. On any error c is left unchanged.
 ConfigErrors apply_json(Config& c, const nlohmann::json& j);
+
+/// The geofence as a session's config snapshot keeps it (docs/api.md "SessionConfigSnapshot"):
+/// {enabled, min_ned_m, max_ned_m, margin_m}. Not a setting: `g2u serve` takes it from the world.
+nlohmann::json geofence_to_json(const GeofenceParams& g);
+/// Throws std::runtime_error naming the field when `j` is not such an object.
+GeofenceParams geofence_from_json(const nlohmann::json& j);
 /// The defaults, with derived fields set (use this rather than Config{}).
 Config default_config();
 /// Reads a config file (JSON) over the defaults. Throws std::runtime_error naming the file, the

@@ -29,9 +29,10 @@ namespace g2u::app {
 namespace {
 
 constexpr auto kControlPeriod = std::chrono::microseconds(20'000);  // 50 Hz arbiter tick
-constexpr auto kStatePeriod = std::chrono::microseconds(33'333);    // 30 Hz state stream
-constexpr TimeUs kEstimatePeriodUs = 10'000;                        // estimates recorded at <= 100 Hz
-constexpr std::size_t kAutopilotMessages = 20;                      // kept for the snapshot
+constexpr TimeUs kCollisionAlarmUs = 5'000'000;  // a collision alarm stays up 5 s after the last contact
+constexpr auto kStatePeriod = std::chrono::microseconds(33'333);  // 30 Hz state stream
+constexpr TimeUs kEstimatePeriodUs = 10'000;                      // estimates recorded at <= 100 Hz
+constexpr std::size_t kAutopilotMessages = 20;                    // kept for the snapshot
 
 GloveAddress address(const asio::ip::udp::endpoint& e) {
   return e.address().to_string() + ":" + std::to_string(e.port());
@@ -128,9 +129,17 @@ void Engine::schedule(asio::steady_timer& timer, std::chrono::microseconds perio
 
 std::unique_ptr<uav::UavLink> Engine::make_uav_link() {
   if (options_.uav == "sim") {
-    auto link = std::make_unique<uav::SimLink>(io_, config().sim, load_world(options_.world));
-    link->on_event(
-        [this](const sim::SimEvent& e) { broadcast_event("sim", sim_event_fields(e), monotonic_now_us()); });
+    const sim::World world = load_world(options_.world);
+    // The world's bounds are the geofence (alarm "bounds", haptic level 5); the session's config
+    // snapshot records it, so a replay warns where the flight did.
+    Config c = config();
+    c.pipeline.haptics.geofence.enabled = true;
+    c.pipeline.haptics.geofence.min_ned_m = world.bounds_min_ned_m;
+    c.pipeline.haptics.geofence.max_ned_m = world.bounds_max_ned_m;
+    core_.restart(c);
+    world_ = world_json(options_.world);
+    auto link = std::make_unique<uav::SimLink>(io_, config().sim, world);
+    link->on_event([this](const sim::SimEvent& e) { on_sim_event(e); });
     return link;
   }
   if (options_.uav.rfind("ros:", 0) == 0)
@@ -213,7 +222,7 @@ void Engine::on_frame(const GloveFrame& frame, TimeUs receive_us) {
   wizard_.on_frame(out, receive_us);
   for (const GestureEvent& g : out.gestures) {
     stream_.last_gesture = std::make_pair(g.kind, t_ms(receive_us));
-    broadcast_event("gesture", {{"gesture", api::to_string(g.kind)}}, receive_us);
+    broadcast_event("gesture", {{"gesture", to_string(g.kind)}}, receive_us);
   }
   // Estimates are for review plots: 100 Hz is plenty, and replay recomputes them at full rate.
   if (recorder_ && receive_us - last_estimate_us_ >= kEstimatePeriodUs) {
@@ -265,7 +274,12 @@ void Engine::control_tick() {
   if (sessions_.open()) recorder_->input(storage::InputKind::tick, now, {});
   const SessionCore::TickStep step = core_.on_tick(now);
   apply_command(step.decision, now);
+  follow_bounds(step.haptic.bounds, now);
   if (step.haptic.send) send_haptic(step.haptic.cue, now);
+  if (collision_us_ != 0 && now - collision_us_ > kCollisionAlarmUs) {
+    clear_alarm("collision", now);
+    collision_us_ = 0;
+  }
   for (auto& e : wizard_.take_events()) broadcast_event("calibration", std::move(e), now);
   wizard_.on_tick(now);
   safety_tick(now);
@@ -294,7 +308,38 @@ void Engine::on_telemetry(const Telemetry& t) {
   else
     clear_alarm("uav_link_lost", t.now_us);
   const HapticDecision h = core_.on_telemetry(t);
+  follow_bounds(h.bounds, t.now_us);
   if (h.send) send_haptic(h.cue, t.now_us);
+}
+
+void Engine::follow_bounds(const BoundsCheck& b, TimeUs now_us) {
+  bounds_ = b;
+  if (b.state == bounds_alarm_) return;
+  bounds_alarm_ = b.state;
+  char m[128];
+  if (b.state == BoundsState::near) {
+    std::snprintf(m, sizeof m, "the UAV is %.1f m from the %s bound of the world", b.distance_m, b.side);
+    raise_alarm("bounds", m, now_us);
+  } else if (b.state == BoundsState::outside) {
+    if (b.distance_m > -0.05)
+      std::snprintf(m, sizeof m, "the UAV is at the %s bound of the world", b.side);
+    else
+      std::snprintf(m, sizeof m, "the UAV is outside the world: %.1f m beyond the %s bound", -b.distance_m,
+                    b.side);
+    raise_alarm("bounds", m, now_us);
+  } else {
+    clear_alarm("bounds", now_us);
+  }
+}
+
+void Engine::on_sim_event(const sim::SimEvent& e) {
+  const TimeUs now = monotonic_now_us();
+  broadcast_event("sim", sim_event_fields(e), now);
+  if (e.kind != sim::EventKind::collision) return;
+  char m[128];
+  std::snprintf(m, sizeof m, "collision with %s at %.1f m/s", e.name.c_str(), e.speed_m_s);
+  raise_alarm("collision", m, now);
+  collision_us_ = now;
 }
 
 void Engine::on_link_event(const uav::LinkEvent& e) {

@@ -54,6 +54,9 @@ class Recorder;
 namespace g2u::rospub {
 class GlovePublisher;
 }  // namespace g2u::rospub
+namespace g2u::sim {
+struct SimEvent;
+}  // namespace g2u::sim
 
 namespace g2u::app {
 
@@ -134,6 +137,8 @@ class Engine {
   uav::ActionResult start_session();
   void stop_session(const std::string& reason);
   const ServeOptions& options() const { return options_; }
+  /// The simulator's world as the dashboard draws it (GET /api/world); null when not simulated.
+  const nlohmann::json& world() const { return world_; }
   std::uint16_t http_port() const;
   std::uint16_t ws_port() const;
   std::uint16_t glove_port() const;
@@ -150,6 +155,10 @@ class Engine {
   void state_tick();
   void apply_command(const Pipeline::Decision& d, TimeUs now_us);
   void send_haptic(const HapticCue& cue, TimeUs now_us);
+  /// The bounds alarm from the haptic policy's geofence check, raised or cleared on each change.
+  void follow_bounds(const BoundsCheck& bounds, TimeUs now_us);
+  /// A simulator event: broadcast and recorded; a collision also raises the collision alarm.
+  void on_sim_event(const sim::SimEvent& e);
   void raise_alarm(const std::string& code, const std::string& message, TimeUs now_us);
   void clear_alarm(const std::string& code, TimeUs now_us);
   /// The uav_signing alarm from the link's signing counters (app/engine_signing.cpp).
@@ -218,6 +227,10 @@ class Engine {
   FlightCommand last_command_;
   HapticCue haptic_;
   TimeUs haptic_sent_us_ = 0;
+  BoundsCheck bounds_;                           ///< the UAV against the geofence, as last checked
+  BoundsState bounds_alarm_ = BoundsState::off;  ///< what the bounds alarm says now
+  nlohmann::json world_;                         ///< world_json of the simulator's world, read once at start
+  TimeUs collision_us_ = 0;                      ///< the collision alarm's raise (0: not up)
   std::uint32_t haptic_seq_ = 0;
   AlarmRegistry alarms_;
   std::deque<api::AutopilotMessage> autopilot_messages_;  ///< the last kAutopilotMessages

@@ -55,6 +55,7 @@ api::Snapshot Engine::snapshot() const {
   in.preflight = &pf;
   in.autopilot_messages = &autopilot_messages_;
   in.haptic = &haptic_;
+  in.bounds = &bounds_;
   in.alarms = &alarms_;
   in.pipeline_latency = &pipeline_latency_;
   in.glove_to_setpoint = &glove_to_setpoint_;
@@ -197,6 +198,7 @@ storage::SessionInfo Engine::session_info(TimeUs now_us) const {
   info.config_json = nlohmann::json{{"config", to_json(config())},
                                     {"calibration", calibration_to_json(config().pipeline.calibration)},
                                     {"world", options_.world},
+                                    {"geofence", geofence_to_json(config().pipeline.haptics.geofence)},
                                     {"operator", config().operator_name}}
                          .dump();
   info.software_version = G2U_VERSION;

@@ -143,6 +143,14 @@ void register_routes(api::HttpServer& http, Engine& engine) {
   http.route("GET", "/api/state", [&engine](const HttpRequest&) {
     return on_loop(engine, [&engine] { return json_ok(api::to_json(engine.snapshot())); });
   });
+  http.route("GET", "/api/world", [&engine](const HttpRequest&) {
+    return on_loop(engine, [&engine] {
+      if (engine.world().is_null())
+        return api::json_error(404, "no_world",
+                               "the UAV is not simulated (g2u serve --uav sim): no world to show");
+      return json_ok(engine.world());
+    });
+  });
   http.route("POST", "/api/pose/reset", [&engine](const HttpRequest&) {
     return on_loop(engine, [&engine] {
       engine.reset_pose();

@@ -7,6 +7,7 @@
 #include "api/http_server.hpp"
 #include "app/cli.hpp"
 #include "app/commands.hpp"
+#include "app/dashboard_url.hpp"
 #include "app/engine.hpp"
 #include "app/files.hpp"
 #include "app/routes.hpp"
@@ -59,9 +60,12 @@ options:
                         with a paired glove only its signed frames are obeyed: g2u glove pair)
   --token TOKEN         API token; required off loopback (generated and printed when absent)
   --web-root DIR        serve the dashboard from DIR instead of the built-in copy (development)
+  --open                open the dashboard in the default browser (xdg-open) once listening
 
 Stops cleanly on SIGINT or SIGTERM. Prints one line "g2u serve: listening http=... ws=... glove=..."
-once every socket is open.
+once every socket is open, then "g2u serve: dashboard URL" (with ?token= when there is a token)
+and, when bound off loopback, "g2u serve: on this network: URL" for each address a phone or
+tablet on the same network can use.
 )";
 
 std::string random_token() {
@@ -148,7 +152,7 @@ int run_serve(const Args& args) {
                 {"--http", "--ws", "--glove", "--uav", "--world", "--sim-glove", "--sim-glove-seed",
                  "--config", "--db", "--data-dir", "--operator", "--token", "--web-root", "--mavlink-key",
                  "--ros-master", "--ros-ns", "--ros-remap", "--ros-mavros-mode"},
-                {"--no-record", "--mavlink-accept-unsigned", "--ros-publish"});
+                {"--no-record", "--mavlink-accept-unsigned", "--ros-publish", "--open"});
   if (cli.help()) {
     std::fputs(kUsage, stdout);
     return kExitOk;
@@ -178,6 +182,14 @@ int run_serve(const Args& args) {
               options.http_host.c_str(), http.port(), engine.ws_port(), options.glove_host.c_str(),
               engine.glove_port(), options.uav.c_str(),
               options.db_path.empty() ? "(not recording)" : options.db_path.c_str());
+  const std::string url = dashboard_url(options.http_host, http.port(), options.token);
+  std::printf("g2u serve: dashboard %s\n", url.c_str());
+  for (const std::string& u : network_urls(options.http_host, http.port(), options.token, lan_addresses()))
+    std::printf("g2u serve: on this network: %s\n", u.c_str());
+  if (cli.flag("--open")) {
+    const std::string why = open_in_browser(url);
+    if (!why.empty()) std::printf("g2u serve: --open: %s: open %s yourself\n", why.c_str(), url.c_str());
+  }
   std::fflush(stdout);
   const int code = engine.run();
   http.stop();

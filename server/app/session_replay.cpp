@@ -119,6 +119,8 @@ Config session_config(const storage::SessionStore& store, std::int64_t id) {
     }
   }
   if (snap.contains("calibration")) c.pipeline.calibration = calibration_from_json(snap["calibration"]);
+  // Recorded before the geofence existed: none (those consoles gave no bounds cue).
+  if (snap.contains("geofence")) c.pipeline.haptics.geofence = geofence_from_json(snap["geofence"]);
   return c;
 }
 

@@ -85,6 +85,8 @@ api::Snapshot build_snapshot(const SnapshotSources& in) {
     s.preflight.push_back({i.id, i.label, uav::to_string(i.state), i.detail});
   s.autopilot_messages.assign(in.autopilot_messages->begin(), in.autopilot_messages->end());
   s.haptic = *in.haptic;
+  s.bounds = *in.bounds;
+  s.geofence = in.core->config().pipeline.haptics.geofence;
   s.speed_thresholds_m_s = in.core->config().speed_thresholds();
   s.alarms = in.alarms->list();
   s.pipeline_latency_us = in.pipeline_latency->percentiles();

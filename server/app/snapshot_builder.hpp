@@ -43,6 +43,7 @@ struct SnapshotSources {
   const Preflight* preflight = nullptr;
   const std::deque<api::AutopilotMessage>* autopilot_messages = nullptr;
   const HapticCue* haptic = nullptr;
+  const BoundsCheck* bounds = nullptr;  ///< the UAV against the geofence
   const AlarmRegistry* alarms = nullptr;
   const LatencyStats* pipeline_latency = nullptr;
   const LatencyStats* glove_to_setpoint = nullptr;

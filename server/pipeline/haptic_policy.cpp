@@ -1,7 +1,9 @@
 // Haptic policy: speed levels with hysteresis and minimum on-time, link-lost cue, refresh schedule.
 #include "g2u/haptic_policy.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace g2u {
 
@@ -10,14 +12,39 @@ bool same_cue(const HapticCue& a, const HapticCue& b) {
          a.period_ms == b.period_ms && a.ttl_ms == b.ttl_ms;
 }
 
+BoundsCheck check_bounds(const GeofenceParams& fence, const Vec3& p) {
+  BoundsCheck b;
+  if (!fence.enabled || !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return b;
+  // Signed distances to each fence, + on the inside.
+  const std::pair<double, const char*> sides[] = {{fence.max_ned_m.x - p.x, "north"},
+                                                  {p.x - fence.min_ned_m.x, "south"},
+                                                  {fence.max_ned_m.y - p.y, "east"},
+                                                  {p.y - fence.min_ned_m.y, "west"},
+                                                  {p.z - fence.min_ned_m.z, "ceiling"}};
+  b.distance_m = sides[0].first;
+  b.side = sides[0].second;
+  for (const auto& [d, name] : sides) {
+    if (d < b.distance_m) {
+      b.distance_m = d;
+      b.side = name;
+    }
+  }
+  b.state = b.distance_m <= 0.0             ? BoundsState::outside
+            : b.distance_m < fence.margin_m ? BoundsState::near
+                                            : BoundsState::inside;
+  return b;
+}
+
 HapticPolicy::HapticPolicy(const HapticPolicyParams& params) : params_(params) {}
 
 HapticCue HapticPolicy::cue_of(int level) const {
   HapticCue c;
   if (level <= 0) return c;
-  const HapticLevelCue& l =
-      level >= kHapticLinkLostLevel ? params_.link_lost : params_.levels[static_cast<std::size_t>(level - 1)];
-  c.level = level >= kHapticLinkLostLevel ? kHapticLinkLostLevel : level;
+  const HapticLevelCue& l = level >= kHapticBoundsLevel ? params_.bounds
+                            : level == kHapticLinkLostLevel
+                                ? params_.link_lost
+                                : params_.levels[static_cast<std::size_t>(level - 1)];
+  c.level = std::min(level, kHapticBoundsLevel);
   c.intensity = clamp(l.intensity, 0.0, 1.0);
   c.pattern = l.pattern;
   c.period_ms = l.period_ms;
@@ -56,7 +83,9 @@ HapticDecision HapticPolicy::update(const Telemetry& tel, TimeUs now_us) {
     }
   }
   d.speed_level = state_.level;
-  d.cue = cue_of(d.link_lost ? kHapticLinkLostLevel : state_.level);
+  if (!d.link_lost) d.bounds = check_bounds(params_.geofence, tel.pos_ned_m);
+  const bool fenced = d.bounds.state == BoundsState::near || d.bounds.state == BoundsState::outside;
+  d.cue = cue_of(d.link_lost ? kHapticLinkLostLevel : fenced ? kHapticBoundsLevel : state_.level);
 
   const bool changed = state_.have_sent ? !same_cue(d.cue, state_.last_sent) : d.cue.level > 0;
   const bool refresh_due = state_.have_sent && d.cue.level > 0 &&

@@ -40,20 +40,6 @@ constexpr double kYawVarNoMag = kPi * kPi;
 constexpr std::array<const char*, kFingerCount> kFingerJoints = {"thumb_flex", "index_flex", "middle_flex",
                                                                  "ring_flex", "little_flex"};
 
-const char* gesture_name(GestureKind k) {
-  switch (k) {
-    case GestureKind::gripper_close:
-      return "gripper_close";
-    case GestureKind::gripper_open:
-      return "gripper_open";
-    case GestureKind::altitude_up:
-      return "altitude_up";
-    case GestureKind::altitude_down:
-      return "altitude_down";
-  }
-  return "unknown";
-}
-
 double pattern_code(HapticPattern p) {
   switch (p) {
     case HapticPattern::off:
@@ -237,7 +223,7 @@ class RosGlovePublisher final : public GlovePublisher, public RosClient {
       // The event's own glove time, mapped as the frame's (events come with the frame they end).
       e.header.stamp = g.t_us == p.t_us ? stamp : ros_time(clock_.map(g.t_us, ros_ns_of(f.receive_us)));
       e.header.frame_id = kHandFrame;
-      e.name.emplace_back(gesture_name(g.kind));
+      e.name.emplace_back(to_string(g.kind));
       e.position.push_back(1.0);
       gesture_.publish(e);
     }

@@ -82,8 +82,9 @@ Output run(const std::vector<test::RecordedDatagram>& datagrams, const Config& c
 // of them changes its size and stops the build here: compare it below, then update the size.
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 static_assert(sizeof(SessionCore::FrameStep) == 1656 && sizeof(Pipeline::FrameOutput) == 1560);
-static_assert(sizeof(SessionCore::TickStep) == 136 && sizeof(Pipeline::Decision) == 88);
-static_assert(sizeof(HapticDecision) == 48 && sizeof(HapticCue) == 32 && sizeof(FlightCommand) == 56);
+static_assert(sizeof(SessionCore::TickStep) == 160 && sizeof(Pipeline::Decision) == 88);
+static_assert(sizeof(HapticDecision) == 72 && sizeof(HapticCue) == 32 && sizeof(FlightCommand) == 56);
+static_assert(sizeof(BoundsCheck) == 24);
 static_assert(sizeof(SafetyAlarms) == 24 && sizeof(SeqVerdict) == 16 && sizeof(FlightIntent) == 40);
 static_assert(sizeof(GloveFrame) == 560 && sizeof(ImuSample) == 80 && sizeof(HandPose) == 296);
 static_assert(sizeof(FingerState) == 32 && sizeof(GestureEvents) == 72 && sizeof(GestureEvent) == 16);
@@ -224,6 +225,10 @@ void same(Diff& d, const At& at, const HapticDecision& a, const HapticDecision& 
   d(cue("ttl_ms"), a.cue.ttl_ms, b.cue.ttl_ms);
   d(at("send"), a.send, b.send), d(at("speed_level"), a.speed_level, b.speed_level);
   d(at("link_lost"), a.link_lost, b.link_lost);
+  const At bounds = at("bounds");
+  d(bounds("state"), a.bounds.state, b.bounds.state),
+      d(bounds("distance_m"), a.bounds.distance_m, b.bounds.distance_m);
+  d(bounds("side"), std::string(a.bounds.side), std::string(b.bounds.side));
 }
 
 // Fails on any difference: the number of outputs of each kind, then every field of every one.

@@ -19,6 +19,7 @@ struct Parts {
   Preflight preflight = assess_preflight({});
   std::deque<api::AutopilotMessage> autopilot;
   HapticCue haptic;
+  BoundsCheck bounds;
   AlarmRegistry alarms;
   LatencyStats pipeline_latency, glove_to_setpoint;
 
@@ -35,6 +36,7 @@ struct Parts {
     in.preflight = &preflight;
     in.autopilot_messages = &autopilot;
     in.haptic = &haptic;
+    in.bounds = &bounds;
     in.alarms = &alarms;
     in.pipeline_latency = &pipeline_latency;
     in.glove_to_setpoint = &glove_to_setpoint;
@@ -121,6 +123,22 @@ TEST(SnapshotBuilder, CarriesAlarmsMessagesStreamAndClients) {
   EXPECT_EQ(s.ws_messages_skipped, 5u);
   EXPECT_EQ(s.http_requests, 12u);
   EXPECT_EQ(s.speed_thresholds_m_s, p.config.speed_thresholds());
+}
+
+TEST(SnapshotBuilder, CarriesTheGeofenceAndTheUavAgainstIt) {
+  Parts p;
+  EXPECT_FALSE(build_snapshot(p.at(kMs)).geofence.enabled);  // no world: no fence
+  Config c = p.config;
+  c.pipeline.haptics.geofence = {true, {-10, -20, -8}, {30, 20, 0}, 2.5};
+  p.core.restart(c);
+  p.bounds = {BoundsState::near, 1.5, "north"};
+  const api::Snapshot s = build_snapshot(p.at(kMs));
+  EXPECT_TRUE(s.geofence.enabled);
+  EXPECT_EQ(s.geofence.margin_m, 2.5);
+  EXPECT_EQ(s.geofence.max_ned_m.x, 30.0);
+  EXPECT_EQ(s.bounds.state, BoundsState::near);
+  EXPECT_EQ(s.bounds.distance_m, 1.5);
+  EXPECT_STREQ(s.bounds.side, "north");
 }
 
 }  // namespace

@@ -161,5 +161,97 @@ TEST(HapticPolicy, NonFiniteSpeedKeepsTheLevel) {
   EXPECT_EQ(hp.state().rejected, 1u);
 }
 
+GeofenceParams warehouse_fence() {
+  GeofenceParams g;
+  g.enabled = true;
+  g.min_ned_m = {-10.0, -20.0, -8.0};  // ceiling 8 m
+  g.max_ned_m = {30.0, 20.0, 0.0};
+  g.margin_m = 3.0;
+  return g;
+}
+
+TEST(Geofence, NearestSideAndSignedDistance) {
+  const GeofenceParams g = warehouse_fence();
+  BoundsCheck b = check_bounds(g, {10.0, 0.0, -2.0});  // middle, 2 m up
+  EXPECT_EQ(b.state, BoundsState::inside);
+  EXPECT_STREQ(b.side, "ceiling");  // 6 m below the ceiling; 20 m from every side
+  EXPECT_DOUBLE_EQ(b.distance_m, 6.0);
+
+  b = check_bounds(g, {28.5, 0.0, -2.0});
+  EXPECT_EQ(b.state, BoundsState::near);
+  EXPECT_STREQ(b.side, "north");
+  EXPECT_DOUBLE_EQ(b.distance_m, 1.5);
+
+  b = check_bounds(g, {10.0, -21.0, -2.0});
+  EXPECT_EQ(b.state, BoundsState::outside);
+  EXPECT_STREQ(b.side, "west");
+  EXPECT_DOUBLE_EQ(b.distance_m, -1.0);
+
+  b = check_bounds(g, {30.0, 0.0, -2.0});  // on the fence, where the simulator stops a UAV
+  EXPECT_EQ(b.state, BoundsState::outside);
+  EXPECT_DOUBLE_EQ(b.distance_m, 0.0);
+
+  b = check_bounds(g, {10.0, 0.0, -7.5});
+  EXPECT_EQ(b.state, BoundsState::near);
+  EXPECT_STREQ(b.side, "ceiling");
+
+  // The ground is not a fence: a landed UAV far from the sides is inside.
+  EXPECT_EQ(check_bounds(g, {10.0, 0.0, 0.0}).state, BoundsState::inside);
+}
+
+TEST(Geofence, OffWithoutAFenceOrAPosition) {
+  EXPECT_EQ(check_bounds(GeofenceParams{}, {1e6, 0.0, 0.0}).state, BoundsState::off);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(check_bounds(warehouse_fence(), {nan, 0.0, 0.0}).state, BoundsState::off);
+}
+
+TEST(HapticPolicy, GeofenceCueOverridesSpeedAndYieldsToLinkLost) {
+  HapticPolicyParams p;
+  p.geofence = warehouse_fence();
+  HapticPolicy hp(p);
+  Telemetry t = at_speed(0, 4.0);  // level 3 by speed
+  t.pos_ned_m = {10.0, 0.0, -2.0};
+  HapticDecision d = hp.update(t, 0);
+  EXPECT_EQ(d.cue.level, 3);
+  EXPECT_EQ(d.bounds.state, BoundsState::inside);
+
+  t.now_us = 100 * kMs;
+  t.pos_ned_m = {29.0, 0.0, -2.0};  // 1 m from the north side
+  d = hp.update(t, t.now_us);
+  EXPECT_EQ(d.cue.level, kHapticBoundsLevel);
+  EXPECT_EQ(d.cue.pattern, HapticPattern::pulse);
+  EXPECT_EQ(d.cue.period_ms, 200u);
+  EXPECT_TRUE(d.send);
+  EXPECT_EQ(d.speed_level, 3);  // the speed level is still followed underneath
+
+  t.now_us = 200 * kMs;
+  t.pos_ned_m = {31.0, 0.0, -2.0};  // beyond it
+  d = hp.update(t, t.now_us);
+  EXPECT_EQ(d.bounds.state, BoundsState::outside);
+  EXPECT_EQ(d.cue.level, kHapticBoundsLevel);
+
+  t.now_us = 300 * kMs;
+  t.link_ok = false;
+  d = hp.update(t, t.now_us);
+  EXPECT_EQ(d.cue.level, kHapticLinkLostLevel);
+  EXPECT_EQ(d.bounds.state, BoundsState::off);
+
+  t.now_us = 400 * kMs;
+  t.link_ok = true;
+  t.pos_ned_m = {10.0, 0.0, -2.0};  // back inside: the speed level again
+  d = hp.update(t, t.now_us);
+  EXPECT_EQ(d.bounds.state, BoundsState::inside);
+  EXPECT_EQ(d.cue.level, 3);
+}
+
+TEST(HapticPolicy, NoGeofenceNoBoundsCue) {
+  HapticPolicy hp;  // default: no fence
+  Telemetry t = at_speed(0, 0.0);
+  t.pos_ned_m = {1e4, 1e4, -1e3};
+  const HapticDecision d = hp.update(t, 0);
+  EXPECT_EQ(d.bounds.state, BoundsState::off);
+  EXPECT_EQ(d.cue.level, 0);
+}
+
 }  // namespace
 }  // namespace g2u

@@ -27,6 +27,14 @@ function assertError(res, status, code, field) {
   if (field !== undefined) assert.equal(res.json.error.field, field, res.text);
 }
 
+test('GET /api/world: the simulator\'s world, read at start', async () => {
+  const r = await serve.get('/api/world');
+  assert.equal(r.status, 200, r.text);
+  assert.equal(typeof r.json.name, 'string');
+  assert.ok(Array.isArray(r.json.obstacles));
+  assert.equal(r.json.bounds_ned_m.min.length, 3);
+});
+
 test('GET /api/info: version, ports, ws url, glove and uav summary', async () => {
   const r = await serve.get('/api/info');
   assert.equal(r.status, 200);
