@@ -10,7 +10,8 @@
 // with level 4 (kHapticLinkLostLevel), a fast pulse 1.0 every 100 ms, distinct from level 3's
 // continuous buzz. The geofence (GeofenceParams: the simulator's world bounds) comes next: within
 // margin_m of a side or the ceiling, or outside, level 5 (kHapticBoundsLevel), a pulse 1.0 every
-// 200 ms, overrides the speed levels (the link-lost cue overrides it). Every cue carries ttl_ms (600): the
+// 200 ms, overrides the speed levels (the link-lost cue overrides it); a UAV on the ground
+// (Telemetry::landed on_ground) is never near a fence. Every cue carries ttl_ms (600): the
 // app must send when `send` is true, which is when the cue changes and, for a cue other than off, whenever
 // ttl_ms / 2 has passed since the last send, so the glove never times out a live cue and stops within ttl_ms
 // of a dead console.
@@ -34,13 +35,15 @@ struct GeofenceParams {
   bool enabled = false;
   Vec3 min_ned_m;         ///< min corner (z: minus the ceiling height)
   Vec3 max_ned_m;         ///< max corner
-  double margin_m = 3.0;  ///< nearer than this to a side or the ceiling is "near", m. Default 3 m.
+  /// Nearer than this to a side or the ceiling is "near", m. Default 1.5 m: 0.4 s at the speed
+  /// warnings' top level (3.5 m/s), and clear of the warehouse's start 2 m from its south side.
+  double margin_m = 1.5;
 };
 
 /// Where the UAV is against the geofence.
 enum class BoundsState : std::uint8_t {
   off,      ///< no geofence, or no finite position
-  inside,   ///< more than margin_m from every side and the ceiling
+  inside,   ///< more than margin_m from every side and the ceiling, or on the ground
   near,     ///< inside, within margin_m of a side or the ceiling
   outside,  ///< on or beyond a side or the ceiling (the simulator stops a UAV on its fence)
 };

@@ -83,7 +83,12 @@ HapticDecision HapticPolicy::update(const Telemetry& tel, TimeUs now_us) {
     }
   }
   d.speed_level = state_.level;
-  if (!d.link_lost) d.bounds = check_bounds(params_.geofence, tel.pos_ned_m);
+  if (!d.link_lost) {
+    d.bounds = check_bounds(params_.geofence, tel.pos_ned_m);
+    // On the ground a fence is no danger (the warehouse's start is 2 m from its south side).
+    if (tel.landed == LandedState::on_ground && d.bounds.state != BoundsState::off)
+      d.bounds.state = BoundsState::inside;
+  }
   const bool fenced = d.bounds.state == BoundsState::near || d.bounds.state == BoundsState::outside;
   d.cue = cue_of(d.link_lost ? kHapticLinkLostLevel : fenced ? kHapticBoundsLevel : state_.level);
 

@@ -28,6 +28,7 @@ import { calibration_checks, review_checks } from './calibration_review_steps.mj
 import { ART, DEV_URL, G2U, check, get, report, start_console, stop_console, watch_console } from './e2e_lib.mjs';
 import { live_checks, settings_checks } from './live_steps.mjs';
 import { tablet_checks } from './tablet_steps.mjs';
+import { live_map_checks, live_map_mavlink_checks } from './live_map_steps.mjs';
 
 const CHROMIUM = process.env.G2U_CHROMIUM || '/usr/bin/chromium';
 if (!existsSync(CHROMIUM)) {
@@ -70,6 +71,8 @@ try {
     await calibration_checks(page, c.base, info.glove_port);
     await alarm_sound_checks(page, c.base, info.glove_port);
     await review_checks(page, c.base, session_id);
+    await live_map_checks(browser);
+    await live_map_mavlink_checks(browser);
   }
 } catch (e) {
   report.failures.push(`exception: ${e.message}`);

@@ -244,6 +244,25 @@ TEST(HapticPolicy, GeofenceCueOverridesSpeedAndYieldsToLinkLost) {
   EXPECT_EQ(d.cue.level, 3);
 }
 
+TEST(HapticPolicy, OnTheGroundAFenceIsNoDanger) {
+  HapticPolicyParams p;
+  p.geofence = warehouse_fence();
+  HapticPolicy hp(p);
+  Telemetry t = at_speed(0, 0.0);
+  t.landed = LandedState::on_ground;
+  t.pos_ned_m = {29.5, 0.0, 0.0};  // 0.5 m from the north side, landed
+  HapticDecision d = hp.update(t, 0);
+  EXPECT_EQ(d.bounds.state, BoundsState::inside);
+  EXPECT_DOUBLE_EQ(d.bounds.distance_m, 0.5);  // the distance is still told
+  EXPECT_EQ(d.cue.level, 0);
+  t.now_us = 100 * kMs;
+  t.landed = LandedState::in_air;
+  t.pos_ned_m.z = -1.0;
+  d = hp.update(t, t.now_us);
+  EXPECT_EQ(d.bounds.state, BoundsState::near);
+  EXPECT_EQ(d.cue.level, kHapticBoundsLevel);
+}
+
 TEST(HapticPolicy, NoGeofenceNoBoundsCue) {
   HapticPolicy hp;  // default: no fence
   Telemetry t = at_speed(0, 0.0);

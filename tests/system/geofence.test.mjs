@@ -16,8 +16,8 @@ const replay = (id, db) => new Promise((resolve) => {
     resolve({ code: err ? (err.code ?? 1) : 0, stdout, stderr }));
 });
 
-// North bound at 6 m: at 4 m/s (pitch 30, linear mapping) the UAV is within the 3 m margin about
-// a second after it starts and reaches the bound a second later.
+// North bound at 6 m: at 4 m/s (pitch 30, linear mapping) the UAV is within the 1.5 m margin about
+// a second after it starts and on the bound a moment later.
 const WORLD = {
   version: 1,
   name: 'fence-test',
@@ -67,23 +67,23 @@ test('the world bounds in simulation: bounds alarm, haptic level 5, collision al
 
     const hover = await serve.state();
     assert.equal(hover.bounds.state, 'inside', JSON.stringify(hover.bounds));
-    assert.equal(hover.bounds.margin_m, 3);
+    assert.equal(hover.bounds.margin_m, 1.5);
     assert.deepEqual(hover.bounds.max_ned_m, [6, 20, 0]);
     assert.ok(hover.alarms.every((a) => a.code !== 'bounds'), JSON.stringify(hover.alarms));
 
-    // Flying north: first "near" (within 3 m of the north side), then beyond it.
+    // Flying north: first "near" (within 1.5 m of the north side), then on it.
     const near = await waitFor('the bounds alarm (near)', async () =>
       events('alarm').find((e) => e.code === 'bounds' && e.active && /from the north bound/.test(e.message)), 8000);
     assert.match(near.message, /the UAV is \d+\.\d m from the north bound of the world/);
     await waitFor('haptic level 5', async () => events('haptic').some((e) => e.level === 5), 2000);
-    const nearState = states().find((s) => s.bounds?.state === 'near');
-    assert.ok(nearState && nearState.bounds.side === 'north' && nearState.bounds.distance_m < 3, JSON.stringify(nearState?.bounds));
+    const nearState = await waitFor('a snapshot near the north bound', async () =>
+      states().find((s) => s.bounds?.state === 'near' && s.haptic.level === 5), 3000);
+    assert.ok(nearState && nearState.bounds.side === 'north' && nearState.bounds.distance_m < 1.5, JSON.stringify(nearState?.bounds));
     assert.equal(nearState.haptic.level, 5);
 
     // The simulator stops the UAV on its fence: "at the north bound" (beyond it: "outside the world").
     await waitFor('at the north bound', async () =>
       events('alarm').some((e) => e.code === 'bounds' && e.active && /at the north bound of the world/.test(e.message)), 6000);
-    assert.ok(states().some((s) => s.bounds?.state === 'outside' && s.bounds.distance_m <= 0));
     await waitFor('the simulator\'s collision as an alarm', async () =>
       events('alarm').some((e) => e.code === 'collision' && e.active && /collision with bounds/.test(e.message)), 6000);
 

@@ -19,10 +19,11 @@ import type { Page } from '../page';
 import { ITEM_LOOK, itemText, phaseLine, preflightSummary, takeoffGate } from '../preflight_model';
 import { RingSeries } from '../ring_buffer';
 import type { StateStore } from '../state_store';
-import type { EventMessage, StateSnapshot } from '../types';
+import type { EventMessage, StateSnapshot, World } from '../types';
 import { CommandArrow } from '../widgets/command_arrow';
 import { SpeedGauge } from '../widgets/gauge';
 import { Hand3D } from '../widgets/hand3d';
+import { LiveMap } from '../widgets/live_map';
 import { TimePlot } from '../widgets/plot';
 import { FINGER_NAMES, liveLayout } from './live_layout';
 
@@ -35,6 +36,7 @@ export class LivePage implements Page {
   private hand: Hand3D | null = null;
   private gauge = new SpeedGauge();
   private arrow = new CommandArrow();
+  private map = new LiveMap();
   private anglePlot: TimePlot | null = null;
   private ratePlot: TimePlot | null = null;
   private buf = new RingSeries(PLOT_CAPACITY, 9);
@@ -54,6 +56,19 @@ export class LivePage implements Page {
   mount(root: HTMLElement): void {
     this.root = root;
     root.append(this.layout());
+    // the map beside the two plots (widgets/live_map.ts); its caption says the distance to the bounds
+    this.q('.plots').append(
+      el(
+        'section',
+        {
+          class: 'panel live-map-panel',
+          'data-testid': 'live-map-panel',
+          title: 'north up · trail 30 s · green arrow: the command',
+        },
+        this.map.root,
+      ),
+    );
+    void this.loadWorld();
     this.hand = new Hand3D(this.q('.hand3d'));
     this.anglePlot = new TimePlot(
       this.q('.plot-angles'),
@@ -95,6 +110,15 @@ export class LivePage implements Page {
     window.addEventListener('keydown', this.keyHandler);
     const s = this.store.state();
     if (s) this.render(s);
+  }
+
+  /** The simulator's world for the map (404 without the simulator: the map shows home and the trail). */
+  private async loadWorld(): Promise<void> {
+    try {
+      this.map.setWorld(await api<World>('GET', '/api/world'));
+    } catch (e) {
+      if (!(e instanceof ApiError && e.status === 404)) toast(`map: ${(e as Error).message}`, true);
+    }
   }
 
   unmount(): void {
@@ -249,6 +273,7 @@ export class LivePage implements Page {
       this.renderPhase(u);
     }
     this.renderPreflight(s);
+    this.map.update(s);
     this.log.syncClock(s.t_ms);
     if (Array.isArray(s.autopilot_messages)) this.log.add(s.autopilot_messages);
     const hp = s.haptic;

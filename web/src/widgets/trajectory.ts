@@ -69,6 +69,69 @@ export function gateHalfSpan(headingDeg: number, widthM: number): [number, numbe
   return [-Math.sin(h) * w, Math.cos(h) * w];
 }
 
+/** Draws the world's obstacles, geofence, gates and objects; `px` maps north/east metres to the
+ * canvas, `pxPerM` is its scale. Shared by the review's plan view and the live map. */
+export function drawWorld(
+  ctx: CanvasRenderingContext2D,
+  px: (n: number, e: number) => [number, number],
+  pxPerM: number,
+  world: World | null | undefined,
+): void {
+  // obstacles
+  ctx.fillStyle = '#8d6e63';
+  ctx.strokeStyle = '#3e2723';
+  ctx.lineWidth = 2;
+  for (const o of world?.obstacles ?? []) {
+    const [cn, ce] = o.center_ned_m;
+    if (o.kind === 'cylinder') {
+      const [x, y] = px(cn, ce);
+      const r = (o.radius_m ?? 0.5) * pxPerM;
+      ctx.beginPath();
+      ctx.arc(x, y, r, 0, Math.PI * 2);
+      ctx.fill();
+      ctx.stroke();
+    } else {
+      const s = o.size_m ?? [1, 1, 1];
+      const [x0, y0] = px(cn + s[0] / 2, ce - s[1] / 2);
+      const [x1, y1] = px(cn - s[0] / 2, ce + s[1] / 2);
+      ctx.fillRect(x0, y0, x1 - x0, y1 - y0);
+      ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
+    }
+  }
+  // geofence
+  const bmin = world?.bounds_ned_m?.min,
+    bmax = world?.bounds_ned_m?.max;
+  if (bmin && bmax) {
+    const [x0, y0] = px(bmax[0], bmin[1]);
+    const [x1, y1] = px(bmin[0], bmax[1]);
+    ctx.strokeStyle = '#b71c1c';
+    ctx.lineWidth = 2;
+    ctx.setLineDash([8, 6]);
+    ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
+    ctx.setLineDash([]);
+  }
+  // gates: the opening as a thick green bar; objects: orange squares
+  for (const g of world?.gates ?? []) {
+    const [dn, de] = gateHalfSpan(g.heading_deg, g.width_m);
+    const [xa, ya] = px(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
+    const [xb, yb] = px(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
+    ctx.strokeStyle = '#1b6e20';
+    ctx.lineWidth = 6;
+    ctx.beginPath();
+    ctx.moveTo(xa, ya);
+    ctx.lineTo(xb, yb);
+    ctx.stroke();
+  }
+  for (const o of world?.objects ?? []) {
+    const [x, y] = px(o.pos_ned_m[0], o.pos_ned_m[1]);
+    ctx.fillStyle = '#ef6c00';
+    ctx.strokeStyle = '#111';
+    ctx.lineWidth = 2;
+    ctx.fillRect(x - 6, y - 6, 12, 12);
+    ctx.strokeRect(x - 6, y - 6, 12, 12);
+  }
+}
+
 export class TopDownView {
   readonly canvas: HTMLCanvasElement;
   private b = { n0: -5, n1: 5, e0: -5, e1: 5 };
@@ -119,59 +182,7 @@ export class TopDownView {
       ctx.lineTo(W, y);
       ctx.stroke();
     }
-    // obstacles
-    ctx.fillStyle = '#8d6e63';
-    ctx.strokeStyle = '#3e2723';
-    ctx.lineWidth = 2;
-    for (const o of this.world?.obstacles ?? []) {
-      const [cn, ce] = o.center_ned_m;
-      if (o.kind === 'cylinder') {
-        const [x, y] = this.px(cn, ce);
-        const r = ((o.radius_m ?? 0.5) / (this.b.e1 - this.b.e0)) * W;
-        ctx.beginPath();
-        ctx.arc(x, y, r, 0, Math.PI * 2);
-        ctx.fill();
-        ctx.stroke();
-      } else {
-        const s = o.size_m ?? [1, 1, 1];
-        const [x0, y0] = this.px(cn + s[0] / 2, ce - s[1] / 2);
-        const [x1, y1] = this.px(cn - s[0] / 2, ce + s[1] / 2);
-        ctx.fillRect(x0, y0, x1 - x0, y1 - y0);
-        ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
-      }
-    }
-    // geofence
-    const bmin = this.world?.bounds_ned_m?.min,
-      bmax = this.world?.bounds_ned_m?.max;
-    if (bmin && bmax) {
-      const [x0, y0] = this.px(bmax[0], bmin[1]);
-      const [x1, y1] = this.px(bmin[0], bmax[1]);
-      ctx.strokeStyle = '#b71c1c';
-      ctx.lineWidth = 2;
-      ctx.setLineDash([8, 6]);
-      ctx.strokeRect(x0, y0, x1 - x0, y1 - y0);
-      ctx.setLineDash([]);
-    }
-    // gates: the opening as a thick green bar; objects: orange squares
-    for (const g of this.world?.gates ?? []) {
-      const [dn, de] = gateHalfSpan(g.heading_deg, g.width_m);
-      const [xa, ya] = this.px(g.center_ned_m[0] - dn, g.center_ned_m[1] - de);
-      const [xb, yb] = this.px(g.center_ned_m[0] + dn, g.center_ned_m[1] + de);
-      ctx.strokeStyle = '#1b6e20';
-      ctx.lineWidth = 6;
-      ctx.beginPath();
-      ctx.moveTo(xa, ya);
-      ctx.lineTo(xb, yb);
-      ctx.stroke();
-    }
-    for (const o of this.world?.objects ?? []) {
-      const [x, y] = this.px(o.pos_ned_m[0], o.pos_ned_m[1]);
-      ctx.fillStyle = '#ef6c00';
-      ctx.strokeStyle = '#111';
-      ctx.lineWidth = 2;
-      ctx.fillRect(x - 6, y - 6, 12, 12);
-      ctx.strokeRect(x - 6, y - 6, 12, 12);
-    }
+    drawWorld(ctx, (n, e) => this.px(n, e), W / (this.b.e1 - this.b.e0), this.world);
     // track: flown part dark, the rest light
     const seg = (from: number, to: number, color: string) => {
       ctx.strokeStyle = color;
