@@ -67,7 +67,7 @@ async function map_flight(browser, what, serve_args, with_drone, checks) {
     const moving = await wait_until(async () => Math.hypot(...(await get(base, '/api/state')).uav.vel_ned_m_s.slice(0, 2)) > 0.5, 20000);
     check(!!moving, `${what}: the tilts glove moves the UAV`);
     await follows(page, base, what);
-    await checks(page);
+    await checks(page, base);
     await page.locator('[data-testid=live-map-panel]').screenshot({ path: join(ART, `live_map_${with_drone ? 'mavlink' : 'sim'}.png`) });
     check(errors.length === 0, `${what}: no browser console error${errors.length ? `: ${errors.join('; ')}` : ''}`);
   } catch (e) {
@@ -83,7 +83,14 @@ async function map_flight(browser, what, serve_args, with_drone, checks) {
 
 /** The simulator with the warehouse world: the world drawn, the distance to its bounds said. */
 export const live_map_checks = (browser) =>
-  map_flight(browser, 'live map (simulator)', () => ['--uav', 'sim', '--world', 'warehouse'], false, async (page) => {
+  map_flight(browser, 'live map (simulator)', () => ['--uav', 'sim', '--world', 'warehouse'], false, async (page, base) => {
+    // the tilts glove backs the UAV into the warehouse's south side (2 m behind the start): the
+    // bounds alarm reaches the page's banner
+    const alarm = await wait_until(async () => (await get(base, '/api/state')).alarms.find((a) => a.code === 'bounds'), 30000, 100);
+    const banner = alarm
+      ? await wait_until(() => page.evaluate(() => document.getElementById('alarm-banner')?.textContent ?? '').then((t) => /BOUNDS: the UAV is/.test(t) && t), 3000)
+      : null;
+    check(!!alarm && !!banner, `live map: the bounds alarm shows in the page's banner (${alarm?.message ?? 'not raised'}; "${banner || ''}")`);
     const m = await map_state(page);
     check(m.world === 'warehouse', `live map: draws the simulator's world (${m.world})`);
     check(/^(\d+\.\d m to the (north|south|east|west|ceiling) bound|AT the \w+ bound|OUTSIDE the bounds: .*)$/.test(m.caption),
