@@ -87,6 +87,12 @@ struct Snapshot {
   std::string takeoff_state = "none";   ///< none, requested, climbing, complete, failed
   double takeoff_target_m = 0.0;
   std::string takeoff_detail;
+  /// The vehicle's global position (GPS), where its link reports one.
+  struct GlobalPosition {
+    double lat_deg = 0.0, lon_deg = 0.0;
+    std::optional<double> north_m, east_m;  ///< of home; unknown before home
+  };
+  std::optional<GlobalPosition> global;
   bool preflight_go = false;
   std::vector<PreflightView> preflight;
   std::vector<AutopilotMessage> autopilot_messages;  ///< the newest last

@@ -81,6 +81,16 @@ json hand_json(const Snapshot& s) {
           {"fingers", fingers}};
 }
 
+// The GPS position and its place from home; null when the link reports none.
+json global_json(const Snapshot& s) {
+  if (!s.global) return nullptr;
+  const auto opt = [](const std::optional<double>& v) { return v ? num(*v) : json(nullptr); };
+  return {{"lat_deg", num(s.global->lat_deg)},
+          {"lon_deg", num(s.global->lon_deg)},
+          {"north_m", opt(s.global->north_m)},
+          {"east_m", opt(s.global->east_m)}};
+}
+
 json uav_json(const Snapshot& s) {
   const Telemetry& t = s.telemetry;
   return {
@@ -99,6 +109,7 @@ json uav_json(const Snapshot& s) {
       {"battery_v", num(t.battery_v)},
       {"battery_pct", num(t.battery_pct)},
       {"gripper_closed", t.gripper_closed},
+      {"global_position", global_json(s)},
       {"flight_phase", s.flight_phase},
       {"takeoff",
        {{"state", s.takeoff_state}, {"target_m", num(s.takeoff_target_m)}, {"detail", s.takeoff_detail}}}};

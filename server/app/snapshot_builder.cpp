@@ -45,6 +45,9 @@ void add_uav(const SnapshotSources& in, api::Snapshot& s) {
   s.takeoff_state = v.takeoff_state;
   s.takeoff_target_m = v.takeoff_target_m;
   s.takeoff_detail = v.takeoff_detail;
+  if (v.global)
+    s.global = api::Snapshot::GlobalPosition{v.global->lat_deg, v.global->lon_deg, v.global->north_m,
+                                             v.global->east_m};
   const uav::LinkHealth h = in.uav->health();
   s.setpoint_rate_hz = h.setpoint_rate_hz;
   s.uav_messages_in = h.messages_in;

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 #include <asio/ip/udp.hpp>
 #include <asio/steady_timer.hpp>
@@ -81,6 +82,11 @@ VehicleStatus status_of(const mavlink::GcsProtocol& gcs, bool link_ok) {
   if (!link_ok) {
     v.prearm = v.estimator = v.home = v.gps = {Check::unknown, "no link"};
     return v;
+  }
+  if (r.global_deg) {
+    VehicleStatus::GeoPosition g{r.global_deg->first, r.global_deg->second, std::nullopt, std::nullopt};
+    if (r.home_deg) std::tie(g.north_m, g.east_m) = geo_offset_m(*r.home_deg, *r.global_deg);
+    v.global = g;
   }
   if (gcs.telemetry().armed)
     v.prearm = {Check::ok, "armed"};

@@ -4,10 +4,12 @@
 // to PX4/ArduPilot). All calls happen on the console's event loop thread; nothing blocks.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "g2u/types.hpp"
 #include "uav/mavlink/enums.hpp"
@@ -98,7 +100,24 @@ struct VehicleStatus {
   CheckItem estimator;  ///< a position estimate (ArduPilot EKF)
   CheckItem home;       ///< home position set
   CheckItem gps;        ///< GNSS fix
+  /// The vehicle's global position where it reports one (MAVLink GLOBAL_POSITION_INT).
+  struct GeoPosition {
+    double lat_deg = 0.0, lon_deg = 0.0;
+    /// North, east of home (HOME_POSITION), m, on a flat earth: what the live map draws. Not
+    /// known before home is.
+    std::optional<double> north_m, east_m;
+  };
+  std::optional<GeoPosition> global;
 };
+
+/// North and east metres from `from` to `to` (lat, lon in deg) on a flat earth of the WGS-84
+/// equatorial radius: within a flight's few hundred metres, well under a metre of error.
+inline std::pair<double, double> geo_offset_m(std::pair<double, double> from, std::pair<double, double> to) {
+  constexpr double kEarthRadius_m = 6378137.0;
+  constexpr double kDeg = 3.14159265358979323846 / 180.0;
+  return {(to.first - from.first) * kDeg * kEarthRadius_m,
+          (to.second - from.second) * kDeg * kEarthRadius_m * std::cos(from.first * kDeg)};
+}
 
 /// Something the vehicle said or did, for the operator (recorded and streamed as events).
 struct LinkEvent {

@@ -13,7 +13,8 @@ const post = async (base, path, body) =>
 const map_state = (page) => page.evaluate(() => {
   const c = document.querySelector('[data-testid=live-map]');
   const [n, e] = (c?.dataset.uav ?? '').split(',').map(Number);
-  return { n, e, trail: Number(c?.dataset.trail ?? 0), world: c?.dataset.world ?? null,
+  const [gn, ge] = (c?.dataset.gps ?? '').split(',').map(Number);
+  return { n, e, gn, ge, gps: c?.dataset.gps ?? '', trail: Number(c?.dataset.trail ?? 0), world: c?.dataset.world ?? null,
     caption: document.querySelector('[data-testid=live-map-bounds]')?.textContent ?? '' };
 });
 
@@ -93,6 +94,7 @@ export const live_map_checks = (browser) =>
     check(!!alarm && !!banner, `live map: the bounds alarm shows in the page's banner (${alarm?.message ?? 'not raised'}; "${banner || ''}")`);
     const m = await map_state(page);
     check(m.world === 'warehouse', `live map: draws the simulator's world (${m.world})`);
+    check(m.gps === '', 'live map (simulator): no GPS position (the simulator reports none)');
     check(/^(\d+\.\d m to the (north|south|east|west|ceiling) bound|AT the \w+ bound|OUTSIDE the bounds: .*)$/.test(m.caption),
       `live map: says the distance to the world's bounds (${m.caption})`);
   });
@@ -101,6 +103,9 @@ export const live_map_checks = (browser) =>
 export const live_map_mavlink_checks = (browser) =>
   map_flight(browser, 'live map (MAVLink, drone-sim)', (mav) => ['--uav', `mavlink:udp://127.0.0.1:${mav}`], true, async (page) => {
     const m = await map_state(page);
+    // drone-sim reports a GPS position and home: the map draws it where the local position is
+    const gap = Math.hypot(m.gn - m.n, m.ge - m.e);
+    check(m.gps !== '' && gap < 2, `live map (MAVLink): draws the GPS position from home (${m.gps || 'none'}, ${gap.toFixed(2)} m from the local position)`);
     check(m.world === '' && m.caption === 'no geofence (the vehicle keeps its own)',
       `live map (MAVLink): no world, and it says the vehicle keeps its own fence (${m.world}, ${m.caption})`);
   });

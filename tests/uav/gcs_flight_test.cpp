@@ -5,6 +5,7 @@
 
 #include "gcs_harness.hpp"
 #include "uav/mavlink/flight_modes.hpp"
+#include "uav/uav_link.hpp"
 
 namespace g2u::mavlink {
 namespace {
@@ -274,9 +275,24 @@ TEST(GcsFlight, ReadinessFactsFromTheVehicle) {
   EXPECT_EQ(r.ekf_flags, ekf.flags);
   HomePosition home;
   home.altitude_mm = 584'090;
+  home.latitude_degE7 = 473'976'520;  // 0.0000900 deg (10.0 m) south of the position below
+  home.longitude_degE7 = 85'455'940;
   h.vehicle_sends(home);
   EXPECT_TRUE(r.home_set);
   EXPECT_DOUBLE_EQ(r.home_amsl_m, 584.09);
+  ASSERT_TRUE(r.home_deg.has_value());
+  GlobalPositionInt none;  // lat, lon 0, 0: PX4 without a global position
+  h.vehicle_sends(none);
+  EXPECT_FALSE(r.global_deg.has_value());
+  GlobalPositionInt g;
+  g.lat_degE7 = 473'977'420;
+  g.lon_degE7 = 85'455'940 + 1'330;  // 0.000133 deg east: 10.0 m at 47.4 deg north
+  h.vehicle_sends(g);
+  ASSERT_TRUE(r.global_deg.has_value());
+  EXPECT_NEAR(r.global_deg->first, 47.397742, 1e-9);
+  const auto [north, east] = uav::geo_offset_m(*r.home_deg, *r.global_deg);
+  EXPECT_NEAR(north, 10.02, 0.01);
+  EXPECT_NEAR(east, 10.02, 0.01);
   GpsRawInt gps;
   gps.fix_type = kGpsFix3d;
   gps.satellites_visible = 10;
@@ -289,6 +305,7 @@ TEST(GcsFlight, ReadinessFactsFromTheVehicle) {
   h.heartbeat(kAutopilotArdupilot, 0);
   h.poll();
   EXPECT_FALSE(h.gcs.readiness().home_set);
+  EXPECT_FALSE(h.gcs.readiness().global_deg.has_value());
 }
 
 TEST(GcsFlight, Px4TakeoffUsesHomePositionAltitude) {

@@ -199,9 +199,12 @@ void GcsProtocol::on_telemetry(const Message& m) {
     home_known_ = true;
     global_height_m_ = gp->relative_alt_mm / 1000.0;
     global_height_known_ = true;
+    if (gp->lat_degE7 != 0 || gp->lon_degE7 != 0)  // 0, 0: no global position (PX4 without a fix)
+      readiness_.global_deg = std::pair{gp->lat_degE7 * 1e-7, gp->lon_degE7 * 1e-7};
   } else if (const auto* hp = std::get_if<HomePosition>(&m)) {
     readiness_.home_set = true;
     readiness_.home_amsl_m = hp->altitude_mm / 1000.0;
+    readiness_.home_deg = std::pair{hp->latitude_degE7 * 1e-7, hp->longitude_degE7 * 1e-7};
   } else if (const auto* gps = std::get_if<GpsRawInt>(&m)) {
     readiness_.gps_fix_type = gps->fix_type;
     readiness_.gps_satellites =

@@ -83,6 +83,10 @@ struct VehicleReadiness {
   double home_amsl_m = 0.0;                  ///< home altitude above mean sea level (when home_set)
   std::optional<std::uint8_t> gps_fix_type;  ///< GPS_RAW_INT.fix_type
   int gps_satellites = -1;                   ///< -1 unknown
+  /// GLOBAL_POSITION_INT's latitude, longitude (deg), once one other than 0, 0 came.
+  std::optional<std::pair<double, double>> global_deg;
+  /// HOME_POSITION's latitude, longitude (deg).
+  std::optional<std::pair<double, double>> home_deg;
   /// The last arm refusal's reason (cleared when armed): PX4 does not report its pre-arm state
   /// in SYS_STATUS, so a refused arm is the only word of it.
   std::string last_arm_refusal;

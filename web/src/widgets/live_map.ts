@@ -120,6 +120,20 @@ export class LiveMap {
       ctx.lineTo(c[0], c[1]);
       ctx.stroke();
     }
+    // the GPS position from home, where the vehicle reports one: a hollow ring beside the local one
+    const gp = s.uav?.global_position;
+    const gpsAt = gp && gp.north_m !== null && gp.east_m !== null ? [gp.north_m, gp.east_m] : null;
+    if (gpsAt) {
+      const [gx, gy] = this.px(gpsAt[0], gpsAt[1]);
+      ctx.strokeStyle = '#6a1b9a';
+      ctx.lineWidth = 1.5 * k;
+      ctx.beginPath();
+      ctx.arc(gx, gy, 7 * k, 0, Math.PI * 2);
+      ctx.stroke();
+      ctx.fillStyle = '#6a1b9a';
+      ctx.font = `${Math.round(9 * k)}px sans-serif`;
+      ctx.fillText('GPS', gx + 8 * k, gy - 6 * k);
+    }
     const yawDeg = s.uav?.yaw_deg ?? 0;
     let arrow: [number, number] = [0, 0];
     if (Number.isFinite(n) && Number.isFinite(e)) {
@@ -175,5 +189,6 @@ export class LiveMap {
     this.canvas.dataset.uav = Number.isFinite(n) ? `${n.toFixed(2)},${e.toFixed(2)}` : '';
     this.canvas.dataset.trail = String(pts.length);
     this.canvas.dataset.world = this.world?.name ?? '';
+    this.canvas.dataset.gps = gpsAt ? `${gpsAt[0].toFixed(2)},${gpsAt[1].toFixed(2)}` : '';
   }
 }
