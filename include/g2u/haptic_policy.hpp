@@ -33,8 +33,8 @@ inline constexpr int kHapticBoundsLevel = 5;
 /// (max_ned_m.z) is not: a landed UAV is not near a fence.
 struct GeofenceParams {
   bool enabled = false;
-  Vec3 min_ned_m;         ///< min corner (z: minus the ceiling height)
-  Vec3 max_ned_m;         ///< max corner
+  Vec3 min_ned_m;  ///< min corner (z: minus the ceiling height)
+  Vec3 max_ned_m;  ///< max corner
   /// Nearer than this to a side or the ceiling is "near", m. Default 1.5 m: 0.4 s at the speed
   /// warnings' top level (3.5 m/s), and clear of the warehouse's start 2 m from its south side.
   double margin_m = 1.5;
